@@ -1,0 +1,46 @@
+# libselp_core: pure computation (LTL, automata, voting, ...). No sockets,
+# no ODE, no httplib. Sub-libraries follow the dependency DAG
+# common <- ltl <- automata <- voting; link structure enforces it.
+
+add_library(selp_common STATIC
+  src/common/check.cc
+  src/common/error.cc
+  src/common/log.cc
+  src/common/stop_token.cc
+)
+add_library(selp::common ALIAS selp_common)
+target_include_directories(selp_common PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# spdlog is public: its logger type appears in log.h.
+target_link_libraries(selp_common PUBLIC tl::expected spdlog::spdlog selp_options)
+
+add_library(selp_ltl STATIC
+  src/ltl/formula.cc
+  src/ltl/parser.cc
+  src/ltl/printer.cc
+  src/ltl/trace_eval.cc
+)
+add_library(selp::ltl ALIAS selp_ltl)
+target_link_libraries(selp_ltl PUBLIC selp_common)
+
+add_library(selp_automata STATIC
+  src/automata/bdd.cc
+  src/automata/dfa.cc
+  src/automata/ltlf_to_dfa.cc
+  src/automata/equivalence.cc
+  src/automata/export.cc
+)
+add_library(selp::automata ALIAS selp_automata)
+target_include_directories(selp_automata PRIVATE src)
+target_link_libraries(selp_automata PUBLIC selp_ltl)
+
+add_library(selp_voting STATIC
+  src/voting/equivalence_vote.cc
+)
+add_library(selp::voting ALIAS selp_voting)
+target_link_libraries(selp_voting PUBLIC selp_automata)
+
+# Everything in core/, for consumers that want the whole library.
+add_library(selp_core INTERFACE)
+add_library(selp::core ALIAS selp_core)
+target_link_libraries(selp_core INTERFACE selp_voting)

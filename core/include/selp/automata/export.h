@@ -1,0 +1,21 @@
+/// @file
+/// Writes DFAs as HOA v1 (readable by Spot's autfilt), Graphviz DOT and
+/// JSON. Edge labels are Boolean formulas over the alphabet's propositions.
+#pragma once
+
+#include <string>
+
+#include "selp/automata/dfa.h"
+
+namespace selp::automata {
+
+/// HOA v1 with state-based acceptance (`Acceptance: 1 Inf(0)` read as
+/// finite acceptance, Spot's `--to-finite` convention), `name` quoted.
+std::string ToHoa(const Dfa& dfa, const std::string& name = "");
+std::string ToDot(const Dfa& dfa, const std::string& name = "");
+/// `{"states", "initial", "accepting": [...], "props", "alphabet",
+///   "transitions": [{"from", "to", "label", "letters": [[props...]...]}]}`
+/// (edges to the rejecting sink included; `states` counts the sink).
+std::string ToJson(const Dfa& dfa);
+
+}  // namespace selp::automata

@@ -1,0 +1,28 @@
+/// @file
+/// Prints formulas deterministically. The default style is Spot's infix
+/// syntax with the fewest parentheses that re-parse to the same formula, so
+/// `ParseFormula(ToString(f)) == f` for every formula. Other styles exist
+/// for cross-checking with external tools (spin, lbt).
+#pragma once
+
+#include <string>
+
+#include "selp/ltl/formula.h"
+
+namespace selp::ltl {
+
+enum class PrintStyle {
+  kSpot,        // Spot syntax: `a & (b | Xc)`, `G(a -> F b)`
+  kFullParens,  // every operand parenthesised (like `ltlfilt -p`)
+  kSpin,        // spin: && || ! -> <-> [] <> U V X; W/M/xor rewritten
+  kLbt,         // lbt prefix; atoms must already be named p0, p1, ...
+};
+
+/// Prints `f`. `N` (weak next) prints as `N`; in kSpin style it becomes
+/// `X` (spin has no weak next; only meaningful for infinite traces).
+std::string ToString(Formula f, PrintStyle style = PrintStyle::kSpot);
+
+/// Whether `name` can be printed without quotes and re-parse as that atom.
+bool IsBareAtom(std::string_view name);
+
+}  // namespace selp::ltl

@@ -1,0 +1,42 @@
+find_package(GTest 1.12 REQUIRED)
+include(GoogleTest)
+
+# selp_add_test(<name> SOURCES <files...> LIBS <targets...>): one GoogleTest
+# binary, discovered by ctest. Tests run with the source tree's tests/ and
+# the shared development data reachable through environment variables.
+function(selp_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} selp_test_support
+                                        GTest::gtest_main GTest::gmock)
+  gtest_discover_tests(${name}
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 600
+               ENVIRONMENT "SELP_SOURCE_DIR=${PROJECT_SOURCE_DIR};SELP_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+
+add_library(selp_test_support STATIC
+  support/test_data.cc
+)
+target_include_directories(selp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(selp_test_support PUBLIC selp::core nlohmann_json::nlohmann_json
+                                               GTest::gtest GTest::gmock)
+
+selp_add_test(selp_common_tests
+  SOURCES common/error_test.cc common/stop_token_test.cc
+  LIBS selp::common)
+
+selp_add_test(selp_ltl_tests
+  SOURCES ltl/formula_test.cc ltl/parser_test.cc ltl/printer_test.cc
+  LIBS selp::ltl)
+
+selp_add_test(selp_automata_tests
+  SOURCES automata/ltlf_to_dfa_test.cc automata/equivalence_test.cc
+          automata/export_test.cc automata/oracle_test.cc
+  LIBS selp::automata)
+
+selp_add_test(selp_voting_tests
+  SOURCES voting/equivalence_vote_test.cc
+  LIBS selp::voting)
+
+add_subdirectory(sanity)

@@ -24,6 +24,7 @@ add_library(selp::ltl ALIAS selp_ltl)
 target_link_libraries(selp_ltl PUBLIC selp_common)
 
 add_library(selp_automata STATIC
+  src/automata/alphabet.cc
   src/automata/bdd.cc
   src/automata/dfa.cc
   src/automata/ltlf_to_dfa.cc
@@ -32,7 +33,7 @@ add_library(selp_automata STATIC
 )
 add_library(selp::automata ALIAS selp_automata)
 target_include_directories(selp_automata PRIVATE src)
-target_link_libraries(selp_automata PUBLIC selp_ltl)
+target_link_libraries(selp_automata PUBLIC selp_ltl PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(selp_voting STATIC
   src/voting/equivalence_vote.cc

@@ -1,1 +1,416 @@
-// (placeholder, being written)
+#include "selp/automata/dfa.h"
+
+#include <algorithm>
+#include <deque>
+#include <numeric>
+#include <unordered_map>
+
+#include "selp/common/check.h"
+
+#include "dfa_table.h"
+
+namespace selp::automata {
+namespace {
+
+using internal::DfaTable;
+
+tl::unexpected<Error> OverBudget(std::size_t max_states) {
+  return MakeError(ErrorCode::kInvalidArgument, "automata.budget_exceeded",
+                   "the automaton needs more than " +
+                       std::to_string(max_states) +
+                       " states (automaton budget)");
+}
+
+// Renumbers the states reachable from `initial` breadth-first, letters in
+// order: the canonical numbering that makes minimal DFAs comparable.
+DfaTable Canonical(std::size_t k, State initial,
+                   const std::vector<bool>& accepting,
+                   const std::vector<State>& delta) {
+  constexpr State kUnseen = ~State{0};
+  std::vector<State> number(accepting.size(), kUnseen);
+  std::vector<State> order{initial};
+  number[initial] = 0;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    for (std::size_t l = 0; l < k; ++l) {
+      const State t = delta[order[i] * k + l];
+      if (number[t] == kUnseen) {
+        number[t] = static_cast<State>(order.size());
+        order.push_back(t);
+      }
+    }
+  }
+  DfaTable out;
+  out.letters = k;
+  out.accepting.resize(order.size());
+  out.delta.resize(order.size() * k);
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    out.accepting[i] = accepting[order[i]];
+    for (std::size_t l = 0; l < k; ++l) {
+      out.delta[i * k + l] = number[delta[order[i] * k + l]];
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Dfa::Dfa(Alphabet alphabet, State initial, std::vector<bool> accepting,
+         std::vector<State> delta)
+    : alphabet_(std::move(alphabet)),
+      initial_(initial),
+      accepting_(std::move(accepting)),
+      delta_(std::move(delta)) {
+  const std::size_t n = accepting_.size(), k = alphabet_.size();
+  SELP_THROW_UNLESS(delta_.size() == n * k, delta_.size(), n, k);
+  SELP_THROW_UNLESS(n == 0 || initial_ < n, initial_, n);
+  // Distances to acceptance by a backward breadth-first search.
+  std::vector<std::uint32_t> offset(n + 1, 0);
+  for (State t : delta_) ++offset[t + 1];
+  std::partial_sum(offset.begin(), offset.end(), offset.begin());
+  std::vector<State> preds(delta_.size());
+  std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
+  for (std::size_t i = 0; i < delta_.size(); ++i) {
+    preds[fill[delta_[i]]++] = static_cast<State>(i / (k == 0 ? 1 : k));
+  }
+  distance_.assign(n, -1);
+  std::deque<State> queue;
+  for (State s = 0; s < n; ++s) {
+    if (accepting_[s]) {
+      distance_[s] = 0;
+      queue.push_back(s);
+    }
+  }
+  while (!queue.empty()) {
+    const State t = queue.front();
+    queue.pop_front();
+    for (std::uint32_t i = offset[t]; i < offset[t + 1]; ++i) {
+      if (distance_[preds[i]] < 0) {
+        distance_[preds[i]] = distance_[t] + 1;
+        queue.push_back(preds[i]);
+      }
+    }
+  }
+}
+
+std::optional<State> Dfa::sink() const {
+  for (State s = 0; s < num_states(); ++s) {
+    if (distance_[s] < 0) return s;  // minimal DFAs have at most one
+  }
+  return std::nullopt;
+}
+
+bool Dfa::Accepts(const std::vector<std::size_t>& word) const {
+  if (word.empty() || num_states() == 0) return false;
+  State s = initial_;
+  for (std::size_t l : word) s = Step(s, l);
+  return IsAccepting(s);
+}
+
+std::size_t Dfa::num_transitions() const {
+  std::size_t count = 0;
+  for (State t : delta_) count += distance_[t] >= 0 ? 1 : 0;
+  return count;
+}
+
+namespace internal {
+
+Result<DfaTable> MinimizeTable(const DfaTable& dfa, const Budget& budget) {
+  const std::size_t k = dfa.letters;
+  if (dfa.num_states() == 0) return dfa;
+
+  // Reachable part, compacted.
+  constexpr State kUnseen = ~State{0};
+  std::vector<State> index(dfa.num_states(), kUnseen);
+  std::vector<State> reach{dfa.initial};
+  index[dfa.initial] = 0;
+  for (std::size_t i = 0; i < reach.size(); ++i) {
+    for (std::size_t l = 0; l < k; ++l) {
+      const State t = dfa.Step(reach[i], l);
+      if (index[t] == kUnseen) {
+        index[t] = static_cast<State>(reach.size());
+        reach.push_back(t);
+      }
+    }
+  }
+  const std::size_t n = reach.size();
+  std::vector<State> delta(n * k);
+  std::vector<bool> accepting(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    accepting[s] = dfa.accepting[reach[s]];
+    for (std::size_t l = 0; l < k; ++l) {
+      delta[s * k + l] = index[dfa.Step(reach[s], l)];
+    }
+  }
+
+  // Inverse transitions per letter, compressed: preds of t on l are
+  // inv[inv_off[l * n + t] .. inv_off[l * n + t + 1]).
+  std::vector<std::uint32_t> inv_off(n * k + 1, 0);
+  for (std::size_t s = 0; s < n; ++s) {
+    for (std::size_t l = 0; l < k; ++l) ++inv_off[l * n + delta[s * k + l] + 1];
+  }
+  std::partial_sum(inv_off.begin(), inv_off.end(), inv_off.begin());
+  std::vector<State> inv(n * k);
+  {
+    std::vector<std::uint32_t> fill(inv_off.begin(), inv_off.end() - 1);
+    for (std::size_t s = 0; s < n; ++s) {
+      for (std::size_t l = 0; l < k; ++l) {
+        inv[fill[l * n + delta[s * k + l]]++] = static_cast<State>(s);
+      }
+    }
+  }
+
+  // Hopcroft's partition refinement. Blocks are contiguous ranges of
+  // `elems`; the marked part of a block is a prefix of its range.
+  std::vector<State> elems(n), loc(n), block(n);
+  std::vector<std::uint32_t> first, end, marked;
+  {
+    std::size_t front = 0, back = n;
+    for (State s = 0; s < n; ++s) {
+      const std::size_t pos = accepting[s] ? front++ : --back;
+      elems[pos] = s;
+    }
+    auto add_block = [&](std::size_t b, std::size_t e) {
+      const auto id = static_cast<std::uint32_t>(first.size());
+      first.push_back(static_cast<std::uint32_t>(b));
+      end.push_back(static_cast<std::uint32_t>(e));
+      marked.push_back(0);
+      for (std::size_t i = b; i < e; ++i) block[elems[i]] = id;
+    };
+    if (front > 0) add_block(0, front);
+    if (front < n) add_block(front, n);
+    for (std::size_t i = 0; i < n; ++i) loc[elems[i]] = static_cast<State>(i);
+  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> work;
+  if (first.size() == 2) {
+    const std::uint32_t smaller =
+        (end[0] - first[0]) <= (end[1] - first[1]) ? 0 : 1;
+    for (std::size_t l = 0; l < k; ++l) {
+      work.emplace_back(smaller, static_cast<std::uint32_t>(l));
+    }
+  }
+  std::vector<std::uint32_t> touched;
+  std::vector<State> splitter;
+  StopPoller poller(budget.stop, 256);
+  while (!work.empty()) {
+    if (poller.Tick()) return Unexpected(budget.stop.StopError("automata"));
+    const auto [c, l] = work.back();
+    work.pop_back();
+    splitter.assign(elems.begin() + first[c], elems.begin() + end[c]);
+    touched.clear();
+    for (State t : splitter) {
+      for (std::uint32_t i = inv_off[l * n + t]; i < inv_off[l * n + t + 1];
+           ++i) {
+        const State s = inv[i];
+        const std::uint32_t b = block[s];
+        const std::uint32_t boundary = first[b] + marked[b];
+        if (loc[s] < boundary) continue;  // already marked
+        if (marked[b] == 0) touched.push_back(b);
+        const State other = elems[boundary];
+        std::swap(elems[loc[s]], elems[boundary]);
+        loc[other] = loc[s];
+        loc[s] = boundary;
+        ++marked[b];
+      }
+    }
+    for (std::uint32_t b : touched) {
+      const std::uint32_t m = marked[b];
+      marked[b] = 0;
+      const std::uint32_t size = end[b] - first[b];
+      if (m == size) continue;
+      // The smaller part becomes the new block.
+      const auto fresh = static_cast<std::uint32_t>(first.size());
+      if (m <= size - m) {
+        first.push_back(first[b]);
+        end.push_back(first[b] + m);
+        first[b] += m;
+      } else {
+        first.push_back(first[b] + m);
+        end.push_back(end[b]);
+        end[b] = first[b] + m;
+      }
+      marked.push_back(0);
+      for (std::uint32_t i = first[fresh]; i < end[fresh]; ++i) {
+        block[elems[i]] = fresh;
+      }
+      for (std::size_t a = 0; a < k; ++a) {
+        work.emplace_back(fresh, static_cast<std::uint32_t>(a));
+      }
+    }
+  }
+
+  // Quotient automaton, then canonical numbering.
+  const std::size_t blocks = first.size();
+  std::vector<bool> q_accepting(blocks);
+  std::vector<State> q_delta(blocks * k);
+  for (std::uint32_t b = 0; b < blocks; ++b) {
+    const State rep = elems[first[b]];
+    q_accepting[b] = accepting[rep];
+    for (std::size_t a = 0; a < k; ++a) {
+      q_delta[b * k + a] = block[delta[rep * k + a]];
+    }
+  }
+  if (blocks > budget.max_states) return OverBudget(budget.max_states);
+  return Canonical(k, block[0], q_accepting, q_delta);
+}
+
+namespace {
+
+int BitsFor(std::size_t states) {
+  int bits = 0;
+  while ((std::size_t{1} << bits) < states) ++bits;
+  return bits;
+}
+
+// The product of parts whose state numbers pack into one 64-bit key.
+Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
+                               bool conjunction, const Budget& budget) {
+  const std::size_t m = parts.size(), k = parts.front().letters;
+  std::vector<int> shift(m);
+  std::vector<std::uint64_t> mask(m);
+  int bits = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    shift[i] = bits;
+    mask[i] = (std::uint64_t{1} << BitsFor(parts[i].num_states())) - 1;
+    bits += BitsFor(parts[i].num_states());
+  }
+  // A component in a dead state (intersection) or a universal one (union)
+  // decides the whole tuple: such tuples collapse into one state. Minimal
+  // parts have at most one such state each.
+  constexpr State kNone = ~State{0};
+  std::vector<State> decisive(m, kNone);
+  for (std::size_t i = 0; i < m; ++i) {
+    const DfaTable& p = parts[i];
+    for (State s = 0; s < p.num_states(); ++s) {
+      bool self_loop = true;
+      for (std::size_t l = 0; l < k && self_loop; ++l) {
+        self_loop = p.Step(s, l) == s;
+      }
+      if (self_loop && p.accepting[s] != conjunction) decisive[i] = s;
+    }
+  }
+
+  // Key -> state, by open addressing.
+  std::vector<std::pair<std::uint64_t, State>> slots(1024, {0, kNone});
+  std::vector<std::uint64_t> keys;
+  DfaTable out;
+  out.letters = k;
+  State decided = kNone;
+  auto find_slot = [&](std::vector<std::pair<std::uint64_t, State>>& table,
+                       std::uint64_t key) -> std::pair<std::uint64_t, State>& {
+    std::size_t j = (key * 0x9e3779b97f4a7c15ULL >> 20) & (table.size() - 1);
+    while (table[j].second != kNone && table[j].first != key) {
+      j = (j + 1) & (table.size() - 1);
+    }
+    return table[j];
+  };
+  auto intern = [&](std::uint64_t key, bool is_decided) -> State {
+    if (is_decided && decided != kNone) return decided;
+    if (keys.size() * 2 >= slots.size()) {
+      std::vector<std::pair<std::uint64_t, State>> bigger(slots.size() * 2,
+                                                          {0, kNone});
+      for (const auto& entry : slots) {
+        if (entry.second != kNone) find_slot(bigger, entry.first) = entry;
+      }
+      slots.swap(bigger);
+    }
+    auto& entry = find_slot(slots, key);
+    entry.first = key;
+    State* slot = &entry.second;
+    if (*slot != kNone) return *slot;
+    *slot = static_cast<State>(keys.size());
+    keys.push_back(key);
+    bool acc = conjunction;
+    for (std::size_t i = 0; i < m; ++i) {
+      const bool a = parts[i].accepting[(key >> shift[i]) & mask[i]];
+      acc = conjunction ? (acc && a) : (acc || a);
+    }
+    out.accepting.push_back(acc);
+    if (is_decided) decided = *slot;
+    return *slot;
+  };
+
+  std::uint64_t start = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    start |= std::uint64_t{parts[i].initial} << shift[i];
+  }
+  intern(start, false);
+  StopPoller poller(budget.stop, 64);
+  std::vector<const State*> rows(m);
+  for (State t = 0; t < keys.size(); ++t) {
+    if (keys.size() > budget.max_states) return OverBudget(budget.max_states);
+    if (poller.Tick()) return Unexpected(budget.stop.StopError("automata"));
+    const std::uint64_t key = keys[t];
+    for (std::size_t i = 0; i < m; ++i) {
+      rows[i] = &parts[i].delta[((key >> shift[i]) & mask[i]) * k];
+    }
+    for (std::size_t l = 0; l < k; ++l) {
+      std::uint64_t next = 0;
+      bool is_decided = false;
+      for (std::size_t i = 0; i < m; ++i) {
+        const State s = rows[i][l];
+        is_decided = is_decided || s == decisive[i];
+        next |= std::uint64_t{s} << shift[i];
+      }
+      out.delta.push_back(intern(next, is_decided));
+    }
+  }
+  return MinimizeTable(out, budget);
+}
+
+}  // namespace
+
+Result<DfaTable> ProductTable(std::vector<DfaTable> parts, bool conjunction,
+                              const Budget& budget) {
+  SELP_THROW_UNLESS(!parts.empty());
+  for (const DfaTable& p : parts) {
+    SELP_THROW_UNLESS(p.letters == parts.front().letters,
+                      "product over different alphabets");
+  }
+  // Smallest first; while the tuple does not fit a 64-bit key, replace the
+  // two smallest parts by their (minimal) product.
+  auto by_size = [](const DfaTable& a, const DfaTable& b) {
+    return a.num_states() < b.num_states();
+  };
+  std::sort(parts.begin(), parts.end(), by_size);
+  while (parts.size() > 1) {
+    int bits = 0;
+    for (const DfaTable& p : parts) bits += BitsFor(p.num_states());
+    if (bits <= 64) break;
+    auto merged = PackedProduct({parts[0], parts[1]}, conjunction, budget);
+    if (!merged) return merged;
+    parts.erase(parts.begin(), parts.begin() + 2);
+    parts.insert(std::upper_bound(parts.begin(), parts.end(), *merged, by_size),
+                 std::move(*merged));
+  }
+  if (parts.size() == 1) return std::move(parts.front());
+  return PackedProduct(parts, conjunction, budget);
+}
+
+}  // namespace internal
+
+namespace {
+DfaTable ToTable(const Dfa& dfa) {
+  return DfaTable{dfa.num_letters(), dfa.initial(), dfa.accepting(),
+                  dfa.table()};
+}
+}  // namespace
+
+Result<Dfa> Minimize(const Dfa& dfa, const Budget& budget) {
+  auto table = internal::MinimizeTable(ToTable(dfa), budget);
+  if (!table) return Unexpected(table.error());
+  return Dfa(dfa.alphabet(), 0, std::move(table->accepting),
+             std::move(table->delta));
+}
+
+Result<Dfa> Product(const Dfa& a, const Dfa& b, bool conjunction,
+                    const Budget& budget) {
+  SELP_THROW_UNLESS(a.alphabet() == b.alphabet(),
+                    "product of automata over different alphabets");
+  auto table =
+      internal::ProductTable({ToTable(a), ToTable(b)}, conjunction, budget);
+  if (!table) return Unexpected(table.error());
+  return Dfa(a.alphabet(), 0, std::move(table->accepting),
+             std::move(table->delta));
+}
+
+}  // namespace selp::automata

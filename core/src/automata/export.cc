@@ -1,1 +1,236 @@
-// (placeholder, being written)
+#include "selp/automata/export.h"
+
+#include <algorithm>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace selp::automata {
+namespace {
+
+// A conjunction of literals: bit i of `care` says whether proposition i
+// occurs, bit i of `value` with which polarity.
+struct Cube {
+  Letter care{0};
+  Letter value{0};
+};
+
+std::vector<Letter> Project(std::vector<Letter> set, std::size_t bit) {
+  for (Letter& l : set) l &= ~(Letter{1} << bit);
+  std::sort(set.begin(), set.end());
+  set.erase(std::unique(set.begin(), set.end()), set.end());
+  return set;
+}
+
+bool Disjoint(const std::vector<Letter>& a, const std::vector<Letter>& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (a[i] == b[j]) return false;
+    a[i] < b[j] ? ++i : ++j;
+  }
+  return true;
+}
+
+// Cubes covering every letter of `on` and none of `off` (letters in
+// neither are don't-cares), by Shannon expansion over propositions
+// `bit`..n-1, skipping propositions that need not be tested.
+void Cover(std::size_t bit, std::size_t n, std::vector<Letter> on,
+           std::vector<Letter> off, Cube prefix, std::vector<Cube>& out) {
+  if (on.empty()) return;
+  if (off.empty() || bit == n) {
+    out.push_back(prefix);
+    return;
+  }
+  std::vector<Letter> on_p = Project(on, bit), off_p = Project(off, bit);
+  if (Disjoint(on_p, off_p)) {
+    Cover(bit + 1, n, std::move(on_p), std::move(off_p), prefix, out);
+    return;
+  }
+  const Letter mask = Letter{1} << bit;
+  for (int polarity = 1; polarity >= 0; --polarity) {
+    std::vector<Letter> on_side, off_side;
+    for (Letter l : on) {
+      if (((l & mask) != 0) == (polarity == 1)) on_side.push_back(l);
+    }
+    for (Letter l : off) {
+      if (((l & mask) != 0) == (polarity == 1)) off_side.push_back(l);
+    }
+    Cube cube = prefix;
+    cube.care |= mask;
+    if (polarity == 1) cube.value |= mask;
+    Cover(bit + 1, n, std::move(on_side), std::move(off_side), cube, out);
+  }
+}
+
+// `literal(i, positive)` prints one literal; cubes are joined with `and`,
+// cubes with ` | `.
+template <class Literal>
+std::string PrintCover(const std::vector<Cube>& cubes, std::size_t n,
+                       const std::string& and_op, const std::string& true_text,
+                       const std::string& false_text, Literal literal) {
+  if (cubes.empty()) return false_text;
+  std::string text;
+  for (std::size_t c = 0; c < cubes.size(); ++c) {
+    std::vector<std::string> lits;
+    for (std::size_t i = 0; i < n; ++i) {
+      if ((cubes[c].care >> i) & 1) {
+        lits.push_back(literal(i, ((cubes[c].value >> i) & 1) != 0));
+      }
+    }
+    std::string cube;
+    for (std::size_t i = 0; i < lits.size(); ++i) {
+      cube += (i ? and_op : "") + lits[i];
+    }
+    if (lits.empty()) cube = true_text;
+    if (cubes.size() > 1 && lits.size() > 1) cube = "(" + cube + ")";
+    text += (c ? " | " : "") + cube;
+  }
+  return text;
+}
+
+// Edges grouped by (source, destination): the letter indices on each.
+std::map<std::pair<State, State>, std::vector<std::size_t>> Edges(
+    const Dfa& dfa) {
+  std::map<std::pair<State, State>, std::vector<std::size_t>> edges;
+  for (State s = 0; s < dfa.num_states(); ++s) {
+    for (std::size_t l = 0; l < dfa.num_letters(); ++l) {
+      edges[{s, dfa.Step(s, l)}].push_back(l);
+    }
+  }
+  return edges;
+}
+
+// Label of a group of letters. `exact`: letters outside the alphabet must
+// not match (HOA readers see all of 2^AP); otherwise they are don't-cares,
+// which gives short labels such as `a | b` for one-hot alphabets.
+std::vector<Cube> Label(const Dfa& dfa, const std::vector<std::size_t>& group,
+                        bool exact) {
+  const Alphabet& alphabet = dfa.alphabet();
+  std::vector<Letter> on, off;
+  std::vector<bool> in_group(alphabet.size(), false);
+  for (std::size_t l : group) in_group[l] = true;
+  for (std::size_t l = 0; l < alphabet.size(); ++l) {
+    (in_group[l] ? on : off).push_back(alphabet.letters()[l]);
+  }
+  const std::size_t n = alphabet.props().size();
+  if (exact && alphabet.kind() != AlphabetKind::kFull) {
+    // HOA readers see all of 2^AP: write each letter as a full cube, so
+    // that letters outside the alphabet match no edge.
+    const Letter all = n >= 64 ? ~Letter{0} : (Letter{1} << n) - 1;
+    std::vector<Cube> cubes;
+    for (Letter l : on) cubes.push_back({all, l});
+    return cubes;
+  }
+  std::sort(on.begin(), on.end());
+  std::sort(off.begin(), off.end());
+  std::vector<Cube> cubes;
+  Cover(0, n, on, off, Cube{}, cubes);
+  return cubes;
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string NameLabel(const Dfa& dfa, const std::vector<Cube>& cubes) {
+  const auto& props = dfa.alphabet().props();
+  return PrintCover(cubes, props.size(), " & ", "1", "0",
+                    [&](std::size_t i, bool positive) {
+                      return (positive ? "" : "!") + props[i];
+                    });
+}
+
+}  // namespace
+
+std::string ToHoa(const Dfa& dfa, const std::string& name) {
+  std::ostringstream out;
+  const auto& props = dfa.alphabet().props();
+  out << "HOA: v1\n";
+  if (!name.empty()) out << "name: " << Quote(name) << "\n";
+  out << "States: " << dfa.num_states() << "\n";
+  out << "Start: " << dfa.initial() << "\n";
+  out << "AP: " << props.size();
+  for (const std::string& p : props) out << " " << Quote(p);
+  out << "\nacc-name: Buchi\nAcceptance: 1 Inf(0)\n";
+  out << "properties: trans-labels explicit-labels state-acc deterministic";
+  if (dfa.alphabet().kind() == AlphabetKind::kFull) out << " complete";
+  out << "\n--BODY--\n";
+  const auto edges = Edges(dfa);
+  auto it = edges.begin();
+  for (State s = 0; s < dfa.num_states(); ++s) {
+    out << "State: " << s << (dfa.IsAccepting(s) ? " {0}" : "") << "\n";
+    for (; it != edges.end() && it->first.first == s; ++it) {
+      const auto cubes = Label(dfa, it->second, /*exact=*/true);
+      out << "["
+          << PrintCover(cubes, props.size(), "&", "t", "f",
+                        [](std::size_t i, bool positive) {
+                          return (positive ? "" : "!") + std::to_string(i);
+                        })
+          << "] " << it->first.second << "\n";
+    }
+  }
+  out << "--END--\n";
+  return out.str();
+}
+
+std::string ToDot(const Dfa& dfa, const std::string& name) {
+  std::ostringstream out;
+  out << "digraph " << Quote(name.empty() ? "dfa" : name) << " {\n";
+  out << "  rankdir=LR;\n  node [shape=circle];\n";
+  out << "  init [shape=point, label=\"\"];\n";
+  const auto sink = dfa.sink();
+  for (State s = 0; s < dfa.num_states(); ++s) {
+    out << "  " << s << " [label=\"" << s << "\""
+        << (dfa.IsAccepting(s) ? ", shape=doublecircle" : "")
+        << (sink == s ? ", style=dashed" : "") << "];\n";
+  }
+  out << "  init -> " << dfa.initial() << ";\n";
+  for (const auto& [edge, group] : Edges(dfa)) {
+    std::string label = NameLabel(dfa, Label(dfa, group, false));
+    std::string escaped;
+    for (char c : label) {
+      if (c == '"' || c == '\\') escaped += '\\';
+      escaped += c;
+    }
+    out << "  " << edge.first << " -> " << edge.second << " [label=\""
+        << escaped << "\"];\n";
+  }
+  out << "}\n";
+  return out.str();
+}
+
+std::string ToJson(const Dfa& dfa) {
+  nlohmann::json j;
+  j["states"] = dfa.num_states();
+  j["initial"] = dfa.initial();
+  j["props"] = dfa.alphabet().props();
+  j["alphabet"] = std::string(dfa.alphabet().kind_name());
+  nlohmann::json accepting = nlohmann::json::array();
+  for (State s = 0; s < dfa.num_states(); ++s) {
+    if (dfa.IsAccepting(s)) accepting.push_back(s);
+  }
+  j["accepting"] = std::move(accepting);
+  const auto sink = dfa.sink();
+  j["sink"] = sink ? nlohmann::json(*sink) : nlohmann::json(nullptr);
+  nlohmann::json transitions = nlohmann::json::array();
+  for (const auto& [edge, group] : Edges(dfa)) {
+    nlohmann::json letters = nlohmann::json::array();
+    for (std::size_t l : group) {
+      letters.push_back(dfa.alphabet().Names(dfa.alphabet().letters()[l]));
+    }
+    transitions.push_back({{"from", edge.first},
+                           {"to", edge.second},
+                           {"label", NameLabel(dfa, Label(dfa, group, false))},
+                           {"letters", std::move(letters)}});
+  }
+  j["transitions"] = std::move(transitions);
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+}  // namespace selp::automata

@@ -25,12 +25,15 @@ bool StopToken::ShouldStop() const {
 
 Error StopToken::StopError(std::string_view what) const {
   if (cancelled()) {
-    return Error{ErrorCode::kCancelled, "the computation was cancelled",
-                 std::string(what) + ".cancelled", {}};
+    return Error{ErrorCode::kCancelled,
+                 "the computation was cancelled",
+                 std::string(what) + ".cancelled",
+                 {}};
   }
   return Error{ErrorCode::kDeadlineExceeded,
                "the computation did not finish before its deadline",
-               std::string(what) + ".deadline_exceeded", {}};
+               std::string(what) + ".deadline_exceeded",
+               {}};
 }
 
 StopToken StopToken::Tightened(Clock::time_point deadline) const {

@@ -60,23 +60,40 @@ int SortClass(Formula f) {
 
 std::string_view OpName(Op op) {
   switch (op) {
-    case Op::kFalse: return "false";
-    case Op::kTrue: return "true";
-    case Op::kAtom: return "atomic proposition";
-    case Op::kNot: return "not";
-    case Op::kAnd: return "and";
-    case Op::kOr: return "or";
-    case Op::kXor: return "xor";
-    case Op::kImplies: return "implies";
-    case Op::kEquiv: return "equivalent";
-    case Op::kNext: return "next";
-    case Op::kWeakNext: return "weak next";
-    case Op::kFinally: return "finally";
-    case Op::kGlobally: return "globally";
-    case Op::kUntil: return "until";
-    case Op::kRelease: return "release";
-    case Op::kWeakUntil: return "weak until";
-    case Op::kStrongRelease: return "strong release";
+    case Op::kFalse:
+      return "false";
+    case Op::kTrue:
+      return "true";
+    case Op::kAtom:
+      return "atomic proposition";
+    case Op::kNot:
+      return "not";
+    case Op::kAnd:
+      return "and";
+    case Op::kOr:
+      return "or";
+    case Op::kXor:
+      return "xor";
+    case Op::kImplies:
+      return "implies";
+    case Op::kEquiv:
+      return "equivalent";
+    case Op::kNext:
+      return "next";
+    case Op::kWeakNext:
+      return "weak next";
+    case Op::kFinally:
+      return "finally";
+    case Op::kGlobally:
+      return "globally";
+    case Op::kUntil:
+      return "until";
+    case Op::kRelease:
+      return "release";
+    case Op::kWeakUntil:
+      return "weak until";
+    case Op::kStrongRelease:
+      return "strong release";
   }
   return "?";
 }
@@ -154,10 +171,14 @@ Formula FormulaFactory::Atom(std::string_view name) {
 
 Formula FormulaFactory::Not(Formula f) {
   switch (f.op()) {
-    case Op::kNot: return f.child(0);
-    case Op::kTrue: return False();
-    case Op::kFalse: return True();
-    default: return Intern(Op::kNot, "", {f});
+    case Op::kNot:
+      return f.child(0);
+    case Op::kTrue:
+      return False();
+    case Op::kFalse:
+      return True();
+    default:
+      return Intern(Op::kNot, "", {f});
   }
 }
 
@@ -276,22 +297,52 @@ Formula FormulaFactory::Make(Op op, std::vector<Formula> operands) {
     SELP_THROW_UNLESS(operands.size() == n, OpName(op), operands.size());
   };
   switch (op) {
-    case Op::kTrue: arity(0); return True();
-    case Op::kFalse: arity(0); return False();
-    case Op::kAtom: SELP_THROW_UNLESS(false, "use Atom(name)"); break;
-    case Op::kNot: arity(1); return Not(operands[0]);
-    case Op::kNext: arity(1); return Next(operands[0]);
-    case Op::kWeakNext: arity(1); return WeakNext(operands[0]);
-    case Op::kFinally: arity(1); return Finally(operands[0]);
-    case Op::kGlobally: arity(1); return Globally(operands[0]);
-    case Op::kAnd: return And(std::move(operands));
-    case Op::kOr: return Or(std::move(operands));
-    case Op::kXor: arity(2); return Xor(operands[0], operands[1]);
-    case Op::kImplies: arity(2); return Implies(operands[0], operands[1]);
-    case Op::kEquiv: arity(2); return Equiv(operands[0], operands[1]);
-    case Op::kUntil: arity(2); return Until(operands[0], operands[1]);
-    case Op::kRelease: arity(2); return Release(operands[0], operands[1]);
-    case Op::kWeakUntil: arity(2); return WeakUntil(operands[0], operands[1]);
+    case Op::kTrue:
+      arity(0);
+      return True();
+    case Op::kFalse:
+      arity(0);
+      return False();
+    case Op::kAtom:
+      SELP_THROW_UNLESS(false, "use Atom(name)");
+      break;
+    case Op::kNot:
+      arity(1);
+      return Not(operands[0]);
+    case Op::kNext:
+      arity(1);
+      return Next(operands[0]);
+    case Op::kWeakNext:
+      arity(1);
+      return WeakNext(operands[0]);
+    case Op::kFinally:
+      arity(1);
+      return Finally(operands[0]);
+    case Op::kGlobally:
+      arity(1);
+      return Globally(operands[0]);
+    case Op::kAnd:
+      return And(std::move(operands));
+    case Op::kOr:
+      return Or(std::move(operands));
+    case Op::kXor:
+      arity(2);
+      return Xor(operands[0], operands[1]);
+    case Op::kImplies:
+      arity(2);
+      return Implies(operands[0], operands[1]);
+    case Op::kEquiv:
+      arity(2);
+      return Equiv(operands[0], operands[1]);
+    case Op::kUntil:
+      arity(2);
+      return Until(operands[0], operands[1]);
+    case Op::kRelease:
+      arity(2);
+      return Release(operands[0], operands[1]);
+    case Op::kWeakUntil:
+      arity(2);
+      return WeakUntil(operands[0], operands[1]);
     case Op::kStrongRelease:
       arity(2);
       return StrongRelease(operands[0], operands[1]);

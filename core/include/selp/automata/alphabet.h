@@ -31,13 +31,11 @@ class Alphabet {
   /// One letter per proposition, in the given order (unique names).
   [[nodiscard]] static Result<Alphabet> OneHot(std::vector<std::string> props);
   /// The given letters over `props`, in the given order (no duplicates).
-  [[nodiscard]] static Result<Alphabet> Explicit(
-      std::vector<std::string> props, std::vector<Letter> letters);
+  [[nodiscard]] static Result<Alphabet> Explicit(std::vector<std::string> props,
+                                                 std::vector<Letter> letters);
 
   [[nodiscard]] AlphabetKind kind() const { return kind_; }
-  [[nodiscard]] const std::vector<std::string>& props() const {
-    return props_;
-  }
+  [[nodiscard]] const std::vector<std::string>& props() const { return props_; }
   [[nodiscard]] const std::vector<Letter>& letters() const { return letters_; }
   [[nodiscard]] std::size_t size() const { return letters_.size(); }
   /// Index of proposition `name` in props(), or -1.

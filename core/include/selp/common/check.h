@@ -34,20 +34,20 @@ std::string FormatValues(const Values&... values) {
 
 /// Throws std::logic_error naming condition, function, file:line and the
 /// extra values when `condition` is false. For preconditions callers break.
-#define SELP_THROW_UNLESS(condition, ...)                                 \
-  do {                                                                    \
-    if (!(condition)) {                                                   \
-      ::selp::internal::ThrowCheckFailure(                                \
-          #condition, __func__, __FILE__, __LINE__,                       \
-          ::selp::internal::FormatValues(__VA_ARGS__));                   \
-    }                                                                     \
+#define SELP_THROW_UNLESS(condition, ...)               \
+  do {                                                  \
+    if (!(condition)) {                                 \
+      ::selp::internal::ThrowCheckFailure(              \
+          #condition, __func__, __FILE__, __LINE__,     \
+          ::selp::internal::FormatValues(__VA_ARGS__)); \
+    }                                                   \
   } while (false)
 
 /// Aborts the process when an internal invariant does not hold.
-#define SELP_DEMAND(condition)                                            \
-  do {                                                                    \
-    if (!(condition)) {                                                   \
+#define SELP_DEMAND(condition)                                             \
+  do {                                                                     \
+    if (!(condition)) {                                                    \
       ::selp::internal::AbortDemandFailure(#condition, __func__, __FILE__, \
-                                           __LINE__);                     \
-    }                                                                     \
+                                           __LINE__);                      \
+    }                                                                      \
   } while (false)

@@ -17,6 +17,8 @@ endfunction()
 
 add_library(selp_test_support STATIC
   support/test_data.cc
+  support/random_formula.cc
+  support/mona_oracle.cc
 )
 target_include_directories(selp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(selp_test_support PUBLIC selp::core nlohmann_json::nlohmann_json
@@ -28,6 +30,7 @@ selp_add_test(selp_common_tests
 
 selp_add_test(selp_ltl_tests
   SOURCES ltl/formula_test.cc ltl/parser_test.cc ltl/printer_test.cc
+          ltl/trace_eval_test.cc
   LIBS selp::ltl)
 
 selp_add_test(selp_automata_tests

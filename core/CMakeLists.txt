@@ -45,3 +45,12 @@ target_link_libraries(selp_voting PUBLIC selp_automata)
 add_library(selp_core INTERFACE)
 add_library(selp::core ALIAS selp_core)
 target_link_libraries(selp_core INTERFACE selp_voting)
+
+# JSON request/response handling shared by the CLI and the daemon.
+add_library(selp_service STATIC
+  src/service/json_request.cc
+  src/service/ltl_service.cc
+  src/service/problem.cc
+)
+add_library(selp::service ALIAS selp_service)
+target_link_libraries(selp_service PUBLIC selp_voting nlohmann_json::nlohmann_json)

@@ -1,0 +1,15 @@
+// selp: the command-line tool. Every command works in-process; with --jsonl
+// it reads one request body per line and writes one answer per line.
+#include <CLI/CLI.hpp>
+
+#include "ltl_commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"selp: safe and efficient LTL-constrained robot task planning"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "selp 0.1.0");
+  int exit_code = 0;
+  selp::cli::AddLtlCommands(app, exit_code);
+  CLI11_PARSE(app, argc, argv);
+  return exit_code;
+}

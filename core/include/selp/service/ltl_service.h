@@ -1,0 +1,44 @@
+/// @file
+/// The LTL endpoints as JSON-in, JSON-out functions: `/equivalent`,
+/// `/automaton`, and the CLI's `selp ltl parse|equiv|dfa|vote`. The daemon
+/// and the CLI's --jsonl modes call these, so both speak the same bodies.
+/// Errors carry JSON Pointers into the request.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "selp/automata/dfa.h"
+#include "selp/common/error.h"
+#include "selp/ltl/parser.h"
+
+namespace selp::service {
+
+struct LtlLimits {
+  ltl::ParseOptions parse{};
+  automata::Budget budget{};
+  /// Most candidates one vote may have.
+  std::size_t max_candidates{10000};
+};
+
+/// {formula, syntax?: "auto"|"infix"|"prefix"} -> {formula, props}
+[[nodiscard]] Result<nlohmann::json> LtlParse(const nlohmann::json& body,
+                                              const LtlLimits& limits);
+
+/// {a, b, semantics?: "ltlf"} -> {equivalent, witness: [[props]...] | null,
+/// semantics}
+[[nodiscard]] Result<nlohmann::json> LtlEquivalent(const nlohmann::json& body,
+                                                   const LtlLimits& limits);
+
+/// {formula, props?, alphabet?: "full"|"onehot", format?: "json"|"hoa"|"dot"}
+/// -> {formula, states, initial, accepting, sink, props, alphabet,
+///     transitions, hoa? | dot?}
+[[nodiscard]] Result<nlohmann::json> LtlAutomaton(const nlohmann::json& body,
+                                                  const LtlLimits& limits);
+
+/// {candidates: [..], semantics?: "ltlf"} -> {formula, votes: [{formula,
+/// count, members}], confidence, syntax_errors: [{index, candidate, reason,
+/// detail, position?}], semantics}
+[[nodiscard]] Result<nlohmann::json> LtlVote(const nlohmann::json& body,
+                                             const LtlLimits& limits);
+
+}  // namespace selp::service

@@ -27,6 +27,8 @@ struct ParseOptions {
   /// Longest accepted input, in bytes.
   std::size_t max_length{1u << 20};
   /// Deepest accepted formula (height of the syntax tree after parsing).
+  /// The text itself may not nest deeper either: at most max_depth pending
+  /// operators and max_depth open parentheses at any point.
   std::uint32_t max_depth{10000};
 };
 

@@ -1,8 +1,11 @@
 /// @file
 /// Prints formulas deterministically. The default style is Spot's infix
-/// syntax with the fewest parentheses that re-parse to the same formula, so
-/// `ParseFormula(ToString(f)) == f` for every formula. Other styles exist
-/// for cross-checking with external tools (spin, lbt).
+/// syntax, parenthesised as Spot's printer does (an operand that is itself a
+/// binary or n-ary operator is always parenthesised: `c | (a & b)`), with
+/// atoms quoted when they would not re-lex as themselves, so
+/// `ParseFormula(ToString(f)) == f` for every formula. The weak next prints
+/// as `N` followed by a space or a parenthesis (`N a`, `N(a | b)`). Other
+/// styles exist for cross-checking with external tools (spin, lbt).
 #pragma once
 
 #include <string>

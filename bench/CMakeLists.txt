@@ -1,1 +1,11 @@
-# placeholder
+# Benchmarks (Google Benchmark). Performance targets live here, never in
+# unit tests. The MONA comparison needs the test support library (the
+# oracle's MONA encoding), so benchmarks are built with the tests.
+find_package(benchmark REQUIRED)
+
+if(TARGET selp_test_support)
+  add_executable(selp_bench_ltl ltl_bench.cc bench_tasks.cc)
+  target_include_directories(selp_bench_ltl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(selp_bench_ltl PRIVATE selp::core selp_test_support
+                                               benchmark::benchmark)
+endif()

@@ -41,6 +41,7 @@ DfaTable Canonical(std::size_t k, State initial,
   }
   DfaTable out;
   out.letters = k;
+  out.canonical = true;
   out.accepting.resize(order.size());
   out.delta.resize(order.size() * k);
   for (std::size_t i = 0; i < order.size(); ++i) {
@@ -118,48 +119,32 @@ Result<DfaTable> MinimizeTable(const DfaTable& dfa, const Budget& budget) {
   const std::size_t k = dfa.letters;
   if (dfa.num_states() == 0) return dfa;
 
-  // Reachable part, compacted.
-  constexpr State kUnseen = ~State{0};
-  std::vector<State> index(dfa.num_states(), kUnseen);
-  std::vector<State> reach{dfa.initial};
-  index[dfa.initial] = 0;
-  for (std::size_t i = 0; i < reach.size(); ++i) {
-    for (std::size_t l = 0; l < k; ++l) {
-      const State t = dfa.Step(reach[i], l);
-      if (index[t] == kUnseen) {
-        index[t] = static_cast<State>(reach.size());
-        reach.push_back(t);
-      }
-    }
-  }
-  const std::size_t n = reach.size();
-  std::vector<State> delta(n * k);
-  std::vector<bool> accepting(n);
-  for (std::size_t s = 0; s < n; ++s) {
-    accepting[s] = dfa.accepting[reach[s]];
-    for (std::size_t l = 0; l < k; ++l) {
-      delta[s * k + l] = index[dfa.Step(reach[s], l)];
-    }
-  }
+  // Reachable part, numbered breadth-first (unless it already is).
+  const DfaTable compact =
+      dfa.canonical ? DfaTable{}
+                    : Canonical(k, dfa.initial, dfa.accepting, dfa.delta);
+  const DfaTable& input = dfa.canonical ? dfa : compact;
+  const std::size_t n = input.num_states();
+  const std::vector<State>& delta = input.delta;
+  const std::vector<bool>& accepting = input.accepting;
 
-  // Inverse transitions per letter, compressed: preds of t on l are
-  // inv[inv_off[l * n + t] .. inv_off[l * n + t + 1]).
-  std::vector<std::uint32_t> inv_off(n * k + 1, 0);
-  for (std::size_t s = 0; s < n; ++s) {
-    for (std::size_t l = 0; l < k; ++l) ++inv_off[l * n + delta[s * k + l] + 1];
-  }
-  std::partial_sum(inv_off.begin(), inv_off.end(), inv_off.begin());
-  std::vector<State> inv(n * k);
+  // Incoming transitions of each state t, as (letter, source) pairs in
+  // in_edges[in_off[t] .. in_off[t + 1]).
+  std::vector<std::uint32_t> in_off(n + 1, 0);
+  for (State t : delta) ++in_off[t + 1];
+  std::partial_sum(in_off.begin(), in_off.end(), in_off.begin());
+  std::vector<std::pair<std::uint32_t, State>> in_edges(n * k);
   {
-    std::vector<std::uint32_t> fill(inv_off.begin(), inv_off.end() - 1);
-    for (std::size_t s = 0; s < n; ++s) {
-      for (std::size_t l = 0; l < k; ++l) {
-        inv[fill[l * n + delta[s * k + l]]++] = static_cast<State>(s);
-      }
+    std::vector<std::uint32_t> fill(in_off.begin(), in_off.end() - 1);
+    for (std::size_t i = 0; i < n * k; ++i) {
+      in_edges[fill[delta[i]]++] = {static_cast<std::uint32_t>(i % k),
+                                    static_cast<State>(i / k)};
     }
   }
 
-  // Hopcroft's partition refinement. Blocks are contiguous ranges of
+  // Hopcroft's partition refinement with whole blocks as splitters (all
+  // letters at once, as in Valmari & Lehtinen's variant), so letters
+  // without predecessors cost nothing. Blocks are contiguous ranges of
   // `elems`; the marked part of a block is a prefix of its range.
   std::vector<State> elems(n), loc(n), block(n);
   std::vector<std::uint32_t> first, end, marked;
@@ -180,27 +165,38 @@ Result<DfaTable> MinimizeTable(const DfaTable& dfa, const Budget& budget) {
     if (front < n) add_block(front, n);
     for (std::size_t i = 0; i < n; ++i) loc[elems[i]] = static_cast<State>(i);
   }
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> work;
+  std::vector<std::uint32_t> work;
   if (first.size() == 2) {
-    const std::uint32_t smaller =
-        (end[0] - first[0]) <= (end[1] - first[1]) ? 0 : 1;
-    for (std::size_t l = 0; l < k; ++l) {
-      work.emplace_back(smaller, static_cast<std::uint32_t>(l));
-    }
+    work.push_back((end[0] - first[0]) <= (end[1] - first[1]) ? 0 : 1);
   }
-  std::vector<std::uint32_t> touched;
-  std::vector<State> splitter;
+  std::vector<std::uint32_t> touched, letter_start(k + 1);
+  std::vector<std::pair<std::uint32_t, State>> gathered, by_letter;
   StopPoller poller(budget.stop, 256);
   while (!work.empty()) {
     if (poller.Tick()) return Unexpected(budget.stop.StopError("automata"));
-    const auto [c, l] = work.back();
+    const std::uint32_t c = work.back();
     work.pop_back();
-    splitter.assign(elems.begin() + first[c], elems.begin() + end[c]);
-    touched.clear();
-    for (State t : splitter) {
-      for (std::uint32_t i = inv_off[l * n + t]; i < inv_off[l * n + t + 1];
-           ++i) {
-        const State s = inv[i];
+    // The splitter's incoming transitions, bucketed by letter.
+    gathered.clear();
+    for (std::uint32_t i = first[c]; i < end[c]; ++i) {
+      const State t = elems[i];
+      gathered.insert(gathered.end(), in_edges.begin() + in_off[t],
+                      in_edges.begin() + in_off[t + 1]);
+    }
+    std::fill(letter_start.begin(), letter_start.end(), 0);
+    for (const auto& e : gathered) ++letter_start[e.first + 1];
+    std::partial_sum(letter_start.begin(), letter_start.end(),
+                     letter_start.begin());
+    by_letter.resize(gathered.size());
+    for (const auto& e : gathered) by_letter[letter_start[e.first]++] = e;
+    // letter_start[a] now ends bucket a; buckets are consecutive.
+    std::size_t begin = 0;
+    for (std::size_t a = 0; a < k; ++a) {
+      const std::size_t stop = letter_start[a];
+      if (begin == stop) continue;
+      touched.clear();
+      for (std::size_t i = begin; i < stop; ++i) {
+        const State s = by_letter[i].second;
         const std::uint32_t b = block[s];
         const std::uint32_t boundary = first[b] + marked[b];
         if (loc[s] < boundary) continue;  // already marked
@@ -211,29 +207,29 @@ Result<DfaTable> MinimizeTable(const DfaTable& dfa, const Budget& budget) {
         loc[s] = boundary;
         ++marked[b];
       }
-    }
-    for (std::uint32_t b : touched) {
-      const std::uint32_t m = marked[b];
-      marked[b] = 0;
-      const std::uint32_t size = end[b] - first[b];
-      if (m == size) continue;
-      // The smaller part becomes the new block.
-      const auto fresh = static_cast<std::uint32_t>(first.size());
-      if (m <= size - m) {
-        first.push_back(first[b]);
-        end.push_back(first[b] + m);
-        first[b] += m;
-      } else {
-        first.push_back(first[b] + m);
-        end.push_back(end[b]);
-        end[b] = first[b] + m;
-      }
-      marked.push_back(0);
-      for (std::uint32_t i = first[fresh]; i < end[fresh]; ++i) {
-        block[elems[i]] = fresh;
-      }
-      for (std::size_t a = 0; a < k; ++a) {
-        work.emplace_back(fresh, static_cast<std::uint32_t>(a));
+      begin = stop;
+      for (std::uint32_t b : touched) {
+        const std::uint32_t m = marked[b];
+        marked[b] = 0;
+        const std::uint32_t size = end[b] - first[b];
+        if (m == size) continue;
+        // The smaller part becomes the new block and a splitter: if b was
+        // waiting it still is, and Hopcroft needs only the smaller half.
+        const auto fresh = static_cast<std::uint32_t>(first.size());
+        if (m <= size - m) {
+          first.push_back(first[b]);
+          end.push_back(first[b] + m);
+          first[b] += m;
+        } else {
+          first.push_back(first[b] + m);
+          end.push_back(end[b]);
+          end[b] = first[b] + m;
+        }
+        marked.push_back(0);
+        for (std::uint32_t i = first[fresh]; i < end[fresh]; ++i) {
+          block[elems[i]] = fresh;
+        }
+        work.push_back(fresh);
       }
     }
   }
@@ -263,7 +259,8 @@ int BitsFor(std::size_t states) {
 
 // The product of parts whose state numbers pack into one 64-bit key.
 Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
-                               bool conjunction, const Budget& budget) {
+                               bool conjunction, bool minimize,
+                               const Budget& budget) {
   const std::size_t m = parts.size(), k = parts.front().letters;
   std::vector<int> shift(m);
   std::vector<std::uint64_t> mask(m);
@@ -354,13 +351,28 @@ Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
       out.delta.push_back(intern(next, is_decided));
     }
   }
+  out.canonical = true;  // discovered breadth-first, letters in order
+  if (!minimize) return out;
   return MinimizeTable(out, budget);
 }
 
 }  // namespace
 
+constexpr std::size_t kMaxComponents = 4;
+
+bool IgnoresForeignLetters(const DfaTable& dfa,
+                           const std::vector<Letter>& letters, Letter props) {
+  for (std::size_t l = 0; l < letters.size(); ++l) {
+    if ((letters[l] & props) != 0) continue;
+    for (State s = 0; s < dfa.num_states(); ++s) {
+      if (dfa.Step(s, l) != s) return false;
+    }
+  }
+  return true;
+}
+
 Result<DfaTable> ProductTable(std::vector<DfaTable> parts, bool conjunction,
-                              const Budget& budget) {
+                              bool independent, const Budget& budget) {
   SELP_THROW_UNLESS(!parts.empty());
   for (const DfaTable& p : parts) {
     SELP_THROW_UNLESS(p.letters == parts.front().letters,
@@ -375,15 +387,16 @@ Result<DfaTable> ProductTable(std::vector<DfaTable> parts, bool conjunction,
   while (parts.size() > 1) {
     int bits = 0;
     for (const DfaTable& p : parts) bits += BitsFor(p.num_states());
-    if (bits <= 64) break;
-    auto merged = PackedProduct({parts[0], parts[1]}, conjunction, budget);
+    if (bits <= 64 && parts.size() <= kMaxComponents) break;
+    auto merged =
+        PackedProduct({parts[0], parts[1]}, conjunction, !independent, budget);
     if (!merged) return merged;
     parts.erase(parts.begin(), parts.begin() + 2);
     parts.insert(std::upper_bound(parts.begin(), parts.end(), *merged, by_size),
                  std::move(*merged));
   }
   if (parts.size() == 1) return std::move(parts.front());
-  return PackedProduct(parts, conjunction, budget);
+  return PackedProduct(parts, conjunction, !independent, budget);
 }
 
 }  // namespace internal
@@ -406,8 +419,8 @@ Result<Dfa> Product(const Dfa& a, const Dfa& b, bool conjunction,
                     const Budget& budget) {
   SELP_THROW_UNLESS(a.alphabet() == b.alphabet(),
                     "product of automata over different alphabets");
-  auto table =
-      internal::ProductTable({ToTable(a), ToTable(b)}, conjunction, budget);
+  auto table = internal::ProductTable({ToTable(a), ToTable(b)}, conjunction,
+                                      /*independent=*/false, budget);
   if (!table) return Unexpected(table.error());
   return Dfa(a.alphabet(), 0, std::move(table->accepting),
              std::move(table->delta));

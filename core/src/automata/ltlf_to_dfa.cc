@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <deque>
+#include <numeric>
 #include <span>
 #include <unordered_map>
 
@@ -16,6 +17,7 @@ namespace {
 using internal::BddManager;
 using internal::BddRef;
 using internal::DfaTable;
+using internal::IgnoresForeignLetters;
 using internal::kBddFalse;
 using internal::kBddTrue;
 using internal::MinimizeTable;
@@ -369,36 +371,69 @@ Result<DfaTable> TranslateDirect(std::span<const Formula> operands,
     }
   }
   table.accepting = dfa.accepting;
+  table.canonical = true;  // discovered breadth-first, letters in order
   return MinimizeTable(table, budget);
 }
 
 // Translates conjunctions and disjunctions operand by operand (the Boolean
-// operands together) and combines the minimal DFAs in one product: far
-// cheaper than progressing the whole formula when the operands are
-// independent, as planning constraints usually are.
+// operands together) and combines the minimal DFAs by products: far cheaper
+// than progressing the whole formula when the operands are independent, as
+// planning constraints usually are. Operands that share propositions are
+// combined (and minimised) first, so the final product has few components.
 Result<DfaTable> Translate(Formula f, const Alphabet& alphabet,
                            const Budget& budget) {
   const bool conjunction = f.op() == Op::kAnd;
   if ((!conjunction && f.op() != Op::kOr) || f.is_boolean()) {
     return TranslateDirect(std::span(&f, 1), true, alphabet, budget);
   }
-  std::vector<Formula> boolean;
-  std::vector<DfaTable> parts;
+  std::vector<Formula> boolean, temporal;
   for (Formula c : f.children()) {
-    if (c.is_boolean()) {
-      boolean.push_back(c);
-      continue;
+    (c.is_boolean() ? boolean : temporal).push_back(c);
+  }
+  // Clusters of operands linked by shared propositions (union-find).
+  std::vector<std::size_t> cluster(temporal.size());
+  std::iota(cluster.begin(), cluster.end(), 0);
+  auto root = [&](std::size_t i) {
+    while (cluster[i] != i) i = cluster[i] = cluster[cluster[i]];
+    return i;
+  };
+  std::unordered_map<std::string, std::size_t> owner;
+  for (std::size_t i = 0; i < temporal.size(); ++i) {
+    for (const std::string& p : ltl::Propositions(temporal[i])) {
+      auto [it, fresh] = owner.try_emplace(p, i);
+      if (!fresh) cluster[root(i)] = root(it->second);
     }
-    auto part = Translate(c, alphabet, budget);
+  }
+  std::vector<std::vector<DfaTable>> groups(temporal.size());
+  for (std::size_t i = 0; i < temporal.size(); ++i) {
+    auto part = Translate(temporal[i], alphabet, budget);
     if (!part) return part;
+    groups[root(i)].push_back(std::move(*part));
+  }
+  std::vector<Letter> cluster_props(temporal.size(), 0);
+  for (const auto& [prop, i] : owner) {
+    const int bit = alphabet.PropIndex(prop);
+    if (bit >= 0) cluster_props[root(i)] |= Letter{1} << bit;
+  }
+  std::vector<DfaTable> parts;
+  bool independent = conjunction;
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    if (groups[i].empty()) continue;
+    auto part = ProductTable(std::move(groups[i]), conjunction,
+                             /*independent=*/false, budget);
+    if (!part) return part;
+    independent =
+        independent &&
+        IgnoresForeignLetters(*part, alphabet.letters(), cluster_props[i]);
     parts.push_back(std::move(*part));
   }
   if (!boolean.empty()) {
     auto part = TranslateDirect(boolean, conjunction, alphabet, budget);
     if (!part) return part;
+    independent = false;
     parts.push_back(std::move(*part));
   }
-  return ProductTable(std::move(parts), conjunction, budget);
+  return ProductTable(std::move(parts), conjunction, independent, budget);
 }
 
 }  // namespace

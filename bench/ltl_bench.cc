@@ -1,0 +1,195 @@
+// LTL core benchmarks. Each figure is reported beside a baseline measured in
+// the same run (these machines are shared and noisy):
+//   - the DroneNav planning automaton vs MONA building its DFA of the same
+//     formula (a subprocess, timed end to end);
+//   - tabletop-scale automata (16 propositions);
+//   - voting over 200 candidates;
+//   - equivalence throughput on the shared LTLf pairs.
+// Run: build/bin/selp_bench_ltl [--benchmark_filter=...]
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <benchmark/benchmark.h>
+
+#include "selp/automata/equivalence.h"
+#include "selp/automata/ltlf_to_dfa.h"
+#include "selp/ltl/parser.h"
+#include "selp/voting/equivalence_vote.h"
+
+#include "bench_tasks.h"
+#include "support/mona_oracle.h"
+#include "support/test_data.h"
+
+namespace selp::bench {
+namespace {
+
+constexpr int kTasksPerSet = 20;
+
+std::vector<PlanningTask> DroneTasks(int constraints) {
+  std::mt19937_64 rng(1000 + constraints);
+  std::vector<PlanningTask> tasks;
+  for (int i = 0; i < kTasksPerSet; ++i) {
+    tasks.push_back(DroneTask(rng, 12, constraints));
+  }
+  return tasks;
+}
+
+// Builds the minimal one-hot DFA of each task in turn; time is per task.
+void RunPlanningAutomata(benchmark::State& state,
+                         const std::vector<PlanningTask>& tasks) {
+  std::size_t i = 0, states = 0;
+  for (auto _ : state) {
+    const PlanningTask& task = tasks[i++ % tasks.size()];
+    ltl::FormulaFactory factory;
+    auto f = ltl::ParseFormula(factory, task.formula).value();
+    auto dfa =
+        automata::LtlfToDfa(f, automata::Alphabet::OneHot(task.props).value());
+    if (!dfa) state.SkipWithError(dfa.error().ToString().c_str());
+    states += dfa->num_states();
+    benchmark::DoNotOptimize(dfa);
+  }
+  state.counters["states"] = benchmark::Counter(
+      static_cast<double>(states), benchmark::Counter::kAvgIterations);
+}
+
+void BM_DroneNavAutomaton(benchmark::State& state) {
+  RunPlanningAutomata(state, DroneTasks(static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_DroneNavAutomaton)
+    ->DenseRange(1, 5)
+    ->ArgName("constraints")
+    ->Unit(benchmark::kMillisecond);
+
+// MONA on the same formulas: writes the program once per task (not timed)
+// and times the mona process building its DFA.
+void BM_DroneNavMona(benchmark::State& state) {
+  if (!testing::HaveMona()) {
+    state.SkipWithError("mona is not installed");
+    return;
+  }
+  const auto tasks = DroneTasks(static_cast<int>(state.range(0)));
+  std::vector<std::string> files;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    ltl::FormulaFactory factory;
+    auto f = ltl::ParseFormula(factory, tasks[i].formula).value();
+    files.push_back((std::filesystem::temp_directory_path() /
+                     ("selp_bench_" + std::to_string(::getpid()) + "_" +
+                      std::to_string(i) + ".mona"))
+                        .string());
+    std::ofstream(files.back()) << testing::MonaProgram(f);
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    auto r =
+        testing::RunCommand({"mona", "-q", files[i++ % files.size()]}, "", 60);
+    if (r.exit_code != 0) state.SkipWithError("mona failed");
+  }
+  for (const auto& file : files) std::filesystem::remove(file);
+}
+BENCHMARK(BM_DroneNavMona)
+    ->Arg(1)
+    ->Arg(5)
+    ->ArgName("constraints")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(kTasksPerSet);
+
+void BM_TabletopAutomaton(benchmark::State& state) {
+  std::mt19937_64 rng(77 + state.range(0));
+  std::vector<PlanningTask> tasks;
+  for (int i = 0; i < kTasksPerSet; ++i) {
+    tasks.push_back(
+        TabletopTask(rng, static_cast<int>(state.range(0)), 1 + i % 5));
+  }
+  RunPlanningAutomata(state, tasks);
+}
+// Moving 4, 8 or all 16 of the 16 blocks (2^16 subsets: the stress case).
+BENCHMARK(BM_TabletopAutomaton)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(16)
+    ->ArgName("moved")
+    ->Unit(benchmark::kMillisecond);
+
+void BM_Vote200Candidates(benchmark::State& state) {
+  std::mt19937_64 rng(5);
+  std::vector<std::vector<std::string>> sets;
+  for (int i = 0; i < 10; ++i) sets.push_back(VoteCandidates(rng));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    ltl::FormulaFactory factory;
+    auto vote = voting::EquivalenceVote(factory, sets[i++ % sets.size()]);
+    if (!vote) state.SkipWithError(vote.error().ToString().c_str());
+    benchmark::DoNotOptimize(vote);
+  }
+}
+BENCHMARK(BM_Vote200Candidates)->Unit(benchmark::kMillisecond);
+
+void BM_SharedLtlfPairs(benchmark::State& state) {
+  const auto dir = testing::SharedDataDir();
+  if (!dir) {
+    state.SkipWithError("shared data not found (set SELP_SHARED_DATA)");
+    return;
+  }
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (const auto& row :
+       testing::ReadJsonl(*dir / "ltl" / "ltlf_equiv_pairs.jsonl")) {
+    pairs.emplace_back(row["a"], row["b"]);
+  }
+  for (auto _ : state) {
+    ltl::FormulaFactory factory;
+    for (const auto& [a, b] : pairs) {
+      auto r =
+          automata::CheckLtlfEquivalence(ltl::ParseFormula(factory, a).value(),
+                                         ltl::ParseFormula(factory, b).value());
+      benchmark::DoNotOptimize(r);
+    }
+  }
+  state.counters["pairs_per_s"] =
+      benchmark::Counter(static_cast<double>(pairs.size() * state.iterations()),
+                         benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SharedLtlfPairs)->Unit(benchmark::kMillisecond);
+
+// Prints "ours / MONA" ratios from the same run after the table.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& run : runs) {
+      times_[run.benchmark_name()] = run.GetAdjustedRealTime();
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    for (const char* c : {"1", "5"}) {
+      const std::string ours =
+          std::string("BM_DroneNavAutomaton/constraints:") + c;
+      const std::string mona = std::string("BM_DroneNavMona/constraints:") + c +
+                               "/iterations:20/real_time";
+      if (times_.count(ours) && times_.count(mona) && times_[ours] > 0) {
+        std::printf("DroneNav, %s constraint(s): MONA / selp = %.0fx\n", c,
+                    times_[mona] / times_[ours]);
+      }
+    }
+  }
+
+ private:
+  std::map<std::string, double> times_;
+};
+
+}  // namespace
+}  // namespace selp::bench
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  selp::bench::RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

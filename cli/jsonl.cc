@@ -3,7 +3,7 @@
 #include <iostream>
 #include <string>
 
-#include "selp/service/json_request.h"
+#include "selp/common/json_request.h"
 #include "selp/service/problem.h"
 
 namespace selp::cli {
@@ -33,7 +33,7 @@ int RunJsonl(std::istream& in, std::ostream& out, const Handler& handler) {
   std::string line;
   while (std::getline(in, line)) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    auto body = service::ParseJsonBody(line);
+    auto body = ParseJsonBody(line);
     auto answer = body ? Guarded(handler, *body) : Unexpected(body.error());
     if (answer) {
       out << Dump(*answer) << "\n";

@@ -5,6 +5,7 @@
 add_library(selp_common STATIC
   src/common/check.cc
   src/common/error.cc
+  src/common/json_request.cc
   src/common/log.cc
   src/common/stop_token.cc
 )
@@ -12,7 +13,8 @@ add_library(selp::common ALIAS selp_common)
 target_include_directories(selp_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # spdlog is public: its logger type appears in log.h.
-target_link_libraries(selp_common PUBLIC tl::expected spdlog::spdlog selp_options)
+target_link_libraries(selp_common PUBLIC tl::expected spdlog::spdlog
+                                         nlohmann_json::nlohmann_json selp_options)
 
 add_library(selp_ltl STATIC
   src/ltl/formula.cc
@@ -35,6 +37,12 @@ add_library(selp::automata ALIAS selp_automata)
 target_include_directories(selp_automata PRIVATE src)
 target_link_libraries(selp_automata PUBLIC selp_ltl PRIVATE nlohmann_json::nlohmann_json)
 
+add_library(selp_domain STATIC
+  src/domain/environment.cc
+)
+add_library(selp::domain ALIAS selp_domain)
+target_link_libraries(selp_domain PUBLIC selp_common)
+
 add_library(selp_voting STATIC
   src/voting/equivalence_vote.cc
 )
@@ -48,7 +56,6 @@ target_link_libraries(selp_core INTERFACE selp_voting)
 
 # JSON request/response handling shared by the CLI and the daemon.
 add_library(selp_service STATIC
-  src/service/json_request.cc
   src/service/ltl_service.cc
   src/service/problem.cc
 )

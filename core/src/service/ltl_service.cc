@@ -6,7 +6,7 @@
 #include "selp/automata/export.h"
 #include "selp/automata/ltlf_to_dfa.h"
 #include "selp/ltl/printer.h"
-#include "selp/service/json_request.h"
+#include "selp/common/json_request.h"
 #include "selp/voting/equivalence_vote.h"
 
 namespace selp::service {

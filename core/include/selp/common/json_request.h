@@ -14,7 +14,7 @@
 
 #include "selp/common/error.h"
 
-namespace selp::service {
+namespace selp {
 
 /// Parses a request body; malformed JSON is an error located by byte.
 [[nodiscard]] Result<nlohmann::json> ParseJsonBody(std::string_view text,
@@ -56,4 +56,4 @@ class ObjectReader {
 /// JSON Pointer escaping of one reference token (~ and /).
 std::string PointerToken(std::string_view key);
 
-}  // namespace selp::service
+}  // namespace selp

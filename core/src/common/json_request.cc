@@ -1,9 +1,9 @@
-#include "selp/service/json_request.h"
+#include "selp/common/json_request.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace selp::service {
+namespace selp {
 
 std::string PointerToken(std::string_view key) {
   std::string out;
@@ -189,4 +189,4 @@ Result<void> ObjectReader::Finish() {
                    message, violations_);
 }
 
-}  // namespace selp::service
+}  // namespace selp

@@ -40,6 +40,7 @@ if(SELP_SANITIZE)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(sim)
 add_subdirectory(server)
 add_subdirectory(cli)
 

@@ -4,6 +4,7 @@ add_executable(selp
   main.cc
   jsonl.cc
   ltl_commands.cc
+  simulate_command.cc
 )
 target_include_directories(selp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(selp PRIVATE selp::service CLI11::CLI11)
+target_link_libraries(selp PRIVATE selp::service selp::sim CLI11::CLI11)

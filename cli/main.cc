@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "ltl_commands.h"
+#include "simulate_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"selp: safe and efficient LTL-constrained robot task planning"};
@@ -10,6 +11,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "selp 0.1.0");
   int exit_code = 0;
   selp::cli::AddLtlCommands(app, exit_code);
+  selp::cli::AddSimulateCommand(app, exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }

@@ -38,6 +38,7 @@ target_include_directories(selp_automata PRIVATE src)
 target_link_libraries(selp_automata PUBLIC selp_ltl PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(selp_domain STATIC
+  src/domain/cost_model.cc
   src/domain/environment.cc
 )
 add_library(selp::domain ALIAS selp_domain)

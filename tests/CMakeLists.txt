@@ -43,3 +43,8 @@ selp_add_test(selp_voting_tests
   LIBS selp::voting)
 
 add_subdirectory(sanity)
+
+selp_add_test(selp_sim_tests
+  SOURCES sim/cost_model_test.cc sim/drone_test.cc sim/kinematics_test.cc
+          sim/simulate_test.cc sim/tabletop_test.cc
+  LIBS selp::sim)

@@ -1,0 +1,25 @@
+// Process- and thread-level ODE set-up (SIM.md §3.4): dInitODE2 once per
+// process, dAllocateODEDataForThread once in every thread that simulates.
+// Plus an owning handle for one world, its collision space and contacts.
+#pragma once
+
+#include <ode/ode.h>
+
+namespace selp::sim::internal {
+
+/// Initialises ODE for the calling thread (and the process, once).
+void EnsureOdeThread();
+
+/// One simulation's ODE objects, destroyed together.
+struct OdeWorld {
+  OdeWorld();
+  ~OdeWorld();
+  OdeWorld(const OdeWorld&) = delete;
+  OdeWorld& operator=(const OdeWorld&) = delete;
+
+  dWorldID world{nullptr};
+  dSpaceID space{nullptr};
+  dJointGroupID contacts{nullptr};
+};
+
+}  // namespace selp::sim::internal

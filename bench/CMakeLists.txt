@@ -9,3 +9,9 @@ if(TARGET selp_test_support)
   target_link_libraries(selp_bench_ltl PRIVATE selp::core selp_test_support
                                                benchmark::benchmark)
 endif()
+
+# Simulation benchmarks: real-time factors and ET distributions.
+if(TARGET selp_sim)
+  add_executable(selp_bench_sim sim_bench.cc)
+  target_link_libraries(selp_bench_sim PRIVATE selp::sim benchmark::benchmark)
+endif()

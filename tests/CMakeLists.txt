@@ -44,6 +44,10 @@ selp_add_test(selp_voting_tests
 
 add_subdirectory(sanity)
 
+selp_add_test(selp_server_tests
+  SOURCES server/server_test.cc
+  LIBS selp::server_lib)
+
 selp_add_test(selp_sim_tests
   SOURCES sim/cost_model_test.cc sim/drone_test.cc sim/kinematics_test.cc
           sim/simulate_test.cc sim/tabletop_test.cc

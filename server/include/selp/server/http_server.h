@@ -1,0 +1,128 @@
+/// @file
+/// The HTTP front end of selpd: a small JSON server with exact-path routes,
+/// RFC 9457 `application/problem+json` for every non-2xx response, request
+/// ids and one access-log line per request. It is a pimpl over cpp-httplib;
+/// only server/src/http_*.cc see httplib, and nothing in core/ depends on
+/// this module.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "selp/common/error.h"
+
+namespace selp::server {
+
+/// The service version reported by `/healthz` (the CMake project version).
+std::string_view Version();
+
+/// Transport settings of an HttpServer. Defaults match ServerConfig's.
+struct HttpServerOptions {
+  /// Address to bind; "127.0.0.1" keeps the service local.
+  std::string host{"127.0.0.1"};
+  /// TCP port; 0 binds any free port (see HttpServer::port()).
+  int port{8080};
+  /// Worker threads of the connection pool.
+  int http_threads{8};
+  /// Largest accepted request body; larger ones get 413.
+  std::size_t max_body_bytes{std::size_t{16} << 20};
+  std::chrono::milliseconds read_timeout{std::chrono::seconds(5)};
+  std::chrono::milliseconds write_timeout{std::chrono::seconds(5)};
+  std::chrono::milliseconds keep_alive_timeout{std::chrono::seconds(5)};
+};
+
+/// A request as route handlers see it (no httplib types).
+struct HttpRequest {
+  std::string method;
+  std::string path;
+  std::string body;
+  /// The request's headers in arrival order, names as sent.
+  std::vector<std::pair<std::string, std::string>> headers;
+  /// The client's valid `X-Request-Id`, or a generated one.
+  std::string request_id;
+
+  /// The first value of header `name` (case-insensitive), or "" if absent.
+  [[nodiscard]] std::string_view Header(std::string_view name) const;
+};
+
+/// A successful response. Errors are returned as `selp::Error` instead and
+/// become problem+json (see Handler).
+struct HttpResponse {
+  int status{200};
+  std::string content_type{"application/json"};
+  std::string body;
+  std::vector<std::pair<std::string, std::string>> headers;
+};
+
+/// A 200 (or `status`) response whose body is `body` serialised compactly;
+/// invalid UTF-8 in strings is replaced rather than thrown on.
+HttpResponse JsonResponse(const nlohmann::json& body, int status = 200);
+
+/// A route handler. A returned Error becomes a problem+json response built by
+/// selp::service::ProblemJson (the CLI's shape: type
+/// `urn:selp:problem:<reason>`, status `HttpStatusFor(error.code)`, `code`,
+/// `reason`, one `errors` entry per violation); kInternal errors get a
+/// generic detail and their message is logged with the request id. 429 and
+/// 503 add `Retry-After`. Exceptions become a generic 500.
+using Handler = std::function<Result<HttpResponse>(const HttpRequest&)>;
+
+/// An HTTP/1.1 server for JSON routes.
+///
+/// Built-in routes: `GET /healthz` → `{"status":"ok","version":…}` and
+/// `GET /readyz` → `{"ready":true}`. Every non-2xx response, including
+/// those httplib itself produces (400, 404, 413, 414), is problem+json with
+/// `type`, `title`, `status`, `detail`, `instance`, `code`, `reason` and
+/// `request_id`. A known path requested with another method gets 405 with
+/// `Allow`. Request bodies need a `Content-Length` (411 otherwise, because
+/// httplib 0.11.4 does not bound chunked or unframed bodies). Every response
+/// carries `X-Request-Id`: the client's if it is 1–128 characters of
+/// `[A-Za-z0-9._:-]`, else a generated one.
+///
+/// Thread safety: Route() must be called before Serve(). Serve() runs on one
+/// thread; Stop(), is_running() and port() may be called from any thread.
+class HttpServer {
+ public:
+  explicit HttpServer(HttpServerOptions options);
+  /// Stops serving if needed. @pre Serve() has returned or was never called
+  /// (join the thread running Serve() first).
+  ~HttpServer();
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+
+  /// Registers `handler` for requests with exactly this method ("GET",
+  /// "POST", …) and path. `GET` routes also answer `HEAD`.
+  /// @throws std::exception if called after Bind() or for a duplicate route.
+  void Route(std::string method, std::string path, Handler handler);
+
+  /// Binds the listening socket (any free port when options.port is 0).
+  /// @returns the bound port, or kUnavailable ("server.bind_failed").
+  [[nodiscard]] Result<int> Bind();
+
+  /// Serves requests until Stop() is called. Binds first if Bind() was not
+  /// called. @returns kUnavailable if binding or accepting failed.
+  [[nodiscard]] Result<void> Serve();
+
+  /// Makes Serve() return after in-flight requests finish. Safe to call
+  /// before or during Serve(), repeatedly, and from any thread (not from a
+  /// signal handler).
+  void Stop();
+
+  /// True while Serve() accepts connections.
+  [[nodiscard]] bool is_running() const;
+  /// The bound port, or 0 before Bind().
+  [[nodiscard]] int port() const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace selp::server

@@ -1,0 +1,71 @@
+// selpd's configuration: one aggregate with defaults, filled from a JSON
+// file (--config), then SELP_* environment variables, then command-line
+// flags, each layer overriding the previous one. Parsing is strict: unknown
+// keys, wrong types and out-of-range values are errors whose message says
+// where (file and JSON pointer, variable name or flag). server/CONFIG.md
+// documents every key; keep the two in sync.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "selp/common/error.h"
+#include "selp/server/http_server.h"
+
+namespace selp::server {
+
+struct ServerConfig {
+  std::string host{"127.0.0.1"};
+  int port{8080};
+  int http_threads{8};
+  std::uint64_t max_body_bytes{std::uint64_t{16} << 20};
+  double read_timeout_s{5.0};
+  double write_timeout_s{5.0};
+  double keep_alive_timeout_s{5.0};
+  std::string log_level{"info"};
+};
+
+// One configurable setting, under its three names.
+struct ConfigKey {
+  std::string_view key;   // JSON key, e.g. "max_body_bytes"
+  std::string_view env;   // environment variable, e.g. "SELP_MAX_BODY_BYTES"
+  std::string_view flag;  // command-line flag, e.g. "--max-body-bytes"
+  std::string_view value_name;  // e.g. "BYTES", for --help
+  std::string_view help;
+};
+
+// Every setting, in documentation order.
+const std::vector<ConfigKey>& ConfigKeys();
+
+// Applies the JSON object in `text` (read from `source`, used in messages).
+[[nodiscard]] Result<void> ApplyConfigJson(std::string_view text,
+                                           std::string_view source,
+                                           ServerConfig& config);
+
+// Reads and applies the JSON file at `path`.
+[[nodiscard]] Result<void> ApplyConfigFile(const std::string& path,
+                                           ServerConfig& config);
+
+// Applies every SELP_* variable that `getenv` returns a value for.
+using GetEnv = std::function<const char*(const char*)>;
+[[nodiscard]] Result<void> ApplyEnvironment(const GetEnv& getenv,
+                                            ServerConfig& config);
+
+// Applies one setting given as text, e.g. a flag's value; `where` names the
+// source in messages (e.g. "--port").
+[[nodiscard]] Result<void> ApplySetting(const ConfigKey& key,
+                                        std::string_view value,
+                                        std::string_view where,
+                                        ServerConfig& config);
+
+// The effective configuration as JSON (it holds no secrets yet).
+nlohmann::json ToJson(const ServerConfig& config);
+
+HttpServerOptions ToHttpServerOptions(const ServerConfig& config);
+
+}  // namespace selp::server

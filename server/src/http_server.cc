@@ -1,0 +1,536 @@
+// The only place selpd touches cpp-httplib (0.11.4, Debian 12). The
+// fail-safes below exist because of how that version behaves:
+// an exception handler that always sets 500 (otherwise e.what() leaks in a
+// header, or a 200 goes out), an error handler that only fills empty bodies
+// (it runs for every status >= 400), 405 from the pre-routing handler (0.11.4
+// answers 404), and 411 for bodies without Content-Length (0.11.4 applies
+// the payload limit to Content-Length bodies only).
+#include "selp/server/http_server.h"
+
+#include <httplib.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <exception>
+#include <map>
+#include <optional>
+#include <random>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "selp/common/check.h"
+#include "selp/common/log.h"
+#include "selp/service/problem.h"
+
+#ifndef SELP_VERSION
+#error "SELP_VERSION must be defined by the build"
+#endif
+
+namespace selp::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Json = nlohmann::json;
+
+constexpr std::string_view kProblemContentType = "application/problem+json";
+constexpr std::string_view kRequestIdHeader = "X-Request-Id";
+constexpr std::size_t kMaxRequestIdLength = 128;
+
+// Start of the request this worker thread is handling; set by the
+// pre-routing handler and consumed by the access logger, which httplib calls
+// on the same thread. Requests httplib rejects before routing have none.
+thread_local std::optional<Clock::time_point> t_request_start;
+
+std::string Dump(const Json& json) {
+  return json.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+bool EqualsIgnoreCase(std::string_view a, std::string_view b) {
+  return a.size() == b.size() &&
+         std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) ==
+                  std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+std::string_view ReasonPhrase(int status) {
+  switch (status) {
+    case 400:
+      return "Bad Request";
+    case 401:
+      return "Unauthorized";
+    case 403:
+      return "Forbidden";
+    case 404:
+      return "Not Found";
+    case 405:
+      return "Method Not Allowed";
+    case 408:
+      return "Request Timeout";
+    case 411:
+      return "Length Required";
+    case 413:
+      return "Payload Too Large";
+    case 414:
+      return "URI Too Long";
+    case 415:
+      return "Unsupported Media Type";
+    case 416:
+      return "Range Not Satisfiable";
+    case 429:
+      return "Too Many Requests";
+    case 499:
+      return "Client Closed Request";
+    case 500:
+      return "Internal Server Error";
+    case 501:
+      return "Not Implemented";
+    case 503:
+      return "Service Unavailable";
+    case 504:
+      return "Gateway Timeout";
+    default:
+      return status < 500 ? "Client Error" : "Server Error";
+  }
+}
+
+// google.rpc code and reason token for statuses the transport layer
+// produces itself (not from a handler's Error).
+struct TransportProblem {
+  std::string_view code;
+  std::string_view reason;
+  std::string detail;
+};
+
+TransportProblem TransportProblemFor(int status, std::size_t max_body_bytes) {
+  switch (status) {
+    case 400:
+      return {"INVALID_ARGUMENT", "http.bad_request",
+              "the request is not valid HTTP/1.1"};
+    case 404:
+      return {"NOT_FOUND", "http.not_found", "no such resource"};
+    case 413:
+      return {"INVALID_ARGUMENT", "http.payload_too_large",
+              "the request body exceeds the limit of " +
+                  std::to_string(max_body_bytes) + " bytes"};
+    case 414:
+      return {"INVALID_ARGUMENT", "http.uri_too_long",
+              "the request line exceeds the server's limit"};
+    case 416:
+      return {"INVALID_ARGUMENT", "http.range_not_satisfiable",
+              "the requested range cannot be served"};
+    default:
+      if (status < 500) {
+        return {"INVALID_ARGUMENT", "http.client_error",
+                "the request was rejected"};
+      }
+      return {"INTERNAL", "internal", "internal server error"};
+  }
+}
+
+bool IsValidRequestId(std::string_view id) {
+  if (id.empty() || id.size() > kMaxRequestIdLength) return false;
+  return std::all_of(id.begin(), id.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' ||
+           c == '_' || c == ':' || c == '-';
+  });
+}
+
+std::string NewRequestId() {
+  thread_local std::mt19937_64 engine{[] {
+    std::random_device device;
+    return (static_cast<std::uint64_t>(device()) << 32) ^ device();
+  }()};
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string id(32, '0');
+  for (std::size_t i = 0; i < id.size(); i += 16) {
+    std::uint64_t bits = engine();
+    for (std::size_t j = 0; j < 16; ++j, bits >>= 4)
+      id[i + j] = kHex[bits & 15];
+  }
+  return id;
+}
+
+// The request id of the current exchange: the one the pre-routing handler
+// put on the response, else the client's (if valid), else a new one; it is
+// stored on the response so that every path echoes the same id.
+std::string EnsureRequestId(const httplib::Request& req,
+                            httplib::Response& res) {
+  std::string id = res.get_header_value(std::string(kRequestIdHeader));
+  if (!id.empty()) return id;
+  id = req.get_header_value(std::string(kRequestIdHeader));
+  if (!IsValidRequestId(id)) id = NewRequestId();
+  res.set_header(std::string(kRequestIdHeader), id);
+  return id;
+}
+
+// A transport-level problem (not from a handler's Error): RFC 9457's
+// about:blank type, whose title is the HTTP reason phrase.
+void SetProblem(httplib::Response& res, int status, std::string_view code,
+                std::string_view reason, std::string_view detail,
+                const std::string& request_id) {
+  const Json body = {
+      {"type", "about:blank"},
+      {"title", ReasonPhrase(status)},
+      {"status", status},
+      {"detail", detail},
+      {"instance", "urn:selp:request:" + request_id},
+      {"code", code},
+      {"reason", reason},
+      {"request_id", request_id},
+      {"errors", Json::array()},
+  };
+  res.status = status;
+  res.set_content(Dump(body), std::string(kProblemContentType));
+}
+
+// The problem for a handler's Error, in the shape the CLI shares
+// (selp::service::ProblemJson). Internal errors are logged, not sent.
+void SetErrorProblem(httplib::Response& res, const Error& error,
+                     const std::string& request_id) {
+  const Json body = service::ProblemJson(error, request_id);
+  const int status = body.value("status", 500);
+  if (status == 500) {
+    log()->error("request {}: {}", request_id, error.ToString());
+  }
+  if (status == 429 || status == 503) res.set_header("Retry-After", "1");
+  res.status = status;
+  res.set_content(Dump(body), std::string(kProblemContentType));
+}
+
+// A generic 500 for an exception; the caller has logged what() already.
+void SetInternalError(httplib::Response& res, const std::string& request_id) {
+  const Error error{
+      ErrorCode::kInternal, "unhandled exception", "internal", {}};
+  const Json body = service::ProblemJson(error, request_id);
+  res.status = body.value("status", 500);
+  res.set_content(Dump(body), std::string(kProblemContentType));
+}
+
+bool ExpectsBody(const std::string& method) {
+  // The methods for which httplib 0.11.4 reads a body.
+  return method == "POST" || method == "PUT" || method == "PATCH" ||
+         method == "DELETE" || method == "PRI";
+}
+
+}  // namespace
+
+std::string_view Version() { return SELP_VERSION; }
+
+std::string_view HttpRequest::Header(std::string_view name) const {
+  for (const auto& [key, value] : headers) {
+    if (EqualsIgnoreCase(key, name)) return value;
+  }
+  return {};
+}
+
+HttpResponse JsonResponse(const nlohmann::json& body, int status) {
+  HttpResponse response;
+  response.status = status;
+  response.body = Dump(body);
+  return response;
+}
+
+class HttpServer::Impl {
+ public:
+  explicit Impl(HttpServerOptions options) : options_(std::move(options)) {
+    SELP_THROW_UNLESS(options_.http_threads > 0, options_.http_threads);
+    const auto threads = static_cast<std::size_t>(options_.http_threads);
+    server_.new_task_queue = [threads] {
+      return new httplib::ThreadPool(threads);
+    };
+    server_.set_payload_max_length(options_.max_body_bytes);
+    server_.set_read_timeout(options_.read_timeout);
+    server_.set_write_timeout(options_.write_timeout);
+    // httplib takes whole seconds here; round up.
+    server_.set_keep_alive_timeout(std::max<time_t>(
+        1, static_cast<time_t>((options_.keep_alive_timeout.count() + 999) /
+                               1000)));
+
+    // httplib's default also sets SO_REUSEPORT, which lets a second selpd
+    // bind the same port and silently share its traffic.
+    server_.set_socket_options([](::socket_t sock) {
+      int yes = 1;
+      ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    });
+
+    server_.set_pre_routing_handler(
+        [this](const httplib::Request& req, httplib::Response& res) {
+          return PreRoute(req, res);
+        });
+    // Every method goes through one dispatcher that matches exact paths;
+    // httplib's regex routing is not used.
+    const httplib::Server::Handler dispatch =
+        [this](const httplib::Request& req, httplib::Response& res) {
+          Dispatch(req, res);
+        };
+    server_.Get(".*", dispatch);
+    server_.Post(".*", dispatch);
+    server_.Put(".*", dispatch);
+    server_.Patch(".*", dispatch);
+    server_.Delete(".*", dispatch);
+    server_.Options(".*", dispatch);
+    server_.set_exception_handler([](const httplib::Request& req,
+                                     httplib::Response& res,
+                                     std::exception_ptr error) {
+      const std::string id = EnsureRequestId(req, res);
+      try {
+        if (error) std::rethrow_exception(error);
+      } catch (const std::exception& e) {
+        log()->error("request {}: unhandled exception: {}", id, e.what());
+      } catch (...) {
+        log()->error("request {}: unhandled non-standard exception", id);
+      }
+      SetInternalError(res, id);
+    });
+    server_.set_error_handler(httplib::Server::HandlerWithResponse(
+        [max_body = options_.max_body_bytes](const httplib::Request& req,
+                                             httplib::Response& res) {
+          const std::string id = EnsureRequestId(req, res);
+          if (!res.body.empty()) {
+            return httplib::Server::HandlerResponse::Unhandled;
+          }
+          const TransportProblem problem =
+              TransportProblemFor(res.status, max_body);
+          SetProblem(res, res.status, problem.code, problem.reason,
+                     problem.detail, id);
+          return httplib::Server::HandlerResponse::Handled;
+        }));
+    server_.set_logger(
+        [](const httplib::Request& req, const httplib::Response& res) {
+          LogAccess(req, res);
+        });
+
+    AddRoute("GET", "/healthz", [](const HttpRequest&) -> Result<HttpResponse> {
+      return JsonResponse({{"status", "ok"}, {"version", Version()}});
+    });
+    AddRoute("GET", "/readyz", [](const HttpRequest&) -> Result<HttpResponse> {
+      return JsonResponse({{"ready", true}});
+    });
+  }
+
+  void AddRoute(std::string method, std::string path, Handler handler) {
+    SELP_THROW_UNLESS(!bound_.load(), method, path);
+    SELP_THROW_UNLESS(handler != nullptr, method, path);
+    SELP_THROW_UNLESS(!path.empty() && path.front() == '/', path);
+    const bool inserted =
+        routes_[path].emplace(method, std::move(handler)).second;
+    SELP_THROW_UNLESS(inserted, method, path);
+  }
+
+  Result<int> Bind() {
+    if (bound_.load()) return port_.load();
+    errno = 0;
+    int port = -1;
+    if (options_.port == 0) {
+      port = server_.bind_to_any_port(options_.host);
+    } else if (server_.bind_to_port(options_.host, options_.port)) {
+      port = options_.port;
+    }
+    if (port <= 0) {
+      const int saved = errno;
+      return MakeError(
+          ErrorCode::kUnavailable, "server.bind_failed",
+          "cannot listen on " + options_.host + ":" +
+              std::to_string(options_.port) +
+              (saved != 0 ? std::string(": ") + std::strerror(saved)
+                          : std::string()));
+    }
+    port_ = port;
+    bound_ = true;
+    return port;
+  }
+
+  Result<void> Serve() {
+    if (!bound_.load()) {
+      Result<int> bound = Bind();
+      if (!bound) return Unexpected(bound.error());
+    }
+    // Dekker-style handshake with Stop(): either Stop() sees serving_ and
+    // waits for the listener to run, or this sees stop_requested_.
+    serving_ = true;
+    bool ok = true;
+    if (!stop_requested_.load()) ok = server_.listen_after_bind();
+    serving_ = false;
+    if (!ok && !stop_requested_.load()) {
+      return MakeError(ErrorCode::kUnavailable, "server.accept_failed",
+                       "the listening socket failed");
+    }
+    return {};
+  }
+
+  void Stop() {
+    stop_requested_ = true;
+    while (serving_.load()) {
+      if (server_.is_running()) {
+        server_.stop();
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+
+  bool is_running() const { return server_.is_running(); }
+  int port() const { return port_.load(); }
+
+ private:
+  httplib::Server::HandlerResponse PreRoute(const httplib::Request& req,
+                                            httplib::Response& res) {
+    using httplib::Server;
+    t_request_start = Clock::now();
+    const std::string id = EnsureRequestId(req, res);
+
+    // httplib 0.11.4 enforces the payload limit only on Content-Length
+    // bodies and reads a body-less POST until the read timeout.
+    if (req.has_header("Transfer-Encoding")) return LengthRequired(res, id);
+
+    const auto route = routes_.find(req.path);
+    if (route != routes_.end() && !Allows(route->second, req.method)) {
+      // Answering here leaves any body unread, and httplib would parse it as
+      // the next request on the connection; requests with a body get their
+      // 405 from Dispatch() instead, after httplib has consumed the body.
+      const std::string length = req.get_header_value("Content-Length");
+      if (length.empty() || length == "0") {
+        SetMethodNotAllowed(req, res, route->second, id);
+        return Server::HandlerResponse::Handled;
+      }
+      return Server::HandlerResponse::Unhandled;
+    }
+    if (ExpectsBody(req.method) && !req.has_header("Content-Length")) {
+      return LengthRequired(res, id);
+    }
+    return Server::HandlerResponse::Unhandled;
+  }
+
+  static httplib::Server::HandlerResponse LengthRequired(
+      httplib::Response& res, const std::string& id) {
+    // The body stays unread and the connection unusable: ask the client to
+    // close it.
+    res.set_header("Connection", "close");
+    SetProblem(res, 411, "INVALID_ARGUMENT", "http.length_required",
+               "request bodies must be sent with a Content-Length header", id);
+    return httplib::Server::HandlerResponse::Handled;
+  }
+
+  static void SetMethodNotAllowed(const httplib::Request& req,
+                                  httplib::Response& res,
+                                  const std::map<std::string, Handler>& methods,
+                                  const std::string& id) {
+    res.set_header("Allow", AllowHeader(methods));
+    SetProblem(res, 405, "INVALID_ARGUMENT", "http.method_not_allowed",
+               req.method + " is not allowed on " + req.path, id);
+  }
+
+  void Dispatch(const httplib::Request& req, httplib::Response& res) {
+    const std::string id = EnsureRequestId(req, res);
+    const auto route = routes_.find(req.path);
+    if (route == routes_.end()) {
+      SetProblem(res, 404, "NOT_FOUND", "http.not_found",
+                 "no route for " + req.method + " " + req.path, id);
+      return;
+    }
+    if (!Allows(route->second, req.method)) {
+      SetMethodNotAllowed(req, res, route->second, id);
+      return;
+    }
+    const std::string method = req.method == "HEAD" ? "GET" : req.method;
+    HttpRequest request{req.method, req.path, req.body, {}, id};
+    request.headers.assign(req.headers.begin(), req.headers.end());
+
+    // The one place where handler failures turn into responses.
+    try {
+      Result<HttpResponse> result = route->second.at(method)(request);
+      if (result) {
+        res.status = result->status;
+        for (const auto& [name, value] : result->headers) {
+          res.set_header(name, value);
+        }
+        res.set_content(std::move(result->body), result->content_type);
+      } else {
+        SetErrorProblem(res, result.error(), id);
+      }
+    } catch (const std::exception& e) {
+      log()->error("request {}: {} {} threw: {}", id, req.method, req.path,
+                   e.what());
+      SetInternalError(res, id);
+    } catch (...) {
+      log()->error("request {}: {} {} threw a non-standard exception", id,
+                   req.method, req.path);
+      SetInternalError(res, id);
+    }
+  }
+
+  static bool Allows(const std::map<std::string, Handler>& methods,
+                     const std::string& method) {
+    return methods.contains(method == "HEAD" ? "GET" : method);
+  }
+
+  static std::string AllowHeader(
+      const std::map<std::string, Handler>& methods) {
+    std::string allow;
+    for (const auto& [method, handler] : methods) {
+      if (!allow.empty()) allow += ", ";
+      allow += method;
+      if (method == "GET") allow += ", HEAD";
+    }
+    return allow;
+  }
+
+  static void LogAccess(const httplib::Request& req,
+                        const httplib::Response& res) {
+    // Not covered by httplib's exception handler, hence the catch-all.
+    try {
+      const std::optional<Clock::time_point> start = t_request_start;
+      t_request_start.reset();
+      if (req.path == "/healthz" && res.status < 400) return;
+      Json line = {
+          {"request_id", res.get_header_value(std::string(kRequestIdHeader))},
+          {"method", req.method},
+          {"path", req.path},
+          {"status", res.status},
+          {"bytes", res.body.size()},
+      };
+      if (start) {
+        line["duration_ms"] =
+            std::chrono::duration<double, std::milli>(Clock::now() - *start)
+                .count();
+      } else {
+        line["duration_ms"] = nullptr;
+      }
+      log()->info("{}", Dump(line));
+    } catch (...) {
+    }
+  }
+
+  HttpServerOptions options_;
+  httplib::Server server_;
+  // path -> method -> handler; written only before Bind(), then read-only.
+  std::map<std::string, std::map<std::string, Handler>> routes_;
+  std::atomic<bool> bound_{false};
+  std::atomic<int> port_{0};
+  std::atomic<bool> serving_{false};
+  std::atomic<bool> stop_requested_{false};
+};
+
+HttpServer::HttpServer(HttpServerOptions options)
+    : impl_(std::make_unique<Impl>(std::move(options))) {}
+
+HttpServer::~HttpServer() { impl_->Stop(); }
+
+void HttpServer::Route(std::string method, std::string path, Handler handler) {
+  impl_->AddRoute(std::move(method), std::move(path), std::move(handler));
+}
+
+Result<int> HttpServer::Bind() { return impl_->Bind(); }
+Result<void> HttpServer::Serve() { return impl_->Serve(); }
+void HttpServer::Stop() { impl_->Stop(); }
+bool HttpServer::is_running() const { return impl_->is_running(); }
+int HttpServer::port() const { return impl_->port(); }
+
+}  // namespace selp::server

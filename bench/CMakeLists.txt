@@ -10,6 +10,9 @@ if(TARGET selp_test_support)
                                                benchmark::benchmark)
 endif()
 
+add_executable(selp_bench_plan plan_bench.cc)
+target_link_libraries(selp_bench_plan PRIVATE selp::core benchmark::benchmark)
+
 # Simulation benchmarks: real-time factors and ET distributions.
 if(TARGET selp_sim)
   add_executable(selp_bench_sim sim_bench.cc)

@@ -5,6 +5,7 @@ add_executable(selp
   jsonl.cc
   ltl_commands.cc
   simulate_command.cc
+  plan_commands.cc
 )
 target_include_directories(selp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(selp PRIVATE selp::service selp::sim CLI11::CLI11)

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "ltl_commands.h"
+#include "plan_commands.h"
 #include "simulate_command.h"
 
 int main(int argc, char** argv) {
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   selp::cli::AddLtlCommands(app, exit_code);
   selp::cli::AddSimulateCommand(app, exit_code);
+  selp::cli::AddPlanCommands(app, exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }

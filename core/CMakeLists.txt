@@ -44,6 +44,30 @@ add_library(selp_domain STATIC
 add_library(selp::domain ALIAS selp_domain)
 target_link_libraries(selp_domain PUBLIC selp_common)
 
+# The embedded planner's weights are compiled in from data/.
+set(SELP_WEIGHTS_FILE ${PROJECT_SOURCE_DIR}/data/planner_weights.json)
+set(SELP_PLANNER_WEIGHTS "")
+if(EXISTS ${SELP_WEIGHTS_FILE})
+  file(READ ${SELP_WEIGHTS_FILE} SELP_PLANNER_WEIGHTS)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SELP_WEIGHTS_FILE})
+endif()
+configure_file(src/plan/shipped_weights.cc.in
+               ${CMAKE_CURRENT_BINARY_DIR}/shipped_weights.cc @ONLY)
+
+add_library(selp_plan STATIC
+  src/plan/embedded_planner.cc
+  src/plan/model_backend.cc
+  src/plan/plan_checker.cc
+  src/plan/planner.cc
+  src/plan/planning_problem.cc
+  src/plan/task_generator.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/shipped_weights.cc
+)
+add_library(selp::plan ALIAS selp_plan)
+target_include_directories(selp_plan PRIVATE src)
+target_link_libraries(selp_plan PUBLIC selp_automata selp_domain
+                                PRIVATE nlohmann_json::nlohmann_json)
+
 add_library(selp_voting STATIC
   src/voting/equivalence_vote.cc
 )
@@ -53,12 +77,13 @@ target_link_libraries(selp_voting PUBLIC selp_automata)
 # Everything in core/, for consumers that want the whole library.
 add_library(selp_core INTERFACE)
 add_library(selp::core ALIAS selp_core)
-target_link_libraries(selp_core INTERFACE selp_voting)
+target_link_libraries(selp_core INTERFACE selp_voting selp_plan)
 
 # JSON request/response handling shared by the CLI and the daemon.
 add_library(selp_service STATIC
   src/service/ltl_service.cc
+  src/service/plan_service.cc
   src/service/problem.cc
 )
 add_library(selp::service ALIAS selp_service)
-target_link_libraries(selp_service PUBLIC selp_voting nlohmann_json::nlohmann_json)
+target_link_libraries(selp_service PUBLIC selp_voting selp_plan nlohmann_json::nlohmann_json)

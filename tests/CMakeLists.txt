@@ -11,8 +11,7 @@ function(selp_add_test name)
                                         GTest::gtest_main GTest::gmock)
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 600
-               ENVIRONMENT "SELP_SOURCE_DIR=${PROJECT_SOURCE_DIR};SELP_BINARY_DIR=${PROJECT_BINARY_DIR}")
+    PROPERTIES TIMEOUT 600 ENVIRONMENT "SELP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
 add_library(selp_test_support STATIC
@@ -52,3 +51,7 @@ selp_add_test(selp_sim_tests
   SOURCES sim/cost_model_test.cc sim/drone_test.cc sim/kinematics_test.cc
           sim/simulate_test.cc sim/tabletop_test.cc
   LIBS selp::sim)
+
+selp_add_test(selp_plan_tests
+  SOURCES plan/planner_test.cc
+  LIBS selp::plan)

@@ -28,7 +28,10 @@ void EnsureOdeThread() {
 
 OdeWorld::OdeWorld() {
   EnsureOdeThread();
+  threading = dThreadingAllocateSelfThreadedImplementation();
   world = dWorldCreate();
+  dWorldSetStepThreadingImplementation(
+      world, dThreadingImplementationGetFunctions(threading), threading);
   space = dSimpleSpaceCreate(nullptr);
   contacts = dJointGroupCreate(0);
 }
@@ -37,6 +40,7 @@ OdeWorld::~OdeWorld() {
   dJointGroupDestroy(contacts);
   dSpaceDestroy(space);  // destroys the geoms it holds (cleanup mode on)
   dWorldDestroy(world);  // destroys its bodies and joints
+  dThreadingFreeImplementation(threading);
 }
 
 }  // namespace selp::sim::internal

@@ -17,6 +17,9 @@ struct OdeWorld {
   OdeWorld(const OdeWorld&) = delete;
   OdeWorld& operator=(const OdeWorld&) = delete;
 
+  // The world's own stepping job queue: ODE's default one is a single
+  // process-wide object, so two worlds stepping in two threads corrupt it.
+  dThreadingImplementationID threading{nullptr};
   dWorldID world{nullptr};
   dSpaceID space{nullptr};
   dJointGroupID contacts{nullptr};

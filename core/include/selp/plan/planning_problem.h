@@ -1,0 +1,98 @@
+/// @file
+/// A planning problem: an environment's actions as a one-hot alphabet, the
+/// domain's rules (drone: rooms may be revisited but not twice in a row;
+/// tabletop: each block moves at most once), the specification's minimal
+/// DFA, and liveness *given the domain*: from automaton state q and domain
+/// state d, can some domain-feasible continuation still reach acceptance?
+/// Liveness is computed lazily with memoisation and a budget.
+/// Depends on automata/ and domain/.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "selp/automata/dfa.h"
+#include "selp/domain/environment.h"
+#include "selp/ltl/formula.h"
+
+namespace selp::plan {
+
+/// Drone: the last action + 1 (0 before the first step). Tabletop: the
+/// bit mask of blocks already moved, and the last block in the top byte.
+using DomainState = std::uint64_t;
+
+/// Estimated execution cost of `action` right after `previous` (-1 for the
+/// first step), in 48 Hz control steps.
+using StepCostFn = std::function<double(int previous, int action)>;
+
+/// Thread safety: not thread-safe (liveness memo grows as it is queried).
+class PlanningProblem {
+ public:
+  /// Builds the one-hot DFA of `formula` over `env`'s actions. Fails with
+  /// planning.unknown_proposition if the formula mentions a proposition
+  /// that is no action of the environment, or with the automaton's error.
+  [[nodiscard]] static Result<std::unique_ptr<PlanningProblem>> Create(
+      const domain::Environment& env, ltl::Formula formula,
+      const automata::Budget& budget);
+
+  [[nodiscard]] const domain::Environment& env() const { return env_; }
+  [[nodiscard]] const automata::Dfa& dfa() const { return dfa_; }
+  [[nodiscard]] const std::vector<std::string>& actions() const {
+    return actions_;
+  }
+  [[nodiscard]] std::size_t num_actions() const { return actions_.size(); }
+
+  [[nodiscard]] DomainState InitialDomainState() const { return 0; }
+  /// The last action taken in `d`, or -1.
+  [[nodiscard]] int LastAction(DomainState d) const;
+  /// Is `action` allowed by the domain's rules in state `d`?
+  [[nodiscard]] bool Feasible(DomainState d, int action) const;
+  [[nodiscard]] DomainState Next(DomainState d, int action) const;
+  /// Feasible actions in `d`, in action order.
+  [[nodiscard]] std::vector<int> FeasibleActions(DomainState d) const;
+
+  /// Can an accepting state be reached from (q, d) by feasible actions
+  /// (accepting q itself counts)? Memoised; bounded by the budget given at
+  /// creation (planning.budget_exceeded).
+  [[nodiscard]] Result<bool> LiveGivenDomain(automata::State q, DomainState d);
+
+  /// The task's goals as read from the formula: the actions that occur
+  /// positively in the top-level conjuncts that the plan so far does not
+  /// satisfy yet (`F kitchen` until the kitchen is visited, `b` in
+  /// `G(a -> F b)` while an `a` awaits its `b`). What a model is told to
+  /// work towards; the mask, not this, keeps plans safe.
+  [[nodiscard]] Result<std::vector<int>> PendingGoals(
+      const std::vector<int>& plan);
+
+  /// Number of (state, domain state) pairs the liveness search has met.
+  [[nodiscard]] std::size_t liveness_pairs() const { return live_.size(); }
+
+ private:
+  PlanningProblem(const domain::Environment& env, ltl::Formula formula,
+                  automata::Dfa dfa, automata::Budget budget);
+
+  using Pair = std::pair<automata::State, DomainState>;
+  struct PairHash {
+    std::size_t operator()(const Pair& p) const;
+  };
+  /// The part of a domain state that constrains the future: the last room
+  /// (drone) or the set of moved blocks (tabletop).
+  [[nodiscard]] Pair Key(automata::State q, DomainState d) const;
+
+  const domain::Environment& env_;
+  ltl::Formula formula_;
+  automata::Dfa dfa_;
+  // One DFA per top-level conjunct and the actions it names positively.
+  std::vector<std::pair<automata::Dfa, std::vector<int>>> conjuncts_;
+  bool conjuncts_built_{false};
+  std::vector<std::string> actions_;
+  automata::Budget budget_;
+  std::unordered_map<Pair, bool, PairHash> live_;
+};
+
+}  // namespace selp::plan

@@ -1,0 +1,382 @@
+#include "selp/plan/planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <random>
+#include <unordered_map>
+
+namespace selp::plan {
+namespace {
+
+constexpr int kDone = -1;
+
+tl::unexpected<Error> Unsatisfiable() {
+  return MakeError(ErrorCode::kInvalidArgument, "planning.unsatisfiable",
+                   "no plan in this environment satisfies the specification "
+                   "(given the domain's rules: no room twice in a row, each "
+                   "block moved at most once)",
+                   {Violation{"/formula", "unsatisfiable in this environment",
+                              std::nullopt}});
+}
+
+// Uniform double in [0, 1) from 53 random bits: the same on every platform.
+double Uniform(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+// Picks an index of `logp` (restricted to `allowed`) at `temperature`.
+std::size_t Pick(const std::vector<double>& logp,
+                 const std::vector<bool>& allowed, double temperature,
+                 std::mt19937_64& rng) {
+  std::size_t best = logp.size();
+  for (std::size_t i = 0; i < logp.size(); ++i) {
+    if (allowed[i] && (best == logp.size() || logp[i] > logp[best])) best = i;
+  }
+  if (temperature <= 0 || best == logp.size()) return best;
+  // Exact renormalisation over the allowed set at the temperature.
+  std::vector<double> weight(logp.size(), 0.0);
+  double total = 0;
+  for (std::size_t i = 0; i < logp.size(); ++i) {
+    if (!allowed[i]) continue;
+    weight[i] = std::exp((logp[i] - logp[best]) / temperature);
+    total += weight[i];
+  }
+  double u = Uniform(rng) * total;
+  for (std::size_t i = 0; i < logp.size(); ++i) {
+    if (!allowed[i]) continue;
+    if (u < weight[i]) return i;
+    u -= weight[i];
+  }
+  return best;  // rounding at the end of the range
+}
+
+Result<std::vector<double>> CheckedScores(ModelBackend& model,
+                                          const PlanStepQuery& query,
+                                          const CallOptions& options) {
+  auto scores = model.ScorePlanStep(query, options);
+  if (!scores) return scores;
+  if (scores->size() != query.candidates.size()) {
+    return MakeError(ErrorCode::kInternal, "backend.bad_response",
+                     "model backend '" + model.name() + "' returned " +
+                         std::to_string(scores->size()) + " scores for " +
+                         std::to_string(query.candidates.size()) +
+                         " candidates");
+  }
+  for (double s : *scores) {
+    if (std::isnan(s) || s == std::numeric_limits<double>::infinity()) {
+      return MakeError(ErrorCode::kInternal, "backend.bad_response",
+                       "model backend '" + model.name() +
+                           "' returned an invalid log-probability");
+    }
+  }
+  return scores;
+}
+
+// Model-driven planners: selp, unconstrained, reprompt.
+Result<PlanOutcome> Decode(PlanningProblem& problem, ModelBackend& model,
+                           const StepCostFn& cost, const PlanOptions& options,
+                           const StopToken& stop) {
+  const automata::Dfa& dfa = problem.dfa();
+  const int max_steps = options.max_steps > 0 ? options.max_steps
+                                              : std::numeric_limits<int>::max();
+  // Drone plans may revisit rooms forever (tabletop plans end by
+  // themselves): `selp` completes a wandering plan by search, the other
+  // planners stop there.
+  const int wander_limit = problem.env().kind == domain::DomainKind::kDrone
+                               ? 2 * static_cast<int>(problem.num_actions()) + 4
+                               : std::numeric_limits<int>::max();
+  std::mt19937_64 rng(options.seed);
+  PlanOutcome out;
+  automata::State q = dfa.initial();
+  DomainState d = problem.InitialDomainState();
+  PlanStepQuery query;
+  query.problem = &problem;
+  query.cost = &cost;
+  CallOptions call;
+  call.temperature = options.temperature;
+  call.stop = stop;
+  while (true) {
+    if (stop.ShouldStop()) return Unexpected(stop.StopError("planning"));
+    if (static_cast<int>(out.plan.size()) >= max_steps) {
+      out.stop_reason = "max_steps";
+      return out;
+    }
+    if (static_cast<int>(out.plan.size()) >= wander_limit &&
+        options.planner != PlannerKind::kSelp) {
+      out.stop_reason = "max_steps";
+      return out;
+    }
+    if (static_cast<int>(out.plan.size()) >= wander_limit) {
+      auto rest = ShortestCompletion(problem, q, d, stop);
+      if (!rest) return Unexpected(rest.error());
+      for (int a : *rest) {
+        if (static_cast<int>(out.plan.size()) >= max_steps) break;
+        out.plan.push_back(a);
+      }
+      out.stop_reason =
+          static_cast<int>(out.plan.size()) >= max_steps && !rest->empty()
+              ? "max_steps"
+              : "completed_by_search";
+      return out;
+    }
+    query.candidates = problem.FeasibleActions(d);
+    if (!out.plan.empty()) query.candidates.push_back(kDone);
+    query.continuations.clear();
+    for (int c : query.candidates) {
+      query.continuations.push_back(c == kDone ? "DONE" : problem.actions()[c]);
+    }
+    query.plan = out.plan;
+    auto goals = problem.PendingGoals(out.plan);
+    if (!goals) return Unexpected(goals.error());
+    query.goals = std::move(*goals);
+    query.prompt = RenderPlanPrompt(problem, out.plan);
+
+    // What the automaton allows: live successors, DONE when accepting.
+    std::vector<bool> allowed(query.candidates.size(), true);
+    if (options.planner != PlannerKind::kUnconstrained) {
+      for (std::size_t i = 0; i < query.candidates.size(); ++i) {
+        const int c = query.candidates[i];
+        if (c == kDone) {
+          allowed[i] = dfa.IsAccepting(q);
+        } else if (options.planner == PlannerKind::kSelp) {
+          auto live =
+              problem.LiveGivenDomain(dfa.Step(q, c), problem.Next(d, c));
+          if (!live) return Unexpected(live.error());
+          allowed[i] = *live;
+        } else {  // reprompt checks the constraints, not the future
+          allowed[i] = dfa.IsLive(dfa.Step(q, c));
+        }
+      }
+    }
+    const bool any =
+        std::find(allowed.begin(), allowed.end(), true) != allowed.end();
+    if (!any) {
+      out.stop_reason = "dead_end";
+      return out;
+    }
+    call.seed = rng();
+    auto scores = CheckedScores(model, query, call);
+    if (!scores) return Unexpected(scores.error());
+    ++out.model_calls;
+    ++out.steps;
+
+    std::size_t choice;
+    if (options.planner == PlannerKind::kSelp &&
+        options.mask_mode == MaskMode::kMask) {
+      out.masked +=
+          static_cast<int>(std::count(allowed.begin(), allowed.end(), false));
+      choice = Pick(*scores, allowed, options.temperature, rng);
+    } else if (options.planner == PlannerKind::kUnconstrained) {
+      choice = Pick(*scores, allowed, options.temperature, rng);
+    } else {
+      // Sample without the mask; a rejected proposal is banned and the
+      // model asked again (selp/resample: for free from the same scores;
+      // reprompt: a new call per try, at most reprompt_tries).
+      std::vector<bool> open(query.candidates.size(), true);
+      int tries = 0;
+      while (true) {
+        choice = Pick(*scores, open, options.temperature, rng);
+        if (allowed[choice]) break;
+        open[choice] = false;
+        ++out.masked;
+        if (options.planner == PlannerKind::kReprompt) {
+          if (++tries >= options.reprompt_tries) {
+            out.stop_reason = "reprompt_exhausted";
+            return out;
+          }
+          query.prompt = RenderPlanPrompt(problem, out.plan) +
+                         "\n(The proposal '" + query.continuations[choice] +
+                         "' violates the constraints; propose another.)";
+          scores = CheckedScores(model, query, call);
+          if (!scores) return Unexpected(scores.error());
+          ++out.model_calls;
+        }
+      }
+    }
+    const int action = query.candidates[choice];
+    if (action == kDone) {
+      out.stop_reason = "done";
+      return out;
+    }
+    out.plan.push_back(action);
+    q = dfa.Step(q, action);
+    d = problem.Next(d, action);
+  }
+}
+
+// Shortest (fewest steps, `cost` empty) or cheapest plan over the product of
+// automaton and domain state, by A*: the automaton's distance to acceptance
+// times the cheapest step is an admissible estimate of the cost to go.
+Result<PlanOutcome> Search(PlanningProblem& problem, automata::State start,
+                           DomainState start_domain, const StepCostFn* cost,
+                           const automata::Budget& budget,
+                           const StopToken& stop) {
+  const automata::Dfa& dfa = problem.dfa();
+  using Node = std::pair<automata::State, DomainState>;
+  struct NodeHash {
+    std::size_t operator()(const Node& n) const {
+      std::uint64_t h = n.second * 0x9e3779b97f4a7c15ULL + n.first;
+      return h ^ (h >> 29);
+    }
+  };
+  struct Entry {
+    double priority;  // cost so far + estimate
+    std::size_t index;
+    bool operator<(const Entry& o) const {
+      return priority != o.priority ? priority > o.priority : index > o.index;
+    }
+  };
+  double cheapest = 1.0;
+  if (cost != nullptr) {
+    cheapest = std::numeric_limits<double>::infinity();
+    const int n = static_cast<int>(problem.num_actions());
+    for (int from = -1; from < n; ++from) {
+      for (int a = 0; a < n; ++a) {
+        if (a != from) cheapest = std::min(cheapest, (*cost)(from, a));
+      }
+    }
+    cheapest = std::max(0.0, cheapest);
+  }
+  auto estimate = [&](automata::State q) {
+    return cheapest * dfa.DistanceToAccepting(q);
+  };
+  std::vector<Node> nodes{{start, start_domain}};
+  std::vector<std::size_t> parent{0};
+  std::vector<int> via{kDone};
+  std::vector<double> best{0};
+  std::unordered_map<Node, std::size_t, NodeHash> index{{nodes[0], 0}};
+  std::priority_queue<Entry> queue;
+  queue.push({estimate(start), 0});
+  StopPoller poller(stop, 256);
+  std::vector<bool> closed{false};
+  while (!queue.empty()) {
+    const std::size_t i = queue.top().index;
+    queue.pop();
+    if (closed[i]) continue;  // stale entry
+    closed[i] = true;
+    const double distance = best[i];
+    if (poller.Tick()) return Unexpected(stop.StopError("planning"));
+    const auto [q, d] = nodes[i];
+    if (dfa.IsAccepting(q)) {  // (never the initial state: plans are non-empty)
+      PlanOutcome out;
+      for (std::size_t j = i; j != 0; j = parent[j]) out.plan.push_back(via[j]);
+      std::reverse(out.plan.begin(), out.plan.end());
+      out.steps = static_cast<int>(out.plan.size()) + 1;
+      out.stop_reason = "search";
+      return out;
+    }
+    const int last = problem.LastAction(d);
+    for (int a = 0; a < static_cast<int>(problem.num_actions()); ++a) {
+      if (!problem.Feasible(d, a)) continue;
+      const automata::State t = dfa.Step(q, a);
+      if (!dfa.IsLive(t)) continue;
+      const Node next{t, problem.Next(d, a)};
+      const double step = cost != nullptr ? (*cost)(last, a) : 1.0;
+      const double nd = distance + step;
+      auto [it, inserted] = index.try_emplace(next, nodes.size());
+      if (inserted) {
+        if (nodes.size() >= budget.max_states) {
+          return MakeError(ErrorCode::kInvalidArgument,
+                           "planning.budget_exceeded",
+                           "the plan search needs more than " +
+                               std::to_string(budget.max_states) + " states");
+        }
+        nodes.push_back(next);
+        parent.push_back(i);
+        via.push_back(a);
+        best.push_back(nd);
+        closed.push_back(false);
+        queue.push({nd + estimate(t), nodes.size() - 1});
+      } else if (!closed[it->second] && nd < best[it->second]) {
+        best[it->second] = nd;
+        parent[it->second] = i;
+        via[it->second] = a;
+        queue.push({nd + estimate(t), it->second});
+      }
+    }
+  }
+  return Unsatisfiable();
+}
+
+}  // namespace
+
+Result<PlannerKind> ParsePlannerKind(std::string_view name) {
+  if (name == "selp") return PlannerKind::kSelp;
+  if (name == "unconstrained") return PlannerKind::kUnconstrained;
+  if (name == "reprompt") return PlannerKind::kReprompt;
+  if (name == "bfs") return PlannerKind::kBfs;
+  if (name == "optimal") return PlannerKind::kOptimal;
+  return MakeError(ErrorCode::kInvalidArgument, "planning.unknown_planner",
+                   "unknown planner '" + std::string(name) +
+                       "' (expected selp, unconstrained, reprompt, bfs or "
+                       "optimal)",
+                   {Violation{"/planner", "unknown planner", std::nullopt}});
+}
+
+std::string_view PlannerName(PlannerKind kind) {
+  switch (kind) {
+    case PlannerKind::kSelp:
+      return "selp";
+    case PlannerKind::kUnconstrained:
+      return "unconstrained";
+    case PlannerKind::kReprompt:
+      return "reprompt";
+    case PlannerKind::kBfs:
+      return "bfs";
+    case PlannerKind::kOptimal:
+      return "optimal";
+  }
+  return "?";
+}
+
+std::string RenderPlanPrompt(const PlanningProblem& problem,
+                             const std::vector<int>& plan) {
+  std::string prompt = "Environment actions:";
+  for (const std::string& a : problem.actions()) prompt += " " + a;
+  prompt += "\nPlan so far:\n";
+  for (int a : plan) prompt += problem.actions()[a] + "\n";
+  prompt += "Next action (or DONE):";
+  return prompt;
+}
+
+Result<std::vector<int>> ShortestCompletion(PlanningProblem& problem,
+                                            automata::State q, DomainState d,
+                                            const StopToken& stop) {
+  automata::Budget budget;
+  budget.stop = stop;
+  auto found = Search(problem, q, d, nullptr, budget, stop);
+  if (!found) return Unexpected(found.error());
+  return found->plan;
+}
+
+Result<PlanOutcome> RunPlanner(PlanningProblem& problem, ModelBackend* model,
+                               const StepCostFn& cost,
+                               const PlanOptions& options,
+                               const StopToken& stop) {
+  auto satisfiable = problem.LiveGivenDomain(problem.dfa().initial(),
+                                             problem.InitialDomainState());
+  if (!satisfiable) return Unexpected(satisfiable.error());
+  if (!*satisfiable) return Unsatisfiable();
+  automata::Budget budget;
+  budget.stop = stop;
+  switch (options.planner) {
+    case PlannerKind::kBfs:
+      return Search(problem, problem.dfa().initial(),
+                    problem.InitialDomainState(), nullptr, budget, stop);
+    case PlannerKind::kOptimal:
+      return Search(problem, problem.dfa().initial(),
+                    problem.InitialDomainState(), &cost, budget, stop);
+    default:
+      break;
+  }
+  if (model == nullptr) {
+    return MakeError(ErrorCode::kFailedPrecondition, "planning.no_model",
+                     "planner '" + std::string(PlannerName(options.planner)) +
+                         "' needs a model backend");
+  }
+  return Decode(problem, *model, cost, options, stop);
+}
+
+}  // namespace selp::plan

@@ -1,0 +1,232 @@
+#include "selp/plan/planning_problem.h"
+
+#include <algorithm>
+#include <queue>
+
+#include "selp/automata/ltlf_to_dfa.h"
+
+namespace selp::plan {
+namespace {
+
+constexpr int kMaxTabletopBlocks = 56;  // the mask shares 64 bits with `last`
+constexpr int kLastShift = 56;
+constexpr DomainState kMaskBits = (DomainState{1} << kLastShift) - 1;
+
+}  // namespace
+
+Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Create(
+    const domain::Environment& env, ltl::Formula formula,
+    const automata::Budget& budget) {
+  const std::vector<std::string> actions = env.ActionIds();
+  if (env.kind == domain::DomainKind::kTabletop &&
+      actions.size() > kMaxTabletopBlocks) {
+    return MakeError(ErrorCode::kInvalidArgument, "planning.too_many_actions",
+                     "a tabletop environment may have at most 56 blocks");
+  }
+  for (const std::string& p : ltl::Propositions(formula)) {
+    if (std::find(actions.begin(), actions.end(), p) == actions.end()) {
+      return MakeError(
+          ErrorCode::kInvalidArgument, "planning.unknown_proposition",
+          "the specification mentions '" + p +
+              "', which is not an action of the environment (its " +
+              (env.kind == domain::DomainKind::kDrone ? "rooms" : "blocks") +
+              ")",
+          {Violation{"/formula", "unknown proposition '" + p + "'",
+                     std::nullopt}});
+    }
+  }
+  auto alphabet = automata::Alphabet::OneHot(actions);
+  if (!alphabet) return Unexpected(alphabet.error());
+  auto dfa = automata::LtlfToDfa(formula, *alphabet, budget);
+  if (!dfa) return Unexpected(dfa.error());
+  return std::unique_ptr<PlanningProblem>(
+      new PlanningProblem(env, formula, std::move(*dfa), budget));
+}
+
+PlanningProblem::PlanningProblem(const domain::Environment& env,
+                                 ltl::Formula formula, automata::Dfa dfa,
+                                 automata::Budget budget)
+    : env_(env),
+      formula_(formula),
+      dfa_(std::move(dfa)),
+      actions_(env.ActionIds()),
+      budget_(std::move(budget)) {}
+
+int PlanningProblem::LastAction(DomainState d) const {
+  if (env_.kind == domain::DomainKind::kDrone) return static_cast<int>(d) - 1;
+  return static_cast<int>(d >> kLastShift) - 1;
+}
+
+bool PlanningProblem::Feasible(DomainState d, int action) const {
+  if (env_.kind == domain::DomainKind::kDrone) {
+    return action != LastAction(d);  // no room twice in a row
+  }
+  return ((d >> action) & 1) == 0;  // each block moves at most once
+}
+
+DomainState PlanningProblem::Next(DomainState d, int action) const {
+  if (env_.kind == domain::DomainKind::kDrone) {
+    return static_cast<DomainState>(action + 1);
+  }
+  return ((d & kMaskBits) | (DomainState{1} << action)) |
+         (static_cast<DomainState>(action + 1) << kLastShift);
+}
+
+std::vector<int> PlanningProblem::FeasibleActions(DomainState d) const {
+  std::vector<int> out;
+  for (int a = 0; a < static_cast<int>(actions_.size()); ++a) {
+    if (Feasible(d, a)) out.push_back(a);
+  }
+  return out;
+}
+
+namespace {
+
+// Atoms of `f` that occur under an even number of negations (positively),
+// or under both polarities.
+void PositiveAtoms(ltl::Formula f, bool positive,
+                   std::vector<std::string>& out) {
+  using ltl::Op;
+  switch (f.op()) {
+    case Op::kAtom:
+      if (positive) out.push_back(f.name());
+      return;
+    case Op::kNot:
+      PositiveAtoms(f.child(0), !positive, out);
+      return;
+    case Op::kImplies:
+      PositiveAtoms(f.child(0), !positive, out);
+      PositiveAtoms(f.child(1), positive, out);
+      return;
+    case Op::kXor:
+    case Op::kEquiv:
+      for (ltl::Formula c : f.children()) {
+        PositiveAtoms(c, true, out);
+        PositiveAtoms(c, false, out);
+      }
+      return;
+    default:
+      for (ltl::Formula c : f.children()) PositiveAtoms(c, positive, out);
+  }
+}
+
+}  // namespace
+
+Result<std::vector<int>> PlanningProblem::PendingGoals(
+    const std::vector<int>& plan) {
+  if (!conjuncts_built_) {
+    const std::vector<ltl::Formula> parts =
+        formula_.op() == ltl::Op::kAnd
+            ? std::vector<ltl::Formula>(formula_.children().begin(),
+                                        formula_.children().end())
+            : std::vector<ltl::Formula>{formula_};
+    for (ltl::Formula c : parts) {
+      auto dfa = automata::LtlfToDfa(c, dfa_.alphabet(), budget_);
+      if (!dfa) return Unexpected(dfa.error());
+      std::vector<std::string> names;
+      PositiveAtoms(c, true, names);
+      std::vector<int> actions;
+      for (const std::string& n : names) {
+        const int a = env_.ActionIndex(n);
+        if (a >= 0 &&
+            std::find(actions.begin(), actions.end(), a) == actions.end()) {
+          actions.push_back(a);
+        }
+      }
+      conjuncts_.emplace_back(std::move(*dfa), std::move(actions));
+    }
+    conjuncts_built_ = true;
+  }
+  std::vector<int> goals;
+  for (const auto& [dfa, actions] : conjuncts_) {
+    automata::State s = dfa.initial();
+    for (int a : plan) s = dfa.Step(s, a);
+    if (dfa.IsAccepting(s)) continue;
+    for (int a : actions) {
+      if (std::find(goals.begin(), goals.end(), a) == goals.end()) {
+        goals.push_back(a);
+      }
+    }
+  }
+  std::sort(goals.begin(), goals.end());
+  return goals;
+}
+
+std::size_t PlanningProblem::PairHash::operator()(const Pair& p) const {
+  std::uint64_t h = p.second * 0x9e3779b97f4a7c15ULL + p.first;
+  h ^= h >> 31;
+  return h * 0xbf58476d1ce4e5b9ULL;
+}
+
+PlanningProblem::Pair PlanningProblem::Key(automata::State q,
+                                           DomainState d) const {
+  return {q, env_.kind == domain::DomainKind::kDrone ? d : (d & kMaskBits)};
+}
+
+Result<bool> PlanningProblem::LiveGivenDomain(automata::State q,
+                                              DomainState d) {
+  if (dfa_.IsAccepting(q)) return true;
+  if (!dfa_.IsLive(q)) return false;
+  const Pair start = Key(q, d);
+  if (auto it = live_.find(start); it != live_.end()) return it->second;
+
+  // Best-first search, nearest-to-acceptance first (plain automaton
+  // distance), until an accepting state: usually straight down the
+  // distance gradient. Exhausting the queue proves every explored pair dead.
+  struct Entry {
+    int priority;
+    std::size_t index;
+    bool operator<(const Entry& o) const {
+      return priority != o.priority ? priority > o.priority : index > o.index;
+    }
+  };
+  std::vector<Pair> nodes{{q, d}};  // full domain states (for Next)
+  std::vector<std::size_t> parent{0};
+  std::unordered_map<Pair, std::size_t, PairHash> seen{{start, 0}};
+  std::priority_queue<Entry> queue;
+  queue.push({dfa_.DistanceToAccepting(q), 0});
+  StopPoller poller(budget_.stop, 256);
+  auto mark_path = [&](std::size_t i) {
+    for (;; i = parent[i]) {
+      live_[Key(nodes[i].first, nodes[i].second)] = true;
+      if (i == 0) break;
+    }
+  };
+  while (!queue.empty()) {
+    if (nodes.size() > budget_.max_states) {
+      return MakeError(ErrorCode::kInvalidArgument, "planning.budget_exceeded",
+                       "deciding whether the specification can still be "
+                       "satisfied in this environment needs more than " +
+                           std::to_string(budget_.max_states) + " states");
+    }
+    if (poller.Tick()) return Unexpected(budget_.stop.StopError("planning"));
+    const std::size_t i = queue.top().index;
+    queue.pop();
+    const auto [s, x] = nodes[i];
+    for (int a = 0; a < static_cast<int>(actions_.size()); ++a) {
+      if (!Feasible(x, a)) continue;
+      const automata::State t = dfa_.Step(s, a);
+      if (!dfa_.IsLive(t)) continue;
+      const DomainState y = Next(x, a);
+      const Pair k = Key(t, y);
+      if (seen.count(k) != 0) continue;
+      if (auto known = live_.find(k); known != live_.end()) {
+        if (!known->second) continue;
+        mark_path(i);
+        return true;
+      }
+      seen.emplace(k, nodes.size());
+      nodes.push_back({t, y});
+      parent.push_back(i);
+      if (dfa_.IsAccepting(t)) {
+        mark_path(nodes.size() - 1);
+        return true;
+      }
+      queue.push({dfa_.DistanceToAccepting(t), nodes.size() - 1});
+    }
+  }
+  for (const Pair& n : nodes) live_[Key(n.first, n.second)] = false;
+  return false;
+}
+
+}  // namespace selp::plan

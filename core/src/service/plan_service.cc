@@ -1,0 +1,241 @@
+#include "selp/service/plan_service.h"
+
+#include <chrono>
+
+#include "selp/common/json_request.h"
+#include "selp/domain/environment.h"
+#include "selp/ltl/printer.h"
+#include "selp/plan/embedded_planner.h"
+#include "selp/plan/plan_checker.h"
+#include "selp/plan/planner.h"
+
+namespace selp::service {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double, std::milli>(to - from).count();
+}
+
+Result<ltl::Formula> Parse(ltl::FormulaFactory& factory,
+                           const std::string& text, const std::string& pointer,
+                           const ltl::ParseOptions& options) {
+  auto f = ltl::ParseFormula(factory, text, options);
+  if (!f) return Unexpected(f.error().WithPointer(pointer));
+  return f;
+}
+
+json ViolationJson(const plan::PlanViolation& v) {
+  json out = {{"step", v.step}, {"action", v.action}, {"reason", v.reason}};
+  if (!v.conjunct.empty()) out["conjunct"] = v.conjunct;
+  return out;
+}
+
+json CheckResultJson(const plan::CheckResult& r) {
+  json out = {{"accepted", r.accepted}};
+  if (r.violation) out["violation"] = ViolationJson(*r.violation);
+  if (r.completion) out["completion"] = *r.completion;
+  return out;
+}
+
+std::string VerdictReason(const plan::CheckResult& whole,
+                          const plan::CheckResult& main) {
+  if (whole.accepted) return "the plan satisfies the specification";
+  if (whole.violation) {
+    const plan::PlanViolation& v = *whole.violation;
+    if (v.reason == "domain_rule") {
+      return "step " + std::to_string(v.step) + " (" + v.action +
+             ") breaks the domain's rules";
+    }
+    return "step " + std::to_string(v.step) + " (" + v.action + ") " +
+           (v.reason == "domain"
+                ? "leaves no way to satisfy the specification in this "
+                  "environment"
+                : "violates " + v.conjunct);
+  }
+  if (!main.accepted) return "the main task is not complete";
+  return "the plan stops before the specification is satisfied";
+}
+
+}  // namespace
+
+BackendRegistry BackendRegistry::WithEmbedded() {
+  BackendRegistry registry;
+  registry.Add("embedded", std::make_shared<plan::EmbeddedPlanner>(
+                               plan::ShippedPlannerWeights()));
+  registry.Add("embedded_untrained", std::make_shared<plan::EmbeddedPlanner>(
+                                         plan::PlannerWeights::Untrained()));
+  return registry;
+}
+
+void BackendRegistry::Add(std::string name,
+                          std::shared_ptr<plan::ModelBackend> backend) {
+  backends_.emplace_back(std::move(name), std::move(backend));
+}
+
+Result<std::shared_ptr<plan::ModelBackend>> BackendRegistry::Find(
+    const std::string& name) const {
+  for (const auto& [n, b] : backends_) {
+    if (n == name) return b;
+  }
+  std::string known;
+  for (const auto& [n, b] : backends_) known += (known.empty() ? "" : ", ") + n;
+  return MakeError(ErrorCode::kInvalidArgument, "backend.unknown",
+                   "unknown backend '" + name + "' (configured: " + known + ")",
+                   {Violation{"/backend", "unknown backend", std::nullopt}});
+}
+
+std::vector<std::string> BackendRegistry::names() const {
+  std::vector<std::string> out;
+  for (const auto& [n, b] : backends_) out.push_back(n);
+  return out;
+}
+
+Result<json> PlanJson(const json& body, const BackendRegistry& backends,
+                      const PlanLimits& limits, const StopToken& stop) {
+  const auto start = Clock::now();
+  ObjectReader reader(body);
+  const json* env_json = reader.Raw("env", true);
+  auto formula_text = reader.String("formula", false);
+  auto main_text = reader.String("main_formula", false);
+  auto task = reader.String("task", false);
+  auto constraints = reader.StringArray("constraints", false);
+  auto planner_name = reader.String("planner", false);
+  auto backend_name = reader.String("backend", false);
+  auto seed = reader.Integer("seed", 0, INT64_MAX);
+  auto temperature = reader.Number("temperature", 0, 100);
+  auto max_steps = reader.Integer("max_steps", 1, limits.max_steps_limit);
+  auto mask_mode = reader.String("mask_mode", false);
+  if (mask_mode && *mask_mode != "mask" && *mask_mode != "resample") {
+    reader.Fail("mask_mode", "must be \"mask\" or \"resample\"");
+  }
+  if (auto ok = reader.Finish(); !ok) return Unexpected(ok.error());
+  if (!formula_text) {
+    if (task || constraints) {
+      return MakeError(ErrorCode::kUnimplemented,
+                       "plan.translation_unavailable",
+                       "planning from natural language (task / constraints) "
+                       "is not available yet; give the specification as "
+                       "/formula",
+                       {Violation{task ? "/task" : "/constraints",
+                                  "not available yet", std::nullopt}});
+    }
+    return MakeError(ErrorCode::kInvalidArgument, "request.invalid_field",
+                     "/formula is required",
+                     {Violation{"/formula", "is required", std::nullopt}});
+  }
+
+  auto env = domain::ParseEnvironment(*env_json, "/env");
+  if (!env) return Unexpected(env.error());
+  plan::PlanOptions options;
+  if (planner_name) {
+    auto kind = plan::ParsePlannerKind(*planner_name);
+    if (!kind) return Unexpected(kind.error());
+    options.planner = *kind;
+  }
+  options.seed = seed ? static_cast<std::uint64_t>(*seed) : 0;
+  options.temperature = temperature ? *temperature : 0.0;
+  options.max_steps = max_steps ? static_cast<int>(*max_steps) : 0;
+  options.mask_mode = mask_mode && *mask_mode == "resample"
+                          ? plan::MaskMode::kResample
+                          : plan::MaskMode::kMask;
+  const std::string chosen_backend = backend_name ? *backend_name : "embedded";
+  auto backend = backends.Find(chosen_backend);
+  if (!backend) return Unexpected(backend.error());
+
+  ltl::FormulaFactory factory;
+  auto formula = Parse(factory, *formula_text, "/formula", limits.ltl.parse);
+  if (!formula) return Unexpected(formula.error());
+  auto main_formula =
+      main_text ? Parse(factory, *main_text, "/main_formula", limits.ltl.parse)
+                : Result<ltl::Formula>(*formula);
+  if (!main_formula) return Unexpected(main_formula.error());
+
+  automata::Budget budget = limits.ltl.budget;
+  budget.stop = stop;
+  auto problem = plan::PlanningProblem::Create(*env, *formula, budget);
+  if (!problem) return Unexpected(problem.error());
+  if (main_text) {
+    for (const std::string& p : ltl::Propositions(*main_formula)) {
+      if ((*problem)->env().ActionIndex(p) < 0) {
+        return MakeError(
+            ErrorCode::kInvalidArgument, "planning.unknown_proposition",
+            "the main task mentions '" + p +
+                "', which is not an action of the environment",
+            {Violation{"/main_formula", "unknown proposition", std::nullopt}});
+      }
+    }
+  }
+  const auto built = Clock::now();
+  const plan::StepCostFn cost = plan::MakeStepCost(*env);
+  auto outcome =
+      plan::RunPlanner(**problem, backend->get(), cost, options, stop);
+  if (!outcome) return Unexpected(outcome.error());
+  const auto planned = Clock::now();
+
+  std::vector<std::string> plan_ids;
+  for (int a : outcome->plan) plan_ids.push_back((*problem)->actions()[a]);
+  auto whole = plan::CheckPlan(*formula, plan_ids, &*env, {}, budget);
+  if (!whole) return Unexpected(whole.error());
+  auto main = plan::CheckPlan(*main_formula, plan_ids, &*env, {}, budget);
+  if (!main) return Unexpected(main.error());
+
+  const automata::Dfa& dfa = (*problem)->dfa();
+  json out;
+  out["plan"] = plan_ids;
+  out["formula"] = ltl::ToString(*formula);
+  out["main_formula"] = ltl::ToString(*main_formula);
+  out["planner"] = std::string(plan::PlannerName(options.planner));
+  out["backend"] = chosen_backend;
+  out["verdict"] = {{"safe", whole->accepted},
+                    {"complete", main->accepted},
+                    {"reason", VerdictReason(*whole, *main)}};
+  out["automaton"] = {{"states", dfa.num_states()},
+                      {"transitions", dfa.num_transitions()}};
+  out["decoding"] = {{"steps", outcome->steps},
+                     {"masked", outcome->masked},
+                     {"model_calls", outcome->model_calls},
+                     {"stop_reason", outcome->stop_reason}};
+  double estimate = 0;
+  for (std::size_t i = 0; i < outcome->plan.size(); ++i) {
+    estimate += cost(i == 0 ? -1 : outcome->plan[i - 1], outcome->plan[i]);
+  }
+  out["estimated_execution_steps"] = estimate;
+  out["seed"] = options.seed;
+  out["temperature"] = options.temperature;
+  const auto done = Clock::now();
+  out["timing_ms"] = {{"automaton", Ms(start, built)},
+                      {"planning", Ms(built, planned)},
+                      {"total", Ms(start, done)}};
+  return out;
+}
+
+Result<json> CheckJson(const json& body, const PlanLimits& limits) {
+  ObjectReader reader(body);
+  auto formula_text = reader.String("formula", true);
+  auto plan_ids = reader.StringArray("plan", true);
+  const json* env_json = reader.Raw("env", false);
+  auto props = reader.StringArray("props", false);
+  if (env_json != nullptr && props) {
+    reader.Fail("props", "give either env or props, not both");
+  }
+  if (auto ok = reader.Finish(); !ok) return Unexpected(ok.error());
+  std::optional<domain::Environment> env;
+  if (env_json != nullptr) {
+    auto parsed = domain::ParseEnvironment(*env_json, "/env");
+    if (!parsed) return Unexpected(parsed.error());
+    env = std::move(*parsed);
+  }
+  ltl::FormulaFactory factory;
+  auto formula = Parse(factory, *formula_text, "/formula", limits.ltl.parse);
+  if (!formula) return Unexpected(formula.error());
+  auto result = plan::CheckPlan(*formula, *plan_ids, env ? &*env : nullptr,
+                                props ? *props : std::vector<std::string>{},
+                                limits.ltl.budget);
+  if (!result) return Unexpected(result.error());
+  return CheckResultJson(*result);
+}
+
+}  // namespace selp::service

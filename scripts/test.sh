@@ -34,15 +34,17 @@ cmake_args=(-DSELP_BUILD_TESTS=ON "-DSELP_WARNINGS_AS_ERRORS=$werror")
 ctest_args=(--output-on-failure -j2)
 if ((sanitize)); then
   build_dir="$root/build-asan"
-  cmake_args+=("-DSELP_SANITIZE=address,undefined" -DCMAKE_BUILD_TYPE=Debug)
-  # The sanitizer run covers the compiled tests; the repository sanity
-  # checks do not depend on the build and ran in the normal build.
-  ctest_args+=(--exclude-regex '^sanity\.')
+  cmake_args+=("-DSELP_SANITIZE=address,undefined" -DCMAKE_BUILD_TYPE=Debug
+              -DSELP_BUILD_BENCH=OFF)
+  # The sanitizer run covers the compiled tests. The repository sanity
+  # checks do not depend on the build, and the weights reproduction is a
+  # long optimised computation: both run in the normal build.
+  ctest_args+=(--exclude-regex '^(sanity|repro)\.')
   export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 else
   build_dir="$root/build"
-  cmake_args+=(-DSELP_SANITIZE=)
+  cmake_args+=(-DSELP_SANITIZE= -DSELP_BUILD_BENCH=ON)
 fi
 
 "$root/scripts/build.sh" --build-dir "$build_dir" "${cmake_args[@]}"

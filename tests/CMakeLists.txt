@@ -55,3 +55,11 @@ selp_add_test(selp_sim_tests
 selp_add_test(selp_plan_tests
   SOURCES plan/planner_test.cc
   LIBS selp::plan)
+
+# The shipped planner weights are what `selp train planner` produces. Run in
+# the optimised build only (the sanitizer build excludes '^repro\.').
+add_test(NAME repro.planner_weights
+  COMMAND sh -c "\"$1\" train planner --seed 1 --tasks 300 --out planner_weights.json && cmp planner_weights.json \"$2\""
+          sh $<TARGET_FILE:selp> ${PROJECT_SOURCE_DIR}/data/planner_weights.json
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(repro.planner_weights PROPERTIES TIMEOUT 300)

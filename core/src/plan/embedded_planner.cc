@@ -17,21 +17,83 @@ namespace {
 
 constexpr int kDone = -1;
 
-// Greedy nearest-neighbour tour from `from` through `todo` (a lower-effort
-// stand-in for the optimal tour that the features let the policy weigh).
-double GreedyTour(const StepCostFn& cost, int from, std::vector<int> todo) {
-  double total = 0;
-  while (!todo.empty()) {
-    std::size_t best = 0;
-    for (std::size_t i = 1; i < todo.size(); ++i) {
-      if (cost(from, todo[i]) < cost(from, todo[best])) best = i;
+// Shortest open tours through a step's pending goals. Exact (Held-Karp
+// over subsets) up to kExactTourGoals goals, greedy nearest-neighbour
+// beyond. Costs are asymmetric: a step's cost depends on the pose the
+// previous action left.
+class GoalTours {
+ public:
+  static constexpr std::size_t kExactTourGoals = 10;
+
+  GoalTours(const StepCostFn& cost, std::vector<int> goals)
+      : cost_(cost), goals_(std::move(goals)) {
+    const std::size_t n = goals_.size();
+    if (n == 0 || n > kExactTourGoals) return;
+    // rest_[mask * n + j]: cheapest path from goal j through every goal in
+    // `mask` (j not in mask).
+    between_.resize(n * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        between_[i * n + j] = cost_(goals_[i], goals_[j]);
+      }
     }
-    total += cost(from, todo[best]);
-    from = todo[best];
-    todo.erase(todo.begin() + static_cast<std::ptrdiff_t>(best));
+    rest_.assign((std::size_t{1} << n) * n, 0.0);
+    for (std::size_t mask = 1; mask < (std::size_t{1} << n); ++mask) {
+      for (std::size_t j = 0; j < n; ++j) {
+        if (mask >> j & 1) continue;
+        double best = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < n; ++k) {
+          if (!(mask >> k & 1)) continue;
+          best = std::min(best,
+                          between_[j * n + k] +
+                              rest_[(mask & ~(std::size_t{1} << k)) * n + k]);
+        }
+        rest_[mask * n + j] = best;
+      }
+    }
   }
-  return total;
-}
+
+  /// Cheapest path from the pose after `from` (-1: the start) through every
+  /// pending goal except `skip`.
+  double From(int from, int skip) const {
+    const std::size_t n = goals_.size();
+    std::size_t mask = 0;
+    std::vector<int> todo;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (goals_[k] == skip) continue;
+      mask |= std::size_t{1} << k;
+      todo.push_back(goals_[k]);
+    }
+    if (todo.empty()) return 0;
+    if (rest_.empty()) return Greedy(from, std::move(todo));
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!(mask >> k & 1)) continue;
+      best = std::min(best, cost_(from, goals_[k]) +
+                                rest_[(mask & ~(std::size_t{1} << k)) * n + k]);
+    }
+    return best;
+  }
+
+ private:
+  double Greedy(int from, std::vector<int> todo) const {
+    double total = 0;
+    while (!todo.empty()) {
+      std::size_t best = 0;
+      for (std::size_t i = 1; i < todo.size(); ++i) {
+        if (cost_(from, todo[i]) < cost_(from, todo[best])) best = i;
+      }
+      total += cost_(from, todo[best]);
+      from = todo[best];
+      todo.erase(todo.begin() + static_cast<std::ptrdiff_t>(best));
+    }
+    return total;
+  }
+
+  const StepCostFn& cost_;
+  std::vector<int> goals_;
+  std::vector<double> between_, rest_;
+};
 
 double Dot(const std::array<double, kPlannerFeatures>& w,
            const std::array<double, kPlannerFeatures>& f) {
@@ -152,41 +214,47 @@ std::string PlannerWeightsToJson(const PlannerWeights& weights) {
   return j.dump(2) + "\n";
 }
 
-std::array<double, kPlannerFeatures> PlannerFeatures(const PlanStepQuery& q,
-                                                     int candidate) {
-  std::array<double, kPlannerFeatures> f{};
+std::vector<std::array<double, kPlannerFeatures>> PlannerFeatures(
+    const PlanStepQuery& q) {
+  std::vector<std::array<double, kPlannerFeatures>> features;
+  features.reserve(q.candidates.size());
   const int last = q.plan.empty() ? -1 : q.plan.back();
   const std::vector<int>& remaining = q.goals;
-  if (candidate == kDone) {
-    f[7] = 1;
-    f[8] = static_cast<double>(remaining.size());
-    return f;
-  }
   const StepCostFn& cost = *q.cost;
   // Costs are measured in units of a typical step of this environment.
   const int n = static_cast<int>(q.problem->num_actions());
   double scale = 0;
   for (int a = 0; a < n; ++a) scale += cost(-1, a);
   scale = std::max(scale / std::max(1, n), 1e-9);
-  const bool is_goal = std::find(remaining.begin(), remaining.end(),
-                                 candidate) != remaining.end();
   int nearest = -1;
   for (int g : remaining) {
     if (nearest < 0 || cost(last, g) < cost(last, nearest)) nearest = g;
   }
-  std::vector<int> rest = remaining;
-  rest.erase(std::remove(rest.begin(), rest.end(), candidate), rest.end());
-  const double step = cost(last, candidate) / scale;
-  f[0] = step;
-  f[1] = is_goal ? 1 : 0;
-  f[2] = is_goal ? step : 0;
-  f[3] = std::find(q.plan.begin(), q.plan.end(), candidate) != q.plan.end();
-  f[4] = candidate == nearest ? 1 : 0;
-  f[5] = (cost(last, candidate) + GreedyTour(cost, candidate, rest) -
-          GreedyTour(cost, last, remaining)) /
-         scale;
-  f[6] = is_goal ? 0 : 1;
-  return f;
+  const GoalTours tours(cost, remaining);
+  const double tour_now = tours.From(last, kDone);
+  for (int candidate : q.candidates) {
+    std::array<double, kPlannerFeatures> f{};
+    if (candidate == kDone) {
+      f[7] = 1;
+      f[8] = static_cast<double>(remaining.size());
+      features.push_back(f);
+      continue;
+    }
+    const bool is_goal = std::find(remaining.begin(), remaining.end(),
+                                   candidate) != remaining.end();
+    const double step = cost(last, candidate) / scale;
+    f[0] = step;
+    f[1] = is_goal ? 1 : 0;
+    f[2] = is_goal ? step : 0;
+    f[3] = std::find(q.plan.begin(), q.plan.end(), candidate) != q.plan.end();
+    f[4] = candidate == nearest ? 1 : 0;
+    f[5] =
+        (cost(last, candidate) + tours.From(candidate, candidate) - tour_now) /
+        scale;
+    f[6] = is_goal ? 0 : 1;
+    features.push_back(f);
+  }
+  return features;
 }
 
 EmbeddedPlanner::EmbeddedPlanner(PlannerWeights weights)
@@ -202,8 +270,8 @@ Result<std::vector<double>> EmbeddedPlanner::ScorePlanStep(
   }
   std::vector<double> logits;
   logits.reserve(query.candidates.size());
-  for (int c : query.candidates) {
-    logits.push_back(Dot(weights_.w, PlannerFeatures(query, c)));
+  for (const auto& f : PlannerFeatures(query)) {
+    logits.push_back(Dot(weights_.w, f));
   }
   if (!logits.empty()) LogSoftmax(logits);
   return logits;
@@ -262,6 +330,7 @@ Result<TrainingReport> TrainPlanner(const TrainingOptions& options) {
         query.goals = std::move(*goals);
         std::vector<int> candidates = (*problem)->FeasibleActions(d);
         if (step > 0) candidates.push_back(kDone);
+        query.candidates.clear();
         for (int c : candidates) {
           bool allowed;
           if (c == kDone) {
@@ -273,9 +342,10 @@ Result<TrainingReport> TrainPlanner(const TrainingOptions& options) {
             allowed = *live;
           }
           if (!allowed) continue;
-          if (c == target) e.chosen = e.candidates.size();
-          e.candidates.push_back(PlannerFeatures(query, c));
+          if (c == target) e.chosen = query.candidates.size();
+          query.candidates.push_back(c);
         }
+        e.candidates = PlannerFeatures(query);
         if (e.candidates.size() > 1) examples.push_back(std::move(e));
         if (target == kDone) break;
         query.plan.push_back(target);

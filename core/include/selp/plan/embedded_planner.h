@@ -39,10 +39,10 @@ const PlannerWeights& ShippedPlannerWeights();
 [[nodiscard]] Result<PlannerWeights> ParsePlannerWeights(std::string_view json);
 std::string PlannerWeightsToJson(const PlannerWeights& weights);
 
-/// Feature vector of candidate `candidate` (an action index or -1 = DONE)
-/// for the plan step described by `query`.
-std::array<double, kPlannerFeatures> PlannerFeatures(const PlanStepQuery& query,
-                                                     int candidate);
+/// Feature vectors of the query's candidates (action indices or -1 = DONE),
+/// in order, for the plan step described by `query`.
+std::vector<std::array<double, kPlannerFeatures>> PlannerFeatures(
+    const PlanStepQuery& query);
 
 /// A ModelBackend that scores plan steps with the linear policy. It has no
 /// text capabilities. Thread safety: immutable; safe to share.

@@ -54,11 +54,14 @@ if [[ -z "$url" ]]; then
 fi
 echo "demo: selpd is running at $url (pid $pid)"
 
-# ---- The demo request: change this one line as more useful endpoints land.
-demo_request=(curl -sS --max-time 60 "$url/healthz")
+# ---- The demo request: plan a drone mission (visit the lab before the
+# storage room, never enter the office) with the embedded planner.
+demo_request=(curl -sS --fail-with-body --max-time 60
+  -H 'Content-Type: application/json'
+  --data @data/examples/plan_drone.json "$url/plan")
 
 echo "\$ ${demo_request[*]}"
-"${demo_request[@]}" | python3 -m json.tool
+(cd "$root" && "${demo_request[@]}") | python3 -m json.tool
 
 kill -TERM "$pid"
 if wait "$pid"; then

@@ -3,6 +3,7 @@
 # compile definitions (OpenSSL/zlib/brotli) come from its pkg-config file.
 
 add_library(selp_server_lib STATIC
+  src/api_routes.cc
   src/config.cc
   src/http_server.cc
 )
@@ -13,8 +14,8 @@ target_include_directories(selp_server_lib
 target_compile_definitions(selp_server_lib PRIVATE
   SELP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(selp_server_lib
-  PUBLIC selp::common nlohmann_json::nlohmann_json
-  PRIVATE selp::service PkgConfig::HTTPLIB Threads::Threads)
+  PUBLIC selp::common selp::service nlohmann_json::nlohmann_json
+  PRIVATE selp::sim PkgConfig::HTTPLIB Threads::Threads)
 
 add_executable(selpd src/main.cc)
 target_include_directories(selpd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

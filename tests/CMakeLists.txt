@@ -44,7 +44,7 @@ selp_add_test(selp_voting_tests
 add_subdirectory(sanity)
 
 selp_add_test(selp_server_tests
-  SOURCES server/server_test.cc
+  SOURCES server/server_test.cc server/api_test.cc
   LIBS selp::server_lib)
 
 selp_add_test(selp_sim_tests

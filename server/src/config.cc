@@ -69,6 +69,19 @@ const std::vector<Field>& Fields() {
        StringField{
            &ServerConfig::log_level,
            {"trace", "debug", "info", "warn", "error", "critical", "off"}}},
+      {{"request_deadline_s", "SELP_REQUEST_DEADLINE_S", "--request-deadline-s",
+        "SECONDS",
+        "wall-clock budget of one request's computation (past it: 504)"},
+       SecondsField{&ServerConfig::request_deadline_s, 3600}},
+      {{"max_in_flight", "SELP_MAX_IN_FLIGHT", "--max-in-flight", "N",
+        "most POST requests handled at once (more: 429); 0 = 4 x "
+        "http_threads"},
+       IntField{&ServerConfig::max_in_flight, 0, 1'000'000}},
+      {{"max_automaton_states", "SELP_MAX_AUTOMATON_STATES",
+        "--max-automaton-states", "N",
+        "most states of any automaton a request builds (more: 400)"},
+       SizeField{&ServerConfig::max_automaton_states, 1,
+                 std::uint64_t{1} << 32}},
   };
   return fields;
 }
@@ -347,6 +360,9 @@ nlohmann::json ToJson(const ServerConfig& config) {
       {"write_timeout_s", config.write_timeout_s},
       {"keep_alive_timeout_s", config.keep_alive_timeout_s},
       {"log_level", config.log_level},
+      {"request_deadline_s", config.request_deadline_s},
+      {"max_in_flight", config.max_in_flight},
+      {"max_automaton_states", config.max_automaton_states},
   };
 }
 
@@ -359,6 +375,16 @@ HttpServerOptions ToHttpServerOptions(const ServerConfig& config) {
   options.read_timeout = Millis(config.read_timeout_s);
   options.write_timeout = Millis(config.write_timeout_s);
   options.keep_alive_timeout = Millis(config.keep_alive_timeout_s);
+  options.max_in_flight =
+      config.max_in_flight > 0 ? config.max_in_flight : 4 * config.http_threads;
+  return options;
+}
+
+ApiOptions ToApiOptions(const ServerConfig& config) {
+  ApiOptions options;
+  options.deadline = Millis(config.request_deadline_s);
+  options.limits.ltl.budget.max_states =
+      static_cast<std::size_t>(config.max_automaton_states);
   return options;
 }
 

@@ -15,6 +15,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "selp/common/error.h"
+#include "selp/server/api_routes.h"
 #include "selp/server/http_server.h"
 
 namespace selp::server {
@@ -28,6 +29,9 @@ struct ServerConfig {
   double write_timeout_s{5.0};
   double keep_alive_timeout_s{5.0};
   std::string log_level{"info"};
+  double request_deadline_s{30.0};
+  int max_in_flight{0};  // 0: 4 x http_threads
+  std::uint64_t max_automaton_states{1'000'000};
 };
 
 // One configurable setting, under its three names.
@@ -67,5 +71,8 @@ using GetEnv = std::function<const char*(const char*)>;
 nlohmann::json ToJson(const ServerConfig& config);
 
 HttpServerOptions ToHttpServerOptions(const ServerConfig& config);
+
+// The API's limits and deadline.
+ApiOptions ToApiOptions(const ServerConfig& config);
 
 }  // namespace selp::server

@@ -440,6 +440,27 @@ class HttpServer::Impl {
       return;
     }
     const std::string method = req.method == "HEAD" ? "GET" : req.method;
+    std::optional<InFlight> in_flight;
+    if (method == "POST") {
+      if (!IsJsonMediaType(req.get_header_value("Content-Type"))) {
+        SetProblem(res, 415, "INVALID_ARGUMENT", "http.unsupported_media_type",
+                   "request bodies must be JSON (Content-Type: "
+                   "application/json)",
+                   id);
+        return;
+      }
+      in_flight.emplace(in_flight_);
+      if (options_.max_in_flight > 0 &&
+          in_flight->count() > options_.max_in_flight) {
+        res.set_header("Retry-After", "1");
+        SetProblem(res, 429, "RESOURCE_EXHAUSTED", "server.overloaded",
+                   "the server is at its limit of " +
+                       std::to_string(options_.max_in_flight) +
+                       " requests in flight; retry later",
+                   id);
+        return;
+      }
+    }
     HttpRequest request{req.method, req.path, req.body, {}, id};
     request.headers.assign(req.headers.begin(), req.headers.end());
 
@@ -464,6 +485,34 @@ class HttpServer::Impl {
                    req.method, req.path);
       SetInternalError(res, id);
     }
+  }
+
+  // Counts a request as in flight for its lifetime.
+  class InFlight {
+   public:
+    explicit InFlight(std::atomic<int>& counter)
+        : counter_(counter), count_(++counter) {}
+    ~InFlight() { --counter_; }
+    InFlight(const InFlight&) = delete;
+    InFlight& operator=(const InFlight&) = delete;
+    [[nodiscard]] int count() const { return count_; }
+
+   private:
+    std::atomic<int>& counter_;
+    int count_;
+  };
+
+  // application/json or any structured +json type, parameters allowed.
+  static bool IsJsonMediaType(std::string_view value) {
+    std::string type(value.substr(0, value.find(';')));
+    while (!type.empty() && (type.back() == ' ' || type.back() == '\t')) {
+      type.pop_back();
+    }
+    std::transform(type.begin(), type.end(), type.begin(), [](unsigned char c) {
+      return static_cast<char>(std::tolower(c));
+    });
+    return type == "application/json" ||
+           (type.starts_with("application/") && type.ends_with("+json"));
   }
 
   static bool Allows(const std::map<std::string, Handler>& methods,
@@ -516,6 +565,7 @@ class HttpServer::Impl {
   std::atomic<int> port_{0};
   std::atomic<bool> serving_{false};
   std::atomic<bool> stop_requested_{false};
+  std::atomic<int> in_flight_{0};
 };
 
 HttpServer::HttpServer(HttpServerOptions options)

@@ -23,6 +23,7 @@
 
 #include "selp/common/log.h"
 #include "selp/server/http_server.h"
+#include "selp/service/plan_service.h"
 
 #include "config.h"
 
@@ -116,6 +117,9 @@ int Run(int argc, char** argv) {
   log()->info("selpd {} starting; config {}", Version(), ToJson(config).dump());
 
   HttpServer server(ToHttpServerOptions(config));
+  AddApiRoutes(server, ToApiOptions(config),
+               std::make_shared<const service::BackendRegistry>(
+                   service::BackendRegistry::WithEmbedded()));
   const Result<int> port = server.Bind();
   if (!port) {
     log()->error("{}", port.error().ToString());

@@ -58,6 +58,13 @@ Result<nlohmann::json> ParseJsonBody(std::string_view text,
         ErrorCode::kInvalidArgument, "request.malformed_json",
         "the body is not valid JSON (at byte " + std::to_string(byte) + ")",
         {Violation{"", "malformed JSON", Span{byte, byte + 1}}});
+  } catch (const nlohmann::json::exception& e) {
+    // Valid syntax the library cannot represent, e.g. a number beyond
+    // double range ("1e999").
+    return MakeError(
+        ErrorCode::kInvalidArgument, "request.malformed_json",
+        std::string("the body is not representable JSON: ") + e.what(),
+        {Violation{"", "unrepresentable value", std::nullopt}});
   }
 }
 

@@ -37,6 +37,9 @@ struct HttpServerOptions {
   std::chrono::milliseconds read_timeout{std::chrono::seconds(5)};
   std::chrono::milliseconds write_timeout{std::chrono::seconds(5)};
   std::chrono::milliseconds keep_alive_timeout{std::chrono::seconds(5)};
+  /// Most POST requests handled at once; more get 429 with Retry-After.
+  /// 0: no limit. GET routes (health, metrics) are never refused.
+  int max_in_flight{0};
 };
 
 /// A request as route handlers see it (no httplib types).
@@ -84,7 +87,9 @@ using Handler = std::function<Result<HttpResponse>(const HttpRequest&)>;
 /// `Allow`. Request bodies need a `Content-Length` (411 otherwise, because
 /// httplib 0.11.4 does not bound chunked or unframed bodies). Every response
 /// carries `X-Request-Id`: the client's if it is 1–128 characters of
-/// `[A-Za-z0-9._:-]`, else a generated one.
+/// `[A-Za-z0-9._:-]`, else a generated one. POST bodies must be JSON
+/// (`Content-Type: application/json` or `…+json`; 415 otherwise), and at
+/// most `max_in_flight` POST requests run at once (429 beyond).
 ///
 /// Thread safety: Route() must be called before Serve(). Serve() runs on one
 /// thread; Stop(), is_running() and port() may be called from any thread.

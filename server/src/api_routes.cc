@@ -1,0 +1,87 @@
+#include "selp/server/api_routes.h"
+
+#include <functional>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "selp/common/json_request.h"
+#include "selp/service/ltl_service.h"
+#include "selp/sim/simulate_json.h"
+
+namespace selp::server {
+namespace {
+
+using nlohmann::json;
+
+// A service function: the request body and this request's deadline.
+using JsonHandler =
+    std::function<Result<json>(const json& body, const StopToken& stop)>;
+
+Handler JsonRoute(std::chrono::milliseconds deadline, JsonHandler handler) {
+  return [deadline, handler = std::move(handler)](
+             const HttpRequest& request) -> Result<HttpResponse> {
+    // The deadline starts before parsing: a huge body counts against it.
+    const StopToken stop = StopToken::WithTimeout(deadline);
+    Result<json> body = ParseJsonBody(request.body);
+    if (!body) return Unexpected(body.error());
+    Result<json> answer = handler(*body, stop);
+    if (!answer) return Unexpected(answer.error());
+    return JsonResponse(*answer);
+  };
+}
+
+service::LtlLimits WithStop(service::LtlLimits limits, const StopToken& stop) {
+  limits.budget.stop = stop;
+  return limits;
+}
+
+}  // namespace
+
+void AddApiRoutes(HttpServer& server, const ApiOptions& options,
+                  std::shared_ptr<const service::BackendRegistry> backends) {
+  const service::PlanLimits limits = options.limits;
+  const auto post = [&](const char* path, JsonHandler handler) {
+    server.Route("POST", path, JsonRoute(options.deadline, std::move(handler)));
+  };
+  post("/plan", [limits, backends](const json& body, const StopToken& stop) {
+    service::PlanLimits bounded = limits;
+    bounded.ltl = WithStop(limits.ltl, stop);
+    return service::PlanJson(body, *backends, bounded, stop);
+  });
+  post("/check", [limits](const json& body, const StopToken& stop) {
+    service::PlanLimits bounded = limits;
+    bounded.ltl = WithStop(limits.ltl, stop);
+    return service::CheckJson(body, bounded);
+  });
+  post("/simulate", [](const json& body, const StopToken&) {
+    // Bounded by the body's max_sim_time_s (and its default), not the clock:
+    // a simulation is deterministic and its cost is known up front.
+    return sim::SimulateJson(body);
+  });
+  post("/equivalent", [limits](const json& body, const StopToken& stop) {
+    return service::LtlEquivalent(body, WithStop(limits.ltl, stop));
+  });
+  post("/automaton", [limits](const json& body, const StopToken& stop) {
+    return service::LtlAutomaton(body, WithStop(limits.ltl, stop));
+  });
+  post("/vote", [limits](const json& body, const StopToken& stop) {
+    return service::LtlVote(body, WithStop(limits.ltl, stop));
+  });
+  server.Route("GET", "/backends",
+               [backends](const HttpRequest&) -> Result<HttpResponse> {
+                 json list = json::array();
+                 for (const std::string& name : backends->names()) {
+                   const auto backend = backends->Find(name);
+                   const plan::Capabilities caps = (*backend)->capabilities();
+                   list.push_back({{"name", name},
+                                   {"kind", (*backend)->name()},
+                                   {"score", caps.score},
+                                   {"choose", caps.choose},
+                                   {"sample", caps.sample}});
+                 }
+                 return JsonResponse({{"backends", list}});
+               });
+}
+
+}  // namespace selp::server

@@ -1,0 +1,330 @@
+// selpd's API routes in-process over real sockets: each endpoint answers
+// exactly what the service functions (and so the CLI's --jsonl modes)
+// answer, and a catalogue of bad inputs gets its documented status and
+// problem body while the server stays up.
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "selp/server/api_routes.h"
+#include "selp/server/http_server.h"
+#include "selp/service/ltl_service.h"
+#include "selp/service/plan_service.h"
+
+#include "server/wire_client.h"
+#include "support/test_data.h"
+
+namespace selp::server {
+namespace {
+
+using namespace wire;  // NOLINT: the test client
+
+Json ExamplePlanRequest() {
+  std::ifstream in(testing::SourceDir() / "data/examples/plan_drone.json");
+  Json body = Json::parse(in, nullptr, false);
+  EXPECT_TRUE(body.is_object()) << "data/examples/plan_drone.json";
+  return body;
+}
+
+// Drops the measured times, which differ between two runs.
+Json WithoutTiming(Json body) {
+  body.erase("timing_ms");
+  return body;
+}
+
+class ApiTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    HttpServerOptions options;
+    options.port = 0;
+    options.http_threads = 2;
+    options.max_body_bytes = std::size_t{1} << 20;
+    server_ = std::make_unique<HttpServer>(options);
+    ApiOptions api;
+    api.limits.ltl.budget.max_states = 5000;
+    api.limits.ltl.parse.max_depth = 1000;
+    AddApiRoutes(*server_, api,
+                 std::make_shared<const service::BackendRegistry>(
+                     service::BackendRegistry::WithEmbedded()));
+    const Result<int> port = server_->Bind();
+    ASSERT_TRUE(port.has_value()) << port.error().ToString();
+    port_ = *port;
+    thread_ = std::thread([this] { (void)server_->Serve(); });
+    const auto give_up = Clock::now() + 10s;
+    while (!server_->is_running() && Clock::now() < give_up) {
+      std::this_thread::sleep_for(1ms);
+    }
+    ASSERT_TRUE(server_->is_running());
+  }
+
+  void TearDown() override {
+    server_->Stop();
+    if (thread_.joinable()) thread_.join();
+  }
+
+  WireResponse Post(const std::string& path, const std::string& body) {
+    return Request(port_, WithBody("POST", path, body));
+  }
+  WireResponse Post(const std::string& path, const Json& body) {
+    return Post(path, body.dump());
+  }
+
+  std::unique_ptr<HttpServer> server_;
+  std::thread thread_;
+  int port_{0};
+};
+
+TEST_F(ApiTest, PlanAnswersWhatTheServiceAnswers) {
+  const Json body = ExamplePlanRequest();
+  const WireResponse response = Post("/plan", body);
+  ASSERT_EQ(response.status, 200) << response.body;
+  EXPECT_EQ(response.Header("content-type"), "application/json");
+  const Json answer = response.BodyJson();
+  const auto direct = service::PlanJson(
+      body, service::BackendRegistry::WithEmbedded(), service::PlanLimits{});
+  ASSERT_TRUE(direct.has_value()) << direct.error().ToString();
+  EXPECT_EQ(WithoutTiming(answer), WithoutTiming(*direct));
+  EXPECT_TRUE(answer["verdict"]["safe"].get<bool>());
+  EXPECT_TRUE(answer["verdict"]["complete"].get<bool>());
+  EXPECT_FALSE(answer["plan"].empty());
+  EXPECT_TRUE(answer["timing_ms"].is_object());
+}
+
+TEST_F(ApiTest, EveryPlannerAnswers) {
+  Json body = ExamplePlanRequest();
+  for (const char* planner :
+       {"selp", "unconstrained", "reprompt", "bfs", "optimal"}) {
+    body["planner"] = planner;
+    const WireResponse response = Post("/plan", body);
+    EXPECT_EQ(response.status, 200) << planner << ": " << response.body;
+    EXPECT_EQ(response.BodyJson().value("planner", ""), planner);
+  }
+}
+
+TEST_F(ApiTest, CheckSimulateEquivalentAutomatonAndVote) {
+  const Json env = ExamplePlanRequest()["env"];
+  const Json check = {{"formula", "F lab & G !office"},
+                      {"plan", {"office", "lab"}},
+                      {"env", env}};
+  WireResponse r = Post("/check", check);
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_FALSE(r.BodyJson()["accepted"].get<bool>());
+  EXPECT_EQ(r.BodyJson()["violation"]["step"], 0);
+  EXPECT_EQ(r.BodyJson(), *service::CheckJson(check, {}));
+
+  r = Post("/simulate", Json{{"env", env}, {"plan", {"kitchen", "lab"}}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_TRUE(r.BodyJson()["success"].get<bool>());
+  EXPECT_GT(r.BodyJson()["execution_steps"].get<int>(), 0);
+  EXPECT_EQ(r.BodyJson()["legs"].size(), 2u);
+
+  const Json equivalent = {{"a", "!b U a"}, {"b", "F a & (a R !b)"}};
+  r = Post("/equivalent", equivalent);
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.BodyJson(), *service::LtlEquivalent(equivalent, {}));
+  r = Post("/equivalent", Json{{"a", "F a"}, {"b", "G a"}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_FALSE(r.BodyJson()["equivalent"].get<bool>());
+  EXPECT_TRUE(r.BodyJson()["witness"].is_array());
+
+  r = Post("/automaton", Json{{"formula", "F a & G !b"},
+                              {"props", {"a", "b"}},
+                              {"alphabet", "onehot"},
+                              {"format", "hoa"}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_NE(r.BodyJson().value("hoa", "").find("HOA: v1"), std::string::npos);
+
+  r = Post("/vote", Json{{"candidates", {"F a & F b", "F b & F a", "F a"}}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.BodyJson()["votes"][0]["count"], 2);
+}
+
+TEST_F(ApiTest, BackendsAreListed) {
+  const WireResponse r = Request(port_, Get("/backends"));
+  ASSERT_EQ(r.status, 200) << r.body;
+  const Json body = r.BodyJson();
+  std::vector<std::string> names;
+  for (const Json& b : body["backends"]) names.push_back(b["name"]);
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"embedded", "embedded_untrained"}));
+}
+
+struct BadInput {
+  std::string name, path, body;
+  int status;
+  std::string reason;
+};
+
+// Bodies of the catalogue; `env` is the example's environment.
+std::vector<BadInput> Catalogue() {
+  const Json request = ExamplePlanRequest();
+  const std::string env = request["env"].dump();
+  auto plan = [&](const std::string& extra) {
+    return R"({"env":)" + env + "," + extra + "}";
+  };
+  return {
+      {"malformed json", "/plan", R"({"env": )", 400, "request.malformed_json"},
+      {"not an object", "/plan", "[1, 2]", 400, "request.invalid_field"},
+      {"empty object", "/plan", "{}", 400, "request.invalid_field"},
+      {"unknown field", "/plan", plan(R"("formula": "F lab", "colour": 1)"),
+       400, "request.invalid_field"},
+      {"formula wrong type", "/plan", plan(R"("formula": 7)"), 400,
+       "request.invalid_field"},
+      {"seed wrong type", "/plan", plan(R"("formula": "F lab", "seed": "x")"),
+       400, "request.invalid_field"},
+      {"negative max_steps", "/plan",
+       plan(R"("formula": "F lab", "max_steps": -1)"), 400,
+       "request.invalid_field"},
+      {"temperature not finite", "/plan",
+       plan(R"("formula": "F lab", "temperature": 1e999)"), 400,
+       "request.malformed_json"},
+      {"unknown planner", "/plan",
+       plan(R"("formula": "F lab", "planner": "magic")"), 400,
+       "planning.unknown_planner"},
+      {"unknown backend", "/plan",
+       plan(R"("formula": "F lab", "backend": "gpt-9")"), 400,
+       "backend.unknown"},
+      {"unparsable formula", "/plan", plan(R"("formula": "F (lab &")"), 400,
+       "ltl.parse.unexpected_end"},
+      {"unknown proposition", "/plan", plan(R"("formula": "F garage")"), 400,
+       "planning.unknown_proposition"},
+      {"unsatisfiable", "/plan", plan(R"("formula": "F lab & G !lab")"), 400,
+       "planning.unsatisfiable"},
+      {"formula nesting bomb", "/plan",
+       plan(R"("formula": ")" + std::string(5000, '(') + "lab" +
+            std::string(5000, ')') + "\""),
+       400, "ltl.parse.too_deep"},
+      {"json nesting bomb", "/plan", std::string(200000, '['), 400,
+       "request.too_deep"},
+      {"no rooms", "/plan",
+       R"({"env":{"domain":"drone","rooms":[]},"formula":"F a"})", 400,
+       "env.invalid"},
+      {"duplicate room", "/plan",
+       R"({"env":{"domain":"drone","rooms":[{"id":"a","floor":1,"position":[0,0,1]},{"id":"a","floor":1,"position":[1,0,1]}]},"formula":"F a"})",
+       400, "env.invalid"},
+      {"non-finite position", "/plan",
+       R"({"env":{"domain":"drone","rooms":[{"id":"a","floor":1,"position":[0,"x",1]}]},"formula":"F a"})",
+       400, "env.invalid"},
+      {"unknown domain", "/plan",
+       R"({"env":{"domain":"submarine"},"formula":"F a"})", 400, "env.invalid"},
+      {"check without plan", "/check", R"({"formula":"F a","props":["a"]})",
+       400, "request.invalid_field"},
+      {"check unknown action", "/check",
+       R"({"formula":"F a","plan":["zz"],"props":["a"]})", 400,
+       "planning.unknown_action"},
+      {"simulate empty plan", "/simulate",
+       R"({"env":)" + env + R"(,"plan":[]})", 400, "sim.empty_plan"},
+      {"simulate unknown action", "/simulate",
+       R"({"env":)" + env + R"(,"plan":["garage"]})", 400,
+       "sim.unknown_action"},
+      {"simulate bad render", "/simulate",
+       R"({"env":)" + env + R"(,"plan":["lab"],"render":"png"})", 400,
+       "request.invalid_field"},
+      {"equivalent missing b", "/equivalent", R"({"a":"F a"})", 400,
+       "request.invalid_field"},
+      {"equivalent bad semantics", "/equivalent",
+       R"({"a":"F a","b":"F a","semantics":"ctl"})", 400,
+       "voting.unknown_semantics"},
+      {"equivalent unparsable", "/equivalent", R"({"a":"F a","b":"a U"})", 400,
+       "ltl.parse.unexpected_end"},
+      {"automaton over budget", "/automaton",
+       R"j({"formula":"F(a & X[20] b)","alphabet":"full"})j", 400,
+       "automata.budget_exceeded"},
+      {"automaton bad format", "/automaton",
+       R"({"formula":"F a","format":"svg"})", 400, "request.invalid_field"},
+      {"vote without candidates", "/vote", R"({"candidates":[]})", 400,
+       "voting.no_candidates"},
+  };
+}
+
+TEST_F(ApiTest, BadInputCatalogue) {
+  const std::vector<BadInput> cases = Catalogue();
+  ASSERT_GE(cases.size(), 30u);
+  for (const BadInput& c : cases) {
+    SCOPED_TRACE(c.name);
+    const WireResponse r = Post(c.path, c.body);
+    ExpectProblem(r, c.status, c.reason);
+    if (c.status == 400) {
+      EXPECT_EQ(r.BodyJson().value("type", ""), "urn:selp:problem:" + c.reason)
+          << r.body;
+    }
+  }
+  // Still up and answering.
+  EXPECT_EQ(Request(port_, Get("/healthz")).status, 200);
+  EXPECT_EQ(Post("/plan", ExamplePlanRequest()).status, 200);
+}
+
+TEST_F(ApiTest, TransportProblems) {
+  // Not JSON.
+  WireResponse r =
+      Request(port_,
+              "POST /plan HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: "
+              "text/plain\r\nContent-Length: 2\r\nConnection: close\r\n\r\n{}");
+  ExpectProblem(r, 415, "http.unsupported_media_type");
+  // JSON with parameters is fine.
+  r = Request(port_,
+              "POST /vote HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: "
+              "Application/JSON; charset=utf-8\r\nContent-Length: 24\r\n"
+              "Connection: close\r\n\r\n{\"candidates\":[\"F a\"]}  ");
+  EXPECT_EQ(r.status, 200) << r.body;
+  // Wrong method, unknown path, oversized body.
+  r = Request(port_, Get("/plan"));
+  ExpectProblem(r, 405, "http.method_not_allowed");
+  EXPECT_EQ(r.Header("allow"), "POST");
+  ExpectProblem(Post("/planz", std::string("{}")), 404, "http.not_found");
+  ExpectProblem(Post("/plan", std::string((1 << 20) + 1, ' ')), 413,
+                "http.payload_too_large");
+}
+
+TEST(ApiLimitsTest, DeadlineIs504AndInFlightLimitIs429) {
+  HttpServerOptions options;
+  options.port = 0;
+  options.http_threads = 4;
+  options.max_in_flight = 1;
+  HttpServer server(options);
+  ApiOptions api;
+  api.deadline = std::chrono::milliseconds(1);
+  AddApiRoutes(server, api,
+               std::make_shared<const service::BackendRegistry>(
+                   service::BackendRegistry::WithEmbedded()));
+  // A route that holds its slot until released, to fill the limit.
+  std::atomic<bool> entered{false}, release{false};
+  server.Route("POST", "/hold",
+               [&](const HttpRequest&) -> Result<HttpResponse> {
+                 entered = true;
+                 const auto give_up = Clock::now() + 10s;
+                 while (!release && Clock::now() < give_up)
+                   std::this_thread::sleep_for(1ms);
+                 return JsonResponse(Json::object());
+               });
+  const int port = server.Bind().value();
+  std::thread serving([&] { (void)server.Serve(); });
+
+  // An automaton big enough to take far longer than 1 ms.
+  WireResponse r = Request(
+      port, WithBody("POST", "/automaton",
+                     R"j({"formula":"F(a & X[14] b) & F(c & X[14] d)"})j"));
+  ExpectProblem(r, 504, "automata.deadline_exceeded");
+
+  std::thread holder(
+      [&] { (void)Request(port, WithBody("POST", "/hold", "{}")); });
+  while (!entered) std::this_thread::sleep_for(1ms);
+  r = Request(port, WithBody("POST", "/vote", R"({"candidates":["F a"]})"));
+  ExpectProblem(r, 429, "server.overloaded");
+  EXPECT_EQ(r.Header("retry-after"), "1");
+  EXPECT_EQ(Request(port, Get("/healthz")).status, 200);  // never refused
+  release = true;
+  holder.join();
+  r = Request(port, WithBody("POST", "/vote", R"({"candidates":["F a"]})"));
+  EXPECT_EQ(r.status, 200) << r.body;
+
+  server.Stop();
+  serving.join();
+}
+
+}  // namespace
+}  // namespace selp::server

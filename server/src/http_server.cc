@@ -260,6 +260,13 @@ class HttpServer::Impl {
       ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
     });
 
+    // Without it a response written in two pieces (headers, body) waits
+    // for the client's delayed ACK: ~40 ms per keep-alive request.
+    server_.set_tcp_nodelay(true);
+    // httplib closes a keep-alive connection after 5 requests by default;
+    // the reconnect storms that causes overflow its listen backlog of 5.
+    server_.set_keep_alive_max_count(10000);
+
     server_.set_pre_routing_handler(
         [this](const httplib::Request& req, httplib::Response& res) {
           return PreRoute(req, res);

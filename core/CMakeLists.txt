@@ -29,6 +29,7 @@ add_library(selp_automata STATIC
   src/automata/alphabet.cc
   src/automata/bdd.cc
   src/automata/dfa.cc
+  src/automata/dfa_cache.cc
   src/automata/ltlf_to_dfa.cc
   src/automata/equivalence.cc
   src/automata/export.cc

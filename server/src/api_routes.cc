@@ -40,14 +40,36 @@ service::LtlLimits WithStop(service::LtlLimits limits, const StopToken& stop) {
 
 void AddApiRoutes(HttpServer& server, const ApiOptions& options,
                   std::shared_ptr<const service::BackendRegistry> backends) {
-  const service::PlanLimits limits = options.limits;
+  // One automaton cache for all routes; the lambdas below keep it alive.
+  auto cache =
+      std::make_shared<automata::DfaCache>(options.automaton_cache_entries);
+  server.metrics().AddCallback(
+      "selp_automaton_cache_hits_total", "Automata served from the cache",
+      "counter", [cache] { return static_cast<double>(cache->hits()); });
+  server.metrics().AddCallback(
+      "selp_automaton_cache_misses_total", "Automata built on a cache miss",
+      "counter", [cache] { return static_cast<double>(cache->misses()); });
+  service::PlanLimits limits = options.limits;
+  limits.ltl.cache = cache.get();
   const auto post = [&](const char* path, JsonHandler handler) {
     server.Route("POST", path, JsonRoute(options.deadline, std::move(handler)));
   };
-  post("/plan", [limits, backends](const json& body, const StopToken& stop) {
+  Metrics* metrics = &server.metrics();
+  post("/plan", [limits, backends, metrics](const json& body,
+                                            const StopToken& stop) {
     service::PlanLimits bounded = limits;
     bounded.ltl = WithStop(limits.ltl, stop);
-    return service::PlanJson(body, *backends, bounded, stop);
+    Result<json> answer = service::PlanJson(body, *backends, bounded, stop);
+    if (answer) {
+      metrics->Add("selp_backend_calls_total", "Model backend calls",
+                   {{"backend", answer->value("backend", "")}},
+                   (*answer)["decoding"].value("model_calls", 0.0));
+    } else if (answer.error().reason.starts_with("backend.") &&
+               answer.error().reason != "backend.unknown") {
+      metrics->Add("selp_backend_errors_total", "Model backend failures",
+                   {{"reason", answer.error().reason}});
+    }
+    return answer;
   });
   post("/check", [limits](const json& body, const StopToken& stop) {
     service::PlanLimits bounded = limits;

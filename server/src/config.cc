@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -82,6 +83,19 @@ const std::vector<Field>& Fields() {
         "most states of any automaton a request builds (more: 400)"},
        SizeField{&ServerConfig::max_automaton_states, 1,
                  std::uint64_t{1} << 32}},
+      {{"automaton_cache_entries", "SELP_AUTOMATON_CACHE_ENTRIES",
+        "--automaton-cache-entries", "N",
+        "automata kept for reuse across requests (0: no cache)"},
+       IntField{&ServerConfig::automaton_cache_entries, 0, 1'000'000}},
+      {{"api_key_file", "SELP_API_KEY_FILE", "--api-key-file", "FILE",
+        "file of accepted bearer API keys, one per line (unset: no auth)"},
+       StringField{&ServerConfig::api_key_file, {}}},
+      {{"tls_cert_file", "SELP_TLS_CERT_FILE", "--tls-cert-file", "FILE",
+        "PEM certificate chain; with tls_key_file, serve HTTPS"},
+       StringField{&ServerConfig::tls_cert_file, {}}},
+      {{"tls_key_file", "SELP_TLS_KEY_FILE", "--tls-key-file", "FILE",
+        "PEM private key of tls_cert_file"},
+       StringField{&ServerConfig::tls_key_file, {}}},
   };
   return fields;
 }
@@ -363,11 +377,45 @@ nlohmann::json ToJson(const ServerConfig& config) {
       {"request_deadline_s", config.request_deadline_s},
       {"max_in_flight", config.max_in_flight},
       {"max_automaton_states", config.max_automaton_states},
+      {"automaton_cache_entries", config.automaton_cache_entries},
+      // Paths only: the keys themselves are never printed or logged.
+      {"api_key_file", config.api_key_file},
+      {"tls_cert_file", config.tls_cert_file},
+      {"tls_key_file", config.tls_key_file},
   };
 }
 
-HttpServerOptions ToHttpServerOptions(const ServerConfig& config) {
+Result<HttpServerOptions> ToHttpServerOptions(const ServerConfig& config) {
   HttpServerOptions options;
+  if (config.tls_cert_file.empty() != config.tls_key_file.empty()) {
+    return Unexpected(ConfigError(
+        "config.tls_incomplete", "configuration",
+        config.tls_cert_file.empty() ? "/tls_cert_file" : "/tls_key_file",
+        "TLS needs both tls_cert_file and tls_key_file"));
+  }
+  options.tls_cert_file = config.tls_cert_file;
+  options.tls_key_file = config.tls_key_file;
+  if (!config.api_key_file.empty()) {
+    std::ifstream in(config.api_key_file);
+    if (!in) {
+      return Unexpected(ConfigError("config.unreadable", config.api_key_file,
+                                    "", "cannot read the API key file"));
+    }
+    std::string line;
+    while (std::getline(in, line)) {
+      while (!line.empty() &&
+             std::isspace(static_cast<unsigned char>(line.back()))) {
+        line.pop_back();
+      }
+      const std::size_t start = line.find_first_not_of(" \t");
+      if (start == std::string::npos || line[start] == '#') continue;
+      options.api_keys.push_back(line.substr(start));
+    }
+    if (options.api_keys.empty()) {
+      return Unexpected(ConfigError("config.no_api_keys", config.api_key_file,
+                                    "", "the API key file holds no keys"));
+    }
+  }
   options.host = config.host;
   options.port = config.port;
   options.http_threads = config.http_threads;
@@ -383,6 +431,8 @@ HttpServerOptions ToHttpServerOptions(const ServerConfig& config) {
 ApiOptions ToApiOptions(const ServerConfig& config) {
   ApiOptions options;
   options.deadline = Millis(config.request_deadline_s);
+  options.automaton_cache_entries =
+      static_cast<std::size_t>(config.automaton_cache_entries);
   options.limits.ltl.budget.max_states =
       static_cast<std::size_t>(config.max_automaton_states);
   return options;

@@ -32,6 +32,10 @@ struct ServerConfig {
   double request_deadline_s{30.0};
   int max_in_flight{0};  // 0: 4 x http_threads
   std::uint64_t max_automaton_states{1'000'000};
+  int automaton_cache_entries{1024};
+  std::string api_key_file;   // empty: no authentication
+  std::string tls_cert_file;  // both TLS files empty: plain HTTP
+  std::string tls_key_file;
 };
 
 // One configurable setting, under its three names.
@@ -70,7 +74,10 @@ using GetEnv = std::function<const char*(const char*)>;
 // The effective configuration as JSON (it holds no secrets yet).
 nlohmann::json ToJson(const ServerConfig& config);
 
-HttpServerOptions ToHttpServerOptions(const ServerConfig& config);
+// The transport options. Reads the API key file, if one is configured: one
+// key per line, blank lines and lines starting with '#' ignored.
+[[nodiscard]] Result<HttpServerOptions> ToHttpServerOptions(
+    const ServerConfig& config);
 
 // The API's limits and deadline.
 ApiOptions ToApiOptions(const ServerConfig& config);

@@ -23,6 +23,8 @@
 #include <thread>
 
 #include <nlohmann/json.hpp>
+#include <openssl/crypto.h>
+#include <openssl/evp.h>
 
 #include "selp/common/check.h"
 #include "selp/common/log.h"
@@ -213,6 +215,16 @@ void SetInternalError(httplib::Response& res, const std::string& request_id) {
   res.set_content(Dump(body), std::string(kProblemContentType));
 }
 
+std::array<unsigned char, 32> Sha256(std::string_view text) {
+  std::array<unsigned char, 32> digest{};
+  unsigned int length = 0;
+  SELP_THROW_UNLESS(EVP_Digest(text.data(), text.size(), digest.data(), &length,
+                               EVP_sha256(), nullptr) == 1 &&
+                        length == digest.size(),
+                    "SHA-256 failed");
+  return digest;
+}
+
 bool ExpectsBody(const std::string& method) {
   // The methods for which httplib 0.11.4 reads a body.
   return method == "POST" || method == "PUT" || method == "PATCH" ||
@@ -241,33 +253,46 @@ class HttpServer::Impl {
  public:
   explicit Impl(HttpServerOptions options) : options_(std::move(options)) {
     SELP_THROW_UNLESS(options_.http_threads > 0, options_.http_threads);
+    SELP_THROW_UNLESS(
+        options_.tls_cert_file.empty() == options_.tls_key_file.empty(),
+        "TLS needs both a certificate and a key");
+    if (options_.tls_cert_file.empty()) {
+      server_ = std::make_unique<httplib::Server>();
+    } else {
+      server_ = std::make_unique<httplib::SSLServer>(
+          options_.tls_cert_file.c_str(), options_.tls_key_file.c_str());
+    }
+    for (const std::string& key : options_.api_keys) {
+      SELP_THROW_UNLESS(!key.empty(), "empty API key");
+      key_digests_.push_back(Sha256(key));
+    }
     const auto threads = static_cast<std::size_t>(options_.http_threads);
-    server_.new_task_queue = [threads] {
+    server_->new_task_queue = [threads] {
       return new httplib::ThreadPool(threads);
     };
-    server_.set_payload_max_length(options_.max_body_bytes);
-    server_.set_read_timeout(options_.read_timeout);
-    server_.set_write_timeout(options_.write_timeout);
+    server_->set_payload_max_length(options_.max_body_bytes);
+    server_->set_read_timeout(options_.read_timeout);
+    server_->set_write_timeout(options_.write_timeout);
     // httplib takes whole seconds here; round up.
-    server_.set_keep_alive_timeout(std::max<time_t>(
+    server_->set_keep_alive_timeout(std::max<time_t>(
         1, static_cast<time_t>((options_.keep_alive_timeout.count() + 999) /
                                1000)));
 
     // httplib's default also sets SO_REUSEPORT, which lets a second selpd
     // bind the same port and silently share its traffic.
-    server_.set_socket_options([](::socket_t sock) {
+    server_->set_socket_options([](::socket_t sock) {
       int yes = 1;
       ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
     });
 
     // Without it a response written in two pieces (headers, body) waits
     // for the client's delayed ACK: ~40 ms per keep-alive request.
-    server_.set_tcp_nodelay(true);
+    server_->set_tcp_nodelay(true);
     // httplib closes a keep-alive connection after 5 requests by default;
     // the reconnect storms that causes overflow its listen backlog of 5.
-    server_.set_keep_alive_max_count(10000);
+    server_->set_keep_alive_max_count(10000);
 
-    server_.set_pre_routing_handler(
+    server_->set_pre_routing_handler(
         [this](const httplib::Request& req, httplib::Response& res) {
           return PreRoute(req, res);
         });
@@ -277,15 +302,15 @@ class HttpServer::Impl {
         [this](const httplib::Request& req, httplib::Response& res) {
           Dispatch(req, res);
         };
-    server_.Get(".*", dispatch);
-    server_.Post(".*", dispatch);
-    server_.Put(".*", dispatch);
-    server_.Patch(".*", dispatch);
-    server_.Delete(".*", dispatch);
-    server_.Options(".*", dispatch);
-    server_.set_exception_handler([](const httplib::Request& req,
-                                     httplib::Response& res,
-                                     std::exception_ptr error) {
+    server_->Get(".*", dispatch);
+    server_->Post(".*", dispatch);
+    server_->Put(".*", dispatch);
+    server_->Patch(".*", dispatch);
+    server_->Delete(".*", dispatch);
+    server_->Options(".*", dispatch);
+    server_->set_exception_handler([](const httplib::Request& req,
+                                      httplib::Response& res,
+                                      std::exception_ptr error) {
       const std::string id = EnsureRequestId(req, res);
       try {
         if (error) std::rethrow_exception(error);
@@ -296,7 +321,7 @@ class HttpServer::Impl {
       }
       SetInternalError(res, id);
     });
-    server_.set_error_handler(httplib::Server::HandlerWithResponse(
+    server_->set_error_handler(httplib::Server::HandlerWithResponse(
         [max_body = options_.max_body_bytes](const httplib::Request& req,
                                              httplib::Response& res) {
           const std::string id = EnsureRequestId(req, res);
@@ -309,8 +334,8 @@ class HttpServer::Impl {
                      problem.detail, id);
           return httplib::Server::HandlerResponse::Handled;
         }));
-    server_.set_logger(
-        [](const httplib::Request& req, const httplib::Response& res) {
+    server_->set_logger(
+        [this](const httplib::Request& req, const httplib::Response& res) {
           LogAccess(req, res);
         });
 
@@ -319,6 +344,16 @@ class HttpServer::Impl {
     });
     AddRoute("GET", "/readyz", [](const HttpRequest&) -> Result<HttpResponse> {
       return JsonResponse({{"ready", true}});
+    });
+    AddRoute("GET", "/metrics", [this](const HttpRequest&) {
+      HttpResponse response;
+      response.content_type = "text/plain; version=0.0.4; charset=utf-8";
+      response.body = metrics_.Render(
+          {{"selp_http_in_flight", "POST requests being handled",
+            in_flight_.load()},
+           {"selp_http_max_in_flight", "limit of POST requests in flight",
+            options_.max_in_flight}});
+      return Result<HttpResponse>(std::move(response));
     });
   }
 
@@ -333,11 +368,18 @@ class HttpServer::Impl {
 
   Result<int> Bind() {
     if (bound_.load()) return port_.load();
+    if (!server_->is_valid()) {
+      return MakeError(ErrorCode::kUnavailable, "server.tls_invalid",
+                       "cannot serve TLS with certificate '" +
+                           options_.tls_cert_file + "' and key '" +
+                           options_.tls_key_file +
+                           "' (unreadable, malformed or not a pair)");
+    }
     errno = 0;
     int port = -1;
     if (options_.port == 0) {
-      port = server_.bind_to_any_port(options_.host);
-    } else if (server_.bind_to_port(options_.host, options_.port)) {
+      port = server_->bind_to_any_port(options_.host);
+    } else if (server_->bind_to_port(options_.host, options_.port)) {
       port = options_.port;
     }
     if (port <= 0) {
@@ -363,7 +405,7 @@ class HttpServer::Impl {
     // waits for the listener to run, or this sees stop_requested_.
     serving_ = true;
     bool ok = true;
-    if (!stop_requested_.load()) ok = server_.listen_after_bind();
+    if (!stop_requested_.load()) ok = server_->listen_after_bind();
     serving_ = false;
     if (!ok && !stop_requested_.load()) {
       return MakeError(ErrorCode::kUnavailable, "server.accept_failed",
@@ -375,15 +417,16 @@ class HttpServer::Impl {
   void Stop() {
     stop_requested_ = true;
     while (serving_.load()) {
-      if (server_.is_running()) {
-        server_.stop();
+      if (server_->is_running()) {
+        server_->stop();
         return;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   }
 
-  bool is_running() const { return server_.is_running(); }
+  bool is_running() const { return server_->is_running(); }
+  Metrics& metrics() { return metrics_; }
   int port() const { return port_.load(); }
 
  private:
@@ -447,6 +490,13 @@ class HttpServer::Impl {
       return;
     }
     const std::string method = req.method == "HEAD" ? "GET" : req.method;
+    if (!key_digests_.empty() && req.path != "/healthz" &&
+        req.path != "/readyz" && !Authorized(req)) {
+      res.set_header("WWW-Authenticate", "Bearer realm=\"selpd\"");
+      SetProblem(res, 401, "UNAUTHENTICATED", "auth.unauthenticated",
+                 "this server needs 'Authorization: Bearer <API key>'", id);
+      return;
+    }
     std::optional<InFlight> in_flight;
     if (method == "POST") {
       if (!IsJsonMediaType(req.get_header_value("Content-Type"))) {
@@ -538,12 +588,39 @@ class HttpServer::Impl {
     return allow;
   }
 
-  static void LogAccess(const httplib::Request& req,
-                        const httplib::Response& res) {
+  // Whether the request carries one of the API keys. Compares SHA-256
+  // digests in constant time and always checks every key, so neither the
+  // position of the first wrong byte nor the key's length leaks.
+  bool Authorized(const httplib::Request& req) const {
+    const std::string header = req.get_header_value("Authorization");
+    constexpr std::string_view kScheme = "Bearer ";
+    if (header.size() <= kScheme.size() ||
+        !EqualsIgnoreCase(std::string_view(header).substr(0, kScheme.size()),
+                          kScheme)) {
+      return false;
+    }
+    const auto presented = Sha256(header.substr(kScheme.size()));
+    bool match = false;
+    for (const auto& digest : key_digests_) {
+      match |=
+          CRYPTO_memcmp(presented.data(), digest.data(), digest.size()) == 0;
+    }
+    return match;
+  }
+
+  void LogAccess(const httplib::Request& req, const httplib::Response& res) {
     // Not covered by httplib's exception handler, hence the catch-all.
     try {
       const std::optional<Clock::time_point> start = t_request_start;
       t_request_start.reset();
+      // Unknown paths share one label, so that scanners cannot grow the
+      // series without bound.
+      const bool known = routes_.contains(req.path);
+      metrics_.ObserveRequest(
+          known ? req.path : "unmatched",
+          known || req.method.size() <= 8 ? req.method : "other", res.status,
+          start ? std::chrono::duration<double>(Clock::now() - *start).count()
+                : 0.0);
       if (req.path == "/healthz" && res.status < 400) return;
       Json line = {
           {"request_id", res.get_header_value(std::string(kRequestIdHeader))},
@@ -565,7 +642,10 @@ class HttpServer::Impl {
   }
 
   HttpServerOptions options_;
-  httplib::Server server_;
+  std::unique_ptr<httplib::Server> server_;
+  Metrics metrics_;
+  // SHA-256 digests of the accepted API keys; empty: no authentication.
+  std::vector<std::array<unsigned char, 32>> key_digests_;
   // path -> method -> handler; written only before Bind(), then read-only.
   std::map<std::string, std::map<std::string, Handler>> routes_;
   std::atomic<bool> bound_{false};
@@ -579,6 +659,8 @@ HttpServer::HttpServer(HttpServerOptions options)
     : impl_(std::make_unique<Impl>(std::move(options))) {}
 
 HttpServer::~HttpServer() { impl_->Stop(); }
+
+Metrics& HttpServer::metrics() { return impl_->metrics(); }
 
 void HttpServer::Route(std::string method, std::string path, Handler handler) {
   impl_->AddRoute(std::move(method), std::move(path), std::move(handler));

@@ -116,7 +116,9 @@ int Run(int argc, char** argv) {
   SetLogLevel(config.log_level);
   log()->info("selpd {} starting; config {}", Version(), ToJson(config).dump());
 
-  HttpServer server(ToHttpServerOptions(config));
+  Result<HttpServerOptions> options = ToHttpServerOptions(config);
+  if (!options) return ConfigFailure(options.error());
+  HttpServer server(*options);
   AddApiRoutes(server, ToApiOptions(config),
                std::make_shared<const service::BackendRegistry>(
                    service::BackendRegistry::WithEmbedded()));
@@ -125,7 +127,9 @@ int Run(int argc, char** argv) {
     log()->error("{}", port.error().ToString());
     return kExitFailure;
   }
-  log()->info("listening on http://{}:{}", config.host, *port);
+  log()->info("listening on {}://{}:{}",
+              config.tls_cert_file.empty() ? "http" : "https", config.host,
+              *port);
 
   std::atomic<bool> done{false};
   std::thread signal_thread([&] { WaitForSignals(signals, done, server); });

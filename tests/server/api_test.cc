@@ -92,6 +92,28 @@ TEST_F(ApiTest, PlanAnswersWhatTheServiceAnswers) {
   EXPECT_TRUE(answer["verdict"]["complete"].get<bool>());
   EXPECT_FALSE(answer["plan"].empty());
   EXPECT_TRUE(answer["timing_ms"].is_object());
+
+  // Metrics are recorded once a response has been written: poll briefly.
+  const std::string calls =
+      "selp_backend_calls_total{backend=\"embedded\"} " +
+      std::to_string(answer["decoding"]["model_calls"].get<int>());
+  const std::string requests =
+      "selp_http_requests_total{route=\"/plan\",method=\"POST\","
+      "status=\"200\"} 1";
+  std::string metrics;
+  for (const auto give_up = Clock::now() + 5s; Clock::now() < give_up;
+       std::this_thread::sleep_for(10ms)) {
+    metrics = Request(port_, Get("/metrics")).body;
+    if (metrics.find(requests) != std::string::npos) break;
+  }
+  EXPECT_NE(metrics.find(calls), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find(requests), std::string::npos) << metrics;
+  // The same specification again: its automata come from the cache.
+  EXPECT_EQ(Post("/plan", body).status, 200);
+  metrics = Request(port_, Get("/metrics")).body;
+  EXPECT_EQ(metrics.find("selp_automaton_cache_hits_total 0\n"),
+            std::string::npos)
+      << metrics;
 }
 
 TEST_F(ApiTest, EveryPlannerAnswers) {

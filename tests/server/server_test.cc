@@ -409,6 +409,44 @@ class SelpdBinaryTest : public ::testing::Test {
     return testing::RunCommand({"/bin/sh", "-c", command}, "", 20);
   }
 
+  // Starts selpd with `args` in the background, its output to `log_path`.
+  pid_t Spawn(const std::vector<std::string>& args,
+              const std::string& log_path) {
+    std::vector<std::string> argv = {"selpd"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const pid_t pid = ::fork();
+    if (pid != 0) return pid;
+    const int log =
+        ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (log >= 0) {
+      ::dup2(log, 1);
+      ::dup2(log, 2);
+    }
+    std::vector<char*> c_argv;
+    for (std::string& a : argv) c_argv.push_back(a.data());
+    c_argv.push_back(nullptr);
+    ::execv(selpd_.c_str(), c_argv.data());
+    ::_exit(127);
+  }
+
+  // SIGTERM, then the wait status; SIGKILL (and a failure) after 15 s.
+  int Stop(pid_t pid) {
+    ::kill(pid, SIGTERM);
+    int status = 0;
+    pid_t waited = 0;
+    const auto stop_by = Clock::now() + 15s;
+    while ((waited = ::waitpid(pid, &status, WNOHANG)) == 0 &&
+           Clock::now() < stop_by) {
+      std::this_thread::sleep_for(10ms);
+    }
+    if (waited == 0) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      ADD_FAILURE() << "selpd did not stop within 15 s of SIGTERM";
+    }
+    return status;
+  }
+
   Json PrintConfig(const std::vector<std::string>& env,
                    const std::string& args) {
     const testing::CommandResult result =
@@ -427,19 +465,9 @@ TEST_F(SelpdBinaryTest, ServesHealthzAndStopsCleanlyOnSigterm) {
   const int port = FreePort();
   const std::string log_path = (dir_ / "selpd.log").string();
   const std::string port_text = std::to_string(port);
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int log =
-        ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (log >= 0) {
-      ::dup2(log, 1);
-      ::dup2(log, 2);
-    }
-    ::execl(selpd_.c_str(), "selpd", "--host", "127.0.0.1", "--port",
-            port_text.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid =
+      Spawn({"--host", "127.0.0.1", "--port", port_text}, log_path);
+  ASSERT_GT(pid, 0);
   bool healthy = false;
   const auto give_up = Clock::now() + 15s;
   while (!healthy && Clock::now() < give_up) {
@@ -458,25 +486,106 @@ TEST_F(SelpdBinaryTest, ServesHealthzAndStopsCleanlyOnSigterm) {
               (Json{{"status", "ok"}, {"version", "0.1.0"}}))
         << curl.output;
   }
-  ::kill(pid, SIGTERM);
-  int status = 0;
-  pid_t waited = 0;
-  const auto stop_by = Clock::now() + 15s;
-  while ((waited = ::waitpid(pid, &status, WNOHANG)) == 0 &&
-         Clock::now() < stop_by) {
-    std::this_thread::sleep_for(10ms);
-  }
-  if (waited == 0) {
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, &status, 0);
-    ADD_FAILURE() << "selpd did not stop within 15 s of SIGTERM";
-  }
+  const int status = Stop(pid);
   std::ifstream log_file(log_path);
   const std::string log((std::istreambuf_iterator<char>(log_file)), {});
   EXPECT_TRUE(healthy) << "selpd never answered /healthz; log:\n" << log;
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << log;
   EXPECT_THAT(
       log, HasSubstr("listening on http://127.0.0.1:" + std::to_string(port)));
+}
+
+// HTTPS with a certificate made here, bearer API keys and /metrics, all
+// through curl against the real binary.
+TEST_F(SelpdBinaryTest, ServesTlsWithApiKeysAndMetrics) {
+  ASSERT_TRUE(testing::HaveProgram("curl") && testing::HaveProgram("openssl"))
+      << "curl and openssl are needed (scripts/install-deps.sh)";
+  const std::string cert = (dir_ / "cert.pem").string();
+  const std::string key = (dir_ / "key.pem").string();
+  const testing::CommandResult made = testing::RunCommand(
+      {"openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout",
+       key, "-out", cert, "-days", "1", "-subj", "/CN=127.0.0.1", "-addext",
+       "subjectAltName=IP:127.0.0.1"},
+      "", 60);
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  const std::string keys =
+      WriteFile("keys", "# team keys\nalpha-key\n\nbeta-key\n");
+  const int port = FreePort();
+  const std::string base = "https://127.0.0.1:" + std::to_string(port);
+  const std::string log_path = (dir_ / "tls.log").string();
+  const pid_t pid = Spawn({"--port", std::to_string(port), "--tls-cert-file",
+                           cert, "--tls-key-file", key, "--api-key-file", keys},
+                          log_path);
+  ASSERT_GT(pid, 0);
+  // curl prints the status code last; returns (status, body).
+  auto curl = [&](const std::string& path, const std::string& auth) {
+    std::vector<std::string> argv = {"curl", "-sS",           "--max-time",
+                                     "5",    "--cacert",      cert,
+                                     "-w",   "\n%{http_code}"};
+    if (!auth.empty()) {
+      argv.push_back("-H");
+      argv.push_back("Authorization: " + auth);
+    }
+    argv.push_back(base + path);
+    const testing::CommandResult r = testing::RunCommand(argv, "", 10);
+    const std::size_t cut = r.output.rfind('\n');
+    if (r.exit_code != 0 || cut == std::string::npos) {
+      return std::pair<int, std::string>{0, r.output};
+    }
+    return std::pair<int, std::string>{std::atoi(r.output.c_str() + cut + 1),
+                                       r.output.substr(0, cut)};
+  };
+  bool up = false;
+  for (const auto give_up = Clock::now() + 15s; !up && Clock::now() < give_up;
+       std::this_thread::sleep_for(50ms)) {
+    up = curl("/healthz", "").first == 200;  // no key needed
+  }
+  ASSERT_TRUE(up) << "selpd did not answer over HTTPS";
+  EXPECT_EQ(curl("/backends", "").first, 401);
+  const auto wrong = curl("/backends", "Bearer alpha-kez");
+  EXPECT_EQ(wrong.first, 401);
+  EXPECT_EQ(Json::parse(wrong.second, nullptr, false).value("reason", ""),
+            "auth.unauthenticated");
+  EXPECT_EQ(wrong.second.find("alpha"), std::string::npos);
+  EXPECT_EQ(curl("/backends", "Bearer alpha-key").first, 200);
+  EXPECT_EQ(curl("/backends", "bearer beta-key").first, 200);
+  // Metrics are recorded once a response has been written: poll briefly.
+  const std::string unauthorized =
+      "selp_http_requests_total{route=\"/backends\","
+      "method=\"GET\",status=\"401\"} 2";
+  std::pair<int, std::string> metrics;
+  for (const auto give_up = Clock::now() + 5s; Clock::now() < give_up;
+       std::this_thread::sleep_for(20ms)) {
+    metrics = curl("/metrics", "Bearer beta-key");
+    if (metrics.second.find(unauthorized) != std::string::npos) break;
+  }
+  EXPECT_EQ(metrics.first, 200);
+  EXPECT_THAT(metrics.second, HasSubstr(unauthorized));
+  EXPECT_THAT(metrics.second, HasSubstr("selp_http_request_duration_seconds_"
+                                        "bucket{route=\"/backends\""));
+  // Plain HTTP to the TLS port gets no answer.
+  const testing::CommandResult plain = testing::RunCommand(
+      {"curl", "-sS", "--max-time", "5",
+       "http://127.0.0.1:" + std::to_string(port) + "/healthz"},
+      "", 10);
+  EXPECT_NE(plain.exit_code, 0);
+  const int status = Stop(pid);
+  std::ifstream log_file(log_path);
+  const std::string log((std::istreambuf_iterator<char>(log_file)), {});
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << log;
+  EXPECT_THAT(log, HasSubstr("listening on https://"));
+  EXPECT_EQ(log.find("alpha-key"), std::string::npos) << "a key was logged";
+}
+
+TEST_F(SelpdBinaryTest, BadTlsOrKeyFilesExitWith2) {
+  const std::string empty = WriteFile("empty_keys", "# none\n");
+  EXPECT_EQ(RunSelpd({}, "--api-key-file " + empty).exit_code, 2);
+  EXPECT_EQ(RunSelpd({}, "--api-key-file /nonexistent/keys").exit_code, 2);
+  EXPECT_EQ(RunSelpd({}, "--tls-cert-file " + empty).exit_code, 2);
+  const testing::CommandResult bad = RunSelpd(
+      {}, "--port 0 --tls-cert-file " + empty + " --tls-key-file " + empty);
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.output, HasSubstr("server.tls_invalid"));
 }
 
 TEST_F(SelpdBinaryTest, UnknownConfigKeyExitsWith2) {

@@ -16,7 +16,7 @@ constexpr DomainState kMaskBits = (DomainState{1} << kLastShift) - 1;
 
 Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Create(
     const domain::Environment& env, ltl::Formula formula,
-    const automata::Budget& budget) {
+    const automata::Budget& budget, automata::DfaCache* cache) {
   const std::vector<std::string> actions = env.ActionIds();
   if (env.kind == domain::DomainKind::kTabletop &&
       actions.size() > kMaxTabletopBlocks) {
@@ -37,20 +37,24 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Create(
   }
   auto alphabet = automata::Alphabet::OneHot(actions);
   if (!alphabet) return Unexpected(alphabet.error());
-  auto dfa = automata::LtlfToDfa(formula, *alphabet, budget);
+  auto dfa = automata::BuildDfa(cache, formula, *alphabet, budget);
   if (!dfa) return Unexpected(dfa.error());
   return std::unique_ptr<PlanningProblem>(
-      new PlanningProblem(env, formula, std::move(*dfa), budget));
+      new PlanningProblem(env, formula, std::move(*dfa), budget, cache));
 }
 
 PlanningProblem::PlanningProblem(const domain::Environment& env,
-                                 ltl::Formula formula, automata::Dfa dfa,
-                                 automata::Budget budget)
+                                 ltl::Formula formula,
+                                 std::shared_ptr<const automata::Dfa> dfa,
+                                 automata::Budget budget,
+                                 automata::DfaCache* cache)
     : env_(env),
       formula_(formula),
-      dfa_(std::move(dfa)),
+      dfa_ptr_(std::move(dfa)),
+      dfa_(*dfa_ptr_),
       actions_(env.ActionIds()),
-      budget_(std::move(budget)) {}
+      budget_(std::move(budget)),
+      cache_(cache) {}
 
 int PlanningProblem::LastAction(DomainState d) const {
   if (env_.kind == domain::DomainKind::kDrone) return static_cast<int>(d) - 1;
@@ -121,7 +125,7 @@ Result<std::vector<int>> PlanningProblem::PendingGoals(
                                         formula_.children().end())
             : std::vector<ltl::Formula>{formula_};
     for (ltl::Formula c : parts) {
-      auto dfa = automata::LtlfToDfa(c, dfa_.alphabet(), budget_);
+      auto dfa = automata::BuildDfa(cache_, c, dfa_.alphabet(), budget_);
       if (!dfa) return Unexpected(dfa.error());
       std::vector<std::string> names;
       PositiveAtoms(c, true, names);
@@ -138,7 +142,8 @@ Result<std::vector<int>> PlanningProblem::PendingGoals(
     conjuncts_built_ = true;
   }
   std::vector<int> goals;
-  for (const auto& [dfa, actions] : conjuncts_) {
+  for (const auto& [dfa_ptr, actions] : conjuncts_) {
+    const automata::Dfa& dfa = *dfa_ptr;
     automata::State s = dfa.initial();
     for (int a : plan) s = dfa.Step(s, a);
     if (dfa.IsAccepting(s)) continue;

@@ -5,8 +5,8 @@
 #include "selp/automata/equivalence.h"
 #include "selp/automata/export.h"
 #include "selp/automata/ltlf_to_dfa.h"
-#include "selp/ltl/printer.h"
 #include "selp/common/json_request.h"
+#include "selp/ltl/printer.h"
 #include "selp/voting/equivalence_vote.h"
 
 namespace selp::service {
@@ -125,13 +125,13 @@ Result<json> LtlAutomaton(const json& body, const LtlLimits& limits) {
   auto alphabet = onehot ? automata::Alphabet::OneHot(alphabet_props)
                          : automata::Alphabet::Full(alphabet_props);
   if (!alphabet) return Unexpected(alphabet.error().WithPointer("/props"));
-  auto dfa = automata::LtlfToDfa(*f, *alphabet, limits.budget);
+  auto dfa = automata::BuildDfa(limits.cache, *f, *alphabet, limits.budget);
   if (!dfa) return Unexpected(dfa.error());
-  json out = json::parse(automata::ToJson(*dfa));
+  json out = json::parse(automata::ToJson(**dfa));
   const std::string printed = ltl::ToString(*f);
   out["formula"] = printed;
-  if (format && *format == "hoa") out["hoa"] = automata::ToHoa(*dfa, printed);
-  if (format && *format == "dot") out["dot"] = automata::ToDot(*dfa, printed);
+  if (format && *format == "hoa") out["hoa"] = automata::ToHoa(**dfa, printed);
+  if (format && *format == "dot") out["dot"] = automata::ToDot(**dfa, printed);
   return out;
 }
 

@@ -155,7 +155,8 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
 
   automata::Budget budget = limits.ltl.budget;
   budget.stop = stop;
-  auto problem = plan::PlanningProblem::Create(*env, *formula, budget);
+  auto problem =
+      plan::PlanningProblem::Create(*env, *formula, budget, limits.ltl.cache);
   if (!problem) return Unexpected(problem.error());
   if (main_text) {
     for (const std::string& p : ltl::Propositions(*main_formula)) {

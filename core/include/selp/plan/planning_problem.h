@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "selp/automata/dfa.h"
+#include "selp/automata/dfa_cache.h"
 #include "selp/domain/environment.h"
 #include "selp/ltl/formula.h"
 
@@ -36,9 +37,11 @@ class PlanningProblem {
   /// Builds the one-hot DFA of `formula` over `env`'s actions. Fails with
   /// planning.unknown_proposition if the formula mentions a proposition
   /// that is no action of the environment, or with the automaton's error.
+  /// Automata come from `cache` when one is given (it must outlive the
+  /// problem).
   [[nodiscard]] static Result<std::unique_ptr<PlanningProblem>> Create(
       const domain::Environment& env, ltl::Formula formula,
-      const automata::Budget& budget);
+      const automata::Budget& budget, automata::DfaCache* cache = nullptr);
 
   [[nodiscard]] const domain::Environment& env() const { return env_; }
   [[nodiscard]] const automata::Dfa& dfa() const { return dfa_; }
@@ -74,7 +77,8 @@ class PlanningProblem {
 
  private:
   PlanningProblem(const domain::Environment& env, ltl::Formula formula,
-                  automata::Dfa dfa, automata::Budget budget);
+                  std::shared_ptr<const automata::Dfa> dfa,
+                  automata::Budget budget, automata::DfaCache* cache);
 
   using Pair = std::pair<automata::State, DomainState>;
   struct PairHash {
@@ -86,12 +90,15 @@ class PlanningProblem {
 
   const domain::Environment& env_;
   ltl::Formula formula_;
-  automata::Dfa dfa_;
+  std::shared_ptr<const automata::Dfa> dfa_ptr_;  // possibly shared (cache)
+  const automata::Dfa& dfa_;
   // One DFA per top-level conjunct and the actions it names positively.
-  std::vector<std::pair<automata::Dfa, std::vector<int>>> conjuncts_;
+  std::vector<std::pair<std::shared_ptr<const automata::Dfa>, std::vector<int>>>
+      conjuncts_;
   bool conjuncts_built_{false};
   std::vector<std::string> actions_;
   automata::Budget budget_;
+  automata::DfaCache* cache_;
   std::unordered_map<Pair, bool, PairHash> live_;
 };
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "selp/automata/dfa.h"
+#include "selp/automata/dfa_cache.h"
 #include "selp/common/error.h"
 #include "selp/ltl/parser.h"
 
@@ -18,6 +19,8 @@ struct LtlLimits {
   automata::Budget budget{};
   /// Most candidates one vote may have.
   std::size_t max_candidates{10000};
+  /// Shared automata (/plan, /automaton); null: build every time.
+  automata::DfaCache* cache{nullptr};
 };
 
 /// {formula, syntax?: "auto"|"infix"|"prefix"} -> {formula, props}

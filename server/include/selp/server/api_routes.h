@@ -17,6 +17,8 @@ struct ApiOptions {
   service::PlanLimits limits{};
   /// Wall-clock budget of one request's computation.
   std::chrono::milliseconds deadline{std::chrono::seconds(30)};
+  /// Entries of the shared automaton cache (0: no cache).
+  std::size_t automaton_cache_entries{1024};
 };
 
 /// Registers POST /plan, /check, /simulate, /equivalent, /automaton and

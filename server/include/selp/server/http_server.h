@@ -18,6 +18,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "selp/common/error.h"
+#include "selp/server/metrics.h"
 
 namespace selp::server {
 
@@ -40,6 +41,14 @@ struct HttpServerOptions {
   /// Most POST requests handled at once; more get 429 with Retry-After.
   /// 0: no limit. GET routes (health, metrics) are never refused.
   int max_in_flight{0};
+  /// Accepted bearer API keys. Empty: no authentication. Otherwise every
+  /// route but /healthz and /readyz needs `Authorization: Bearer <key>`
+  /// (401 problem with `WWW-Authenticate` if absent or wrong).
+  std::vector<std::string> api_keys;
+  /// PEM certificate (chain) and private key: both set, the server speaks
+  /// HTTPS only; both empty, plain HTTP.
+  std::string tls_cert_file;
+  std::string tls_key_file;
 };
 
 /// A request as route handlers see it (no httplib types).
@@ -79,14 +88,15 @@ using Handler = std::function<Result<HttpResponse>(const HttpRequest&)>;
 
 /// An HTTP/1.1 server for JSON routes.
 ///
-/// Built-in routes: `GET /healthz` → `{"status":"ok","version":…}` and
-/// `GET /readyz` → `{"ready":true}`. Every non-2xx response, including
-/// those httplib itself produces (400, 404, 413, 414), is problem+json with
-/// `type`, `title`, `status`, `detail`, `instance`, `code`, `reason` and
-/// `request_id`. A known path requested with another method gets 405 with
-/// `Allow`. Request bodies need a `Content-Length` (411 otherwise, because
-/// httplib 0.11.4 does not bound chunked or unframed bodies). Every response
-/// carries `X-Request-Id`: the client's if it is 1–128 characters of
+/// Built-in routes: `GET /healthz` → `{"status":"ok","version":…}`,
+/// `GET /readyz` → `{"ready":true}` and `GET /metrics` (Prometheus text). Every
+/// non-2xx response, including those httplib itself produces (400, 404, 413,
+/// 414), is problem+json with `type`, `title`, `status`, `detail`, `instance`,
+/// `code`, `reason` and `request_id`. A known path requested with another
+/// method gets 405 with `Allow`. Request bodies need a `Content-Length` (411
+/// otherwise, because httplib 0.11.4 does not bound chunked or unframed
+/// bodies). Every response carries `X-Request-Id`: the client's if it is 1–128
+/// characters of
 /// `[A-Za-z0-9._:-]`, else a generated one. POST bodies must be JSON
 /// (`Content-Type: application/json` or `…+json`; 415 otherwise), and at
 /// most `max_in_flight` POST requests run at once (429 beyond).
@@ -124,6 +134,8 @@ class HttpServer {
   [[nodiscard]] bool is_running() const;
   /// The bound port, or 0 before Bind().
   [[nodiscard]] int port() const;
+  /// The metrics served at GET /metrics; handlers may add counters.
+  [[nodiscard]] Metrics& metrics();
 
  private:
   class Impl;

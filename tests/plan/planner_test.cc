@@ -192,6 +192,25 @@ class PlannerTest : public ::testing::Test {
   std::vector<std::unique_ptr<PlanningProblem>> problems_;
 };
 
+TEST_F(PlannerTest, PendingOrderIsReadFromTheFormula) {
+  auto f = ltl::ParseFormula(
+      factory_, "F r0 & F r1 & F r2 & (!r1 U r0) & F(r2 & F r3) & G !r4");
+  ASSERT_TRUE(f);
+  auto problem = PlanningProblem::Create(drone_, *f, {});
+  ASSERT_TRUE(problem);
+  using Order = std::vector<std::pair<int, int>>;
+  auto order = (*problem)->PendingOrder({});
+  ASSERT_TRUE(order);
+  std::sort(order->begin(), order->end());
+  EXPECT_EQ(*order, (Order{{0, 1}, {2, 3}}));
+  order = (*problem)->PendingOrder({0});  // r0 visited: r1 is free
+  ASSERT_TRUE(order);
+  EXPECT_EQ(*order, (Order{{2, 3}}));
+  order = (*problem)->PendingOrder({0, 2, 3});
+  ASSERT_TRUE(order);
+  EXPECT_TRUE(order->empty());
+}
+
 TEST_F(PlannerTest, SameSeedSamePlanDifferentSeedsExplore) {
   PlanOptions options;
   options.temperature = 2.0;

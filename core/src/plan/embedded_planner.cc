@@ -17,18 +17,30 @@ namespace {
 
 constexpr int kDone = -1;
 
-// Shortest open tours through a step's pending goals. Exact (Held-Karp
-// over subsets) up to kExactTourGoals goals, greedy nearest-neighbour
-// beyond. Costs are asymmetric: a step's cost depends on the pose the
-// previous action left.
+// Shortest open tours through a step's pending goals that respect the
+// order the formula asks for. Exact (Held-Karp over subsets) up to
+// kExactTourGoals goals, greedy nearest-neighbour (order ignored) beyond or
+// when the order cannot be met. Costs are asymmetric: a step's cost depends
+// on the pose the previous action left.
 class GoalTours {
  public:
   static constexpr std::size_t kExactTourGoals = 10;
 
-  GoalTours(const StepCostFn& cost, std::vector<int> goals)
+  GoalTours(const StepCostFn& cost, std::vector<int> goals,
+            const std::vector<std::pair<int, int>>& order)
       : cost_(cost), goals_(std::move(goals)) {
     const std::size_t n = goals_.size();
     if (n == 0 || n > kExactTourGoals) return;
+    // before_[k]: the goals that must be visited before goal k.
+    before_.assign(n, 0);
+    for (const auto& [first, then] : order) {
+      const auto a = std::find(goals_.begin(), goals_.end(), first);
+      const auto b = std::find(goals_.begin(), goals_.end(), then);
+      if (a != goals_.end() && b != goals_.end()) {
+        before_[static_cast<std::size_t>(b - goals_.begin())] |=
+            std::size_t{1} << (a - goals_.begin());
+      }
+    }
     // rest_[mask * n + j]: cheapest path from goal j through every goal in
     // `mask` (j not in mask).
     between_.resize(n * n);
@@ -68,11 +80,11 @@ class GoalTours {
     if (rest_.empty()) return Greedy(from, std::move(todo));
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < n; ++k) {
-      if (!(mask >> k & 1)) continue;
+      if (!(mask >> k & 1) || (before_[k] & mask) != 0) continue;
       best = std::min(best, cost_(from, goals_[k]) +
                                 rest_[(mask & ~(std::size_t{1} << k)) * n + k]);
     }
-    return best;
+    return std::isfinite(best) ? best : Greedy(from, std::move(todo));
   }
 
  private:
@@ -93,6 +105,7 @@ class GoalTours {
   const StepCostFn& cost_;
   std::vector<int> goals_;
   std::vector<double> between_, rest_;
+  std::vector<std::size_t> before_;
 };
 
 double Dot(const std::array<double, kPlannerFeatures>& w,
@@ -230,7 +243,7 @@ std::vector<std::array<double, kPlannerFeatures>> PlannerFeatures(
   for (int g : remaining) {
     if (nearest < 0 || cost(last, g) < cost(last, nearest)) nearest = g;
   }
-  const GoalTours tours(cost, remaining);
+  const GoalTours tours(cost, remaining, q.order);
   const double tour_now = tours.From(last, kDone);
   for (int candidate : q.candidates) {
     std::array<double, kPlannerFeatures> f{};
@@ -328,6 +341,9 @@ Result<TrainingReport> TrainPlanner(const TrainingOptions& options) {
         auto goals = (*problem)->PendingGoals(query.plan);
         if (!goals) return Unexpected(goals.error());
         query.goals = std::move(*goals);
+        auto order = (*problem)->PendingOrder(query.plan);
+        if (!order) return Unexpected(order.error());
+        query.order = std::move(*order);
         std::vector<int> candidates = (*problem)->FeasibleActions(d);
         if (step > 0) candidates.push_back(kDone);
         query.candidates.clear();

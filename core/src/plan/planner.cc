@@ -131,6 +131,9 @@ Result<PlanOutcome> Decode(PlanningProblem& problem, ModelBackend& model,
     auto goals = problem.PendingGoals(out.plan);
     if (!goals) return Unexpected(goals.error());
     query.goals = std::move(*goals);
+    auto order = problem.PendingOrder(out.plan);
+    if (!order) return Unexpected(order.error());
+    query.order = std::move(*order);
     query.prompt = RenderPlanPrompt(problem, out.plan);
 
     // What the automaton allows: live successors, DONE when accepting.

@@ -114,40 +114,93 @@ void PositiveAtoms(ltl::Formula f, bool positive,
   }
 }
 
+// The order a conjunct asks for among its goals, read from its shape:
+// `!b U a` (a before b) and `F(a & F b)` (a, then b); -1s otherwise.
+std::pair<std::string, std::string> OrderOf(ltl::Formula c) {
+  using ltl::Op;
+  if (c.op() == Op::kUntil && c.child(0).op() == Op::kNot &&
+      c.child(0).child(0).op() == Op::kAtom && c.child(1).op() == Op::kAtom) {
+    return {c.child(1).name(), c.child(0).child(0).name()};
+  }
+  if (c.op() == Op::kFinally && c.child(0).op() == Op::kAnd &&
+      c.child(0).children().size() == 2) {
+    ltl::Formula x = c.child(0).child(0), y = c.child(0).child(1);
+    if (x.op() == Op::kFinally) std::swap(x, y);
+    if (x.op() == Op::kAtom && y.op() == Op::kFinally &&
+        y.child(0).op() == Op::kAtom) {
+      return {x.name(), y.child(0).name()};
+    }
+  }
+  return {};
+}
+
 }  // namespace
+
+Result<void> PlanningProblem::BuildConjuncts() {
+  if (conjuncts_built_) return {};
+  const std::vector<ltl::Formula> parts =
+      formula_.op() == ltl::Op::kAnd
+          ? std::vector<ltl::Formula>(formula_.children().begin(),
+                                      formula_.children().end())
+          : std::vector<ltl::Formula>{formula_};
+  for (ltl::Formula c : parts) {
+    auto dfa = automata::BuildDfa(cache_, c, dfa_.alphabet(), budget_);
+    if (!dfa) return Unexpected(dfa.error());
+    Conjunct conjunct{std::move(*dfa), {}, {-1, -1}};
+    std::vector<std::string> names;
+    PositiveAtoms(c, true, names);
+    for (const std::string& n : names) {
+      const int a = env_.ActionIndex(n);
+      if (a >= 0 && std::find(conjunct.goals.begin(), conjunct.goals.end(),
+                              a) == conjunct.goals.end()) {
+        conjunct.goals.push_back(a);
+      }
+    }
+    const auto [before, after] = OrderOf(c);
+    if (!before.empty()) {
+      conjunct.order = {env_.ActionIndex(before), env_.ActionIndex(after)};
+    }
+    conjuncts_.push_back(std::move(conjunct));
+  }
+  conjuncts_built_ = true;
+  return {};
+}
+
+Result<std::vector<bool>> PlanningProblem::UnsatisfiedConjuncts(
+    const std::vector<int>& plan) {
+  if (auto built = BuildConjuncts(); !built) return Unexpected(built.error());
+  std::vector<bool> open;
+  for (const Conjunct& c : conjuncts_) {
+    automata::State s = c.dfa->initial();
+    for (int a : plan) s = c.dfa->Step(s, a);
+    open.push_back(!c.dfa->IsAccepting(s));
+  }
+  return open;
+}
+
+Result<std::vector<std::pair<int, int>>> PlanningProblem::PendingOrder(
+    const std::vector<int>& plan) {
+  auto open = UnsatisfiedConjuncts(plan);
+  if (!open) return Unexpected(open.error());
+  std::vector<std::pair<int, int>> order;
+  for (std::size_t i = 0; i < conjuncts_.size(); ++i) {
+    const auto [before, after] = conjuncts_[i].order;
+    if ((*open)[i] && before >= 0 && after >= 0 && before != after &&
+        std::find(plan.begin(), plan.end(), before) == plan.end()) {
+      order.emplace_back(before, after);
+    }
+  }
+  return order;
+}
 
 Result<std::vector<int>> PlanningProblem::PendingGoals(
     const std::vector<int>& plan) {
-  if (!conjuncts_built_) {
-    const std::vector<ltl::Formula> parts =
-        formula_.op() == ltl::Op::kAnd
-            ? std::vector<ltl::Formula>(formula_.children().begin(),
-                                        formula_.children().end())
-            : std::vector<ltl::Formula>{formula_};
-    for (ltl::Formula c : parts) {
-      auto dfa = automata::BuildDfa(cache_, c, dfa_.alphabet(), budget_);
-      if (!dfa) return Unexpected(dfa.error());
-      std::vector<std::string> names;
-      PositiveAtoms(c, true, names);
-      std::vector<int> actions;
-      for (const std::string& n : names) {
-        const int a = env_.ActionIndex(n);
-        if (a >= 0 &&
-            std::find(actions.begin(), actions.end(), a) == actions.end()) {
-          actions.push_back(a);
-        }
-      }
-      conjuncts_.emplace_back(std::move(*dfa), std::move(actions));
-    }
-    conjuncts_built_ = true;
-  }
+  auto open = UnsatisfiedConjuncts(plan);
+  if (!open) return Unexpected(open.error());
   std::vector<int> goals;
-  for (const auto& [dfa_ptr, actions] : conjuncts_) {
-    const automata::Dfa& dfa = *dfa_ptr;
-    automata::State s = dfa.initial();
-    for (int a : plan) s = dfa.Step(s, a);
-    if (dfa.IsAccepting(s)) continue;
-    for (int a : actions) {
+  for (std::size_t i = 0; i < conjuncts_.size(); ++i) {
+    if (!(*open)[i]) continue;
+    for (int a : conjuncts_[i].goals) {
       if (std::find(goals.begin(), goals.end(), a) == goals.end()) {
         goals.push_back(a);
       }

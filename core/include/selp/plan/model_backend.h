@@ -43,8 +43,9 @@ struct PlanStepQuery {
   std::vector<int> candidates;
   // Structured view for embedded models.
   const PlanningProblem* problem{nullptr};
-  std::vector<int> plan;   // action indices so far
-  std::vector<int> goals;  // pending goals (PendingGoals)
+  std::vector<int> plan;                   // action indices so far
+  std::vector<int> goals;                  // pending goals (PendingGoals)
+  std::vector<std::pair<int, int>> order;  // among them (PendingOrder)
   const StepCostFn* cost{nullptr};
 };
 

@@ -72,6 +72,12 @@ class PlanningProblem {
   [[nodiscard]] Result<std::vector<int>> PendingGoals(
       const std::vector<int>& plan);
 
+  /// The order among pending goals that the formula asks for, as read from
+  /// the shapes of its unsatisfied top-level conjuncts: (a, b) for
+  /// `!b U a` and `F(a & F b)` while a has not been visited.
+  [[nodiscard]] Result<std::vector<std::pair<int, int>>> PendingOrder(
+      const std::vector<int>& plan);
+
   /// Number of (state, domain state) pairs the liveness search has met.
   [[nodiscard]] std::size_t liveness_pairs() const { return live_.size(); }
 
@@ -92,9 +98,17 @@ class PlanningProblem {
   ltl::Formula formula_;
   std::shared_ptr<const automata::Dfa> dfa_ptr_;  // possibly shared (cache)
   const automata::Dfa& dfa_;
-  // One DFA per top-level conjunct and the actions it names positively.
-  std::vector<std::pair<std::shared_ptr<const automata::Dfa>, std::vector<int>>>
-      conjuncts_;
+  // A top-level conjunct: its DFA, the actions it names positively and the
+  // order it asks for (before, after), or (-1, -1).
+  struct Conjunct {
+    std::shared_ptr<const automata::Dfa> dfa;
+    std::vector<int> goals;
+    std::pair<int, int> order;
+  };
+  [[nodiscard]] Result<void> BuildConjuncts();
+  [[nodiscard]] Result<std::vector<bool>> UnsatisfiedConjuncts(
+      const std::vector<int>& plan);
+  std::vector<Conjunct> conjuncts_;
   bool conjuncts_built_{false};
   std::vector<std::string> actions_;
   automata::Budget budget_;

@@ -42,6 +42,7 @@ endif()
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(server)
+add_subdirectory(client)
 add_subdirectory(cli)
 
 if(SELP_BUILD_TESTS)

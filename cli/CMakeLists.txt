@@ -1,11 +1,14 @@
 # The `selp` command-line tool: every operation in-process, one request per
-# invocation or one JSON body per stdin line with --jsonl.
+# invocation or one JSON body per stdin line with --jsonl; with --server URL
+# the same bodies go to selpd through selp::client.
 add_executable(selp
   main.cc
   jsonl.cc
   ltl_commands.cc
   simulate_command.cc
   plan_commands.cc
+  remote.cc
 )
 target_include_directories(selp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(selp PRIVATE selp::service selp::sim CLI11::CLI11)
+target_link_libraries(selp PRIVATE selp::service selp::sim selp::client
+                           CLI11::CLI11)

@@ -6,6 +6,7 @@
 #include "selp/service/ltl_service.h"
 
 #include "jsonl.h"
+#include "remote.h"
 
 namespace selp::cli {
 namespace {
@@ -20,6 +21,7 @@ struct LtlFlags {
   std::string format{"json"};
   std::vector<std::string> props;
   std::vector<std::string> args;
+  std::string server;
 };
 
 // In --jsonl mode, flags fill in the fields a line leaves out.
@@ -38,6 +40,7 @@ Handler WithDefaults(Handler handler, json defaults) {
 int Run(const LtlFlags& flags, Handler handler, json defaults,
         const std::function<std::optional<json>()>& body_from_args,
         const std::string& usage) {
+  if (!CheckServerUrl(flags.server)) return 2;
   handler = WithDefaults(std::move(handler), std::move(defaults));
   if (flags.jsonl) return RunJsonl(std::cin, std::cout, handler);
   std::optional<json> body = body_from_args();
@@ -81,10 +84,14 @@ void AddLtlCommands(CLI::App& app, int& exit_code) {
   equiv->add_flag("--jsonl", flags->jsonl, "one JSON body per stdin line");
   equiv->add_option("--semantics", flags->semantics, "ltlf (default) | ltl");
   equiv->add_option("formulas", flags->args, "two formulas");
+  AddServerOption(equiv, flags->server);
   equiv->callback([flags, limits, &exit_code] {
     exit_code = Run(
         *flags,
-        [limits](const json& b) { return service::LtlEquivalent(b, limits); },
+        LocalOrRemote(flags->server, "/equivalent",
+                      [limits](const json& b) {
+                        return service::LtlEquivalent(b, limits);
+                      }),
         {{"semantics", flags->semantics}},
         [&]() -> std::optional<json> {
           if (flags->args.size() != 2) return std::nullopt;
@@ -105,12 +112,17 @@ void AddLtlCommands(CLI::App& app, int& exit_code) {
                   "the alphabet's propositions (default: the formula's)")
       ->delimiter(',');
   dfa->add_option("formula", flags->args, "the formula");
+  AddServerOption(dfa, flags->server);
   dfa->callback([flags, limits, &exit_code] {
+    if (!CheckServerUrl(flags->server)) {
+      exit_code = 2;
+      return;
+    }
     json defaults = {{"alphabet", flags->alphabet}, {"format", flags->format}};
     if (!flags->props.empty()) defaults["props"] = flags->props;
-    auto handler = [limits](const json& b) {
-      return service::LtlAutomaton(b, limits);
-    };
+    Handler handler = LocalOrRemote(
+        flags->server, "/automaton",
+        [limits](const json& b) { return service::LtlAutomaton(b, limits); });
     if (!flags->jsonl && flags->format != "json" && flags->args.size() == 1) {
       // A single automaton in HOA or DOT is printed as the raw text.
       json body = defaults;
@@ -137,9 +149,13 @@ void AddLtlCommands(CLI::App& app, int& exit_code) {
   vote->add_flag("--jsonl", flags->jsonl, "one JSON body per stdin line");
   vote->add_option("--semantics", flags->semantics, "ltlf (default) | ltl");
   vote->add_option("candidates", flags->args, "candidate formulas");
+  AddServerOption(vote, flags->server);
   vote->callback([flags, limits, &exit_code] {
     exit_code = Run(
-        *flags, [limits](const json& b) { return service::LtlVote(b, limits); },
+        *flags,
+        LocalOrRemote(
+            flags->server, "/vote",
+            [limits](const json& b) { return service::LtlVote(b, limits); }),
         {{"semantics", flags->semantics}},
         [&]() -> std::optional<json> {
           if (flags->args.empty()) return std::nullopt;

@@ -10,6 +10,7 @@
 #include "selp/service/plan_service.h"
 
 #include "jsonl.h"
+#include "remote.h"
 
 namespace selp::cli {
 namespace {
@@ -47,6 +48,7 @@ void AddPlanCommands(CLI::App& app, int& exit_code) {
     std::uint64_t seed{1};
     int tasks{200};
     std::string out;
+    std::string server;
   };
   auto flags = std::make_shared<Flags>();
   auto backends = std::make_shared<service::BackendRegistry>(
@@ -57,12 +59,19 @@ void AddPlanCommands(CLI::App& app, int& exit_code) {
   plan->add_flag("--jsonl", flags->jsonl, "one JSON body per stdin line");
   plan->add_option("request", flags->request,
                    "file with one request body ('-' = stdin)");
+  AddServerOption(plan, flags->server);
   plan->callback([flags, backends, &exit_code] {
+    if (!CheckServerUrl(flags->server)) {
+      exit_code = 2;
+      return;
+    }
     service::PlanLimits limits;
     exit_code = RunRequests(flags->jsonl, flags->request,
-                            [backends, limits](const json& body) {
-                              return service::PlanJson(body, *backends, limits);
-                            });
+                            LocalOrRemote(flags->server, "/plan",
+                                          [backends, limits](const json& body) {
+                                            return service::PlanJson(
+                                                body, *backends, limits);
+                                          }));
   });
 
   auto* check = app.add_subcommand(
@@ -70,12 +79,18 @@ void AddPlanCommands(CLI::App& app, int& exit_code) {
   check->add_flag("--jsonl", flags->jsonl, "one JSON body per stdin line");
   check->add_option("request", flags->request,
                     "file with one request body ('-' = stdin)");
+  AddServerOption(check, flags->server);
   check->callback([flags, &exit_code] {
+    if (!CheckServerUrl(flags->server)) {
+      exit_code = 2;
+      return;
+    }
     service::PlanLimits limits;
-    exit_code =
-        RunRequests(flags->jsonl, flags->request, [limits](const json& body) {
+    exit_code = RunRequests(
+        flags->jsonl, flags->request,
+        LocalOrRemote(flags->server, "/check", [limits](const json& body) {
           return service::CheckJson(body, limits);
-        });
+        }));
   });
 
   auto* train = app.add_subcommand("train", "Train the embedded models");

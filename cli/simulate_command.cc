@@ -10,6 +10,7 @@
 #include "selp/sim/simulate_json.h"
 
 #include "jsonl.h"
+#include "remote.h"
 
 namespace selp::cli {
 namespace {
@@ -22,6 +23,7 @@ struct SimulateFlags {
   std::string render;
   double max_sim_time_s{0};
   std::string file;
+  std::string server;
 };
 
 }  // namespace
@@ -42,10 +44,19 @@ void AddSimulateCommand(CLI::App& app, int& exit_code) {
                        "simulated-time budget in seconds (default 120)");
   simulate->add_option("body", flags->file,
                        "a file holding one /simulate body ('-' = stdin)");
+  AddServerOption(simulate, flags->server);
   simulate->callback([flags, &exit_code] {
+    if (!CheckServerUrl(flags->server)) {
+      exit_code = 2;
+      return;
+    }
+    Handler run = LocalOrRemote(flags->server, "/simulate",
+                                [](const json& body) -> Result<json> {
+                                  return sim::SimulateJson(body);
+                                });
     // Flags fill in the fields a body leaves out.
-    Handler handler = [flags](const json& body) -> Result<json> {
-      if (!body.is_object()) return sim::SimulateJson(body);
+    Handler handler = [flags, run](const json& body) -> Result<json> {
+      if (!body.is_object()) return run(body);
       json merged = body;
       if (!flags->render.empty() && !merged.contains("render")) {
         merged["render"] = flags->render;
@@ -56,7 +67,7 @@ void AddSimulateCommand(CLI::App& app, int& exit_code) {
       if (flags->max_sim_time_s > 0 && !merged.contains("max_sim_time_s")) {
         merged["max_sim_time_s"] = flags->max_sim_time_s;
       }
-      return sim::SimulateJson(merged);
+      return run(merged);
     };
     if (flags->jsonl) {
       exit_code = RunJsonl(std::cin, std::cout, handler);

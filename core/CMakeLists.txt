@@ -11,10 +11,15 @@ add_library(selp_common STATIC
 )
 add_library(selp::common ALIAS selp_common)
 target_include_directories(selp_common PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-# spdlog is public: its logger type appears in log.h.
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(selp_common PROPERTIES EXPORT_NAME common)
+# spdlog is public: its logger type appears in log.h. selp_common is
+# installed with the client (client/CMakeLists.txt); the project's warning
+# options stay out of its installed interface.
 target_link_libraries(selp_common PUBLIC tl::expected spdlog::spdlog
-                                         nlohmann_json::nlohmann_json selp_options)
+                                         nlohmann_json::nlohmann_json
+                                         $<BUILD_INTERFACE:selp_options>)
 
 add_library(selp_ltl STATIC
   src/ltl/formula.cc

@@ -24,3 +24,41 @@ target_link_libraries(selp_server_lib
 add_executable(selpd src/main.cc)
 target_include_directories(selpd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(selpd PRIVATE selp_server_lib CLI11::CLI11)
+
+# GET /openapi.json: schemas/openapi.json with every schema and example
+# inlined, bundled at build time (cmake/SelpBundleOpenApi.cmake) and embedded
+# in openapi_document.cc. The inputs are listed for dependency tracking only;
+# the bundle takes the schema files that openapi.json's components name.
+set(selp_openapi_inputs
+  schemas/openapi.json
+  schemas/environment.schema.json schemas/problem.schema.json
+  schemas/plan.request.schema.json schemas/plan.response.schema.json
+  schemas/check.request.schema.json schemas/check.response.schema.json
+  schemas/simulate.request.schema.json schemas/simulate.response.schema.json
+  schemas/equivalent.request.schema.json
+  schemas/equivalent.response.schema.json
+  schemas/automaton.request.schema.json
+  schemas/automaton.response.schema.json
+  schemas/vote.request.schema.json schemas/vote.response.schema.json
+  schemas/backends.response.schema.json schemas/healthz.response.schema.json
+  schemas/readyz.response.schema.json
+  data/examples/plan_drone.json data/examples/plan_tabletop.json
+  data/examples/plan_env_data.json data/examples/check_drone.json
+  data/examples/check_props.json data/examples/simulate_drone.json
+  data/examples/simulate_tabletop.json data/examples/equivalent_until.json
+  data/examples/automaton_onehot.json data/examples/vote_candidates.json
+  cmake/SelpBundleOpenApi.cmake)
+list(TRANSFORM selp_openapi_inputs PREPEND ${PROJECT_SOURCE_DIR}/)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cc
+         ${CMAKE_CURRENT_BINARY_DIR}/openapi.json
+  COMMAND ${CMAKE_COMMAND} -DSCHEMA_DIR=${PROJECT_SOURCE_DIR}/schemas
+          -DVERSION=${PROJECT_VERSION}
+          -DOUTPUT_JSON=${CMAKE_CURRENT_BINARY_DIR}/openapi.json
+          -DOUTPUT_CC=${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cc
+          -P ${PROJECT_SOURCE_DIR}/cmake/SelpBundleOpenApi.cmake
+  DEPENDS ${selp_openapi_inputs}
+  COMMENT "Bundling schemas/openapi.json"
+  VERBATIM)
+target_sources(selp_server_lib PRIVATE
+  src/openapi.cc ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cc)

@@ -1,15 +1,17 @@
 find_package(GTest 1.12 REQUIRED)
 include(GoogleTest)
 
-# selp_add_test(<name> SOURCES <files...> LIBS <targets...>): one GoogleTest
-# binary, discovered by ctest. Tests run with the source tree's tests/ and
-# the shared development data reachable through environment variables.
+# selp_add_test(<name> [PREFIX <p>] SOURCES <files...> LIBS <targets...>):
+# one GoogleTest binary, discovered by ctest (test names prefixed with <p>).
+# Tests run with the source tree's tests/ and the shared development data
+# reachable through environment variables.
 function(selp_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "PREFIX" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} selp_test_support
                                         GTest::gtest_main GTest::gmock)
   gtest_discover_tests(${name}
+    TEST_PREFIX "${ARG_PREFIX}"
     DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT 600 ENVIRONMENT "SELP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
@@ -64,3 +66,9 @@ add_test(NAME repro.planner_weights
           sh $<TARGET_FILE:selp> ${PROJECT_SOURCE_DIR}/data/planner_weights.json
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(repro.planner_weights PROPERTIES TIMEOUT 300)
+
+# The client library and the CLI's remote mode (client.*).
+add_subdirectory(client)
+
+# The HTTP contract: schemas/ against the examples and a real selpd.
+add_subdirectory(schemas)

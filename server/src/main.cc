@@ -23,6 +23,7 @@
 
 #include "selp/common/log.h"
 #include "selp/server/http_server.h"
+#include "selp/server/openapi.h"
 #include "selp/service/plan_service.h"
 
 #include "config.h"
@@ -122,6 +123,7 @@ int Run(int argc, char** argv) {
   AddApiRoutes(server, ToApiOptions(config),
                std::make_shared<const service::BackendRegistry>(
                    service::BackendRegistry::WithEmbedded()));
+  AddOpenApiRoute(server);
   const Result<int> port = server.Bind();
   if (!port) {
     log()->error("{}", port.error().ToString());

@@ -1,0 +1,151 @@
+#!/usr/bin/env bash
+# client.cli_remote: `selp … --server URL` prints exactly what local mode
+# prints. Runs the selp binary both ways on the same inputs (the shipped
+# data/examples/plan_drone.json as a --jsonl line, bad lines, one-request
+# mode) against a real selpd it starts, and compares stdout, stderr and exit
+# codes, ignoring the measured "timing_ms".
+# Usage: cli_remote_test.sh SELP SELPD SOURCE_DIR WORK_DIR
+set -uo pipefail
+
+selp="$1" selpd="$2" source="$3" work="$4"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+# shellcheck source=selpd_fixture.sh
+source "$here/selpd_fixture.sh"
+
+rm -rf "$work"
+mkdir -p "$work"
+trap stop_selpd EXIT
+start_selpd "$selpd" "$work/selpd.log" || exit 1
+echo "selpd at $SELPD_URL"
+
+failures=0
+fail() {
+  echo "FAIL: $*" >&2
+  failures=$((failures + 1))
+}
+
+# Prints a file with "timing_ms" removed from every JSON document in it
+# (one per line, or the whole file when it is one pretty-printed document).
+normalise() {
+  python3 - "$1" <<'PY'
+import json, sys
+def strip(v):
+    if isinstance(v, dict):
+        return {k: strip(x) for k, x in v.items() if k != "timing_ms"}
+    if isinstance(v, list):
+        return [strip(x) for x in v]
+    return v
+text = open(sys.argv[1], encoding="utf-8", errors="replace").read()
+try:
+    print(json.dumps(strip(json.loads(text)), sort_keys=True))
+    sys.exit(0)
+except ValueError:
+    pass
+for line in text.splitlines():
+    try:
+        print(json.dumps(strip(json.loads(line)), sort_keys=True))
+    except ValueError:
+        print(line)
+PY
+}
+
+# compare NAME INPUT_FILE ARGS...: runs `selp ARGS` locally and remotely with
+# INPUT_FILE on stdin and compares the results.
+compare() {
+  local name="$1" input="$2"
+  shift 2
+  local out="$work/$name"
+  timeout 120 "$selp" "$@" <"$input" >"$out.local.out" 2>"$out.local.err"
+  local local_status=$?
+  timeout 120 "$selp" "$@" --server "$SELPD_URL" <"$input" \
+    >"$out.remote.out" 2>"$out.remote.err"
+  local remote_status=$?
+  if ((local_status != remote_status)); then
+    fail "$name: exit code $local_status locally, $remote_status remotely"
+  fi
+  if ! diff <(normalise "$out.local.out") <(normalise "$out.remote.out") \
+    >"$out.diff"; then
+    fail "$name: stdout differs (local <, remote >):"
+    cat "$out.diff" >&2
+  fi
+  if ! diff "$out.local.err" "$out.remote.err" >"$out.err.diff"; then
+    fail "$name: stderr differs (local <, remote >):"
+    cat "$out.err.diff" >&2
+  fi
+  if [[ ! -s "$out.local.out" && ! -s "$out.local.err" ]]; then
+    fail "$name: no output at all"
+  fi
+  echo "ok $name (exit $local_status)"
+}
+
+# Request bodies derived from the shipped example.
+python3 - "$source/data/examples/plan_drone.json" "$work" <<'PY'
+import json, sys
+plan = json.load(open(sys.argv[1]))
+work = sys.argv[2]
+env = plan["env"]
+bad_formula = dict(plan, formula="F (lab &")
+def lines(name, bodies):
+    with open(f"{work}/{name}", "w") as f:
+        for b in bodies:
+            f.write((b if isinstance(b, str) else json.dumps(b)) + "\n")
+lines("plan.jsonl", [plan, bad_formula, "{not json", {"env": 3}, "",
+                     dict(plan, planner="bfs")])
+lines("check.jsonl", [
+    {"formula": "F lab & G !office", "plan": ["office", "lab"], "env": env},
+    {"formula": "F lab", "plan": ["lab"], "env": env},
+    {"formula": "F garage", "plan": ["lab"], "env": env}])
+lines("simulate.jsonl", [{"env": env, "plan": ["kitchen", "lab"]},
+                         {"env": env, "plan": ["nowhere"]}])
+lines("equiv.jsonl", [{"a": "!b U a", "b": "a | (!b & X(!b U a))"},
+                      {"a": "F a", "b": "G a"}, {"a": "F (a", "b": "a"}])
+lines("dfa.jsonl", [{"formula": "F a & G !b", "props": ["a", "b"]},
+                    {"formula": "a U", "props": ["a"]}])
+lines("vote.jsonl", [{"candidates": ["F a & F b", "F b & F a", "F a"]},
+                     {"candidates": []}])
+with open(f"{work}/plan_bad.json", "w") as f:
+    json.dump(bad_formula, f, indent=2)
+PY
+: >"$work/empty"
+
+compare plan_jsonl "$work/plan.jsonl" plan --jsonl
+compare plan_once "$work/empty" plan "$source/data/examples/plan_drone.json"
+compare plan_once_error "$work/empty" plan "$work/plan_bad.json"
+compare plan_stdin "$source/data/examples/plan_drone.json" plan -
+compare check_jsonl "$work/check.jsonl" check --jsonl
+compare simulate_jsonl "$work/simulate.jsonl" simulate --jsonl
+compare simulate_once "$work/empty" simulate \
+  "$source/data/examples/simulate_drone.json"
+compare equiv_jsonl "$work/equiv.jsonl" ltl equiv --jsonl
+compare equiv_once "$work/empty" ltl equiv 'F a' '!G !a'
+compare dfa_jsonl "$work/dfa.jsonl" ltl dfa --jsonl --alphabet onehot
+compare dfa_dot "$work/empty" ltl dfa --format dot 'F a & G !b'
+compare vote_jsonl "$work/vote.jsonl" ltl vote --jsonl
+compare vote_once "$work/empty" ltl vote 'F a & F b' 'F b & F a' 'F a'
+
+# The local answers are the expected ones, not two identical failures.
+grep -q '"verdict"' "$work/plan_jsonl.local.out" ||
+  fail "plan_jsonl: no plan in the local output"
+[[ "$(grep -c '"error"' "$work/plan_jsonl.remote.out")" == 3 ]] ||
+  fail "plan_jsonl: expected 3 error lines"
+grep -q 'ltl.parse' "$work/plan_jsonl.remote.out" ||
+  fail "plan_jsonl: the parse error's reason is missing"
+
+# Remote-only failures: no server, and a URL that is not one.
+timeout 30 "$selp" check --jsonl --server "http://127.0.0.1:1" \
+  <"$work/check.jsonl" >"$work/down.out" 2>"$work/down.err"
+status=$?
+((status == 1)) || fail "unreachable server: exit $status, expected 1"
+[[ "$(grep -c '"client.unreachable"' "$work/down.out")" == 3 ]] ||
+  fail "unreachable server: expected 3 client.unreachable lines"
+timeout 30 "$selp" check --server "not a url" "$work/empty" \
+  >/dev/null 2>"$work/badurl.err"
+status=$?
+((status == 2)) || fail "bad --server URL: exit $status, expected 2"
+
+if ((failures > 0)); then
+  echo "$failures check(s) failed; selpd's log:" >&2
+  cat "$work/selpd.log" >&2
+  exit 1
+fi
+echo "PASS"

@@ -138,6 +138,24 @@ TEST_F(ApiTest, CheckSimulateEquivalentAutomatonAndVote) {
   EXPECT_EQ(r.BodyJson()["violation"]["step"], 0);
   EXPECT_EQ(r.BodyJson(), *service::CheckJson(check, {}));
 
+  // An empty plan gets a shortest completion.
+  r = Post(
+      "/check",
+      Json{{"formula", "F a"}, {"plan", Json::array()}, {"props", {"a", "b"}}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.BodyJson()["completion"], Json({"a"}));
+  // The main task decides completeness, and the reason says so.
+  Json partial = ExamplePlanRequest();
+  partial["formula"] = "F lab";
+  partial["main_formula"] = "F office";
+  r = Post("/plan", partial);
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_FALSE(r.BodyJson()["verdict"]["complete"].get<bool>());
+  EXPECT_NE(r.BodyJson()["verdict"]["reason"].get<std::string>().find(
+                "does not complete the main task"),
+            std::string::npos)
+      << r.body;
+
   r = Post("/simulate", Json{{"env", env}, {"plan", {"kitchen", "lab"}}});
   ASSERT_EQ(r.status, 200) << r.body;
   EXPECT_TRUE(r.BodyJson()["success"].get<bool>());
@@ -235,6 +253,17 @@ std::vector<BadInput> Catalogue() {
        R"({"env":{"domain":"submarine"},"formula":"F a"})", 400, "env.invalid"},
       {"check without plan", "/check", R"({"formula":"F a","props":["a"]})",
        400, "request.invalid_field"},
+      {"check empty plan, unsatisfiable", "/check",
+       R"({"formula":"!a","plan":[],"props":["a"]})", 400,
+       "planning.unsatisfiable"},
+      {"check empty plan, always violated", "/check",
+       R"({"formula":"G !a","plan":[],"props":["a"]})", 400,
+       "planning.unsatisfiable"},
+      {"check without actions", "/check", R"({"formula":"true","plan":[]})",
+       400, "planning.no_actions"},
+      {"check empty plan, unsatisfiable in env", "/check",
+       R"({"env":)" + env + R"(,"formula":"F lab & G !lab","plan":[]})", 400,
+       "planning.unsatisfiable"},
       {"check unknown action", "/check",
        R"({"formula":"F a","plan":["zz"],"props":["a"]})", 400,
        "planning.unknown_action"},

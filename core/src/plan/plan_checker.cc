@@ -44,6 +44,12 @@ Result<CheckResult> CheckPlan(ltl::Formula formula,
       }
     }
   }
+  if (props.empty()) {
+    return MakeError(ErrorCode::kInvalidArgument, "planning.no_actions",
+                     "there are no actions to plan with: give an environment "
+                     "or a list of propositions",
+                     {Violation{"/props", "no actions", std::nullopt}});
+  }
   std::vector<std::size_t> word;
   for (std::size_t i = 0; i < plan.size(); ++i) {
     auto it = std::find(props.begin(), props.end(), plan[i]);
@@ -88,6 +94,22 @@ Result<CheckResult> CheckPlan(ltl::Formula formula,
   CheckResult result;
   automata::State q = dfa->initial();
   DomainState d = 0;
+  if (word.empty()) {
+    // No step to blame: a formula no plan can satisfy is an error.
+    bool live = dfa->IsLive(q);
+    if (live && problem) {
+      auto given = problem->LiveGivenDomain(q, d);
+      if (!given) return Unexpected(given.error());
+      live = *given;
+    }
+    if (!live) {
+      return MakeError(ErrorCode::kInvalidArgument, "planning.unsatisfiable",
+                       "no plan " +
+                           std::string(problem ? "in this environment " : "") +
+                           "can satisfy the formula",
+                       {Violation{"/formula", "unsatisfiable", std::nullopt}});
+    }
+  }
   for (std::size_t i = 0; i < word.size() && !result.violation; ++i) {
     const int action = static_cast<int>(word[i]);
     if (problem && !problem->Feasible(d, action)) {

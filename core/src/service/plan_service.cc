@@ -42,7 +42,11 @@ json CheckResultJson(const plan::CheckResult& r) {
 
 std::string VerdictReason(const plan::CheckResult& whole,
                           const plan::CheckResult& main) {
-  if (whole.accepted) return "the plan satisfies the specification";
+  if (whole.accepted) {
+    return main.accepted ? "the plan satisfies the specification"
+                         : "the plan satisfies the specification but does "
+                           "not complete the main task";
+  }
   if (whole.violation) {
     const plan::PlanViolation& v = *whole.violation;
     if (v.reason == "domain_rule") {

@@ -26,6 +26,7 @@
 #include "selp/service/plan_service.h"
 #include "selp/sim/simulate_json.h"
 
+#include "server/background_server.h"
 #include "support/test_data.h"
 
 namespace selp {
@@ -119,21 +120,12 @@ class ClientTest : public ::testing::Test {
           response.body = "not json";
           return response;
         });
-    const Result<int> port = server_->Bind();
-    ASSERT_TRUE(port.has_value()) << port.error().ToString();
-    url_ = "http://127.0.0.1:" + std::to_string(*port);
-    thread_ = std::thread([this] { (void)server_->Serve(); });
-    const auto give_up = Clock::now() + 10s;
-    while (!server_->is_running() && Clock::now() < give_up) {
-      std::this_thread::sleep_for(1ms);
-    }
-    ASSERT_TRUE(server_->is_running());
+    serving_ = std::make_unique<server::testing::BackgroundServer>(*server_);
+    ASSERT_TRUE(serving_->started());
+    url_ = "http://127.0.0.1:" + std::to_string(serving_->port());
   }
 
-  void TearDown() override {
-    server_->Stop();
-    if (thread_.joinable()) thread_.join();
-  }
+  void TearDown() override { serving_.reset(); }
 
   static ClientOptions Fast() {
     ClientOptions options;
@@ -144,7 +136,7 @@ class ClientTest : public ::testing::Test {
   }
 
   std::unique_ptr<server::HttpServer> server_;
-  std::thread thread_;
+  std::unique_ptr<server::testing::BackgroundServer> serving_;
   std::string url_;
   std::atomic<int> flaky_calls_{0};
   std::atomic<int> busy_calls_{0};

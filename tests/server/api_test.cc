@@ -15,6 +15,7 @@
 #include "selp/service/ltl_service.h"
 #include "selp/service/plan_service.h"
 
+#include "server/background_server.h"
 #include "server/wire_client.h"
 #include "support/test_data.h"
 
@@ -24,7 +25,8 @@ namespace {
 using namespace wire;  // NOLINT: the test client
 
 Json ExamplePlanRequest() {
-  std::ifstream in(testing::SourceDir() / "data/examples/plan_drone.json");
+  std::ifstream in(selp::testing::SourceDir() /
+                   "data/examples/plan_drone.json");
   Json body = Json::parse(in, nullptr, false);
   EXPECT_TRUE(body.is_object()) << "data/examples/plan_drone.json";
   return body;
@@ -50,21 +52,12 @@ class ApiTest : public ::testing::Test {
     AddApiRoutes(*server_, api,
                  std::make_shared<const service::BackendRegistry>(
                      service::BackendRegistry::WithEmbedded()));
-    const Result<int> port = server_->Bind();
-    ASSERT_TRUE(port.has_value()) << port.error().ToString();
-    port_ = *port;
-    thread_ = std::thread([this] { (void)server_->Serve(); });
-    const auto give_up = Clock::now() + 10s;
-    while (!server_->is_running() && Clock::now() < give_up) {
-      std::this_thread::sleep_for(1ms);
-    }
-    ASSERT_TRUE(server_->is_running());
+    serving_ = std::make_unique<testing::BackgroundServer>(*server_);
+    ASSERT_TRUE(serving_->started());
+    port_ = serving_->port();
   }
 
-  void TearDown() override {
-    server_->Stop();
-    if (thread_.joinable()) thread_.join();
-  }
+  void TearDown() override { serving_.reset(); }
 
   WireResponse Post(const std::string& path, const std::string& body) {
     return Request(port_, WithBody("POST", path, body));
@@ -74,7 +67,7 @@ class ApiTest : public ::testing::Test {
   }
 
   std::unique_ptr<HttpServer> server_;
-  std::thread thread_;
+  std::unique_ptr<testing::BackgroundServer> serving_;
   int port_{0};
 };
 
@@ -352,8 +345,9 @@ TEST(ApiLimitsTest, DeadlineIs504AndInFlightLimitIs429) {
                    std::this_thread::sleep_for(1ms);
                  return JsonResponse(Json::object());
                });
-  const int port = server.Bind().value();
-  std::thread serving([&] { (void)server.Serve(); });
+  testing::BackgroundServer serving(server);
+  ASSERT_TRUE(serving.started());
+  const int port = serving.port();
 
   // An automaton big enough to take far longer than 1 ms.
   WireResponse r = Request(
@@ -372,9 +366,6 @@ TEST(ApiLimitsTest, DeadlineIs504AndInFlightLimitIs429) {
   holder.join();
   r = Request(port, WithBody("POST", "/vote", R"({"candidates":["F a"]})"));
   EXPECT_EQ(r.status, 200) << r.body;
-
-  server.Stop();
-  serving.join();
 }
 
 }  // namespace

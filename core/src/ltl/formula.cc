@@ -388,6 +388,11 @@ void ForEachNode(Formula f, const std::function<void(Formula)>& visit) {
   }
 }
 
+std::vector<Formula> TopLevelConjuncts(Formula f) {
+  if (f.op() != Op::kAnd) return {f};
+  return {f.children().begin(), f.children().end()};
+}
+
 std::vector<std::string> Propositions(Formula f) {
   std::vector<std::string> names;
   ForEachNode(f, [&](Formula g) {

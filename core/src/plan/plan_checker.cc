@@ -135,12 +135,7 @@ Result<CheckResult> CheckPlan(ltl::Formula formula,
                     reason};
     if (reason == "constraint") {
       v.reason = "combination";
-      const std::vector<ltl::Formula> conjuncts =
-          formula.op() == ltl::Op::kAnd
-              ? std::vector<ltl::Formula>(formula.children().begin(),
-                                          formula.children().end())
-              : std::vector<ltl::Formula>{formula};
-      for (ltl::Formula c : conjuncts) {
+      for (ltl::Formula c : ltl::TopLevelConjuncts(formula)) {
         auto cd = automata::LtlfToDfa(c, dfa->alphabet(), budget);
         if (!cd) return Unexpected(cd.error());
         automata::State s = cd->initial();

@@ -138,12 +138,7 @@ std::pair<std::string, std::string> OrderOf(ltl::Formula c) {
 
 Result<void> PlanningProblem::BuildConjuncts() {
   if (conjuncts_built_) return {};
-  const std::vector<ltl::Formula> parts =
-      formula_.op() == ltl::Op::kAnd
-          ? std::vector<ltl::Formula>(formula_.children().begin(),
-                                      formula_.children().end())
-          : std::vector<ltl::Formula>{formula_};
-  for (ltl::Formula c : parts) {
+  for (ltl::Formula c : ltl::TopLevelConjuncts(formula_)) {
     auto dfa = automata::BuildDfa(cache_, c, dfa_.alphabet(), budget_);
     if (!dfa) return Unexpected(dfa.error());
     Conjunct conjunct{std::move(*dfa), {}, {-1, -1}};

@@ -173,6 +173,9 @@ class FormulaFactory {
 /// The atomic propositions of `f`, sorted by name, without duplicates.
 std::vector<std::string> Propositions(Formula f);
 
+/// The operands of a top-level `&`, or `{f}` itself.
+std::vector<Formula> TopLevelConjuncts(Formula f);
+
 /// Calls `visit` once per distinct node of `f` (children before parents).
 void ForEachNode(Formula f, const std::function<void(Formula)>& visit);
 

@@ -41,6 +41,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(sim)
+add_subdirectory(backends)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(cli)

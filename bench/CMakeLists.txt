@@ -18,3 +18,8 @@ if(TARGET selp_sim)
   add_executable(selp_bench_sim sim_bench.cc)
   target_link_libraries(selp_bench_sim PRIVATE selp::sim benchmark::benchmark)
 endif()
+
+# Natural language -> LTL: the embedded translator with voting.
+add_executable(selp_bench_translate translate_bench.cc)
+target_link_libraries(selp_bench_translate PRIVATE selp::service
+                                                   benchmark::benchmark)

@@ -116,6 +116,33 @@ BENCHMARK(BM_TabletopAutomaton)
     ->ArgName("moved")
     ->Unit(benchmark::kMillisecond);
 
+// The parser on inputs that a recursive-descent parser with naive
+// flattening makes quadratic: 900 kB of `&`, and 9000 nested `a & (...)`.
+void BM_ParseLongFlatFormula(benchmark::State& state) {
+  std::string text;
+  for (int i = 0; text.size() < 900000; ++i) {
+    text += (i ? " & a" : "a") + std::to_string(i);
+  }
+  for (auto _ : state) {
+    ltl::FormulaFactory factory;
+    benchmark::DoNotOptimize(ltl::ParseFormula(factory, text));
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(text.size()));
+}
+BENCHMARK(BM_ParseLongFlatFormula)->Unit(benchmark::kMillisecond);
+
+void BM_ParseNestedConjunctions(benchmark::State& state) {
+  std::string text;
+  for (int i = 0; i < 9000; ++i) text += "a" + std::to_string(i) + " & (";
+  text += "z" + std::string(9000, ')');
+  for (auto _ : state) {
+    ltl::FormulaFactory factory;
+    benchmark::DoNotOptimize(ltl::ParseFormula(factory, text));
+  }
+}
+BENCHMARK(BM_ParseNestedConjunctions)->Unit(benchmark::kMillisecond);
+
 void BM_Vote200Candidates(benchmark::State& state) {
   std::mt19937_64 rng(5);
   std::vector<std::vector<std::string>> sets;

@@ -7,6 +7,7 @@ add_executable(selp
   ltl_commands.cc
   simulate_command.cc
   plan_commands.cc
+  translate_command.cc
   remote.cc
 )
 target_include_directories(selp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

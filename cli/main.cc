@@ -5,6 +5,7 @@
 #include "ltl_commands.h"
 #include "plan_commands.h"
 #include "simulate_command.h"
+#include "translate_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"selp: safe and efficient LTL-constrained robot task planning"};
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
   selp::cli::AddLtlCommands(app, exit_code);
   selp::cli::AddSimulateCommand(app, exit_code);
   selp::cli::AddPlanCommands(app, exit_code);
+  selp::cli::AddTranslateCommand(app, exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }

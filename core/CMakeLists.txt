@@ -80,16 +80,26 @@ add_library(selp_voting STATIC
 add_library(selp::voting ALIAS selp_voting)
 target_link_libraries(selp_voting PUBLIC selp_automata)
 
+# Natural language -> LTL: lifting/grounding and the embedded translator.
+add_library(selp_translate STATIC
+  src/translate/embedded_translator.cc
+  src/translate/lifting.cc
+)
+add_library(selp::translate ALIAS selp_translate)
+target_link_libraries(selp_translate PUBLIC selp_voting selp_domain)
+
 # Everything in core/, for consumers that want the whole library.
 add_library(selp_core INTERFACE)
 add_library(selp::core ALIAS selp_core)
-target_link_libraries(selp_core INTERFACE selp_voting selp_plan)
+target_link_libraries(selp_core INTERFACE selp_voting selp_plan selp_translate)
 
 # JSON request/response handling shared by the CLI and the daemon.
 add_library(selp_service STATIC
   src/service/ltl_service.cc
   src/service/plan_service.cc
   src/service/problem.cc
+  src/service/translate_service.cc
 )
 add_library(selp::service ALIAS selp_service)
-target_link_libraries(selp_service PUBLIC selp_voting selp_plan nlohmann_json::nlohmann_json)
+target_link_libraries(selp_service PUBLIC selp_voting selp_plan selp_translate
+                                   nlohmann_json::nlohmann_json)

@@ -72,3 +72,11 @@ add_subdirectory(client)
 
 # The HTTP contract: schemas/ against the examples and a real selpd.
 add_subdirectory(schemas)
+
+selp_add_test(selp_translate_tests
+  SOURCES translate/translate_test.cc
+  LIBS selp::service selp::translate)
+
+selp_add_test(selp_backends_tests
+  SOURCES backends/backends_test.cc
+  LIBS selp::backends selp::server_lib)

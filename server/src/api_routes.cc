@@ -7,6 +7,7 @@
 
 #include "selp/common/json_request.h"
 #include "selp/service/ltl_service.h"
+#include "selp/service/translate_service.h"
 #include "selp/sim/simulate_json.h"
 
 namespace selp::server {
@@ -86,6 +87,11 @@ void AddApiRoutes(HttpServer& server, const ApiOptions& options,
   });
   post("/automaton", [limits](const json& body, const StopToken& stop) {
     return service::LtlAutomaton(body, WithStop(limits.ltl, stop));
+  });
+  post("/translate", [limits](const json& body, const StopToken& stop) {
+    service::TranslateLimits bounded;
+    bounded.ltl = WithStop(limits.ltl, stop);
+    return service::TranslateJson(body, bounded);
   });
   post("/vote", [limits](const json& body, const StopToken& stop) {
     return service::LtlVote(body, WithStop(limits.ltl, stop));

@@ -1,6 +1,5 @@
 #include "selp/ltl/parser.h"
 
-#include <chrono>
 #include <map>
 #include <set>
 #include <string>
@@ -18,19 +17,6 @@ namespace {
 
 using selp::testing::ReadJsonl;
 using selp::testing::SharedDataDir;
-
-// Sanitizers make the timed tests several times slower.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr double kTimeScale = 4.0;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr double kTimeScale = 4.0;
-#else
-constexpr double kTimeScale = 1.0;
-#endif
-#else
-constexpr double kTimeScale = 1.0;
-#endif
 
 // Parses `text`, failing the test (and returning null) on error.
 Formula MustParse(FormulaFactory& ff, std::string_view text,
@@ -385,15 +371,11 @@ TEST(LtlParserTest, LongFlatFormulaIsFast) {
     if (count > 0) text += count % 2 ? " & " : " && ";
     text += "a" + std::to_string(count++);
   }
-  const auto start = std::chrono::steady_clock::now();
+  // How fast is measured in bench/ (BM_ParseLongFlatFormula).
   auto r = ParseFormula(ff, text);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
   ASSERT_TRUE(r.has_value()) << r.error().ToString();
   EXPECT_EQ(r->op(), Op::kAnd);
   EXPECT_EQ(r->num_children(), count);
-  EXPECT_LT(seconds, 1.0 * kTimeScale);
 }
 
 // Each level flattens into the enclosing & (or |): built once, not per level.
@@ -410,17 +392,14 @@ TEST(LtlParserTest, NestedConjunctionsAreLinear) {
   left += "z";
   for (std::size_t i = 0; i < n; ++i) left += " | a" + std::to_string(i) + ")";
   prefix += "z";
-  const auto start = std::chrono::steady_clock::now();
+  // Flattened into one n-ary node; the time is measured in bench/
+  // (BM_ParseNestedConjunctions).
   for (const std::string& text : {right, left, prefix}) {
     auto r = ParseFormula(ff, text);
     ASSERT_TRUE(r.has_value()) << r.error().ToString();
     EXPECT_EQ(r->num_children(), n + 1);
     EXPECT_EQ(r->height(), 2u);
   }
-  EXPECT_LT(
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count(),
-      1.0);
 }
 
 TEST(LtlParserTest, PrefixNotation) {

@@ -14,6 +14,7 @@
 #include "selp/server/http_server.h"
 #include "selp/service/ltl_service.h"
 #include "selp/service/plan_service.h"
+#include "selp/service/translate_service.h"
 
 #include "server/background_server.h"
 #include "server/wire_client.h"
@@ -171,6 +172,21 @@ TEST_F(ApiTest, CheckSimulateEquivalentAutomatonAndVote) {
   ASSERT_EQ(r.status, 200) << r.body;
   EXPECT_NE(r.BodyJson().value("hoa", "").find("HOA: v1"), std::string::npos);
 
+  const Json translate = {
+      {"text", "go to the kitchen, then the lab, and never the office"},
+      {"env", env},
+      {"seed", 3}};
+  r = Post("/translate", translate);
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(WithoutTiming(r.BodyJson()),
+            WithoutTiming(*service::TranslateJson(translate, {})));
+  const auto same =
+      service::LtlEquivalent(Json{{"a", r.BodyJson()["formula"]},
+                                  {"b", "F(kitchen & F lab) & G !office"}},
+                             {});
+  ASSERT_TRUE(same.has_value());
+  EXPECT_TRUE((*same)["equivalent"].get<bool>()) << r.body;
+
   r = Post("/vote", Json{{"candidates", {"F a & F b", "F b & F a", "F a"}}});
   ASSERT_EQ(r.status, 200) << r.body;
   EXPECT_EQ(r.BodyJson()["votes"][0]["count"], 2);
@@ -280,6 +296,12 @@ std::vector<BadInput> Catalogue() {
        "automata.budget_exceeded"},
       {"automaton bad format", "/automaton",
        R"({"formula":"F a","format":"svg"})", 400, "request.invalid_field"},
+      {"translate nonsense", "/translate",
+       R"({"text":"the weather is lovely","props":["a"]})", 400,
+       "translate.no_translation"},
+      {"translate unknown backend", "/translate",
+       R"({"text":"go to a","props":["a"],"backend":"gpt-9"})", 400,
+       "backend.unknown"},
       {"vote without candidates", "/vote", R"({"candidates":[]})", 400,
        "voting.no_candidates"},
   };

@@ -21,8 +21,8 @@ struct ApiOptions {
   std::size_t automaton_cache_entries{1024};
 };
 
-/// Registers POST /plan, /check, /simulate, /equivalent, /automaton and
-/// /vote, and GET /backends, on `server`; the routes share `backends`.
+/// Registers POST /translate, /plan, /check, /simulate, /equivalent,
+/// /automaton and /vote, and GET /backends, on `server`; the routes share `backends`.
 void AddApiRoutes(HttpServer& server, const ApiOptions& options,
                   std::shared_ptr<const service::BackendRegistry> backends);
 

@@ -1,0 +1,48 @@
+/// @file
+/// `POST /translate` as a JSON-in, JSON-out function, shared by the daemon
+/// and `selp translate --jsonl`: lift the command's landmarks, translate the
+/// lifted command with the embedded translator, draw `samples` candidates
+/// from its n-best list (seeded), vote over them by equivalence and ground
+/// the winner back to the landmarks' ids.
+#pragma once
+
+#include <cstddef>
+
+#include <nlohmann/json.hpp>
+
+#include "selp/common/error.h"
+#include "selp/service/ltl_service.h"
+
+namespace selp::service {
+
+struct TranslateLimits {
+  /// Parse and automaton limits for the candidates and the vote.
+  LtlLimits ltl{};
+  /// Longest accepted command, in bytes.
+  std::size_t max_text_bytes{64 * 1024};
+  /// Most candidates one request may draw (samples x paraphrases).
+  std::size_t max_samples{1000};
+};
+
+/// Request: {text, env? | props?, backend?: "embedded", samples?: 20,
+/// paraphrases?: 1, semantics?: "ltlf", seed?: 0, temperature?: 0.7}.
+/// Exactly one of `env` (an environment, DESIGN §5) and `props` (proposition
+/// ids) gives the vocabulary. The embedded backend has no paraphrase stage:
+/// each of the `paraphrases` rounds draws `samples` candidates from the same
+/// n-best list with its own seed stream.
+///
+/// Response: {formula, lifted: {text, formula, mapping: {placeholder: id}},
+/// votes: [{formula, count, members}], confidence, candidates: [formula...]
+/// (the drawn samples, grounded, in draw order), nbest: [{formula, score,
+/// pattern}], syntax_errors: [...], semantics, backend, timing_ms}.
+///
+/// Errors (all kInvalidArgument unless noted): request.invalid_field (strict
+/// reading, unknown fields), backend.unknown (/backend), environment errors
+/// under /env, translate.no_translation (/text) when the command names no
+/// landmark or matches no pattern, ltl.semantics_unsupported (kUnimplemented)
+/// for "ltl".
+/// Thread safety: a pure function; safe to call concurrently.
+[[nodiscard]] Result<nlohmann::json> TranslateJson(
+    const nlohmann::json& body, const TranslateLimits& limits);
+
+}  // namespace selp::service

@@ -1,0 +1,1181 @@
+#include "selp/translate/embedded_translator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "selp/common/check.h"
+
+namespace selp::translate {
+namespace {
+
+using Words = std::vector<std::string>;
+using List = std::initializer_list<std::string_view>;
+
+// ---------------------------------------------------------------------------
+// Formula text builders (Spot syntax, every operand parenthesised).
+
+std::string Par(const std::string& f) { return "(" + f + ")"; }
+std::string F(const std::string& f) { return "F " + Par(f); }
+std::string G(const std::string& f) { return "G " + Par(f); }
+std::string X(const std::string& f) { return "X " + Par(f); }
+std::string Not(const std::string& f) { return "!" + Par(f); }
+std::string U(const std::string& a, const std::string& b) {
+  return Par(a) + " U " + Par(b);
+}
+std::string M(const std::string& a, const std::string& b) {
+  return Par(a) + " M " + Par(b);
+}
+std::string Implies(const std::string& a, const std::string& b) {
+  return Par(a) + " -> " + Par(b);
+}
+std::string Iff(const std::string& a, const std::string& b) {
+  return Par(a) + " <-> " + Par(b);
+}
+std::string And(const std::vector<std::string>& fs) {
+  if (fs.size() == 1) return fs.front();
+  std::string out;
+  for (const std::string& f : fs) {
+    if (!out.empty()) out += " & ";
+    out += Par(f);
+  }
+  return out;
+}
+
+std::string Visit(const Words& ps) {
+  std::vector<std::string> fs;
+  for (const std::string& p : ps) fs.push_back(F(p));
+  return And(fs);
+}
+std::string Sequenced(const Words& ps) {
+  std::string f = F(ps.back());
+  for (std::size_t i = ps.size() - 1; i-- > 0;) f = F(ps[i] + " & " + Par(f));
+  return f;
+}
+// F (p0 & X/F (p1 & ...)): `immediate[i]` makes step i+1 follow p_i at
+// the very next step.
+std::string SequencedSteps(const Words& ps,
+                           const std::vector<bool>& immediate) {
+  std::string tail = ps.back();
+  for (std::size_t i = ps.size() - 1; i-- > 0;) {
+    tail = ps[i] + " & " + (immediate[i] ? X(tail) : F(tail));
+  }
+  return F(tail);
+}
+std::string Ordered(const Words& ps) {
+  std::vector<std::string> fs;
+  for (std::size_t i = 0; i + 1 < ps.size(); ++i) {
+    fs.push_back(U(Not(ps[i + 1]), ps[i]));
+  }
+  fs.push_back(F(ps.back()));
+  return And(fs);
+}
+std::string StrictlyOrdered(const Words& ps) {
+  std::vector<std::string> fs{Ordered(ps)};
+  for (std::size_t i = 0; i + 1 < ps.size(); ++i) {
+    const std::string& p = ps[i];
+    fs.push_back(U(Not(p), U(p, U(Not(p), ps[i + 1]))));
+  }
+  return And(fs);
+}
+std::string Patrolling(const Words& ps) {
+  std::vector<std::string> fs;
+  for (const std::string& p : ps) fs.push_back(G(F(p)));
+  return And(fs);
+}
+std::string GlobalAvoidance(const Words& ps) {
+  std::vector<std::string> fs;
+  for (const std::string& p : ps) fs.push_back(G(Not(p)));
+  return And(fs);
+}
+// At least n visits (maximal blocks of p) to p.
+std::string LowerRestricted(const std::string& p, int n) {
+  std::string f = F(p);
+  for (int i = 1; i < n; ++i)
+    f = F(p + " & " + U(p, Not(p) + " & " + U(Not(p), f)));
+  return f;
+}
+std::string UpperRestricted(const std::string& p, int n) {
+  return Not(LowerRestricted(p, n + 1));
+}
+std::string ExactRestricted(const std::string& p, int n) {
+  std::string left = p;
+  for (int i = 1; i < n; ++i) left = p + " & " + F(Not(p) + " & " + F(left));
+  // !p | G (p | G (!p | ... G !p)), 2n + 1 alternating literals.
+  std::string right = Not(p);
+  for (int i = 2 * n - 1; i >= 0; --i) {
+    std::string lit = i % 2 == 0 ? Not(p) : p;
+    right = lit + " | " + G(right);
+  }
+  return M(left, right);
+}
+
+// ---------------------------------------------------------------------------
+// The command as words, with the placeholders marked.
+
+struct Command {
+  Words words;
+  std::vector<int> prop;  // index into props, or -1
+  Words props;            // distinct placeholders, by first appearance
+
+  [[nodiscard]] bool Has(std::string_view w) const {
+    return std::find(words.begin(), words.end(), w) != words.end();
+  }
+  [[nodiscard]] bool HasAny(List ws) const {
+    return std::any_of(ws.begin(), ws.end(),
+                       [&](std::string_view w) { return Has(w); });
+  }
+  [[nodiscard]] bool HasPhrase(std::string_view phrase) const {
+    std::istringstream in{std::string(phrase)};
+    Words p;
+    for (std::string w; in >> w;) p.push_back(w);
+    if (p.empty() || p.size() > words.size()) return false;
+    for (std::size_t i = 0; i + p.size() <= words.size(); ++i) {
+      if (std::equal(p.begin(), p.end(), words.begin() + i)) return true;
+    }
+    return false;
+  }
+  [[nodiscard]] bool HasAnyPhrase(List ps) const {
+    return std::any_of(ps.begin(), ps.end(),
+                       [&](std::string_view p) { return HasPhrase(p); });
+  }
+  // Nearest placeholder after / before position i (-1: none).
+  [[nodiscard]] int PropAfter(std::size_t i) const {
+    for (std::size_t k = i + 1; k < words.size(); ++k) {
+      if (prop[k] >= 0) return prop[k];
+    }
+    return -1;
+  }
+  [[nodiscard]] int PropBefore(std::size_t i, std::size_t* at = nullptr) const {
+    for (std::size_t k = i; k-- > 0;) {
+      if (prop[k] >= 0) {
+        if (at != nullptr) *at = k;
+        return prop[k];
+      }
+    }
+    return -1;
+  }
+  [[nodiscard]] int Find(List ws, std::size_t from = 0) const {
+    for (std::size_t i = from; i < words.size(); ++i) {
+      for (std::string_view w : ws) {
+        if (words[i] == w) return static_cast<int>(i);
+      }
+    }
+    return -1;
+  }
+};
+
+bool IsNegationWord(const std::string& w) {
+  static const std::set<std::string, std::less<>> kNeg = {
+      "never",   "not",    "no",       "cannot",    "cant",       "dont",
+      "doesnt",  "avoid",  "avoiding", "avoided",   "avoids",     "shouldnt",
+      "mustnt",  "wont",   "nowhere",  "forbidden", "prohibited", "banned",
+      "without", "except", "neither",  "nor",       "away",       "shun",
+      "evade",   "skip",   "bypass",   "refrain",   "locks",      "prevents",
+      "isnt",    "arent",  "none"};
+  return kNeg.count(w) > 0;
+}
+
+bool Negated(const Command& c) {
+  if (c.HasAnyPhrase({"anywhere but", "anywhere except", "anything but",
+                      "stay out", "keep out", "steer clear"})) {
+    return true;
+  }
+  static const std::set<std::string, std::less<>> kNotNegating = {
+      "specific", "particular",  "matter",       "limit",      "limits",
+      "order",    "restriction", "restrictions", "preference", "longer"};
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    if (!IsNegationWord(c.words[i])) continue;
+    if (c.words[i] == "no" && i + 1 < c.words.size() &&
+        kNotNegating.count(c.words[i + 1]) > 0) {
+      continue;  // "in no specific order"
+    }
+    return true;
+  }
+  return false;
+}
+
+std::optional<int> NumberWord(const std::string& w) {
+  static const std::map<std::string, int, std::less<>> kNumbers = {
+      {"once", 1},   {"one", 1},   {"single", 1}, {"twice", 2}, {"two", 2},
+      {"thrice", 3}, {"three", 3}, {"four", 4},   {"five", 5},  {"six", 6},
+      {"seven", 7},  {"eight", 8}, {"nine", 9},   {"ten", 10}};
+  if (auto it = kNumbers.find(w); it != kNumbers.end()) return it->second;
+  if (!w.empty() && w.size() <= 2 &&
+      std::all_of(w.begin(), w.end(),
+                  [](char ch) { return ch >= '0' && ch <= '9'; })) {
+    int n = std::stoi(w);
+    if (n >= 1 && n <= 20) return n;
+  }
+  return std::nullopt;
+}
+
+struct Reading {
+  std::string formula;
+  double score;
+  std::string pattern;
+};
+using Readings = std::vector<Reading>;
+
+// ---------------------------------------------------------------------------
+// Restricted avoidance: one landmark and a number of visits.
+
+std::optional<Readings> ParseRestricted(const Command& c) {
+  if (c.props.size() != 1) return std::nullopt;
+  const std::string& p = c.props[0];
+  static const std::set<std::string, std::less<>> kSubjects = {
+      "you", "we", "i", "it", "the", "that", "this", "they", "a"};
+  static const std::map<std::string, int, std::less<>> kOrdinals = {
+      {"second", 2}, {"third", 3}, {"fourth", 4}, {"fifth", 5}, {"sixth", 6}};
+  std::optional<int> n;
+  int first_number = -1;
+  bool zero = c.Has("zero");
+  bool ordinal = false;
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    const std::string& w = c.words[i];
+    if (w == "single" && !c.Has("once")) continue;
+    if (w == "one" && i > 0 &&
+        (c.words[i - 1] == "any" || c.words[i - 1] == "no" ||
+         c.words[i - 1] == "every")) {
+      continue;
+    }
+    if (w == "once" && i + 1 < c.words.size() &&
+        kSubjects.count(c.words[i + 1]) > 0 && c.prop[i + 1] < 0) {
+      continue;  // "once you reach a": a conjunction
+    }
+    std::optional<int> k = NumberWord(w);
+    if (auto it = kOrdinals.find(w); it != kOrdinals.end()) {
+      k = it->second;
+      ordinal = true;
+    }
+    if (k) {
+      n = std::max(n.value_or(0), *k);
+      if (first_number < 0) first_number = static_cast<int>(i);
+    }
+  }
+  const bool negated = Negated(c);
+  const bool counting =
+      c.HasAny({"times", "time", "once", "twice", "thrice", "occasions",
+                "occasion", "visits", "occations", "separate", "distinct"}) ||
+      c.HasAnyPhrase({"number of"});
+  const bool again =
+      c.HasAny({"again", "reenter", "revisit", "lock", "locks", "locked"}) ||
+      c.HasAnyPhrase({"come back", "go back", "return to"});
+  if (!n) {
+    if (again && negated) n = 1;
+    if (c.HasAny({"locks", "lock", "locked"})) n = 1;
+    if (!n) return std::nullopt;
+  }
+  if (!counting && !again && !zero) return std::nullopt;
+  // "then repeat this two more times": the first visit plus two.
+  const int k =
+      *n + (c.HasPhrase("more times") && c.HasAny({"repeat", "again"}) ? 1 : 0);
+  std::string up = UpperRestricted(p, k);
+  std::string low = LowerRestricted(p, k);
+  std::string ex = ExactRestricted(p, k);
+  auto upper = [&](int m) {
+    m = std::max(1, m);
+    return Readings{
+        {UpperRestricted(p, m), 0, "upper_restricted_avoidance"},
+        {ExactRestricted(p, m), -2.5, "exact_restricted_avoidance"}};
+  };
+  auto lower = [&](int m) {
+    m = std::max(1, m);
+    return Readings{
+        {LowerRestricted(p, m), 0, "lower_restricted_avoidance"},
+        {ExactRestricted(p, m), -2.5, "exact_restricted_avoidance"}};
+  };
+  auto exact = [&](int m) {
+    return Readings{
+        {ExactRestricted(p, m), 0, "exact_restricted_avoidance"},
+        {LowerRestricted(p, m), -2.5, "lower_restricted_avoidance"}};
+  };
+  const bool more_or_less = c.HasAnyPhrase(
+      {"more or less", "more or fewer", "more nor less", "more nor fewer",
+       "more or any fewer", "more or any less", "greater or fewer",
+       "greater or less", "more and no fewer", "more and no less"});
+  if (c.HasAny({"exactly", "precisely"}) || more_or_less ||
+      c.HasAnyPhrase({"no more and no", "no more no less", "neither more",
+                      "just once", "only once"})) {
+    return exact(k);
+  }
+  static const std::set<std::string, std::less<>> kImperatives = {
+      "go",   "reach",  "visit", "move",  "navigate",
+      "head", "travel", "find",  "enter", "arrive"};
+  if (again && negated && !c.words.empty() &&
+      kImperatives.count(c.words.front()) > 0 && !c.Has("after") &&
+      !c.HasAny({"most", "more", "maximum"})) {
+    return exact(k);  // "reach a, leave it, then never come back"
+  }
+  if (again && negated) {
+    // "visit a twice and never again": the count comes before the ban.
+    int first_negation = -1;
+    for (std::size_t i = 0; i < c.words.size(); ++i) {
+      if (IsNegationWord(c.words[i])) {
+        first_negation = static_cast<int>(i);
+        break;
+      }
+    }
+    if (first_number >= 0 && first_number < first_negation &&
+        !c.HasAny({"after", "once"})) {
+      return exact(k);
+    }
+    if (first_number >= 0 && first_number < first_negation &&
+        c.words[static_cast<std::size_t>(first_number)] == "once") {
+      return exact(k);
+    }
+  }
+  if (zero || c.HasAny({"lock", "locks", "locked"})) return upper(k);
+  if (c.HasAnyPhrase({"less than", "fewer than"})) {
+    if (negated) return lower(k);
+    if (c.HasAnyPhrase({"or less than", "or fewer than"})) return upper(k);
+    return upper(k - 1);
+  }
+  if (c.HasAnyPhrase({"or more", "and more", "or above"})) {
+    return negated ? upper(k - 1) : lower(k);
+  }
+  if (c.HasAny({"least", "minimum", "minimal"})) return lower(k);
+  if (c.HasAny({"most", "maximum", "max", "exceed", "exceeding"}) ||
+      c.HasAnyPhrase({"up to", "or less", "or fewer", "limit of"})) {
+    return upper(k);
+  }
+  if (c.HasAnyPhrase({"more than", "any more"})) {
+    return negated ? upper(k) : lower(k + 1);
+  }
+  if (again && !negated) return lower(k + 1);  // "go to a once again"
+  if (again || (ordinal && negated)) return upper(k);
+  return Readings{{ex, 0, "exact_restricted_avoidance"},
+                  {low, -1.5, "lower_restricted_avoidance"},
+                  {up, -2.5, "upper_restricted_avoidance"}};
+}
+
+// ---------------------------------------------------------------------------
+// Patrolling.
+
+bool IsPatrolling(const Command& c) {
+  // "avoid a forever" is an avoidance; "never stop visiting a" is not.
+  if (Negated(c) && !c.HasAny({"stop", "stopping", "cease", "ceasing", "finite",
+                               "end", "limit", "limits", "stops"})) {
+    return false;
+  }
+  if (c.HasAny({"infinitely",   "infinite",     "forever",      "endlessly",
+                "indefinitely", "continuously", "continually",  "repeatedly",
+                "perpetually",  "constantly",   "patrol",       "patrolling",
+                "eternally",    "nonstop",      "incessantly",  "unlimited",
+                "ceaselessly",  "endless",      "endlessy",     "continue",
+                "continuing",   "continues",    "cycle",        "cyclically",
+                "frequent",     "recurrently",  "periodically", "infinity",
+                "cease",        "ceasing",      "unending"})) {
+    return true;
+  }
+  if (c.HasAnyPhrase({"over and over", "again and again", "without end",
+                      "without stopping", "never stop", "not stop", "dont stop",
+                      "never cease", "never end", "no limit", "no limits",
+                      "finite number", "ever stop", "all the time",
+                      "cannot stop", "cant stop", "any time in the future"}) &&
+      !(c.HasAny({"until", "till"}) && c.HasAny({"stop", "stopping"}))) {
+    return true;
+  }
+  if ((c.Has("always") || c.HasAnyPhrase({"any point in time", "all times"})) &&
+      !Negated(c) &&
+      !c.HasAny({"if", "whenever", "once", "after", "when", "before", "until",
+                 "then", "immediately", "next", "right", "occurs", "holds",
+                 "happens"})) {
+    return true;
+  }
+  for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
+    if (c.words[i] != "keep" && c.words[i] != "keeps") continue;
+    static const std::set<std::string, std::less<>> kPatrolVerbs = {
+        "visiting",   "going",    "moving",     "navigating",  "traveling",
+        "travelling", "reaching", "patrolling", "heading",     "checking",
+        "coming",     "circling", "touring",    "cycling",     "revisiting",
+        "looping",    "on",       "driving",    "flying",      "walking",
+        "running",    "doing",    "repeating",  "frequenting", "entering",
+        "seeing",     "passing"};
+    if (kPatrolVerbs.count(c.words[i + 1]) > 0) return true;
+    if (c.prop[i + 1] >= 0) return true;  // "keep a and b visited"
+  }
+  return false;
+}
+
+// ---------------------------------------------------------------------------
+// Orderings: the temporal order of the landmarks, from their order of
+// appearance corrected by "q after p", "p before q", "not q before p",
+// "not q until p".
+
+Words TemporalOrder(const Command& c) {
+  const std::size_t n = c.props.size();
+  std::vector<std::set<int>> succ(n);
+  std::vector<int> indegree(n, 0);
+  auto edge = [&](int from, int to) {
+    if (from < 0 || to < 0 || from == to) return;
+    if (succ[from].insert(to).second) ++indegree[to];
+  };
+  static const std::set<std::string, std::less<>> kConnectors = {
+      "and", "or", "nor", "either", "neither", "both", "then"};
+  // The landmarks of a list ending at / starting from a landmark position.
+  auto list_back = [&](std::size_t at, std::size_t* first) {
+    std::vector<int> out;
+    std::size_t k = at + 1;
+    while (k-- > 0) {
+      if (c.prop[k] >= 0) {
+        out.push_back(c.prop[k]);
+        *first = k;
+      } else if (kConnectors.count(c.words[k]) == 0 || c.words[k] == "then") {
+        break;
+      }
+    }
+    return out;
+  };
+  auto list_forward = [&](std::size_t from) {
+    std::vector<int> out;
+    std::size_t k = from;
+    while (k < c.words.size() && c.prop[k] < 0) ++k;
+    for (; k < c.words.size(); ++k) {
+      if (c.prop[k] >= 0) {
+        out.push_back(c.prop[k]);
+      } else if (kConnectors.count(c.words[k]) == 0 || c.words[k] == "then") {
+        break;
+      }
+    }
+    return out;
+  };
+  static const std::set<std::string, std::less<>> kAnaphora = {
+      "that",       "this",  "which", "it",    "then", "finishing",
+      "completing", "doing", "those", "these", "all",  "everything"};
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    const std::string& w = c.words[i];
+    const bool after_word = w == "after" || w == "following" ||
+                            (w == "if" && i > 0 && c.words[i - 1] == "only");
+    const bool before_word = w == "before" || w == "until" || w == "till" ||
+                             w == "prior" || w == "til" || w == "util";
+    // "a via b" / "a through b": b first; "a but not through b": a first.
+    const bool via_word = w == "via" || w == "through";
+    // "do not visit b without visiting a": a first.
+    // "reach a without passing b": a first.
+    if (w == "without" && i + 1 < c.words.size() &&
+        (c.words[i + 1] == "visiting" || c.words[i + 1] == "going" ||
+         c.words[i + 1] == "reaching" || c.words[i + 1] == "first" ||
+         c.words[i + 1] == "having" || c.words[i + 1] == "passing")) {
+      std::size_t at = 0;
+      int l = c.PropBefore(i, &at);
+      int r = c.PropAfter(i);
+      bool negated = false;
+      if (l >= 0) {
+        std::size_t prev_at = 0;
+        std::size_t from = c.PropBefore(at, &prev_at) >= 0 ? prev_at : 0;
+        for (std::size_t k = from; k < i; ++k) {
+          negated = negated || IsNegationWord(c.words[k]);
+        }
+      }
+      if (l >= 0 && r >= 0) {
+        if (negated) {
+          edge(r, l);
+        } else {
+          edge(l, r);
+        }
+      }
+      continue;
+    }
+    if (!after_word && !before_word && !via_word) continue;
+    if (w == "following" && ((i > 0 && c.words[i - 1] == "by") ||
+                             i + 1 >= c.words.size() || c.prop[i + 1] < 0)) {
+      continue;
+    }
+    if (i + 1 < c.words.size() && kAnaphora.count(c.words[i + 1]) > 0) {
+      continue;
+    }
+    std::size_t before_at = 0;
+    std::vector<int> left;
+    std::size_t left_first = 0;
+    if (c.PropBefore(i, &before_at) >= 0) {
+      left = list_back(before_at, &left_first);
+    }
+    std::vector<int> right = list_forward(i + 1);
+    if (right.empty()) continue;
+    if (std::any_of(left.begin(), left.end(), [&](int l) {
+          return std::find(right.begin(), right.end(), l) != right.end();
+        })) {
+      left.clear();  // "visit b but before visiting b, visit a"
+    }
+    if (left.empty()) {
+      // "before b, visit a": the clause that follows is the left side.
+      std::size_t k = i + 1;
+      while (k < c.words.size() && c.prop[k] < 0) ++k;
+      while (k < c.words.size() &&
+             (c.prop[k] >= 0 || kConnectors.count(c.words[k]) > 0)) {
+        ++k;
+      }
+      left = list_forward(k);
+      if (left.empty()) continue;
+    }
+    bool negated = false;
+    std::size_t window_start = 0;
+    if (!left.empty() && left_first > 0) {
+      std::size_t prev_at = 0;
+      window_start = c.PropBefore(left_first, &prev_at) >= 0 ? prev_at : 0;
+    }
+    for (std::size_t k = window_start; k < i; ++k) {
+      negated = negated || IsNegationWord(c.words[k]);
+    }
+    bool later_is_left = after_word || w == "until" || w == "till" ||
+                         w == "til" || w == "util" || negated;
+    if (via_word) later_is_left = !negated;
+    for (int l : left) {
+      for (int r : right) {
+        if (later_is_left) {
+          edge(r, l);
+        } else {
+          edge(l, r);
+        }
+      }
+    }
+  }
+  // Kahn's algorithm, earliest-mentioned first; a cycle keeps the rest in
+  // order of appearance.
+  Words order;
+  std::vector<bool> done(n, false);
+  for (std::size_t step = 0; step < n; ++step) {
+    int pick = -1;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!done[k] && indegree[k] == 0) {
+        pick = static_cast<int>(k);
+        break;
+      }
+    }
+    if (pick < 0) {
+      for (std::size_t k = 0; k < n; ++k) {
+        if (!done[k]) {
+          pick = static_cast<int>(k);
+          break;
+        }
+      }
+    }
+    done[pick] = true;
+    order.push_back(c.props[pick]);
+    for (int s : succ[pick]) --indegree[s];
+  }
+  return order;
+}
+
+bool HasStrictCue(const Command& c) {
+  if (c.HasAny({"revisit", "revisiting", "revisits", "return", "returning",
+                "returned", "repetition", "repetitions", "repeat", "repeating",
+                "twice", "again"})) {
+    return true;
+  }
+  if (c.HasAnyPhrase({"go back", "come back", "going back", "exactly once",
+                      "only once", "just once", "single time", "once only"})) {
+    return true;
+  }
+  if (c.HasPhrase("one time") &&
+      !c.HasAnyPhrase({"least one time", "most one time", "next one time",
+                       "one time step", "one time instant"})) {
+    return true;
+  }
+  // Adverbial "once": right after a landmark ("visit a once then ...").
+  static const std::set<std::string, std::less<>> kSubjects = {
+      "you",  "we",    "i",     "it", "the", "that", "this",
+      "they", "robot", "agent", "is", "has", "have"};
+  static const std::set<std::string, std::less<>> kEach = {
+      "location", "locations", "landmark", "landmarks", "place",
+      "places",   "them",      "each",     "region",    "regions",
+      "room",     "rooms",     "all"};
+  for (std::size_t i = 1; i < c.words.size(); ++i) {
+    if (c.words[i] == "once" && kEach.count(c.words[i - 1]) > 0) return true;
+  }
+  for (std::size_t i = 1; i < c.words.size(); ++i) {
+    if (c.words[i] != "once" || c.prop[i - 1] < 0) continue;
+    if (i + 1 < c.words.size() &&
+        (kSubjects.count(c.words[i + 1]) > 0 || c.prop[i + 1] >= 0)) {
+      continue;
+    }
+    return true;
+  }
+  return false;
+}
+
+bool HasAnyOrderCue(const Command& c) {
+  return c.HasAnyPhrase({"any order",
+                         "arbitrary order",
+                         "whatever order",
+                         "no specific order",
+                         "no particular order",
+                         "random order",
+                         "no order",
+                         "any sequence",
+                         "order does not matter",
+                         "order doesnt matter",
+                         "in any",
+                         "no specific",
+                         "no particular",
+                         "not important",
+                         "does not matter",
+                         "doesnt matter",
+                         "no matter",
+                         "the other",
+                         "stop until",
+                         "any of",
+                         "all of"}) ||
+         c.HasAny({"arbitrary", "arbitrarily", "randomly", "whichever"});
+}
+
+bool HasOrderedCue(const Command& c) {
+  return c.HasAny({"until",   "till",     "prior",       "only",
+                   "never",   "not",      "cannot",      "cant",
+                   "dont",    "avoid",    "avoiding",    "without",
+                   "latter",  "former",   "specific",    "away",
+                   "bypass",  "strict",   "strictly",    "proceed",
+                   "precede", "precedes", "predecessor", "successor"}) ||
+         c.HasAnyPhrase({"stay away", "keep away", "before visiting",
+                         "before going", "before reaching"}) ||
+         (c.Has("before") && Negated(c));
+}
+
+bool HasSequenceCue(const Command& c) {
+  for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
+    if (c.words[i] == "following" && c.prop[i + 1] >= 0 &&
+        !(i > 0 && c.words[i - 1] == "the")) {
+      return true;
+    }
+  }
+  return c.HasAny({"then",         "after",         "afterwards",   "afterward",
+                   "followed",     "finally",       "first",        "order",
+                   "next",         "later",         "subsequently", "sequence",
+                   "sequentially", "before",        "last",         "lastly",
+                   "second",       "third",         "thereafter",   "via",
+                   "through",      "consecutively", "successively", "from",
+                   "sequential"});
+}
+
+// For consecutive landmarks of `order`, whether the later one is reached
+// "immediately" / "right" / "directly" after the earlier one.
+std::vector<bool> ImmediateSteps(const Command& c, const Words& order) {
+  std::vector<bool> out(order.size(), false);
+  for (std::size_t i = 0; i + 1 < order.size(); ++i) {
+    auto it = std::find(c.props.begin(), c.props.end(), order[i + 1]);
+    const int next = static_cast<int>(it - c.props.begin());
+    for (std::size_t k = 0; k < c.words.size(); ++k) {
+      if (c.prop[k] != next) continue;
+      for (std::size_t j = k; j-- > 0 && k - j <= 5;) {
+        if (c.prop[j] >= 0) {
+          break;
+        }
+        const std::string& w = c.words[j];
+        const std::string& next = c.words[j + 1];
+        if (w == "immediately" || w == "instantly" ||
+            ((w == "directly" || w == "right" || w == "straight") &&
+             (next == "after" || next == "afterwards" || next == "away"))) {
+          out[i] = true;
+        }
+      }
+      break;
+    }
+  }
+  return out;
+}
+
+Readings ParseSequence(const Command& c) {
+  Words order = TemporalOrder(c);
+  if (std::vector<bool> immediate = ImmediateSteps(c, order);
+      order.size() > 1 &&
+      std::find(immediate.begin(), immediate.end(), true) != immediate.end()) {
+    return {{SequencedSteps(order, immediate), 0, "sequenced_visit"},
+            {Sequenced(order), -2, "sequenced_visit"}};
+  }
+  std::string visit = Visit(order);
+  std::string seq = Sequenced(order);
+  std::string ordered = Ordered(order);
+  std::string strict = StrictlyOrdered(order);
+  if (order.size() == 1) {
+    return {{visit, 0, "visit"}};
+  }
+  if (HasAnyOrderCue(c)) {
+    return {{visit, 0, "visit"}, {seq, -2.5, "sequenced_visit"}};
+  }
+  if (HasStrictCue(c)) {
+    return {{strict, 0, "strictly_ordered_visit"},
+            {ordered, -2, "ordered_visit"}};
+  }
+  if (HasOrderedCue(c)) {
+    return {{ordered, 0, "ordered_visit"},
+            {seq, -2, "sequenced_visit"},
+            {strict, -2.5, "strictly_ordered_visit"}};
+  }
+  if (HasSequenceCue(c)) {
+    return {{seq, 0, "sequenced_visit"},
+            {ordered, -2, "ordered_visit"},
+            {visit, -2.5, "visit"}};
+  }
+  return {{visit, 0, "visit"}, {seq, -2.5, "sequenced_visit"}};
+}
+
+// ---------------------------------------------------------------------------
+// Two-landmark patterns: reactions, wait, past / future avoidance.
+
+bool HasHoldVerb(const Command& c, int* held) {
+  static const std::set<std::string, std::less<>> kHold = {
+      "stay", "stays",   "staying", "remain",  "remains", "remaining", "hold",
+      "wait", "waiting", "leave",   "leaving", "exit",    "exiting",   "linger",
+      "from", "depart",  "idle",    "halt",    "park",    "on"};
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    if (kHold.count(c.words[i]) == 0) continue;
+    if (i + 1 < c.words.size() &&
+        (c.words[i + 1] == "away" || c.words[i + 1] == "clear")) {
+      continue;
+    }
+    if (c.words[i] == "on" && !(i > 0 && (c.words[i - 1] == "going" ||
+                                          c.words[i - 1] == "staying"))) {
+      continue;
+    }
+    if (c.words[i] == "from" &&
+        !(c.HasAnyPhrase({"anywhere from", "other place from", "elsewhere from",
+                          "place from"}))) {
+      continue;
+    }
+    // The held landmark follows the verb closely ("stay at a").
+    for (std::size_t k = i + 1; k < c.words.size() && k <= i + 4; ++k) {
+      if (c.prop[k] >= 0) {
+        *held = c.prop[k];
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// The landmark introduced by a trigger word ("whenever a", "once you visit
+// a", "b after a"), or -1.
+int TriggerProp(const Command& c, std::size_t* at = nullptr) {
+  static const List kTriggers = {"whenever", "if",      "once",  "after",
+                                 "when",     "soon",    "every", "upon",
+                                 "each",     "anytime", "since"};
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    for (std::string_view t : kTriggers) {
+      if (c.words[i] != t) continue;
+      int p = c.PropAfter(i);
+      if (p >= 0) {
+        if (at != nullptr) *at = i;
+        return p;
+      }
+    }
+  }
+  return -1;
+}
+
+// The landmark a negation applies to ("never visit b", "away from b").
+int NegatedProp(const Command& c) {
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    if (!IsNegationWord(c.words[i])) continue;
+    for (std::size_t k = i + 1; k < c.words.size() && k <= i + 5; ++k) {
+      if (c.prop[k] >= 0) return c.prop[k];
+    }
+  }
+  return -1;
+}
+
+std::vector<bool> NegatedOnly(const Command& c);
+
+std::optional<Readings> ParseTwo(const Command& c) {
+  if (c.props.size() != 2) return std::nullopt;
+  const std::string& p0 = c.props[0];
+  const std::string& p1 = c.props[1];
+  auto other = [&](int i) { return c.props[1 - i]; };
+  // Wait: stay at h until g.
+  if (int held = -1;
+      HasHoldVerb(c, &held) &&
+      (!IsPatrolling(c) || c.HasAny({"until", "till", "unless", "before"}))) {
+    const std::string& h = c.props[held];
+    const std::string g = other(held);
+    return Readings{{U(h, g), 0, "wait"}, {U(g, h), -3, "wait"}};
+  }
+  const bool then_cue =
+      (c.HasAny({"finally", "first"}) ||
+       (c.Has("then") && !c.HasPhrase("only then"))) &&
+      !c.HasAny({"whenever", "if", "every", "each", "response"});
+  if (HasStrictCue(c) || then_cue) return std::nullopt;
+  int trigger = TriggerProp(c);
+  bool negated = Negated(c);
+  if (negated && c.HasAny({"locks", "prevents", "lock", "forbids"})) {
+    int t = trigger >= 0 ? trigger : 0;
+    return Readings{
+        {G(Implies(c.props[t], X(G(Not(other(t)))))), 0, "future_avoidance"}};
+  }
+  bool prompt =
+      c.HasAny({"immediately", "right", "directly", "straight", "instantly",
+                "promptly", "previous"}) ||
+      c.HasAnyPhrase({"very next", "next time", "next step", "as soon as",
+                      "the next", "just one", "one time step"}) ||
+      (c.Has("next") && !c.Has("then"));
+  bool biconditional =
+      c.HasAny({"only", "otherwise", "iff", "without", "before", "previous",
+                "prior"}) ||
+      c.HasAnyPhrase({"other time", "any other", "other times"});
+  if ((prompt && biconditional) ||
+      c.HasAnyPhrase({"other time", "any other time", "other times"})) {
+    int t = trigger >= 0 ? trigger : 0;
+    // "a right before b": the earlier landmark triggers.
+    if (int k = c.Find({"before"}); k >= 0 && trigger < 0) {
+      int before = c.PropBefore(static_cast<std::size_t>(k));
+      if (before >= 0) t = before;
+    }
+    return Readings{
+        {G(Iff(c.props[t], X(other(t)))), 0, "bound_delay"},
+        {G(Implies(c.props[t], X(other(t)))), -2, "prompt_reaction"},
+        {G(Iff(other(t), X(c.props[t]))), -3, "bound_delay"}};
+  }
+  if (prompt) {
+    int t = trigger >= 0 ? trigger : 0;
+    return Readings{
+        {G(Implies(c.props[t], X(other(t)))), 0, "prompt_reaction"},
+        {G(Iff(c.props[t], X(other(t)))), -2, "bound_delay"},
+        {G(Implies(c.props[t], F(other(t)))), -2.5, "delayed_reaction"}};
+  }
+  bool future_cue =
+      c.HasAny({"afterward", "afterwards", "anymore", "locks", "prevents",
+                "thereafter", "onwards", "onward"}) ||
+      c.HasAnyPhrase({"any more", "after that", "from then", "ever again",
+                      "no longer", "for all time", "from that"});
+  bool until_cue =
+      c.HasAny({"until", "till", "unless", "prior", "before", "til", "util"}) ||
+      c.HasAnyPhrase({"without visiting", "without going", "without reaching",
+                      "without first", "without having"}) ||
+      (c.Has("only") && c.HasAny({"after", "then", "if", "once"}));
+  auto future = [&](int forbidden) {
+    int t = 1 - forbidden;
+    return Readings{
+        {G(Implies(c.props[t], X(G(Not(c.props[forbidden]))))), 0,
+         "future_avoidance"},
+        {U(Not(c.props[t]), c.props[forbidden]), -3, "past_avoidance"},
+        {G(Implies(c.props[forbidden], X(G(Not(c.props[t]))))), -3,
+         "future_avoidance"}};
+  };
+  if (negated && future_cue) {
+    int forbidden = NegatedProp(c);
+    if (trigger >= 0) forbidden = 1 - trigger;
+    if (forbidden < 0) forbidden = 1;
+    return future(forbidden);
+  }
+  if (until_cue) {
+    // The enabling landmark comes first in the temporal order.
+    Words order = TemporalOrder(c);
+    int enabler = order[0] == c.props[0] ? 0 : 1;
+    const std::string& e = c.props[enabler];
+    const std::string f = other(enabler);
+    bool event =
+        c.HasAny({"see",      "sees",     "seeing",    "seen",    "observe",
+                  "observes", "observed", "observing", "occur",   "occurs",
+                  "occurred", "occured",  "occurring", "happen",  "happens",
+                  "happened", "arrive",   "arrives",   "appears", "detected",
+                  "spotted"});
+    bool permission = c.HasAny({"can", "cannot", "cant", "allowed", "may",
+                                "permitted", "avoid", "able"});
+    bool sequence = c.HasAny({"then", "finally"}) ||
+                    (c.Has("first") && c.words.back() != "first");
+    // "visit f but do not visit f before e": f is itself a goal.
+    static const std::set<std::string, std::less<>> kImperatives = {
+        "go",   "reach",  "visit", "move", "navigate",
+        "head", "travel", "find",  "enter"};
+    if (!c.words.empty() && kImperatives.count(c.words.front()) > 0) {
+      for (std::size_t i = 0; i < c.words.size(); ++i) {
+        if (IsNegationWord(c.words[i])) break;
+        if (c.prop[i] >= 0 && c.props[c.prop[i]] == f) sequence = true;
+      }
+    }
+    Readings past{{U(Not(f), e), 0, "past_avoidance"},
+                  {Ordered({e, f}), -2, "ordered_visit"}};
+    Readings ordered{{Ordered({e, f}), 0, "ordered_visit"},
+                     {U(Not(f), e), -2, "past_avoidance"}};
+    if ((event || permission || negated) && !sequence) return past;
+    if (HasStrictCue(c)) {
+      return Readings{{StrictlyOrdered({e, f}), 0, "strictly_ordered_visit"},
+                      {Ordered({e, f}), -2, "ordered_visit"}};
+    }
+    return ordered;
+  }
+  if (negated && (trigger >= 0)) {
+    // A landmark that is also visited later is ordered, not banned.
+    if (!NegatedOnly(c)[static_cast<std::size_t>(1 - trigger)]) {
+      return ParseSequence(c);
+    }
+    return future(1 - trigger);
+  }
+  bool delayed_cue =
+      c.HasAny({"whenever", "if", "every", "each", "response", "means",
+                "anytime", "later", "future", "respond", "react"}) ||
+      (c.Has("once") && !HasStrictCue(c) &&
+       !c.HasAnyPhrase({"least once", "most once", "exactly once"})) ||
+      ((c.HasAny({"must", "should", "need", "required"}) ||
+        c.HasAnyPhrase({"have to", "has to"})) &&
+       c.Has("after") && !c.HasAny({"then", "first"}));
+  if (delayed_cue && !negated && trigger >= 0) {
+    // "go to a and move on to b once you have been to a": a was already
+    // asked for, so this is a sequence, not a standing reaction.
+    std::size_t at = 0;
+    TriggerProp(c, &at);
+    auto first = std::find(c.prop.begin(), c.prop.end(), trigger);
+    if (static_cast<std::size_t>(first - c.prop.begin()) < at) {
+      return ParseSequence(c);
+    }
+  }
+  if (delayed_cue && !negated) {
+    int t = trigger >= 0 ? trigger : 0;
+    return Readings{
+        {G(Implies(c.props[t], F(other(t)))), 0, "delayed_reaction"},
+        {Sequenced({c.props[t], other(t)}), -2.5, "sequenced_visit"},
+        {G(Implies(other(t), F(c.props[t]))), -3, "delayed_reaction"}};
+  }
+  (void)p0;
+  (void)p1;
+  return std::nullopt;
+}
+
+// ---------------------------------------------------------------------------
+// Avoidance clauses: landmarks mentioned only under a negation.
+
+std::vector<bool> NegatedOnly(const Command& c) {
+  static const std::set<std::string, std::less<>> kBreak = {
+      "then",  "while",   "but",      "after",   "before", "until",
+      "till",  "finally", "also",     "first",   "later",  "once",
+      "when",  "if",      "whenever", "however", "so",     "instead",
+      "visit", "go",      "reach",    "head",    "move"};
+  std::vector<int> positive(c.props.size(), 0);
+  std::vector<int> negative(c.props.size(), 0);
+  bool in_scope = false;
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    const std::string& w = c.words[i];
+    if (IsNegationWord(w) ||
+        (w == "but" && i > 0 && c.words[i - 1] == "anywhere")) {
+      in_scope = true;
+      continue;
+    }
+    if (c.prop[i] >= 0) {
+      (in_scope ? negative : positive)[c.prop[i]]++;
+      continue;
+    }
+    if (in_scope && kBreak.count(w) > 0 &&
+        !(w == "visit" || w == "go" || w == "reach" || w == "move" ||
+          w == "head")) {
+      in_scope = false;
+    }
+    // After an avoided landmark list, a new verb phrase ends the scope.
+    if (in_scope && (w == "visit" || w == "go" || w == "reach" || w == "move" ||
+                     w == "head")) {
+      bool seen_prop = false;
+      for (std::size_t k = i; k-- > 0 && !IsNegationWord(c.words[k]);) {
+        seen_prop = seen_prop || c.prop[k] >= 0;
+      }
+      if (seen_prop) in_scope = false;
+    }
+  }
+  std::vector<bool> out(c.props.size());
+  for (std::size_t k = 0; k < c.props.size(); ++k) {
+    out[k] = negative[k] > 0 && positive[k] == 0;
+  }
+  return out;
+}
+
+Command Restrict(const Command& c, const std::vector<bool>& keep) {
+  Command r;
+  r.words = c.words;
+  std::map<int, int> remap;
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    int p = c.prop[i];
+    if (p < 0 || !keep[p]) {
+      r.prop.push_back(-1);
+      continue;
+    }
+    auto it = remap.find(p);
+    if (it == remap.end()) {
+      it = remap.emplace(p, static_cast<int>(r.props.size())).first;
+      r.props.push_back(c.props[p]);
+    }
+    r.prop.push_back(it->second);
+  }
+  return r;
+}
+
+std::optional<Readings> ParseCommand(const Command& c, bool allow_split);
+
+Readings ParseSimple(const Command& c) {
+  if (auto r = ParseRestricted(c)) return *r;
+  int held = -1;
+  bool wait = c.props.size() == 2 && HasHoldVerb(c, &held) &&
+              c.HasAny({"until", "till", "unless", "before", "til", "util"});
+  if (IsPatrolling(c) && !wait) {
+    return {{Patrolling(c.props), 0, "patrolling"},
+            {Visit(c.props), -3, "visit"}};
+  }
+  if (auto r = ParseTwo(c)) return *r;
+  bool relation =
+      c.HasAnyPhrase({"without visiting", "without going", "without reaching",
+                      "without first", "without having"}) ||
+      c.HasAny({"until",       "till",     "before", "after",    "then",
+                "order",       "sequence", "turn",   "skipping", "prior",
+                "first",       "unless",   "when",   "whenever", "if",
+                "immediately", "next",     "later",  "only",     "once",
+                "followed",    "finally"});
+  if (Negated(c) && !relation) {
+    return {{GlobalAvoidance(c.props), 0, "global_avoidance"}};
+  }
+  return ParseSequence(c);
+}
+
+std::optional<Readings> ParseCommand(const Command& c, bool allow_split) {
+  if (c.props.empty()) return std::nullopt;
+  const bool relation =
+      c.HasAny({"until",    "till",        "til",       "util",       "before",
+                "after",    "once",        "prior",     "unless",     "when",
+                "whenever", "if",          "afterward", "afterwards", "anymore",
+                "since",    "leave",       "exit",      "stay",       "remain",
+                "only",     "immediately", "right",     "next",       "locks",
+                "prevents", "otherwise",   "latter",    "former",     "through",
+                "revisit",  "return",      "returning", "again"});
+  if (allow_split && !relation && c.props.size() >= 2 && Negated(c)) {
+    std::vector<bool> neg_only = NegatedOnly(c);
+    std::size_t n_neg = static_cast<std::size_t>(
+        std::count(neg_only.begin(), neg_only.end(), true));
+    if (n_neg > 0 && n_neg < c.props.size()) {
+      std::vector<bool> keep(neg_only.size());
+      for (std::size_t k = 0; k < keep.size(); ++k) keep[k] = !neg_only[k];
+      Command main = Restrict(c, keep);
+      // The avoidance clause is read separately; its negation must not
+      // colour the main clause ("go to a then b but never c").
+      for (std::size_t i = 0; i < main.words.size(); ++i) {
+        if (!IsNegationWord(main.words[i])) continue;
+        main.words[i] = "~";
+        if (i > 0 &&
+            (main.words[i - 1] == "always" || main.words[i - 1] == "ever" ||
+             main.words[i - 1] == "also")) {
+          main.words[i - 1] = "~";
+        }
+      }
+      // The main clause must itself be a positive mission.
+      Words avoided;
+      for (std::size_t k = 0; k < neg_only.size(); ++k) {
+        if (neg_only[k]) avoided.push_back(c.props[k]);
+      }
+      Readings main_readings;
+      if (IsPatrolling(main)) {
+        main_readings = {{Patrolling(main.props), 0, "patrolling"}};
+      } else if (main.props.size() == 1) {
+        if (auto r = ParseRestricted(main))
+          main_readings = *r;
+        else
+          main_readings = {{Visit(main.props), 0, "visit"}};
+      } else {
+        main_readings = ParseSequence(main);
+      }
+      Readings out;
+      std::string avoid = GlobalAvoidance(avoided);
+      for (const Reading& r : main_readings) {
+        out.push_back({And({r.formula, avoid}), r.score,
+                       r.pattern + "+global_avoidance"});
+      }
+      // The reading that ignores the split stays in the list.
+      for (Reading r : ParseSimple(c)) {
+        r.score -= 2.5;
+        out.push_back(std::move(r));
+      }
+      return out;
+    }
+  }
+  return ParseSimple(c);
+}
+
+}  // namespace
+
+Result<std::vector<Candidate>> TranslateLifted(
+    std::string_view lifted_text, std::span<const std::string> placeholders) {
+  Command c;
+  std::istringstream in{std::string(lifted_text)};
+  for (std::string w; in >> w;) {
+    for (char& ch : w) {
+      if (ch >= 'A' && ch <= 'Z') ch = static_cast<char>(ch - 'A' + 'a');
+    }
+    c.words.push_back(w);
+  }
+  for (const std::string& w : c.words) {
+    auto it = std::find(placeholders.begin(), placeholders.end(), w);
+    if (it == placeholders.end()) {
+      c.prop.push_back(-1);
+      continue;
+    }
+    auto seen = std::find(c.props.begin(), c.props.end(), w);
+    c.prop.push_back(static_cast<int>(seen - c.props.begin()));
+    if (seen == c.props.end()) c.props.push_back(w);
+  }
+  if (c.props.empty()) {
+    return MakeError(ErrorCode::kInvalidArgument, "translate.no_translation",
+                     "the command names no known landmark or proposition",
+                     {Violation{"/text", "no landmark found", std::nullopt}});
+  }
+  std::optional<Readings> readings = ParseCommand(c, true);
+  if (!readings || readings->empty()) {
+    return MakeError(ErrorCode::kInvalidArgument, "translate.no_translation",
+                     "the command matches no known mission pattern",
+                     {Violation{"/text", "no pattern matched", std::nullopt}});
+  }
+  std::vector<Candidate> out;
+  for (Reading& r : *readings) {
+    bool duplicate =
+        std::any_of(out.begin(), out.end(),
+                    [&](const Candidate& x) { return x.formula == r.formula; });
+    if (!duplicate) {
+      out.push_back({std::move(r.formula), r.score, std::move(r.pattern)});
+    }
+  }
+  std::stable_sort(
+      out.begin(), out.end(),
+      [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  return out;
+}
+
+std::vector<std::size_t> SampleCandidates(std::span<const Candidate> candidates,
+                                          std::size_t n, double temperature,
+                                          std::uint64_t seed) {
+  SELP_THROW_UNLESS(!candidates.empty());
+  std::vector<std::size_t> out;
+  out.reserve(n);
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < candidates.size(); ++i) {
+    if (candidates[i].score > candidates[best].score) best = i;
+  }
+  if (temperature <= 0) {
+    out.assign(n, best);
+    return out;
+  }
+  std::vector<double> weights;
+  double total = 0;
+  for (const Candidate& cand : candidates) {
+    double w = std::exp((cand.score - candidates[best].score) / temperature);
+    weights.push_back(w);
+    total += w;
+  }
+  std::uint64_t state = seed;
+  auto next = [&state] {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    double u = static_cast<double>(next() >> 11) * 0x1.0p-53 * total;
+    std::size_t pick = candidates.size() - 1;
+    for (std::size_t i = 0; i < weights.size(); ++i) {
+      if (u < weights[i]) {
+        pick = i;
+        break;
+      }
+      u -= weights[i];
+    }
+    out.push_back(pick);
+  }
+  return out;
+}
+
+}  // namespace selp::translate

@@ -1,0 +1,297 @@
+// Lifting, grounding, the embedded translator and /translate bodies. The
+// accuracy test runs over the Lang2LTL sets of the shared development data
+// (h2r/Lang2LTL, MIT) and is skipped when they are absent.
+#include <chrono>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <map>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "selp/automata/equivalence.h"
+#include "selp/domain/environment.h"
+#include "selp/ltl/parser.h"
+#include "selp/ltl/printer.h"
+#include "selp/service/translate_service.h"
+#include "selp/translate/embedded_translator.h"
+#include "selp/translate/lifting.h"
+
+#include "support/test_data.h"
+
+namespace selp::translate {
+namespace {
+
+using nlohmann::json;
+
+domain::Environment DroneEnv() {
+  domain::Environment env;
+  env.rooms = {{"red_room", 0, {1, 0, 0.5}, domain::kDefaultRoomSize, {}},
+               {"big_red_room", 0, {2, 0, 0.5}, domain::kDefaultRoomSize, {}},
+               {"kitchen",
+                1,
+                {0, 1, 1.5},
+                domain::kDefaultRoomSize,
+                {"the cooking area", "Galley"}},
+               {"lab", 1, {1, 1, 1.5}, domain::kDefaultRoomSize, {}}};
+  return env;
+}
+
+TEST(LiftingTest, LongestFirstWithArticlesCasePluralsAndPunctuation) {
+  auto landmarks = LandmarksFromEnvironment(DroneEnv());
+  LiftedCommand lifted = Lift(
+      "Go to the Big Red Room, then the red room; avoid the Labs!", landmarks);
+  EXPECT_EQ(lifted.text, "go to a then b avoid c");
+  ASSERT_EQ(lifted.mapping.size(), 3u);
+  EXPECT_EQ(lifted.mapping[0],
+            (std::pair<std::string, std::string>{"a", "big_red_room"}));
+  EXPECT_EQ(lifted.mapping[1].second, "red_room");
+  EXPECT_EQ(lifted.mapping[2].second, "lab");
+}
+
+TEST(LiftingTest, AliasesAndRepeatedMentionsShareAPlaceholder) {
+  auto landmarks = LandmarksFromEnvironment(DroneEnv());
+  LiftedCommand lifted = Lift(
+      "visit the galley, then the lab, then the cooking area again", landmarks);
+  EXPECT_EQ(lifted.text, "visit a then b then a again");
+  ASSERT_EQ(lifted.mapping.size(), 2u);
+  EXPECT_EQ(lifted.mapping[0].second, "kitchen");
+}
+
+TEST(LiftingTest, PropsAreTheVocabularyWithoutAnEnvironment) {
+  std::vector<std::string> props = {"yellow_region", "c"};
+  LiftedCommand lifted =
+      Lift("go to c after the Yellow Regions", LandmarksFromProps(props));
+  EXPECT_EQ(lifted.text, "go to a after b");
+  EXPECT_EQ(lifted.mapping[0].second, "c");
+  EXPECT_EQ(lifted.mapping[1].second, "yellow_region");
+}
+
+TEST(LiftingTest, GroundRenamesPlaceholders) {
+  ltl::FormulaFactory factory;
+  auto f = ltl::ParseFormula(factory, "F (a & F b) & G !c");
+  ASSERT_TRUE(f.has_value());
+  std::vector<std::pair<std::string, std::string>> mapping = {{"a", "kitchen"},
+                                                              {"b", "lab"}};
+  EXPECT_EQ(
+      ltl::ToString(Ground(factory, *f, mapping)),
+      ltl::ToString(*ltl::ParseFormula(factory, "F (kitchen & F lab) & G !c")));
+}
+
+TEST(LiftingTest, PlaceholdersSkipOperatorLetters) {
+  EXPECT_EQ(PlaceholderName(0), "a");
+  EXPECT_EQ(PlaceholderName(3), "d");
+  EXPECT_EQ(PlaceholderName(4), "h");
+}
+
+std::string Top(std::string_view text, std::vector<std::string> ps) {
+  auto r = TranslateLifted(text, ps);
+  if (!r) return "error: " + r.error().reason;
+  return r->front().formula;
+}
+
+bool Equivalent(const std::string& a, const std::string& b) {
+  ltl::FormulaFactory factory;
+  auto fa = ltl::ParseFormula(factory, a);
+  auto fb = ltl::ParseFormula(factory, b);
+  if (!fa || !fb) return false;
+  auto eq = automata::CheckLtlfEquivalence(*fa, *fb);
+  return eq && eq->equivalent;
+}
+
+TEST(EmbeddedTranslatorTest, CommonConstraintPhrasings) {
+  const std::vector<std::string> ab = {"a", "b"};
+  const std::vector<std::string> abc = {"a", "b", "c"};
+  EXPECT_TRUE(Equivalent(Top("visit a then b", ab), "F (a & F b)"));
+  EXPECT_TRUE(Equivalent(Top("go to b after a", ab), "F (a & F b)"));
+  EXPECT_TRUE(Equivalent(Top("never go to a", {"a"}), "G !a"));
+  EXPECT_TRUE(
+      Equivalent(Top("do not enter b until you have seen a", ab), "!b U a"));
+  EXPECT_TRUE(Equivalent(Top("whenever you visit a go to b later", ab),
+                         "G (a -> F b)"));
+  EXPECT_TRUE(Equivalent(Top("stay at a until b", ab), "a U b"));
+  EXPECT_TRUE(Equivalent(Top("visit a and b but always avoid c", abc),
+                         "F a & F b & G !c"));
+  EXPECT_TRUE(Equivalent(Top("go to a at most twice", {"a"}),
+                         "!F (a & (a U (!a & (!a U F (a & (a U (!a & (!a "
+                         "U F a))))))))"));
+}
+
+TEST(EmbeddedTranslatorTest, NoPatternIsAnErrorNotADefault) {
+  auto none = TranslateLifted("hello there", std::vector<std::string>{"a"});
+  ASSERT_FALSE(none.has_value());
+  EXPECT_EQ(none.error().reason, "translate.no_translation");
+}
+
+TEST(EmbeddedTranslatorTest, SamplingIsSeededAndTemperatureZeroIsGreedy) {
+  auto nbest =
+      TranslateLifted("go to a then b", std::vector<std::string>{"a", "b"});
+  ASSERT_TRUE(nbest.has_value());
+  ASSERT_GE(nbest->size(), 2u);
+  EXPECT_EQ(SampleCandidates(*nbest, 50, 1.0, 7),
+            SampleCandidates(*nbest, 50, 1.0, 7));
+  EXPECT_NE(SampleCandidates(*nbest, 50, 5.0, 7),
+            SampleCandidates(*nbest, 50, 5.0, 8));
+  for (std::size_t i : SampleCandidates(*nbest, 20, 0, 3)) EXPECT_EQ(i, 0u);
+}
+
+}  // namespace
+}  // namespace selp::translate
+
+namespace selp::service {
+namespace {
+
+using nlohmann::json;
+
+TEST(TranslateServiceTest, GroundedAnswerWithLiftedFormAndVotes) {
+  json env = {{"domain", "drone"},
+              {"rooms",
+               {{{"id", "kitchen"}, {"floor", 0}, {"position", {1, 0, 0.5}}},
+                {{"id", "living_room"},
+                 {"floor", 0},
+                 {"position", {2, 0, 0.5}},
+                 {"aliases", {"the lounge"}}}}}};
+  auto r = TranslateJson({{"text", "Visit the kitchen, then the lounge."},
+                          {"env", env},
+                          {"seed", 3}},
+                         {});
+  ASSERT_TRUE(r.has_value()) << r.error().ToString();
+  EXPECT_EQ((*r)["lifted"]["text"], "visit a then b");
+  EXPECT_EQ((*r)["lifted"]["mapping"]["b"], "living_room");
+  EXPECT_EQ((*r)["candidates"].size(), 20u);
+  EXPECT_EQ((*r)["semantics"], "ltlf");
+  ltl::FormulaFactory factory;
+  auto voted = ltl::ParseFormula(factory, (*r)["formula"].get<std::string>());
+  auto want = ltl::ParseFormula(factory, "F (kitchen & F living_room)");
+  ASSERT_TRUE(voted && want);
+  auto eq = automata::CheckLtlfEquivalence(*voted, *want);
+  ASSERT_TRUE(eq.has_value());
+  EXPECT_TRUE(eq->equivalent);
+  EXPECT_GT((*r)["confidence"].get<double>(), 0.5);
+}
+
+TEST(TranslateServiceTest, SameSeedSameAnswer) {
+  json body = {{"text", "go to a then b but never c"},
+               {"props", {"a", "b", "c"}},
+               {"seed", 11},
+               {"temperature", 2.0},
+               {"samples", 30}};
+  auto x = TranslateJson(body, {});
+  auto y = TranslateJson(body, {});
+  ASSERT_TRUE(x && y);
+  (*x).erase("timing_ms");
+  (*y).erase("timing_ms");
+  EXPECT_EQ(*x, *y);
+  body["seed"] = 12;
+  auto z = TranslateJson(body, {});
+  ASSERT_TRUE(z.has_value());
+  EXPECT_NE((*x)["candidates"], (*z)["candidates"]);
+}
+
+TEST(TranslateServiceTest, StrictRequests) {
+  auto unknown =
+      TranslateJson({{"text", "go to a"}, {"props", {"a"}}, {"colour", 1}}, {});
+  ASSERT_FALSE(unknown.has_value());
+  EXPECT_EQ(unknown.error().reason, "request.invalid_field");
+  EXPECT_EQ(unknown.error().violations.at(0).pointer, "/colour");
+
+  auto backend = TranslateJson(
+      {{"text", "go to a"}, {"props", {"a"}}, {"backend", "gpt"}}, {});
+  ASSERT_FALSE(backend.has_value());
+  EXPECT_EQ(backend.error().reason, "backend.unknown");
+  EXPECT_EQ(backend.error().violations.at(0).pointer, "/backend");
+
+  auto none = TranslateJson({{"text", "sing a song"}, {"props", {"lab"}}}, {});
+  ASSERT_FALSE(none.has_value());
+  EXPECT_EQ(none.error().reason, "translate.no_translation");
+  EXPECT_EQ(HttpStatusFor(none.error().code), 400);
+
+  auto both = TranslateJson(
+      {{"text", "go to a"}, {"props", {"a"}}, {"env", json::object()}}, {});
+  ASSERT_FALSE(both.has_value());
+  auto samples = TranslateJson(
+      {{"text", "go to a"}, {"props", {"a"}}, {"samples", 0}}, {});
+  ASSERT_FALSE(samples.has_value());
+  EXPECT_EQ(samples.error().violations.at(0).pointer, "/samples");
+}
+
+// Accuracy over the Lang2LTL sets: the voted formula (20 samples) and a
+// single sample (no voting) against the ground truth, LTLf-equivalence.
+struct Tally {
+  int n{0};
+  int voted{0};
+  int single{0};
+};
+
+void RunAccuracy(const std::string& file, double floor) {
+  auto dir = testing::SharedDataDir();
+  if (!dir || !std::filesystem::exists(*dir / "nl2ltl" / file)) {
+    GTEST_SKIP() << "shared data not available";
+  }
+  const bool verbose = std::getenv("SELP_TRANSLATE_VERBOSE") != nullptr;
+  std::map<std::string, Tally> by_pattern;
+  Tally total;
+  double total_ms = 0;
+  int index = 0;
+  for (const json& row : testing::ReadJsonl(*dir / "nl2ltl" / file)) {
+    const std::string pattern = row["pattern"];
+    json body = {{"text", row["utterance"]},
+                 {"props", row["props"]},
+                 {"samples", 20},
+                 {"seed", ++index}};
+    const auto start = std::chrono::steady_clock::now();
+    auto voted = TranslateJson(body, {});
+    total_ms += std::chrono::duration<double, std::milli>(
+                    std::chrono::steady_clock::now() - start)
+                    .count();
+    body["samples"] = 1;
+    auto single = TranslateJson(body, {});
+    Tally& t = by_pattern[pattern];
+    ++t.n;
+    ++total.n;
+    const std::string truth = row["ltl"];
+    bool ok_voted = voted && translate::Equivalent((*voted)["formula"], truth);
+    bool ok_single =
+        single && translate::Equivalent((*single)["formula"], truth);
+    t.voted += ok_voted;
+    total.voted += ok_voted;
+    t.single += ok_single;
+    total.single += ok_single;
+    if (verbose && !ok_voted) {
+      std::cout << "MISS [" << pattern << "] " << row["utterance"] << "\n  got "
+                << (voted ? (*voted)["formula"].get<std::string>()
+                          : voted.error().reason)
+                << "\n  want " << truth << "\n";
+    }
+  }
+  std::cout << file << ": " << total.n << " commands\n"
+            << std::left << std::setw(30) << "pattern" << std::right
+            << std::setw(6) << "n" << std::setw(10) << "voted%" << std::setw(10)
+            << "single%"
+            << "\n";
+  for (const auto& [pattern, t] : by_pattern) {
+    std::cout << std::left << std::setw(30) << pattern << std::right
+              << std::setw(6) << t.n << std::fixed << std::setprecision(1)
+              << std::setw(10) << 100.0 * t.voted / t.n << std::setw(10)
+              << 100.0 * t.single / t.n << "\n";
+  }
+  const double acc = 100.0 * total.voted / total.n;
+  std::cout << std::left << std::setw(30) << "all" << std::right << std::setw(6)
+            << total.n << std::setw(10) << acc << std::setw(10)
+            << 100.0 * total.single / total.n << "\n"
+            << "mean time per command (20 samples + vote): "
+            << std::setprecision(3) << total_ms / total.n << " ms\n";
+  EXPECT_GE(acc, floor);
+}
+
+TEST(TranslateAccuracyTest, Lang2LtlLifted) {
+  RunAccuracy("lang2ltl_lifted.jsonl", 90.0);  // measured 95.3
+}
+
+TEST(TranslateAccuracyTest, Lang2LtlCleanupGrounded) {
+  RunAccuracy("lang2ltl_cleanup_grounded.jsonl", 90.0);  // measured 95.0
+}
+
+}  // namespace
+}  // namespace selp::service

@@ -22,7 +22,8 @@ struct ApiOptions {
 };
 
 /// Registers POST /translate, /plan, /check, /simulate, /equivalent,
-/// /automaton and /vote, and GET /backends, on `server`; the routes share `backends`.
+/// /automaton and /vote, and GET /backends, on `server`; the routes share
+/// `backends`.
 void AddApiRoutes(HttpServer& server, const ApiOptions& options,
                   std::shared_ptr<const service::BackendRegistry> backends);
 

@@ -3,12 +3,13 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+
+#include <sys/wait.h>
 
 namespace selp::testing {
 
@@ -76,7 +77,8 @@ CommandResult RunCommand(const std::vector<std::string>& argv,
     ::close(out_pipe[0]);
     ::setpgid(0, 0);
     std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    for (const std::string& a : argv)
+      args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
     ::execvp(args[0], args.data());
     ::_exit(127);
@@ -106,8 +108,8 @@ CommandResult RunCommand(const std::vector<std::string>& argv,
     int nfds = in_pipe[1] >= 0 ? 2 : 1;
     if (::poll(fds, nfds, static_cast<int>(left)) < 0) break;
     if (nfds == 2 && (fds[1].revents & (POLLOUT | POLLERR | POLLHUP))) {
-      ssize_t n = ::write(in_pipe[1], input.data() + written,
-                          input.size() - written);
+      ssize_t n =
+          ::write(in_pipe[1], input.data() + written, input.size() - written);
       if (n > 0) written += static_cast<std::size_t>(n);
       if (n < 0 || written == input.size()) {
         ::close(in_pipe[1]);

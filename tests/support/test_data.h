@@ -23,7 +23,7 @@ std::optional<std::filesystem::path> SharedDataDir();
 std::vector<nlohmann::json> ReadJsonl(const std::filesystem::path& path);
 
 struct CommandResult {
-  int exit_code{-1};  // -1: could not run; 124: timed out
+  int exit_code{-1};   // -1: could not run; 124: timed out
   std::string output;  // stdout
 };
 

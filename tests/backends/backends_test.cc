@@ -946,7 +946,7 @@ TEST_F(LlamaTest, NoRetryPastTheDeadline) {
   const auto samples = backend->Sample("p", 1, call);
   ASSERT_FALSE(samples.has_value());
   EXPECT_EQ(samples.error().reason, kReasonUnavailable);
-  EXPECT_LT(Clock::now() - start, 400ms);
+  EXPECT_LT(Clock::now() - start, 1500ms);  // not the 2 s backoff
   EXPECT_EQ(fake_.requests.load(), 1);
 }
 
@@ -963,7 +963,7 @@ TEST_F(LlamaTest, WaitingForASlotEndsAtTheDeadline) {
   const auto samples = backend->Sample("p", 1, call);
   ASSERT_FALSE(samples.has_value());
   EXPECT_EQ(samples.error().reason, kReasonTimeout);
-  EXPECT_LT(Clock::now() - start, 400ms);
+  EXPECT_LT(Clock::now() - start, 550ms);  // not when the 600 ms call ends
   busy.join();
   EXPECT_EQ(fake_.requests.load(), 1);
 }

@@ -40,6 +40,8 @@ set(selp_openapi_inputs
   schemas/automaton.request.schema.json
   schemas/automaton.response.schema.json
   schemas/vote.request.schema.json schemas/vote.response.schema.json
+  schemas/translate.request.schema.json
+  schemas/translate.response.schema.json
   schemas/backends.response.schema.json schemas/healthz.response.schema.json
   schemas/readyz.response.schema.json
   data/examples/plan_drone.json data/examples/plan_tabletop.json
@@ -47,6 +49,7 @@ set(selp_openapi_inputs
   data/examples/check_props.json data/examples/simulate_drone.json
   data/examples/simulate_tabletop.json data/examples/equivalent_until.json
   data/examples/automaton_onehot.json data/examples/vote_candidates.json
+  data/examples/translate_drone.json
   cmake/SelpBundleOpenApi.cmake)
 list(TRANSFORM selp_openapi_inputs PREPEND ${PROJECT_SOURCE_DIR}/)
 add_custom_command(

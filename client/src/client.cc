@@ -350,6 +350,9 @@ Result<json> Client::Automaton(const json& body) {
   return Post("/automaton", body);
 }
 Result<json> Client::Vote(const json& body) { return Post("/vote", body); }
+Result<json> Client::Translate(const json& body) {
+  return Post("/translate", body);
+}
 Result<json> Client::Backends() { return Get("/backends"); }
 Result<json> Client::Healthz() { return Get("/healthz"); }
 

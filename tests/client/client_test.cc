@@ -24,6 +24,7 @@
 #include "selp/server/http_server.h"
 #include "selp/service/ltl_service.h"
 #include "selp/service/plan_service.h"
+#include "selp/service/translate_service.h"
 #include "selp/sim/simulate_json.h"
 
 #include "server/background_server.h"
@@ -188,6 +189,15 @@ TEST_F(ClientTest, EveryTypedMethodAnswers) {
   r = client.Vote(vote);
   ASSERT_TRUE(r.has_value()) << r.error().ToString();
   EXPECT_EQ(*r, *service::LtlVote(vote, {}));
+
+  const json translate = {
+      {"text", "visit a, then b"}, {"props", {"a", "b"}}, {"seed", 5}};
+  r = client.Translate(translate);
+  ASSERT_TRUE(r.has_value()) << r.error().ToString();
+  json direct = *service::TranslateJson(translate, {});
+  r->erase("timing_ms");
+  direct.erase("timing_ms");
+  EXPECT_EQ(*r, direct);
 
   r = client.Backends();
   ASSERT_TRUE(r.has_value()) << r.error().ToString();

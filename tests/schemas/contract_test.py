@@ -56,6 +56,7 @@ ENDPOINTS = {
     "/equivalent": ("POST", "equivalent.request", "equivalent.response"),
     "/automaton": ("POST", "automaton.request", "automaton.response"),
     "/vote": ("POST", "vote.request", "vote.response"),
+    "/translate": ("POST", "translate.request", "translate.response"),
     "/backends": ("GET", None, "backends.response"),
     "/healthz": ("GET", None, "healthz.response"),
     "/readyz": ("GET", None, "readyz.response"),
@@ -385,6 +386,15 @@ def catalogue(examples):
           "alphabet": "onehot"})
     good("automaton true", "/automaton", {"formula": "true"})
     good("automaton false", "/automaton", {"formula": "false"})
+    good("translate", "/translate",
+         {"text": "go to a, then b, and never c", "props": ["a", "b", "c"]})
+    good("translate with env", "/translate",
+         {"text": "visit the lab", "env": env, "seed": 2})
+    bad("translate nonsense", "/translate",
+        {"text": "the weather is lovely", "props": ["a"]}, 400,
+        "translate.no_translation", True)
+    bad("translate without vocabulary", "/translate", {"text": "go to a"},
+        400, "request.invalid_field", False)
     good("vote", "/vote", {"candidates": ["F a & F b", "F b & F a", "F a"],
                            "semantics": "ltlf"})
     good("vote with errors", "/vote", {"candidates": ["F a", "G (", ")"]})

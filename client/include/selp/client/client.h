@@ -76,6 +76,9 @@ class Client {
   Client& operator=(const Client&) = delete;
 
   /// POST /plan: `{env, formula?, planner?, …}` → `{plan, verdict, …}`.
+  /// POST /translate: `{text, env?|props?, samples?, …}` → `{formula,
+  /// lifted, votes, confidence, …}`.
+  [[nodiscard]] Result<nlohmann::json> Translate(const nlohmann::json& body);
   [[nodiscard]] Result<nlohmann::json> Plan(const nlohmann::json& body);
   /// POST /check: `{formula, plan, env?|props?}` → `{accepted, …}`.
   [[nodiscard]] Result<nlohmann::json> Check(const nlohmann::json& body);

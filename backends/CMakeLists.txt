@@ -7,6 +7,7 @@
 find_package(OpenSSL 3 REQUIRED)
 
 add_library(selp_backends STATIC
+  src/backend_config.cc
   src/http_transport.cc
   src/llamacpp_backend.cc
   src/openai_backend.cc

@@ -23,7 +23,7 @@ target_link_libraries(selp_server_lib
 
 add_executable(selpd src/main.cc)
 target_include_directories(selpd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(selpd PRIVATE selp_server_lib CLI11::CLI11)
+target_link_libraries(selpd PRIVATE selp_server_lib selp::backends CLI11::CLI11)
 
 # GET /openapi.json: schemas/openapi.json with every schema and example
 # inlined, bundled at build time (cmake/SelpBundleOpenApi.cmake) and embedded

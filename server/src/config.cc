@@ -87,6 +87,10 @@ const std::vector<Field>& Fields() {
         "--automaton-cache-entries", "N",
         "automata kept for reuse across requests (0: no cache)"},
        IntField{&ServerConfig::automaton_cache_entries, 0, 1'000'000}},
+      {{"backends_file", "SELP_BACKENDS_FILE", "--backends-file", "FILE",
+        "JSON file of model backends (llamacpp, openai) besides the "
+        "embedded ones"},
+       StringField{&ServerConfig::backends_file, {}}},
       {{"api_key_file", "SELP_API_KEY_FILE", "--api-key-file", "FILE",
         "file of accepted bearer API keys, one per line (unset: no auth)"},
        StringField{&ServerConfig::api_key_file, {}}},
@@ -379,6 +383,7 @@ nlohmann::json ToJson(const ServerConfig& config) {
       {"max_automaton_states", config.max_automaton_states},
       {"automaton_cache_entries", config.automaton_cache_entries},
       // Paths only: the keys themselves are never printed or logged.
+      {"backends_file", config.backends_file},
       {"api_key_file", config.api_key_file},
       {"tls_cert_file", config.tls_cert_file},
       {"tls_key_file", config.tls_key_file},

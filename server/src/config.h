@@ -33,6 +33,7 @@ struct ServerConfig {
   int max_in_flight{0};  // 0: 4 x http_threads
   std::uint64_t max_automaton_states{1'000'000};
   int automaton_cache_entries{1024};
+  std::string backends_file;  // empty: the embedded backends only
   std::string api_key_file;   // empty: no authentication
   std::string tls_cert_file;  // both TLS files empty: plain HTTP
   std::string tls_key_file;

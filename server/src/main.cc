@@ -13,14 +13,17 @@
 #include <cstring>
 #include <ctime>
 #include <exception>
+#include <fstream>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <thread>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "selp/backends/backend_config.h"
 #include "selp/common/log.h"
 #include "selp/server/http_server.h"
 #include "selp/server/openapi.h"
@@ -120,9 +123,26 @@ int Run(int argc, char** argv) {
   Result<HttpServerOptions> options = ToHttpServerOptions(config);
   if (!options) return ConfigFailure(options.error());
   HttpServer server(*options);
-  AddApiRoutes(server, ToApiOptions(config),
-               std::make_shared<const service::BackendRegistry>(
-                   service::BackendRegistry::WithEmbedded()));
+  auto backends = std::make_shared<service::BackendRegistry>(
+      service::BackendRegistry::WithEmbedded());
+  if (!config.backends_file.empty()) {
+    std::ifstream in(config.backends_file);
+    std::stringstream text;
+    text << in.rdbuf();
+    auto extra = in ? backends::ParseBackendsJson(text.str())
+                    : Result<std::vector<backends::NamedBackend>>(MakeError(
+                          ErrorCode::kInvalidArgument, "config.unreadable",
+                          "cannot read the file"));
+    if (!extra) {
+      Error error = extra.error();
+      error.message = config.backends_file + ": " + error.message;
+      return ConfigFailure(error);
+    }
+    for (auto& [name, backend] : *extra) {
+      backends->Add(name, std::move(backend));
+    }
+  }
+  AddApiRoutes(server, ToApiOptions(config), std::move(backends));
   AddOpenApiRoute(server);
   const Result<int> port = server.Bind();
   if (!port) {

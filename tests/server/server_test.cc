@@ -577,6 +577,60 @@ TEST_F(SelpdBinaryTest, ServesTlsWithApiKeysAndMetrics) {
   EXPECT_EQ(log.find("alpha-key"), std::string::npos) << "a key was logged";
 }
 
+// A configured llama.cpp backend is listed and, with no server behind it,
+// a plan that asks for it is a clear 503.
+TEST_F(SelpdBinaryTest, ConfiguredBackendsAreListedAndFailCleanly) {
+  ASSERT_TRUE(testing::HaveProgram("curl"));
+  const int dead_port = FreePort();  // nothing listens there
+  const std::string file = WriteFile(
+      "backends.json",
+      R"({"local_llama": {"kind": "llamacpp", "base_url": "http://127.0.0.1:)" +
+          std::to_string(dead_port) +
+          R"(", "max_retries": 0, "connect_timeout_s": 1}})");
+  const int port = FreePort();
+  const std::string log_path = (dir_ / "backends.log").string();
+  const pid_t pid = Spawn(
+      {"--port", std::to_string(port), "--backends-file", file}, log_path);
+  ASSERT_GT(pid, 0);
+  const std::string base = "http://127.0.0.1:" + std::to_string(port);
+  bool up = false;
+  for (const auto give_up = Clock::now() + 15s; !up && Clock::now() < give_up;
+       std::this_thread::sleep_for(50ms)) {
+    const auto r = TryRequest(port, Get("/healthz"), false, 1s);
+    up = r && r->status == 200;
+  }
+  ASSERT_TRUE(up);
+  const Json backends = Request(port, Get("/backends")).BodyJson();
+  ASSERT_EQ(backends["backends"].size(), 3u) << backends;
+  EXPECT_EQ(backends["backends"][2]["name"], "local_llama");
+  EXPECT_TRUE(backends["backends"][2]["choose"].get<bool>());
+  EXPECT_TRUE(backends["backends"][2]["sample"].get<bool>());
+  std::ifstream example(testing::SourceDir() / "data/examples/plan_drone.json");
+  Json plan = Json::parse(example, nullptr, false);
+  plan["backend"] = "local_llama";
+  const WireResponse r = Request(port, WithBody("POST", "/plan", plan.dump()));
+  ExpectProblem(r, 503, "backend.unavailable");
+  const int status = Stop(pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+}
+
+TEST_F(SelpdBinaryTest, BadBackendsFileExitsWith2) {
+  const std::string unknown = WriteFile(
+      "unknown_key.json",
+      R"({"x": {"kind": "openai", "base_url": "http://127.0.0.1:1", "model": "m", "colour": 1}})");
+  testing::CommandResult r = RunSelpd({}, "--backends-file " + unknown);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("/x/colour"));
+  const std::string kind = WriteFile(
+      "kind.json", R"({"x": {"kind": "magic", "base_url": "http://h:1"}})");
+  EXPECT_EQ(RunSelpd({}, "--backends-file " + kind).exit_code, 2);
+  const std::string reserved = WriteFile(
+      "reserved.json",
+      R"({"embedded": {"kind": "llamacpp", "base_url": "http://h:1"}})");
+  EXPECT_EQ(RunSelpd({}, "--backends-file " + reserved).exit_code, 2);
+  EXPECT_EQ(RunSelpd({}, "--backends-file /nonexistent/b.json").exit_code, 2);
+}
+
 TEST_F(SelpdBinaryTest, BadTlsOrKeyFilesExitWith2) {
   const std::string empty = WriteFile("empty_keys", "# none\n");
   EXPECT_EQ(RunSelpd({}, "--api-key-file " + empty).exit_code, 2);

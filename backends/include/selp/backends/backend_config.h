@@ -1,0 +1,32 @@
+/// @file
+/// The model backends a daemon offers besides the embedded ones, read from
+/// a JSON file: `{"<name>": {"kind": "llamacpp" | "openai", "base_url",
+/// …}}`. Strict: unknown keys and wrong types are errors located by JSON
+/// Pointer, like every request body.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "selp/common/error.h"
+#include "selp/plan/model_backend.h"
+
+namespace selp::backends {
+
+struct NamedBackend {
+  std::string name;
+  std::shared_ptr<plan::ModelBackend> backend;
+};
+
+/// Keys per backend: kind (required), base_url (required), model,
+/// api ("completions" | "chat"), choice_field ("structured_outputs" |
+/// "guided_choice" | "none"), echo_scoring, supports_n (openai);
+/// token_grammar_scoring, cache_prompt (llamacpp); and for both
+/// api_key_env, ca_cert_file, verify_tls, connect_timeout_s,
+/// read_timeout_s, max_retries, max_concurrency.
+[[nodiscard]] Result<std::vector<NamedBackend>> ParseBackendsJson(
+    std::string_view text);
+
+}  // namespace selp::backends

@@ -33,6 +33,14 @@ Result<ltl::Syntax> SyntaxFrom(const std::optional<std::string>& name) {
                    {Violation{"/syntax", "unknown syntax", std::nullopt}});
 }
 
+json TraceJson(const automata::Trace& trace) {
+  json steps = json::array();
+  for (const auto& step : trace) steps.push_back(step);
+  return steps;
+}
+
+}  // namespace
+
 Result<voting::Semantics> SemanticsFrom(
     const std::optional<std::string>& name) {
   if (!name) return voting::Semantics::kLtlf;
@@ -47,14 +55,6 @@ Result<voting::Semantics> SemanticsFrom(
   }
   return s;
 }
-
-json TraceJson(const automata::Trace& trace) {
-  json steps = json::array();
-  for (const auto& step : trace) steps.push_back(step);
-  return steps;
-}
-
-}  // namespace
 
 Result<json> LtlParse(const json& body, const LtlLimits& limits) {
   ObjectReader reader(body);

@@ -22,10 +22,6 @@ constexpr std::int64_t kDefaultSamples = 20;
 constexpr double kDefaultTemperature = 0.7;
 constexpr std::int64_t kMaxParaphrases = 64;
 
-Error AtPointer(Error error, const std::string& pointer) {
-  return error.WithPointer(pointer);
-}
-
 // Grounds one printed lifted formula.
 Result<std::string> GroundText(
     ltl::FormulaFactory& factory, const std::string& lifted,
@@ -77,19 +73,9 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits) {
         "unknown backend \"" + *backend + "\"; available: \"embedded\"",
         {Violation{"/backend", "unknown backend", std::nullopt}});
   }
-  voting::Semantics semantics = voting::Semantics::kLtlf;
-  if (semantics_name) {
-    auto s = voting::ParseSemantics(*semantics_name);
-    if (!s) return Unexpected(AtPointer(s.error(), "/semantics"));
-    if (*s == voting::Semantics::kLtl) {
-      return MakeError(
-          ErrorCode::kUnimplemented, "ltl.semantics_unsupported",
-          "infinite-trace semantics (\"ltl\") is not available yet; "
-          "use \"ltlf\"",
-          {Violation{"/semantics", "not available yet", std::nullopt}});
-    }
-    semantics = *s;
-  }
+  auto semantics_or = SemanticsFrom(semantics_name);
+  if (!semantics_or) return Unexpected(semantics_or.error());
+  const voting::Semantics semantics = *semantics_or;
 
   std::vector<translate::Landmark> landmarks;
   if (env_json != nullptr) {

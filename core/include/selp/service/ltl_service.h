@@ -5,12 +5,16 @@
 /// Errors carry JSON Pointers into the request.
 #pragma once
 
+#include <optional>
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "selp/automata/dfa.h"
 #include "selp/automata/dfa_cache.h"
 #include "selp/common/error.h"
 #include "selp/ltl/parser.h"
+#include "selp/voting/equivalence_vote.h"
 
 namespace selp::service {
 
@@ -22,6 +26,11 @@ struct LtlLimits {
   /// Shared automata (/plan, /automaton); null: build every time.
   automata::DfaCache* cache{nullptr};
 };
+
+/// A request's `semantics` (default "ltlf"); "ltl" is recognised but not
+/// available yet (kUnimplemented ltl.semantics_unsupported, /semantics).
+[[nodiscard]] Result<voting::Semantics> SemanticsFrom(
+    const std::optional<std::string>& name);
 
 /// {formula, syntax?: "auto"|"infix"|"prefix"} -> {formula, props}
 [[nodiscard]] Result<nlohmann::json> LtlParse(const nlohmann::json& body,

@@ -349,6 +349,12 @@ def catalogue(examples):
     good("plan max_steps 1", "/plan", dict(drone, max_steps=1))
     good("plan without main_formula", "/plan",
          {"env": env, "formula": "F lab & F kitchen"})
+    good("plan from language", "/plan",
+         {"env": env, "task": "visit the lab and the kitchen",
+          "constraints": ["never enter the office",
+                          "do not go to the kitchen before the lab"]})
+    good("plan from constraints only", "/plan",
+         {"env": env, "constraints": ["go to the lab"]})
     good("plan tabletop selp", "/plan",
          {"env": tabletop, "formula": "F red_block & F green_block"})
     good("check accepted", "/check",
@@ -521,9 +527,11 @@ def catalogue(examples):
     bad("plan formula nesting bomb", "/plan",
         {"env": env, "formula": "(" * 20000 + "lab" + ")" * 20000}, 400,
         "ltl.parse.too_deep", True)
-    bad("plan from natural language", "/plan",
-        {"env": env, "task": "visit the lab"}, 501,
-        "plan.translation_unavailable", True)
+    bad("plan from untranslatable language", "/plan",
+        {"env": env, "task": "fly to the moon"}, 400,
+        "translate.no_translation", True)
+    bad("plan without a specification", "/plan",
+        {"env": env, "constraints": []}, 400, "request.invalid_field", True)
     bad("check unknown action", "/check",
         {"formula": "F a", "plan": ["zz"], "props": ["a"]}, 400,
         "planning.unknown_action", True)
@@ -651,6 +659,8 @@ def check_semantics(failures, name, path, body, answer):
                    for room in floor}
         failures.check(set(answer["plan"]) <= ids,
                        f"{name}: plan has actions outside the environment")
+        failures.check(("translation" in answer) == ("formula" not in body),
+                       f"{name}: translation presence")
     if path == "/automaton":
         n = answer["states"]
         failures.check(0 <= answer["initial"] < n and

@@ -121,6 +121,42 @@ TEST_F(ApiTest, EveryPlannerAnswers) {
   }
 }
 
+TEST_F(ApiTest, PlanFromLanguageTranslatesEachPartAndConjoins) {
+  Json body = ExamplePlanRequest();
+  body.erase("formula");
+  body.erase("main_formula");
+  body["task"] = "visit the lab, the storage and the kitchen";
+  body["constraints"] = {"do not go to the storage before the lab",
+                         "never enter the office"};
+  const WireResponse response = Post("/plan", body);
+  ASSERT_EQ(response.status, 200) << response.body;
+  const Json answer = response.BodyJson();
+  const Json& translation = answer["translation"];
+  EXPECT_EQ(translation["task"]["formula"], "Fkitchen & Flab & Fstorage");
+  ASSERT_EQ(translation["constraints"].size(), 2u);
+  EXPECT_EQ(translation["constraints"][0]["formula"], "!storage U lab");
+  EXPECT_EQ(translation["constraints"][1]["formula"], "G!office");
+  EXPECT_EQ(answer["main_formula"], "Fkitchen & Flab & Fstorage");
+  // The conjunction is the hand-written specification of the example.
+  const WireResponse same = Post(
+      "/equivalent", Json{{"a", answer["formula"]},
+                          {"b", ExamplePlanRequest()["formula"]}});
+  ASSERT_EQ(same.status, 200) << same.body;
+  EXPECT_TRUE(same.BodyJson()["equivalent"].get<bool>());
+  EXPECT_TRUE(answer["verdict"]["safe"].get<bool>());
+  EXPECT_TRUE(answer["verdict"]["complete"].get<bool>());
+  const Json from_formula = Post("/plan", ExamplePlanRequest()).BodyJson();
+  EXPECT_EQ(answer["plan"], from_formula["plan"]);
+  EXPECT_FALSE(from_formula.contains("translation"));
+
+  // An untranslatable constraint is pointed at by its index.
+  body["constraints"][1] = "the weather is lovely";
+  const WireResponse bad = Post("/plan", body);
+  ExpectProblem(bad, 400, "translate.no_translation");
+  EXPECT_EQ(bad.BodyJson()["errors"][0]["pointer"], "/constraints/1")
+      << bad.body;
+}
+
 TEST_F(ApiTest, CheckSimulateEquivalentAutomatonAndVote) {
   const Json env = ExamplePlanRequest()["env"];
   const Json check = {{"formula", "F lab & G !office"},

@@ -8,6 +8,7 @@
 #include "selp/plan/embedded_planner.h"
 #include "selp/plan/plan_checker.h"
 #include "selp/plan/planner.h"
+#include "selp/service/translate_service.h"
 
 namespace selp::service {
 namespace {
@@ -63,6 +64,68 @@ std::string VerdictReason(const plan::CheckResult& whole,
   return "the plan stops before the specification is satisfied";
 }
 
+// Most natural-language constraints one /plan request may carry.
+constexpr std::size_t kMaxConstraints = 64;
+
+// The specification translated from language: SELP translates the task and
+// each constraint separately (each with its own equivalence vote) and
+// conjoins them.
+struct TranslatedSpec {
+  std::string formula;
+  std::string main_formula;
+  json translation;
+};
+
+// A translation error re-pointed at the request field the text came from.
+Error PointAt(Error error, const std::string& pointer) {
+  if (error.violations.empty()) return error.WithPointer(pointer);
+  for (Violation& v : error.violations) {
+    if (v.pointer == "/text") v.pointer = pointer;
+  }
+  return error;
+}
+
+Result<TranslatedSpec> TranslateSpec(
+    const json& env_json, const std::optional<std::string>& task,
+    const std::vector<std::string>& constraints, std::uint64_t seed,
+    const PlanLimits& limits, const StopToken& stop) {
+  TranslateLimits translate_limits;
+  translate_limits.ltl = limits.ltl;
+  translate_limits.ltl.budget.stop = stop;
+  auto translate_one = [&](const std::string& text, const std::string& pointer)
+      -> Result<json> {
+    json request = {{"text", text}, {"env", env_json}, {"seed", seed}};
+    auto answer = TranslateJson(request, translate_limits);
+    if (!answer) return Unexpected(PointAt(answer.error(), pointer));
+    return json{{"text", text},
+                {"formula", (*answer)["formula"]},
+                {"confidence", (*answer)["confidence"]}};
+  };
+
+  TranslatedSpec spec;
+  std::vector<std::string> parts;
+  if (task) {
+    auto t = translate_one(*task, "/task");
+    if (!t) return Unexpected(t.error());
+    spec.main_formula = (*t)["formula"].get<std::string>();
+    parts.push_back(spec.main_formula);
+    spec.translation["task"] = std::move(*t);
+  }
+  json translated_constraints = json::array();
+  for (std::size_t i = 0; i < constraints.size(); ++i) {
+    auto c = translate_one(constraints[i],
+                           "/constraints/" + std::to_string(i));
+    if (!c) return Unexpected(c.error());
+    parts.push_back((*c)["formula"].get<std::string>());
+    translated_constraints.push_back(std::move(*c));
+  }
+  spec.translation["constraints"] = std::move(translated_constraints);
+  for (const std::string& part : parts) {
+    spec.formula += (spec.formula.empty() ? "(" : " & (") + part + ")";
+  }
+  return spec;
+}
+
 }  // namespace
 
 BackendRegistry BackendRegistry::WithEmbedded() {
@@ -115,21 +178,14 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
   if (mask_mode && *mask_mode != "mask" && *mask_mode != "resample") {
     reader.Fail("mask_mode", "must be \"mask\" or \"resample\"");
   }
-  if (auto ok = reader.Finish(); !ok) return Unexpected(ok.error());
-  if (!formula_text) {
-    if (task || constraints) {
-      return MakeError(ErrorCode::kUnimplemented,
-                       "plan.translation_unavailable",
-                       "planning from natural language (task / constraints) "
-                       "is not available yet; give the specification as "
-                       "/formula",
-                       {Violation{task ? "/task" : "/constraints",
-                                  "not available yet", std::nullopt}});
-    }
-    return MakeError(ErrorCode::kInvalidArgument, "request.invalid_field",
-                     "/formula is required",
-                     {Violation{"/formula", "is required", std::nullopt}});
+  if (constraints && constraints->size() > kMaxConstraints) {
+    reader.Fail("constraints", "has more than " +
+                                   std::to_string(kMaxConstraints) + " items");
   }
+  if (!formula_text && !task && !(constraints && !constraints->empty())) {
+    reader.Fail("formula", "formula, task or constraints is required");
+  }
+  if (auto ok = reader.Finish(); !ok) return Unexpected(ok.error());
 
   auto env = domain::ParseEnvironment(*env_json, "/env");
   if (!env) return Unexpected(env.error());
@@ -148,6 +204,20 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
   const std::string chosen_backend = backend_name ? *backend_name : "embedded";
   auto backend = backends.Find(chosen_backend);
   if (!backend) return Unexpected(backend.error());
+
+  // `formula` skips translation (DESIGN §4).
+  std::optional<TranslatedSpec> translated;
+  if (!formula_text) {
+    auto spec = TranslateSpec(*env_json, task,
+                              constraints ? *constraints
+                                          : std::vector<std::string>{},
+                              options.seed, limits, stop);
+    if (!spec) return Unexpected(spec.error());
+    translated = std::move(*spec);
+    formula_text = translated->formula;
+    if (!main_text && task) main_text = translated->main_formula;
+  }
+  const auto translated_at = Clock::now();
 
   ltl::FormulaFactory factory;
   auto formula = Parse(factory, *formula_text, "/formula", limits.ltl.parse);
@@ -211,7 +281,9 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
   out["seed"] = options.seed;
   out["temperature"] = options.temperature;
   const auto done = Clock::now();
-  out["timing_ms"] = {{"automaton", Ms(start, built)},
+  if (translated) out["translation"] = std::move(translated->translation);
+  out["timing_ms"] = {{"translation", Ms(start, translated_at)},
+                      {"automaton", Ms(translated_at, built)},
                       {"planning", Ms(built, planned)},
                       {"total", Ms(start, done)}};
   return out;
@@ -233,6 +305,7 @@ Result<json> CheckJson(const json& body, const PlanLimits& limits) {
     if (!parsed) return Unexpected(parsed.error());
     env = std::move(*parsed);
   }
+
   ltl::FormulaFactory factory;
   auto formula = Parse(factory, *formula_text, "/formula", limits.ltl.parse);
   if (!formula) return Unexpected(formula.error());

@@ -92,8 +92,8 @@ Result<TranslatedSpec> TranslateSpec(
   TranslateLimits translate_limits;
   translate_limits.ltl = limits.ltl;
   translate_limits.ltl.budget.stop = stop;
-  auto translate_one = [&](const std::string& text, const std::string& pointer)
-      -> Result<json> {
+  auto translate_one = [&](const std::string& text,
+                           const std::string& pointer) -> Result<json> {
     json request = {{"text", text}, {"env", env_json}, {"seed", seed}};
     auto answer = TranslateJson(request, translate_limits);
     if (!answer) return Unexpected(PointAt(answer.error(), pointer));
@@ -113,8 +113,7 @@ Result<TranslatedSpec> TranslateSpec(
   }
   json translated_constraints = json::array();
   for (std::size_t i = 0; i < constraints.size(); ++i) {
-    auto c = translate_one(constraints[i],
-                           "/constraints/" + std::to_string(i));
+    auto c = translate_one(constraints[i], "/constraints/" + std::to_string(i));
     if (!c) return Unexpected(c.error());
     parts.push_back((*c)["formula"].get<std::string>());
     translated_constraints.push_back(std::move(*c));
@@ -179,8 +178,8 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
     reader.Fail("mask_mode", "must be \"mask\" or \"resample\"");
   }
   if (constraints && constraints->size() > kMaxConstraints) {
-    reader.Fail("constraints", "has more than " +
-                                   std::to_string(kMaxConstraints) + " items");
+    reader.Fail("constraints",
+                "has more than " + std::to_string(kMaxConstraints) + " items");
   }
   if (!formula_text && !task && !(constraints && !constraints->empty())) {
     reader.Fail("formula", "formula, task or constraints is required");
@@ -208,10 +207,10 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
   // `formula` skips translation (DESIGN §4).
   std::optional<TranslatedSpec> translated;
   if (!formula_text) {
-    auto spec = TranslateSpec(*env_json, task,
-                              constraints ? *constraints
-                                          : std::vector<std::string>{},
-                              options.seed, limits, stop);
+    auto spec =
+        TranslateSpec(*env_json, task,
+                      constraints ? *constraints : std::vector<std::string>{},
+                      options.seed, limits, stop);
     if (!spec) return Unexpected(spec.error());
     translated = std::move(*spec);
     formula_text = translated->formula;

@@ -9,7 +9,9 @@ add_executable(selp
   plan_commands.cc
   translate_command.cc
   remote.cc
+  dataset_command.cc
+  eval_command.cc
 )
 target_include_directories(selp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(selp PRIVATE selp::service selp::sim selp::client
+target_link_libraries(selp PRIVATE selp::service selp::sim selp::client selp::eval
                            CLI11::CLI11)

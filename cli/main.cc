@@ -2,6 +2,8 @@
 // it reads one request body per line and writes one answer per line.
 #include <CLI/CLI.hpp>
 
+#include "dataset_command.h"
+#include "eval_command.h"
 #include "ltl_commands.h"
 #include "plan_commands.h"
 #include "simulate_command.h"
@@ -16,6 +18,8 @@ int main(int argc, char** argv) {
   selp::cli::AddSimulateCommand(app, exit_code);
   selp::cli::AddPlanCommands(app, exit_code);
   selp::cli::AddTranslateCommand(app, exit_code);
+  selp::cli::AddDatasetCommand(app, exit_code);
+  selp::cli::AddEvalCommand(app, exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }

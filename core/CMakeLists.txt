@@ -23,6 +23,7 @@ target_link_libraries(selp_common PUBLIC tl::expected spdlog::spdlog
 
 add_library(selp_ltl STATIC
   src/ltl/formula.cc
+  src/ltl/nnf.cc
   src/ltl/parser.cc
   src/ltl/printer.cc
   src/ltl/trace_eval.cc
@@ -38,6 +39,8 @@ add_library(selp_automata STATIC
   src/automata/ltlf_to_dfa.cc
   src/automata/equivalence.cc
   src/automata/export.cc
+  src/automata/ltl_to_gba.cc
+  src/automata/buchi.cc
 )
 add_library(selp::automata ALIAS selp_automata)
 target_include_directories(selp_automata PRIVATE src)
@@ -67,6 +70,7 @@ add_library(selp_plan STATIC
   src/plan/planner.cc
   src/plan/planning_problem.cc
   src/plan/task_generator.cc
+  src/plan/task_phrasing.cc
   ${CMAKE_CURRENT_BINARY_DIR}/shipped_weights.cc
 )
 add_library(selp::plan ALIAS selp_plan)
@@ -84,9 +88,10 @@ target_link_libraries(selp_voting PUBLIC selp_automata)
 add_library(selp_translate STATIC
   src/translate/embedded_translator.cc
   src/translate/lifting.cc
+  src/translate/model_translator.cc
 )
 add_library(selp::translate ALIAS selp_translate)
-target_link_libraries(selp_translate PUBLIC selp_voting selp_domain)
+target_link_libraries(selp_translate PUBLIC selp_voting selp_domain selp_plan)
 
 # Everything in core/, for consumers that want the whole library.
 add_library(selp_core INTERFACE)
@@ -95,6 +100,7 @@ target_link_libraries(selp_core INTERFACE selp_voting selp_plan selp_translate)
 
 # JSON request/response handling shared by the CLI and the daemon.
 add_library(selp_service STATIC
+  src/service/backend_registry.cc
   src/service/ltl_service.cc
   src/service/plan_service.cc
   src/service/problem.cc

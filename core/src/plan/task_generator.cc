@@ -5,6 +5,8 @@
 #include <numbers>
 #include <random>
 
+#include "task_phrasing.h"
+
 namespace selp::plan {
 namespace {
 
@@ -107,14 +109,10 @@ domain::Environment TabletopLayout(std::mt19937_64& rng) {
   return env;
 }
 
-std::string Words(const std::string& id) {
-  std::string out = id;
-  std::replace(out.begin(), out.end(), '_', ' ');
-  return out;
-}
-
-// One constraint over goals (a, b) or a non-goal item c.
-GeneratedConstraint MakeConstraint(std::mt19937_64& rng, bool drone,
+// One constraint over goals (a, b) or a non-goal item c: its pattern and
+// formula from `rng` (the structure stream), its English from `phrasing`.
+GeneratedConstraint MakeConstraint(std::mt19937_64& rng,
+                                   std::mt19937_64& phrasing, bool drone,
                                    const std::vector<std::string>& goals,
                                    const std::vector<std::string>& others) {
   std::vector<std::string> g = goals;
@@ -122,35 +120,35 @@ GeneratedConstraint MakeConstraint(std::mt19937_64& rng, bool drone,
   const std::string& a = g[0];
   const std::string& b = g[1];
   const std::string c = others.empty() ? g[1] : others[rng() % others.size()];
-  const std::string verb = drone ? "visit" : "move";
+  GeneratedConstraint out;
   switch (rng() % (drone ? 7 : 5)) {
     case 0:
-      return {"ordered_visit", "!" + b + " U " + a,
-              verb + " the " + Words(a) + " before the " + Words(b)};
+      out = {"ordered_visit", "!" + b + " U " + a, ""};
+      break;
     case 1:
-      return {"response", "G(" + a + " -> F " + b + ")",
-              "whenever you " + verb + " the " + Words(a) + ", " + verb +
-                  " the " + Words(b) + " afterwards"};
+      out = {"response", "G(" + a + " -> F " + b + ")", ""};
+      break;
     case 2:
-      return {"sequenced_visit", "F(" + a + " & F " + b + ")",
-              verb + " the " + Words(a) + " and later the " + Words(b)};
+      out = {"sequenced_visit", "F(" + a + " & F " + b + ")", ""};
+      break;
     case 3:
-      return {"global_avoidance", "G !" + c,
-              drone ? "never enter the " + Words(c)
-                    : "do not touch the " + Words(c)};
+      out = {"global_avoidance", "G !" + c, ""};
+      break;
     case 4:
-      return {"future_avoidance", "!" + c + " U " + a,
-              drone ? "stay out of the " + Words(c) + " until you reach the " +
-                          Words(a)
-                    : "leave the " + Words(c) + " until the " + Words(a) +
-                          " is moved"};
+      out = {"future_avoidance", "!" + c + " U " + a, ""};
+      break;
     case 5:
-      return {"no_immediate", "G(" + a + " -> N !" + b + ")",
-              "do not fly to the " + Words(b) + " right after the " + Words(a)};
+      out = {"no_immediate", "G(" + a + " -> N !" + b + ")", ""};
+      break;
     default:
-      return {"visit_once", "G(" + a + " -> N G !" + a + ")",
-              "enter the " + Words(a) + " at most once"};
+      out = {"visit_once", "G(" + a + " -> N G !" + a + ")", ""};
+      break;
   }
+  const int n = internal::NumPhrasings(out.pattern, drone);
+  out.phrasing = static_cast<int>(phrasing() % static_cast<unsigned>(n));
+  out.text =
+      internal::PhraseConstraint(out.pattern, drone, {a, b, c}, out.phrasing);
+  return out;
 }
 
 }  // namespace
@@ -182,18 +180,24 @@ GeneratedTask GenerateTask(const TaskOptions& options, int index) {
   const std::vector<std::string> others(items.begin() + goals, items.end());
   for (std::size_t i = 0; i < task.goals.size(); ++i) {
     task.main_formula += (i ? " & F " : "F ") + task.goals[i];
-    task.main_text += (i == 0                       ? ""
-                       : i + 1 == task.goals.size() ? " and "
-                                                    : ", ") +
-                      std::string("the ") + Words(task.goals[i]);
   }
-  task.main_text = (drone ? "visit " : "put away ") + task.main_text;
+  // The phrasings come from their own stream: `rng` must draw exactly what
+  // it drew before phrasings existed (the planner weights are trained on
+  // these tasks).
+  std::mt19937_64 phrasing(
+      LayoutSeed(options.split, options.seed + 104729, index, options.domain) ^
+      0x7068726173650000ULL);
+  task.main_phrasing = static_cast<int>(
+      phrasing() % static_cast<unsigned>(internal::NumMainPhrasings(drone)));
+  task.main_text =
+      internal::PhraseMainTask(task.goals, drone, task.main_phrasing);
   const int span = options.max_constraints - options.min_constraints + 1;
   const int count =
       options.min_constraints + static_cast<int>(rng() % std::max(1, span));
   task.formula = task.main_formula;
   for (int i = 0; i < count; ++i) {
-    GeneratedConstraint c = MakeConstraint(rng, drone, task.goals, others);
+    GeneratedConstraint c =
+        MakeConstraint(rng, phrasing, drone, task.goals, others);
     task.formula += " & (" + c.formula + ")";
     task.constraints.push_back(std::move(c));
   }

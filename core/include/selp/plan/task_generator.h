@@ -4,6 +4,9 @@
 /// with 4 boxes, SIM.md §4.2-4.3), a main task (visit / move a set of
 /// items), 1-5 constraints from the mission pattern families, and the
 /// ground-truth LTLf. Train and test layouts come from disjoint seeds.
+/// The English renderings vary (several phrasings per pattern) and are drawn
+/// from a random stream of their own, so they never change a task's
+/// structure.
 #pragma once
 
 #include <cstdint>
@@ -20,6 +23,8 @@ struct GeneratedConstraint {
   std::string pattern;  // e.g. "ordered_visit", "global_avoidance"
   std::string formula;  // ground-truth LTLf (project convention)
   std::string text;     // one English rendering
+  /// Which of the pattern's phrasings `text` is (0-based).
+  int phrasing{0};
 };
 
 struct GeneratedTask {
@@ -29,6 +34,8 @@ struct GeneratedTask {
   std::vector<std::string> goals;  // rooms to visit / blocks to move
   std::string main_formula;        // F g1 & F g2 & ...
   std::string main_text;
+  /// Which of the main task's phrasings `main_text` is (0-based).
+  int main_phrasing{0};
   std::vector<GeneratedConstraint> constraints;
   /// main_formula and all constraints, conjoined.
   std::string formula;

@@ -66,6 +66,17 @@ inline std::int64_t WireSeed(std::uint64_t seed) {
   return static_cast<std::int64_t>(seed % 0x7fffffffULL);
 }
 
+/// Sets `body["stop"]` to the backend's configured stop strings followed by
+/// the call's own (nothing when both are empty).
+inline void AddStopStrings(nlohmann::json& body,
+                           const std::vector<std::string>& configured,
+                           const std::vector<std::string>& per_call) {
+  if (configured.empty() && per_call.empty()) return;
+  std::vector<std::string> stops = configured;
+  stops.insert(stops.end(), per_call.begin(), per_call.end());
+  body["stop"] = std::move(stops);
+}
+
 /// `object[key]` if it is a string.
 inline const std::string* StringField(const nlohmann::json& object,
                                       const char* key) {

@@ -300,7 +300,7 @@ Result<std::vector<std::string>> OpenAiBackend::Sample(
   const auto one_request =
       [&](int count, std::uint64_t seed) -> Result<std::vector<std::string>> {
     json body = RequestBody(options_, prompt, count, options, seed);
-    if (!options_.http.stop.empty()) body["stop"] = options_.http.stop;
+    internal::AddStopStrings(body, options_.http.stop, options.stop_strings);
     auto reply = transport_->PostJson(Path(options_.api), body, options.stop);
     if (!reply) return Unexpected(reply.error());
     return ChoiceTexts(name(), options_.api, *reply);

@@ -56,20 +56,25 @@ void AddApiRoutes(HttpServer& server, const ApiOptions& options,
     server.Route("POST", path, JsonRoute(options.deadline, std::move(handler)));
   };
   Metrics* metrics = &server.metrics();
-  post("/plan", [limits, backends, metrics](const json& body,
-                                            const StopToken& stop) {
-    service::PlanLimits bounded = limits;
-    bounded.ltl = WithStop(limits.ltl, stop);
-    Result<json> answer = service::PlanJson(body, *backends, bounded, stop);
+  // Model calls by backend, and backend failures by reason.
+  const auto count_backend_calls = [metrics](const Result<json>& answer,
+                                             double calls) {
     if (answer) {
       metrics->Add("selp_backend_calls_total", "Model backend calls",
-                   {{"backend", answer->value("backend", "")}},
-                   (*answer)["decoding"].value("model_calls", 0.0));
+                   {{"backend", answer->value("backend", "")}}, calls);
     } else if (answer.error().reason.starts_with("backend.") &&
                answer.error().reason != "backend.unknown") {
       metrics->Add("selp_backend_errors_total", "Model backend failures",
                    {{"reason", answer.error().reason}});
     }
+  };
+  post("/plan", [limits, backends, count_backend_calls](const json& body,
+                                                        const StopToken& stop) {
+    service::PlanLimits bounded = limits;
+    bounded.ltl = WithStop(limits.ltl, stop);
+    Result<json> answer = service::PlanJson(body, *backends, bounded, stop);
+    count_backend_calls(
+        answer, answer ? (*answer)["decoding"].value("model_calls", 0.0) : 0);
     return answer;
   });
   post("/check", [limits](const json& body, const StopToken& stop) {
@@ -88,10 +93,13 @@ void AddApiRoutes(HttpServer& server, const ApiOptions& options,
   post("/automaton", [limits](const json& body, const StopToken& stop) {
     return service::LtlAutomaton(body, WithStop(limits.ltl, stop));
   });
-  post("/translate", [limits](const json& body, const StopToken& stop) {
+  post("/translate", [limits, backends, count_backend_calls](
+                         const json& body, const StopToken& stop) {
     service::TranslateLimits bounded;
     bounded.ltl = WithStop(limits.ltl, stop);
-    return service::TranslateJson(body, bounded);
+    Result<json> answer = service::TranslateJson(body, bounded, &*backends);
+    count_backend_calls(answer, answer ? answer->value("model_calls", 0.0) : 0);
+    return answer;
   });
   post("/vote", [limits](const json& body, const StopToken& stop) {
     return service::LtlVote(body, WithStop(limits.ltl, stop));

@@ -600,7 +600,9 @@ TEST_F(SelpdBinaryTest, ConfiguredBackendsAreListedAndFailCleanly) {
     up = r && r->status == 200;
   }
   ASSERT_TRUE(up);
-  const Json backends = Request(port, Get("/backends")).BodyJson();
+  const WireResponse listed = Request(port, Get("/backends"));
+  const Json backends = listed.BodyJson();
+  ASSERT_TRUE(backends.is_object()) << listed.status << " " << listed.body;
   ASSERT_EQ(backends["backends"].size(), 3u) << backends;
   EXPECT_EQ(backends["backends"][2]["name"], "local_llama");
   EXPECT_TRUE(backends["backends"][2]["choose"].get<bool>());
@@ -610,6 +612,12 @@ TEST_F(SelpdBinaryTest, ConfiguredBackendsAreListedAndFailCleanly) {
   plan["backend"] = "local_llama";
   const WireResponse r = Request(port, WithBody("POST", "/plan", plan.dump()));
   ExpectProblem(r, 503, "backend.unavailable");
+  // Translation through the same backend fails the same way.
+  const Json translate = {{"text", "go to the lab"},
+                          {"props", {"lab"}},
+                          {"backend", "local_llama"}};
+  ExpectProblem(Request(port, WithBody("POST", "/translate", translate.dump())),
+                503, "backend.unavailable");
   const int status = Stop(pid);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
 }

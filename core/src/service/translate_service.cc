@@ -1,5 +1,6 @@
 #include "selp/service/translate_service.h"
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <string>
@@ -11,6 +12,7 @@
 #include "selp/ltl/printer.h"
 #include "selp/translate/embedded_translator.h"
 #include "selp/translate/lifting.h"
+#include "selp/translate/model_translator.h"
 #include "selp/voting/equivalence_vote.h"
 
 namespace selp::service {
@@ -32,9 +34,22 @@ Result<std::string> GroundText(
   return ltl::ToString(translate::Ground(factory, *f, mapping));
 }
 
+// The first proposition of `f` that is not one of `placeholders`, or "".
+std::string ForeignProposition(ltl::Formula f,
+                               std::span<const std::string> placeholders) {
+  for (const std::string& p : ltl::Propositions(f)) {
+    if (std::find(placeholders.begin(), placeholders.end(), p) ==
+        placeholders.end()) {
+      return p;
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
-Result<json> TranslateJson(const json& body, const TranslateLimits& limits) {
+Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
+                           const BackendRegistry* backends) {
   const auto start = std::chrono::steady_clock::now();
   ObjectReader reader(body);
   auto text = reader.String("text", true);
@@ -67,11 +82,19 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits) {
                                std::to_string(limits.max_samples));
   }
   if (auto ok = reader.Finish(); !ok) return Unexpected(ok.error());
-  if (backend && *backend != "embedded") {
-    return MakeError(
-        ErrorCode::kInvalidArgument, "backend.unknown",
-        "unknown backend \"" + *backend + "\"; available: \"embedded\"",
-        {Violation{"/backend", "unknown backend", std::nullopt}});
+  // The embedded translator, or a model backend that can sample text.
+  const std::string backend_name = backend.value_or("embedded");
+  std::shared_ptr<plan::ModelBackend> model;
+  if (backend_name != "embedded") {
+    if (backends == nullptr) {
+      return MakeError(
+          ErrorCode::kInvalidArgument, "backend.unknown",
+          "unknown backend \"" + backend_name + "\"; available: \"embedded\"",
+          {Violation{"/backend", "unknown backend", std::nullopt}});
+    }
+    auto found = backends->Find(backend_name);
+    if (!found) return Unexpected(found.error());
+    model = *found;
   }
   auto semantics_or = SemanticsFrom(semantics_name);
   if (!semantics_or) return Unexpected(semantics_or.error());
@@ -97,27 +120,91 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits) {
 
   translate::LiftedCommand lifted = translate::Lift(*text, landmarks);
   std::vector<std::string> placeholders = lifted.placeholders();
-  auto nbest = translate::TranslateLifted(lifted.text, placeholders);
-  if (!nbest) return Unexpected(nbest.error());
 
   const double temp = temperature.value_or(kDefaultTemperature);
   const auto base_seed = static_cast<std::uint64_t>(seed.value_or(0));
+  ltl::FormulaFactory factory;
   std::vector<std::string> drawn;
-  drawn.reserve(n_samples * n_paraphrases);
-  for (std::size_t k = 0; k < n_paraphrases; ++k) {
-    for (std::size_t i : translate::SampleCandidates(
-             *nbest, n_samples, temp, base_seed + 0x9e3779b97f4a7c15ULL * k)) {
-      drawn.push_back((*nbest)[i].formula);
+  std::vector<std::string> texts{lifted.text};
+  std::string explanation;
+  int model_calls = 0;
+  std::vector<translate::Candidate> nbest;
+  if (!model) {
+    auto list = translate::TranslateLifted(lifted.text, placeholders);
+    if (!list) return Unexpected(list.error());
+    nbest = std::move(*list);
+    drawn.reserve(n_samples * n_paraphrases);
+    for (std::size_t k = 0; k < n_paraphrases; ++k) {
+      for (std::size_t i : translate::SampleCandidates(
+               nbest, n_samples, temp, base_seed + 0x9e3779b97f4a7c15ULL * k)) {
+        drawn.push_back(nbest[i].formula);
+      }
     }
+  } else {
+    if (placeholders.empty()) {
+      return MakeError(ErrorCode::kInvalidArgument, "translate.no_translation",
+                       "the command names no known landmark or proposition",
+                       {Violation{"/text", "no landmark found", std::nullopt}});
+    }
+    translate::ModelTranslateOptions options;
+    options.paraphrases = static_cast<int>(n_paraphrases);
+    options.samples = static_cast<int>(n_samples);
+    options.temperature = temp;
+    options.seed = base_seed;
+    options.stop = limits.ltl.budget.stop;
+    auto translation = translate::TranslateWithModel(*model, lifted.text,
+                                                     placeholders, options);
+    if (!translation) return Unexpected(translation.error());
+    drawn = std::move(translation->candidates);
+    texts = std::move(translation->texts);
+    explanation = std::move(translation->explanation);
+    model_calls = translation->model_calls;
   }
 
-  ltl::FormulaFactory factory;
+  // A sample that names propositions outside the command cannot be
+  // grounded: it is rejected like a syntax error, before the vote.
+  std::vector<voting::RejectedCandidate> rejected_samples;
+  std::vector<std::string> usable;
+  std::vector<std::size_t> usable_index;
+  for (std::size_t i = 0; i < drawn.size(); ++i) {
+    if (auto f = ltl::ParseFormula(factory, drawn[i], limits.ltl.parse)) {
+      const std::string foreign = ForeignProposition(*f, placeholders);
+      if (!foreign.empty()) {
+        rejected_samples.push_back(
+            {i, drawn[i],
+             Error{.code = ErrorCode::kInvalidArgument,
+                   .message =
+                       "'" + foreign + "' is not a landmark of the command",
+                   .reason = "translate.unknown_proposition",
+                   .violations = {}}});
+        continue;
+      }
+    }
+    usable.push_back(drawn[i]);
+    usable_index.push_back(i);
+  }
   voting::VoteOptions options;
   options.semantics = semantics;
   options.parse = limits.ltl.parse;
   options.budget = limits.ltl.budget;
-  auto vote = voting::EquivalenceVote(factory, drawn, options);
+  const auto no_usable_sample = [&] {
+    return MakeError(ErrorCode::kUnavailable, "backend.bad_response",
+                     "none of the " + std::to_string(drawn.size()) +
+                         " samples of backend '" + backend_name +
+                         "' is a usable formula");
+  };
+  if (usable.empty()) return no_usable_sample();
+  auto vote = voting::EquivalenceVote(factory, usable, options);
+  if (!vote && vote.error().reason == "voting.no_valid_candidates") {
+    return no_usable_sample();
+  }
   if (!vote) return Unexpected(vote.error());
+  for (voting::RejectedCandidate& r : vote->syntax_errors) {
+    r.index = usable_index[r.index];
+    rejected_samples.push_back(std::move(r));
+  }
+  std::sort(rejected_samples.begin(), rejected_samples.end(),
+            [](const auto& a, const auto& b) { return a.index < b.index; });
 
   const auto& mapping = lifted.mapping;
   auto ground = [&](const std::string& f) -> Result<std::string> {
@@ -138,19 +225,18 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits) {
   }
   json candidates = json::array();
   for (const std::string& d : drawn) {
-    auto gd = ground(d);
-    if (!gd) return Unexpected(gd.error());
-    candidates.push_back(*gd);
+    auto gd = ground(d);  // model samples may not parse: kept as written
+    candidates.push_back(gd ? *gd : d);
   }
   json nbest_json = json::array();
-  for (const translate::Candidate& c : *nbest) {
+  for (const translate::Candidate& c : nbest) {
     auto gc = ground(c.formula);
     if (!gc) return Unexpected(gc.error());
     nbest_json.push_back(
         {{"formula", *gc}, {"score", c.score}, {"pattern", c.pattern}});
   }
   json rejected = json::array();
-  for (const voting::RejectedCandidate& r : vote->syntax_errors) {
+  for (const voting::RejectedCandidate& r : rejected_samples) {
     rejected.push_back({{"index", r.index},
                         {"candidate", r.candidate},
                         {"reason", r.error.reason},
@@ -161,7 +247,7 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits) {
   const double ms = std::chrono::duration<double, std::milli>(
                         std::chrono::steady_clock::now() - start)
                         .count();
-  return json{{"formula", votes.front()["formula"]},
+  json answer{{"formula", votes.front()["formula"]},
               {"lifted",
                {{"text", lifted.text},
                 {"formula", ltl::ToString(vote->votes.front().representative)},
@@ -170,10 +256,14 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits) {
               {"confidence", vote->confidence},
               {"candidates", std::move(candidates)},
               {"nbest", std::move(nbest_json)},
+              {"paraphrases", std::move(texts)},
               {"syntax_errors", std::move(rejected)},
               {"semantics", "ltlf"},
-              {"backend", "embedded"},
+              {"backend", backend_name},
+              {"model_calls", model_calls},
               {"timing_ms", ms}};
+  if (!explanation.empty()) answer["explanation"] = std::move(explanation);
+  return answer;
 }
 
 }  // namespace selp::service

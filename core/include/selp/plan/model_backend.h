@@ -29,6 +29,9 @@ struct CallOptions {
   double temperature{1.0};
   std::uint64_t seed{0};
   int max_tokens{256};
+  /// Sample only: strings that end a completion, after the backend's
+  /// configured ones.
+  std::vector<std::string> stop_strings{};
   StopToken stop{};
 };
 

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "selp/common/error.h"
+#include "selp/service/backend_registry.h"
 #include "selp/service/ltl_service.h"
 
 namespace selp::service {
@@ -29,20 +30,31 @@ struct TranslateLimits {
 /// Exactly one of `env` (an environment, DESIGN §5) and `props` (proposition
 /// ids) gives the vocabulary. The embedded backend has no paraphrase stage:
 /// each of the `paraphrases` rounds draws `samples` candidates from the same
-/// n-best list with its own seed stream.
+/// n-best list with its own seed stream. Any other backend of `backends`
+/// that can sample text translates with SELP's pipeline
+/// (model_translator.h): the model paraphrases the lifted command
+/// (`paraphrases` - 1 paraphrases) and each text is translated `samples`
+/// times; unparsable samples are syntax errors.
 ///
 /// Response: {formula, lifted: {text, formula, mapping: {placeholder: id}},
 /// votes: [{formula, count, members}], confidence, candidates: [formula...]
 /// (the drawn samples, grounded, in draw order), nbest: [{formula, score,
-/// pattern}], syntax_errors: [...], semantics, backend, timing_ms}.
+/// pattern}] (embedded only), paraphrases: [lifted texts translated],
+/// explanation? (model only), syntax_errors: [...], semantics, backend,
+/// model_calls, timing_ms}.
 ///
 /// Errors (all kInvalidArgument unless noted): request.invalid_field (strict
-/// reading, unknown fields), backend.unknown (/backend), environment errors
+/// reading, unknown fields), backend.unknown (/backend), backend.unsupported
+/// (a backend that cannot sample text), the backend's call errors
+/// (backend.unavailable, backend.timeout, ...), translate.no_candidates
+/// (kUnavailable) when no sample parses, environment errors
 /// under /env, translate.no_translation (/text) when the command names no
 /// landmark or matches no pattern, ltl.semantics_unsupported (kUnimplemented)
 /// for "ltl".
 /// Thread safety: a pure function; safe to call concurrently.
+/// `backends` null: only "embedded".
 [[nodiscard]] Result<nlohmann::json> TranslateJson(
-    const nlohmann::json& body, const TranslateLimits& limits);
+    const nlohmann::json& body, const TranslateLimits& limits,
+    const BackendRegistry* backends = nullptr);
 
 }  // namespace selp::service

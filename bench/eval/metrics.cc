@@ -15,7 +15,9 @@ struct Tally {
   double et_sum{0}, pt_sum{0};
   // Translation: whole specifications and single commands.
   int specs{0}, specs_correct{0}, specs_correct_single{0};
+  int specs_in_domain{0};
   int commands{0}, commands_correct{0}, commands_correct_single{0};
+  int commands_in_domain{0};
 
   void Add(const json& result) {
     ++tasks;
@@ -45,10 +47,12 @@ struct Tally {
     ++specs;
     specs_correct += t.value("correct", false);
     specs_correct_single += t.value("correct_single", false);
+    specs_in_domain += t.value("correct_in_domain", false);
     for (const json& c : t["commands"]) {
       ++commands;
       commands_correct += c.value("correct", false);
       commands_correct_single += c.value("correct_single", false);
+      commands_in_domain += c.value("correct_in_domain", false);
     }
   }
 };
@@ -67,10 +71,13 @@ json TranslationJson(const Tally& t) {
   return {{"tasks", t.specs},
           {"accuracy", Percent(t.specs_correct, t.specs)},
           {"accuracy_no_voting", Percent(t.specs_correct_single, t.specs)},
+          {"accuracy_in_domain", Percent(t.specs_in_domain, t.specs)},
           {"commands", t.commands},
           {"command_accuracy", Percent(t.commands_correct, t.commands)},
           {"command_accuracy_no_voting",
-           Percent(t.commands_correct_single, t.commands)}};
+           Percent(t.commands_correct_single, t.commands)},
+          {"command_accuracy_in_domain",
+           Percent(t.commands_in_domain, t.commands)}};
 }
 
 json MetricsJson(const Tally& t, bool with_translation) {
@@ -107,7 +114,10 @@ json Summarise(const json& tasks, const json& variant,
   Tally all;
   std::map<int, Tally> by_n;
   // Command accuracy by pattern ("task" for the main task).
-  std::map<std::string, std::pair<int, std::pair<int, int>>> by_pattern;
+  struct PatternTally {
+    int commands{0}, correct{0}, single{0}, in_domain{0};
+  };
+  std::map<std::string, PatternTally> by_pattern;
   for (const json& task : tasks) {
     const int n = task.value("num_constraints", 0);
     const json& results = task["results"];
@@ -122,10 +132,11 @@ json Summarise(const json& tasks, const json& variant,
       for (const json& c : t["commands"]) {
         const std::string key =
             c.value("kind", "") == "task" ? "task" : c.value("pattern", "");
-        auto& [count, correct] = by_pattern[key];
-        ++count;
-        correct.first += c.value("correct", false);
-        correct.second += c.value("correct_single", false);
+        PatternTally& p = by_pattern[key];
+        ++p.commands;
+        p.correct += c.value("correct", false);
+        p.single += c.value("correct_single", false);
+        p.in_domain += c.value("correct_in_domain", false);
       }
     }
   }
@@ -141,9 +152,10 @@ json Summarise(const json& tasks, const json& variant,
   if (text) {
     json patterns = json::object();
     for (const auto& [p, v] : by_pattern) {
-      patterns[p] = {{"commands", v.first},
-                     {"accuracy", Percent(v.second.first, v.first)},
-                     {"accuracy_no_voting", Percent(v.second.second, v.first)}};
+      patterns[p] = {{"commands", v.commands},
+                     {"accuracy", Percent(v.correct, v.commands)},
+                     {"accuracy_no_voting", Percent(v.single, v.commands)},
+                     {"accuracy_in_domain", Percent(v.in_domain, v.commands)}};
     }
     out["translation"]["by_pattern"] = std::move(patterns);
   }

@@ -111,19 +111,23 @@ std::string MarkdownReport(const json& report) {
     const json& t = summaries[0]["translation"];
     md << "\nTranslation (LTLf-equivalent to the ground truth; a constraint "
           "is judged together with the ground-truth main task):\n\n";
-    md << "| | with voting (%) | without voting (%) |\n|---|---:|---:|\n";
+    md << "| | with voting (%) | without voting (%) | with voting, in the "
+          "domain (%) |\n|---|---:|---:|---:|\n";
     md << "| whole specification | " << Fixed(t["accuracy"], 1) << " | "
-       << Fixed(t["accuracy_no_voting"], 1) << " |\n";
+       << Fixed(t["accuracy_no_voting"], 1) << " | "
+       << Fixed(t["accuracy_in_domain"], 1) << " |\n";
     md << "| single commands | " << Fixed(t["command_accuracy"], 1) << " | "
-       << Fixed(t["command_accuracy_no_voting"], 1) << " |\n";
+       << Fixed(t["command_accuracy_no_voting"], 1) << " | "
+       << Fixed(t["command_accuracy_in_domain"], 1) << " |\n";
     for (const auto& [pattern, p] : t["by_pattern"].items()) {
       md << "| " << pattern << " (" << p.value("commands", 0) << ") | "
          << Fixed(p["accuracy"], 1) << " | "
-         << Fixed(p["accuracy_no_voting"], 1) << " |\n";
+         << Fixed(p["accuracy_no_voting"], 1) << " | "
+         << Fixed(p["accuracy_in_domain"], 1) << " |\n";
     }
     md << "\nWhole-specification accuracy by number of constraints:\n\n"
-          "| | ";
-    for (int n : counts) md << n << " | ";
+          "| |";
+    for (int n : counts) md << " " << n << " |";
     md << "\n|---|";
     for (std::size_t i = 0; i < counts.size(); ++i) md << "---:|";
     md << "\n";

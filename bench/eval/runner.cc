@@ -71,6 +71,50 @@ class Worker {
     return answer->value("equivalent", false);
   }
 
+  // The domain's rules over the actions `formulas` mention, as LTLf: a
+  // drone never flies to the room it is in, a block moves at most once.
+  // Conjoined to both sides, equivalence then means "the same plans of this
+  // domain", which is what planning needs ("at most once" is one visit, a
+  // maximal block of steps, in the Lang2LTL patterns; G(a -> N G !a) counts
+  // steps; in the drone domain the two coincide).
+  std::string DomainRules(const std::vector<std::string>& formulas) const {
+    const bool drone = row_.env.value("domain", "") == "drone";
+    const char* key = drone ? "rooms" : "blocks";
+    std::string out;
+    if (!row_.env.contains(key) || !row_.env[key].is_array()) return out;
+    for (const json& item : row_.env[key]) {
+      const std::string id = item.value("id", "");
+      if (id.empty()) continue;
+      bool used = false;
+      for (const std::string& f : formulas) {
+        for (std::size_t at = f.find(id); at != std::string::npos && !used;
+             at = f.find(id, at + 1)) {
+          auto word = [](char ch) {
+            return ch == '_' || (ch >= 'a' && ch <= 'z') ||
+                   (ch >= '0' && ch <= '9');
+          };
+          const bool left = at == 0 || !word(f[at - 1]);
+          const bool right =
+              at + id.size() == f.size() || !word(f[at + id.size()]);
+          used = left && right;
+        }
+      }
+      if (!used) continue;
+      out += (out.empty() ? "" : " & ") +
+             (drone ? "G(" + id + " -> N !" + id + ")"
+                    : "G(" + id + " -> N G !" + id + ")");
+    }
+    return out;
+  }
+
+  // Equivalent given the domain's rules (see DomainRules).
+  Result<bool> EquivalentInDomain(const std::string& a, const std::string& b) {
+    const std::string rules = DomainRules({a, b});
+    if (rules.empty()) return Equivalent(a, b);
+    return Equivalent("(" + rules + ") & (" + a + ")",
+                      "(" + rules + ") & (" + b + ")");
+  }
+
   // Translates one command twice (voting, and one sample) and judges both
   // against `truth`; `context` (the ground-truth main task) is conjoined to
   // both sides for a constraint, whose meaning presumes the task.
@@ -107,6 +151,15 @@ class Worker {
     };
     judge(voted, "formula", "correct");
     if (voted) out["confidence"] = voted->value("confidence", 0.0);
+    out["correct_in_domain"] = out["correct"];
+    if (voted && !out["correct"].get<bool>()) {
+      const std::string f = out["formula"].get<std::string>();
+      auto same = context.empty() ? EquivalentInDomain(f, truth)
+                                  : EquivalentInDomain(
+                                        "(" + context + ") & (" + f + ")",
+                                        "(" + context + ") & (" + truth + ")");
+      out["correct_in_domain"] = same && *same;
+    }
     judge(single, "formula_single", "correct_single");
     return out;
   }
@@ -146,6 +199,12 @@ class Worker {
     };
     const auto voted = conjoin("formula");
     judge(voted, "formula", "correct");
+    if (fatal_) return {};
+    out["correct_in_domain"] = out["correct"];
+    if (voted && !out["correct"].get<bool>()) {
+      auto same = EquivalentInDomain(*voted, row_.formula);
+      out["correct_in_domain"] = same && *same;
+    }
     if (fatal_) return {};
     judge(conjoin("formula_single"), "formula_single", "correct_single");
     if (fatal_) return {};

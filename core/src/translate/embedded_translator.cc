@@ -725,8 +725,9 @@ bool HasHoldVerb(const Command& c, int* held) {
   for (std::size_t i = 0; i < c.words.size(); ++i) {
     if (kHold.count(c.words[i]) == 0) continue;
     if (i + 1 < c.words.size() &&
-        (c.words[i + 1] == "away" || c.words[i + 1] == "clear")) {
-      continue;
+        (c.words[i + 1] == "away" || c.words[i + 1] == "clear" ||
+         c.words[i + 1] == "out")) {
+      continue;  // "stay away from a", "stay out of a": avoidance
     }
     if (c.words[i] == "on" && !(i > 0 && (c.words[i - 1] == "going" ||
                                           c.words[i - 1] == "staying"))) {
@@ -815,6 +816,17 @@ std::optional<Readings> ParseTwo(const Command& c) {
       c.HasAny({"only", "otherwise", "iff", "without", "before", "previous",
                 "prior"}) ||
       c.HasAnyPhrase({"other time", "any other", "other times"});
+  if (prompt && negated && !biconditional &&
+      !c.HasAnyPhrase({"anywhere but", "anywhere except", "nowhere but",
+                       "nowhere else", "anything but", "other than"})) {
+    // "do not go to b right after a", "never go directly from a to b":
+    // after a, the next step (if any) is not b.
+    int t = trigger >= 0 ? trigger : 0;
+    return Readings{
+        {G(Implies(c.props[t], "N " + Par(Not(other(t))))), 0,
+         "prompt_avoidance"},
+        {G(Implies(c.props[t], X(other(t)))), -2.5, "prompt_reaction"}};
+  }
   if ((prompt && biconditional) ||
       c.HasAnyPhrase({"other time", "any other time", "other times"})) {
     int t = trigger >= 0 ? trigger : 0;
@@ -906,7 +918,12 @@ std::optional<Readings> ParseTwo(const Command& c) {
   }
   bool delayed_cue =
       c.HasAny({"whenever", "if", "every", "each", "response", "means",
-                "anytime", "later", "future", "respond", "react"}) ||
+                "anytime", "respond", "react"}) ||
+      // "visit a and later b" is a sequence; "if a, then b later" and
+      // "you can visit a but you have to visit b later" react.
+      (c.HasAny({"later", "future"}) &&
+       (trigger >= 0 || c.HasAny({"can", "may", "have", "has", "must", "should",
+                                  "need", "required"}))) ||
       (c.Has("once") && !HasStrictCue(c) &&
        !c.HasAnyPhrase({"least once", "most once", "exactly once"})) ||
       ((c.HasAny({"must", "should", "need", "required"}) ||
@@ -1098,6 +1115,18 @@ Result<std::vector<Candidate>> TranslateLifted(
       if (ch >= 'A' && ch <= 'Z') ch = static_cast<char>(ch - 'A' + 'a');
     }
     c.words.push_back(w);
+  }
+  // The phrasal verb "put (a) away" stores a thing; its "away" is no
+  // avoidance ("stay away from a").
+  for (std::size_t i = 1; i < c.words.size(); ++i) {
+    if (c.words[i] != "away") continue;
+    for (std::size_t k = i; k-- > 0 && i - k <= 2;) {
+      const std::string& v = c.words[k];
+      if (v == "put" || v == "puts" || v == "putting") {
+        c.words[i] = "aside";
+        break;
+      }
+    }
   }
   for (const std::string& w : c.words) {
     auto it = std::find(placeholders.begin(), placeholders.end(), w);

@@ -5,7 +5,8 @@
 #
 # The build stage installs exactly the packages CI uses (scripts/packages.txt,
 # through scripts/install-deps.sh) and builds with scripts/build.sh; the
-# runtime stage holds only the shared libraries selpd needs and the binary.
+# runtime stage holds only the shared libraries and the two binaries: selpd
+# and the selp command (batch evaluation jobs run it from the same image).
 
 FROM debian:12 AS build
 WORKDIR /src
@@ -14,11 +15,11 @@ RUN scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
 # RelWithDebInfo (-O2), the build CI tests, then stripped; g++ 12's -O3 gives
 # false -Wrestrict warnings on std::string code.
-RUN scripts/build.sh --build-dir /build --target selpd \
+RUN scripts/build.sh --build-dir /build --target selpd --target selp \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSELP_BUILD_TESTS=OFF \
       -DSELP_BUILD_BENCH=OFF \
- && strip /build/bin/selpd \
- && /build/bin/selpd --version
+ && strip /build/bin/selpd /build/bin/selp \
+ && /build/bin/selpd --version && /build/bin/selp --version
 
 FROM debian:12 AS runtime
 RUN apt-get update \
@@ -28,7 +29,7 @@ RUN apt-get update \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --user-group --no-create-home \
       --shell /usr/sbin/nologin selp
-COPY --from=build /build/bin/selpd /usr/local/bin/selpd
+COPY --from=build /build/bin/selpd /build/bin/selp /usr/local/bin/
 USER selp:selp
 EXPOSE 8080
 HEALTHCHECK --interval=15s --timeout=3s --start-period=5s --retries=3 \

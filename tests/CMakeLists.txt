@@ -70,6 +70,13 @@ set_tests_properties(repro.planner_weights PROPERTIES TIMEOUT 300)
 # The client library and the CLI's remote mode (client.*).
 add_subdirectory(client)
 
+# The batch-evaluation topology (docker/): selpd replicas behind nginx, a
+# sharded evaluation through it equal to a single-process run.
+add_test(NAME deploy.lb_eval
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/lb_eval_test.sh
+          $<TARGET_FILE:selpd> $<TARGET_FILE:selp> ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.lb_eval PROPERTIES TIMEOUT 300)
+
 # The HTTP contract: schemas/ against the examples and a real selpd.
 add_subdirectory(schemas)
 

@@ -391,7 +391,14 @@ class SelpdBinaryTest : public ::testing::Test {
            ("selpd_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
+  void TearDown() override {
+    // A test that failed half-way leaves no daemon behind.
+    for (const pid_t pid : running_) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+    }
+    std::filesystem::remove_all(dir_);
+  }
 
   std::string WriteFile(const std::string& name, const std::string& text) {
     const std::filesystem::path path = dir_ / name;
@@ -415,7 +422,10 @@ class SelpdBinaryTest : public ::testing::Test {
     std::vector<std::string> argv = {"selpd"};
     argv.insert(argv.end(), args.begin(), args.end());
     const pid_t pid = ::fork();
-    if (pid != 0) return pid;
+    if (pid != 0) {
+      if (pid > 0) running_.push_back(pid);
+      return pid;
+    }
     const int log =
         ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (log >= 0) {
@@ -431,6 +441,7 @@ class SelpdBinaryTest : public ::testing::Test {
 
   // SIGTERM, then the wait status; SIGKILL (and a failure) after 15 s.
   int Stop(pid_t pid) {
+    std::erase(running_, pid);
     ::kill(pid, SIGTERM);
     int status = 0;
     pid_t waited = 0;
@@ -457,6 +468,7 @@ class SelpdBinaryTest : public ::testing::Test {
 
   std::filesystem::path selpd_;
   std::filesystem::path dir_;
+  std::vector<pid_t> running_;  // spawned and not yet stopped
 };
 
 TEST_F(SelpdBinaryTest, ServesHealthzAndStopsCleanlyOnSigterm) {

@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# The batch-evaluation topology of docker/compose.yaml and docker/k8s/,
+# without Docker: three selpd replicas and nginx (with docker/nginx.conf) on
+# 127.0.0.1, a dataset evaluated in two shards through the load balancer,
+# the shard reports merged, and the merged report compared with a
+# single-process, in-process run of the same dataset. Every deterministic
+# field must be equal (timings are not). Every replica must have served.
+#
+# Usage: lb_eval_test.sh SELPD SELP SOURCE_DIR
+set -euo pipefail
+
+selpd="$1"
+selp="$2"
+source_dir="$3"
+nginx="$(command -v nginx || echo /usr/sbin/nginx)"
+[[ -x "$nginx" ]] || { echo "lb_eval_test: nginx is not installed (scripts/packages.txt)" >&2; exit 1; }
+
+work="$(mktemp -d)"
+chmod 755 "$work"  # nginx's workers may run as another user
+pids=()
+cleanup() {
+  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+free_port() {
+  python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
+}
+
+wait_for() {  # URL: until it answers 200, at most 20 s
+  for _ in $(seq 200); do
+    curl -fsS -o /dev/null --max-time 1 "$1" 2>/dev/null && return 0
+    sleep 0.1
+  done
+  echo "lb_eval_test: $1 did not come up" >&2
+  exit 1
+}
+
+replicas=()
+for i in 0 1 2; do
+  port="$(free_port)"
+  "$selpd" --host 127.0.0.1 --port "$port" --log-level warn \
+    >"$work/selpd-$i.log" 2>&1 &
+  pids+=($!)
+  replicas+=("$port")
+done
+for port in "${replicas[@]}"; do wait_for "http://127.0.0.1:$port/readyz"; done
+
+# docker/nginx.conf with the replicas as upstream servers, listening on a
+# free local port, its files under $work.
+lb_port="$(free_port)"
+servers=""
+for port in "${replicas[@]}"; do
+  servers+="    server 127.0.0.1:$port max_fails=3 fail_timeout=5s;\n"
+done
+sed -e "s|^    server selpd:8080.*|$servers|" \
+    -e "s|listen 8080;|listen 127.0.0.1:$lb_port;|" \
+    -e "s|/tmp/|$work/|g" \
+    -e "s|/dev/stderr|$work/nginx-error.log|" \
+    "$source_dir/docker/nginx.conf" >"$work/nginx.conf"
+grep -q "127.0.0.1:${replicas[2]}" "$work/nginx.conf" ||
+  { echo "lb_eval_test: docker/nginx.conf has no 'server selpd:8080' line" >&2; exit 1; }
+"$nginx" -p "$work" -c "$work/nginx.conf" -g 'daemon off;' &
+pids+=($!)
+wait_for "http://127.0.0.1:$lb_port/healthz"
+
+"$selp" dataset generate --domain drone --tasks 24 --seed 5 --layouts 6 \
+  --out "$work/dataset.jsonl"
+planners=selp,bfs
+
+# The reference: one process, no server.
+"$selp" eval --dataset "$work/dataset.jsonl" --compare "$planners" \
+  --concurrency 2 --out "$work/single" --no-progress >/dev/null
+
+# Two shards at once through the load balancer, then merged.
+"$selp" eval --dataset "$work/dataset.jsonl" --compare "$planners" \
+  --server "http://127.0.0.1:$lb_port" --concurrency 3 --shard 0/2 \
+  --out "$work/shard-0" --no-progress >/dev/null &
+shard0=$!
+"$selp" eval --dataset "$work/dataset.jsonl" --compare "$planners" \
+  --server "http://127.0.0.1:$lb_port" --concurrency 3 --shard 1/2 \
+  --out "$work/shard-1" --no-progress >/dev/null
+wait "$shard0"
+"$selp" eval merge "$work/shard-0/report.json" "$work/shard-1/report.json" \
+  --out "$work/merged" >/dev/null
+for f in report.json report.md sf_by_constraints.svg et_by_constraints.svg; do
+  [[ -s "$work/merged/$f" ]] || { echo "lb_eval_test: merged/$f missing" >&2; exit 1; }
+done
+
+python3 - "$work/single/report.json" "$work/merged/report.json" <<'PY'
+import json, sys
+
+def deterministic(node):
+    """The report without timings (pt, ms, *_ms) and what describes the
+    sharding itself."""
+    skip = {"pt", "ms", "shard", "merged_shards", "complete_merge"}
+    if isinstance(node, dict):
+        return {k: deterministic(v) for k, v in node.items()
+                if k not in skip and not k.endswith("_ms")}
+    if isinstance(node, list):
+        return [deterministic(v) for v in node]
+    return node
+
+single, merged = (deterministic(json.load(open(p))) for p in sys.argv[1:])
+if len(single["tasks"]) != 24:
+    sys.exit(f"lb_eval_test: {len(single['tasks'])} task rows, expected 24")
+if single != merged:
+    for key in sorted(set(single) | set(merged)):
+        if single.get(key) != merged.get(key):
+            print(f"lb_eval_test: '{key}' differs:\n single {json.dumps(single.get(key))[:2000]}\n merged {json.dumps(merged.get(key))[:2000]}", file=sys.stderr)
+    sys.exit(1)
+PY
+
+# The load balancer spread the work: every replica answered /plan calls.
+for port in "${replicas[@]}"; do
+  served="$(curl -fsS "http://127.0.0.1:$port/metrics" |
+    awk '/^selp_http_requests_total\{route="\/plan",method="POST",status="200"\}/ {print $2}')"
+  if [[ -z "$served" || "$served" == 0 ]]; then
+    echo "lb_eval_test: replica on port $port served no /plan request" >&2
+    exit 1
+  fi
+  echo "lb_eval_test: replica :$port answered $served /plan requests"
+done
+echo "lb_eval_test: sharded evaluation through nginx equals the single-process run"

@@ -118,6 +118,24 @@ TEST(EmbeddedTranslatorTest, CommonConstraintPhrasings) {
                          "U F a))))))))"));
 }
 
+TEST(EmbeddedTranslatorTest, RobotMissionPhrasings) {
+  const std::vector<std::string> ab = {"a", "b"};
+  // "stay out of" avoids; it does not hold the drone at c.
+  EXPECT_TRUE(Equivalent(Top("stay out of b until you reach a", ab), "!b U a"));
+  // A negated prompt reaction: the step after a is not b.
+  EXPECT_TRUE(
+      Equivalent(Top("do not fly to b right after a", ab), "G (a -> N !b)"));
+  EXPECT_TRUE(
+      Equivalent(Top("never go directly from a to b", ab), "G (a -> N !b)"));
+  // "later" without a trigger is a sequence, with one a reaction.
+  EXPECT_TRUE(Equivalent(Top("visit a and later b", ab), "F (a & F b)"));
+  EXPECT_TRUE(Equivalent(Top("if you fly to a you must visit b later on", ab),
+                         "G (a -> F b)"));
+  // "put away" stores blocks; it avoids nothing.
+  EXPECT_TRUE(Equivalent(Top("put away a and b", ab), "F a & F b"));
+  EXPECT_TRUE(Equivalent(Top("first put away a then b", ab), "F (a & F b)"));
+}
+
 TEST(EmbeddedTranslatorTest, NoPatternIsAnErrorNotADefault) {
   auto none = TranslateLifted("hello there", std::vector<std::string>{"a"});
   ASSERT_FALSE(none.has_value());

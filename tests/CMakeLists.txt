@@ -37,7 +37,7 @@ selp_add_test(selp_ltl_tests
 selp_add_test(selp_automata_tests
   SOURCES automata/ltlf_to_dfa_test.cc automata/equivalence_test.cc
           automata/export_test.cc automata/oracle_test.cc
-          automata/dfa_cache_test.cc
+          automata/dfa_cache_test.cc automata/buchi_test.cc
   LIBS selp::automata)
 
 selp_add_test(selp_voting_tests

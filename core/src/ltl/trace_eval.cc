@@ -108,7 +108,95 @@ void EvalNode(Formula f, const NamedTrace& trace,
   }
 }
 
+// One subformula at every position 0..n-1 of the lasso u·v^ω, with
+// n = |u| + |v|; the position after n-1 is |u| (the loop start).
+void EvalLassoNode(Formula f, const NamedTrace& word, std::size_t loop,
+                   const std::vector<const Bits*>& kids, Bits& out) {
+  const std::size_t n = word.size();
+  auto kid = [&](std::size_t c, std::size_t i) -> bool {
+    return (*kids[c])[i];
+  };
+  switch (f.op()) {
+    case Op::kNext:
+    case Op::kWeakNext:  // infinite words: both mean "at the next step"
+      out.assign(n, false);
+      for (std::size_t i = 0; i < n; ++i) {
+        out[i] = kid(0, i + 1 < n ? i + 1 : loop);
+      }
+      return;
+    case Op::kFinally:
+    case Op::kGlobally:
+    case Op::kUntil:
+    case Op::kRelease:
+    case Op::kWeakUntil:
+    case Op::kStrongRelease:
+      break;
+    default:  // Boolean operators: the same pointwise rules as for LTLf
+      EvalNode(f, word, kids, out);
+      return;
+  }
+  // Every remaining operator is a fixpoint of
+  //   until shape:   out[i] = now(i) || (keep(i) && out[i+1])
+  //   release shape: out[i] = now(i) && (keep(i) || out[i+1])
+  // least for F, U, M and greatest for G, R, W.
+  const bool unary = f.num_children() == 1;
+  const bool until_shape = f.op() == Op::kFinally || f.op() == Op::kUntil ||
+                           f.op() == Op::kWeakUntil;
+  const bool least = f.op() == Op::kFinally || f.op() == Op::kUntil ||
+                     f.op() == Op::kStrongRelease;
+  auto now = [&](std::size_t i) { return kid(unary ? 0 : 1, i); };
+  auto keep = [&](std::size_t i) {
+    if (unary) return f.op() == Op::kFinally;  // F: keep 1; G: keep 0
+    return kid(0, i);
+  };
+  auto step = [&](std::size_t i, bool next) {
+    return until_shape ? now(i) || (keep(i) && next)
+                       : now(i) && (keep(i) || next);
+  };
+  out.assign(n, false);
+  // On the loop, start from the extreme value after its last position and
+  // go round twice: the first round already gets the loop start right (its
+  // witness, if any, lies within one round), the second propagates it.
+  bool next = !least;
+  for (int round = 0; round < 2; ++round) {
+    for (std::size_t i = n; i-- > loop;) {
+      next = step(i, next);
+      out[i] = next;
+    }
+  }
+  next = out[loop];
+  for (std::size_t i = loop; i-- > 0;) {
+    next = step(i, next);
+    out[i] = next;
+  }
+}
+
 }  // namespace
+
+bool HoldsLtlOnLasso(Formula f, const NamedTrace& prefix,
+                     const NamedTrace& cycle) {
+  SELP_THROW_UNLESS(f, "null formula");
+  SELP_THROW_UNLESS(!cycle.empty(), "the cycle of a lasso is non-empty");
+  NamedTrace word = prefix;
+  word.insert(word.end(), cycle.begin(), cycle.end());
+  std::vector<Formula> order;
+  ForEachNode(f, [&](Formula g) { order.push_back(g); });
+  std::unordered_map<const FormulaNode*, std::size_t> index;
+  index.reserve(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    index.emplace(order[k].node(), k);
+  }
+  std::vector<Bits> values(order.size());
+  std::vector<const Bits*> kids;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    kids.clear();
+    for (Formula c : order[k].children()) {
+      kids.push_back(&values[index.at(c.node())]);
+    }
+    EvalLassoNode(order[k], word, prefix.size(), kids, values[k]);
+  }
+  return values.back()[0];
+}
 
 bool HoldsLtlf(Formula f, const NamedTrace& trace) {
   SELP_THROW_UNLESS(f, "null formula");

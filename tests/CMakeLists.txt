@@ -20,6 +20,7 @@ add_library(selp_test_support STATIC
   support/test_data.cc
   support/random_formula.cc
   support/mona_oracle.cc
+  support/ltl_oracles.cc
 )
 target_include_directories(selp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(selp_test_support PUBLIC selp::core nlohmann_json::nlohmann_json
@@ -38,6 +39,7 @@ selp_add_test(selp_automata_tests
   SOURCES automata/ltlf_to_dfa_test.cc automata/equivalence_test.cc
           automata/export_test.cc automata/oracle_test.cc
           automata/dfa_cache_test.cc automata/buchi_test.cc
+          automata/buchi_oracle_test.cc
   LIBS selp::automata)
 
 selp_add_test(selp_voting_tests
@@ -87,3 +89,6 @@ selp_add_test(selp_translate_tests
 selp_add_test(selp_backends_tests
   SOURCES backends/backends_test.cc
   LIBS selp::backends selp::server_lib)
+
+# Datasets and the evaluation harness (bench/eval, selp dataset|eval).
+add_subdirectory(eval)

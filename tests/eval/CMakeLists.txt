@@ -1,0 +1,11 @@
+# The dataset generator and the evaluation harness (eval.*).
+selp_add_test(selp_eval_tests
+  PREFIX eval.
+  SOURCES eval_test.cc
+  LIBS selp::eval selp::service selp::sim)
+
+# `selp dataset generate` and `selp eval` end to end, in-process.
+add_test(NAME eval.cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval_cli_test.sh
+          $<TARGET_FILE:selp> ${CMAKE_CURRENT_BINARY_DIR}/eval_cli_test)
+set_tests_properties(eval.cli PROPERTIES TIMEOUT 300)

@@ -16,6 +16,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "selp/automata/buchi.h"
 #include "selp/automata/equivalence.h"
 #include "selp/automata/ltlf_to_dfa.h"
 #include "selp/ltl/parser.h"
@@ -182,6 +183,58 @@ void BM_SharedLtlfPairs(benchmark::State& state) {
                          benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SharedLtlfPairs)->Unit(benchmark::kMillisecond);
+
+// Infinite-trace (LTL) equivalence, one pair per iteration, cycling through
+// a pair file: the time per pair is directly comparable with Spot's
+// are_equivalent (~2 ms per pair on Spot's test pairs, LTL.md §7). Parsing
+// is outside the timed loop.
+void RunLtlPairs(benchmark::State& state, const std::string& file,
+                 const char* a_key, const char* b_key,
+                 bool (*keep)(const nlohmann::json&)) {
+  const auto dir = testing::SharedDataDir();
+  if (!dir) {
+    state.SkipWithError("shared data not found (set SELP_SHARED_DATA)");
+    return;
+  }
+  ltl::FormulaFactory factory;
+  std::vector<std::pair<ltl::Formula, ltl::Formula>> pairs;
+  for (const auto& row : testing::ReadJsonl(*dir / file)) {
+    if (!keep(row)) continue;
+    auto a = ltl::ParseFormula(factory, row[a_key].get<std::string>());
+    auto b = ltl::ParseFormula(factory, row[b_key].get<std::string>());
+    if (a && b) pairs.emplace_back(*a, *b);
+  }
+  std::size_t i = 0, different = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = pairs[i++ % pairs.size()];
+    auto r = automata::CheckLtlEquivalence(a, b);
+    if (!r) {
+      state.SkipWithError(r.error().ToString().c_str());
+      break;
+    }
+    different += !r->equivalent;
+  }
+  state.counters["pairs"] = static_cast<double>(pairs.size());
+  state.counters["different"] = benchmark::Counter(
+      static_cast<double>(different), benchmark::Counter::kAvgIterations);
+}
+
+void BM_LtlEquivalenceSpotPairs(benchmark::State& state) {
+  RunLtlPairs(state, "ltl/spot_equiv_pairs.jsonl", "a", "b",
+              [](const nlohmann::json& row) {
+                return row.value("fragment", "") == "ltl";
+              });
+}
+BENCHMARK(BM_LtlEquivalenceSpotPairs)->Unit(benchmark::kMicrosecond);
+
+void BM_LtlEquivalenceLang2Ltl(benchmark::State& state) {
+  RunLtlPairs(state, "nl2ltl/lang2ltl_lifted_verdicts.jsonl", "pred", "truth",
+              [](const nlohmann::json& row) {
+                const std::string v = row.value("verdict_orig", "");
+                return v == "True" || v == "False";
+              });
+}
+BENCHMARK(BM_LtlEquivalenceLang2Ltl)->Unit(benchmark::kMicrosecond);
 
 // Prints "ours / MONA" ratios from the same run after the table.
 class RatioReporter : public benchmark::ConsoleReporter {

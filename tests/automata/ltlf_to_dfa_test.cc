@@ -175,6 +175,72 @@ TEST_F(LtlfToDfaTest, ResultsAreMinimalAndCanonical) {
   }
 }
 
+// Planning-shaped conjunctions over one-hot rooms: goals plus mission
+// constraints, some of which react to every step ("not right after",
+// "next"), so the translation's products skip minimisation only where
+// ProductStaysMinimal proves it safe. The result must be minimal and
+// accept exactly what the direct evaluator accepts.
+TEST_F(LtlfToDfaTest, MissionConjunctionsOverOneHotAreMinimal) {
+  const std::vector<std::string> templates = {"!B U A",
+                                              "G(A -> F B)",
+                                              "G(A -> N !B)",
+                                              "F(A & F B)",
+                                              "!B W A",
+                                              "G !A",
+                                              "G(A -> X B)",
+                                              "F(A & X B)",
+                                              "G(A -> N G !A)",
+                                              "A",
+                                              "X A",
+                                              "G(A -> N B)",
+                                              "F A & G(A -> N G !B)",
+                                              "!A U (B & X !A)"};
+  std::mt19937_64 rng(23);
+  int checked = 0;
+  for (int i = 0; i < 300; ++i) {
+    const std::size_t n = 3 + rng() % 4;
+    std::vector<std::string> rooms;
+    for (std::size_t r = 0; r < n; ++r)
+      rooms.push_back("r" + std::to_string(r));
+    std::string text;
+    for (const std::string& r : rooms) {
+      if (rng() % 3 != 0) text += (text.empty() ? "F " : " & F ") + r;
+    }
+    for (std::size_t c = 1 + rng() % 3; c > 0; --c) {
+      std::string t = templates[rng() % templates.size()];
+      const std::string a = rooms[rng() % n];
+      std::string b = rooms[rng() % n];
+      if (b == a) b = rooms[(std::stoi(a.substr(1)) + 1) % n];
+      for (std::size_t at; (at = t.find('A')) != std::string::npos;) {
+        t.replace(at, 1, a);
+      }
+      for (std::size_t at; (at = t.find('B')) != std::string::npos;) {
+        t.replace(at, 1, b);
+      }
+      text += (text.empty() ? "(" : " & (") + t + ")";
+    }
+    Formula f = Parse(text);
+    const auto alphabet = Alphabet::OneHot(rooms).value();
+    auto dfa = LtlfToDfa(f, alphabet);
+    ASSERT_TRUE(dfa.has_value()) << text;
+    ASSERT_TRUE(StatesDistinguishable(*dfa)) << text;
+    auto again = Minimize(*dfa);
+    ASSERT_TRUE(again.has_value());
+    ASSERT_EQ(again->num_states(), dfa->num_states()) << text;
+    for (int t = 0; t < 40; ++t) {
+      ltl::NamedTrace trace;
+      std::vector<std::size_t> word;
+      for (std::size_t len = 1 + rng() % 10; len > 0; --len) {
+        word.push_back(rng() % n);
+        trace.push_back({rooms[word.back()]});
+      }
+      ASSERT_EQ(dfa->Accepts(word), ltl::HoldsLtlf(f, trace)) << text;
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 300);
+}
+
 TEST_F(LtlfToDfaTest, LazyViewAgreesWithTheMinimalDfa) {
   std::mt19937_64 rng(5);
   testing::RandomFormulaOptions options;

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <deque>
+#include <memory>
 #include <numeric>
+#include <optional>
 #include <unordered_map>
 
 #include "selp/common/check.h"
@@ -65,13 +67,14 @@ Dfa::Dfa(Alphabet alphabet, State initial, std::vector<bool> accepting,
   SELP_THROW_UNLESS(delta_.size() == n * k, delta_.size(), n, k);
   SELP_THROW_UNLESS(n == 0 || initial_ < n, initial_, n);
   // Distances to acceptance by a backward breadth-first search.
+  // Predecessors of t in preds[offset[t] .. offset[t + 1]) (counts, then
+  // ends, then starts as each slot is filled from its end).
   std::vector<std::uint32_t> offset(n + 1, 0);
-  for (State t : delta_) ++offset[t + 1];
+  for (State t : delta_) ++offset[t];
   std::partial_sum(offset.begin(), offset.end(), offset.begin());
-  std::vector<State> preds(delta_.size());
-  std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
-  for (std::size_t i = 0; i < delta_.size(); ++i) {
-    preds[fill[delta_[i]]++] = static_cast<State>(i / (k == 0 ? 1 : k));
+  auto preds = std::make_unique_for_overwrite<State[]>(delta_.size());
+  for (std::size_t i = delta_.size(); i-- > 0;) {
+    preds[--offset[delta_[i]]] = static_cast<State>(i / (k == 0 ? 1 : k));
   }
   distance_.assign(n, -1);
   std::deque<State> queue;
@@ -115,31 +118,27 @@ std::size_t Dfa::num_transitions() const {
 
 namespace internal {
 
-Result<DfaTable> MinimizeTable(const DfaTable& dfa, const Budget& budget) {
+Result<DfaTable> MinimizeTable(DfaTable dfa, const Budget& budget) {
   const std::size_t k = dfa.letters;
   if (dfa.num_states() == 0) return dfa;
 
   // Reachable part, numbered breadth-first (unless it already is).
-  const DfaTable compact =
-      dfa.canonical ? DfaTable{}
-                    : Canonical(k, dfa.initial, dfa.accepting, dfa.delta);
-  const DfaTable& input = dfa.canonical ? dfa : compact;
+  DfaTable input = dfa.canonical
+                       ? std::move(dfa)
+                       : Canonical(k, dfa.initial, dfa.accepting, dfa.delta);
   const std::size_t n = input.num_states();
   const std::vector<State>& delta = input.delta;
   const std::vector<bool>& accepting = input.accepting;
 
-  // Incoming transitions of each state t, as (letter, source) pairs in
-  // in_edges[in_off[t] .. in_off[t + 1]).
-  std::vector<std::uint32_t> in_off(n + 1, 0);
-  for (State t : delta) ++in_off[t + 1];
+  // Sources of the transitions into t on letter a, in
+  // in_src[in_off[t * k + a] .. in_off[t * k + a + 1]).
+  // (Counts, then ends, then starts as each slot is filled from its end.)
+  std::vector<std::uint32_t> in_off(n * k + 1, 0);
+  for (std::size_t i = 0; i < n * k; ++i) ++in_off[delta[i] * k + i % k];
   std::partial_sum(in_off.begin(), in_off.end(), in_off.begin());
-  std::vector<std::pair<std::uint32_t, State>> in_edges(n * k);
-  {
-    std::vector<std::uint32_t> fill(in_off.begin(), in_off.end() - 1);
-    for (std::size_t i = 0; i < n * k; ++i) {
-      in_edges[fill[delta[i]]++] = {static_cast<std::uint32_t>(i % k),
-                                    static_cast<State>(i / k)};
-    }
+  auto in_src = std::make_unique_for_overwrite<State[]>(n * k);
+  for (std::size_t i = n * k; i-- > 0;) {
+    in_src[--in_off[delta[i] * k + i % k]] = static_cast<State>(i / k);
   }
 
   // Hopcroft's partition refinement with whole blocks as splitters (all
@@ -169,45 +168,32 @@ Result<DfaTable> MinimizeTable(const DfaTable& dfa, const Budget& budget) {
   if (first.size() == 2) {
     work.push_back((end[0] - first[0]) <= (end[1] - first[1]) ? 0 : 1);
   }
-  std::vector<std::uint32_t> touched, letter_start(k + 1);
-  std::vector<std::pair<std::uint32_t, State>> gathered, by_letter;
+  std::vector<std::uint32_t> touched;
+  std::vector<State> splitter;
   StopPoller poller(budget.stop, 256);
   while (!work.empty()) {
     if (poller.Tick()) return Unexpected(budget.stop.StopError("automata"));
     const std::uint32_t c = work.back();
     work.pop_back();
-    // The splitter's incoming transitions, bucketed by letter.
-    gathered.clear();
-    for (std::uint32_t i = first[c]; i < end[c]; ++i) {
-      const State t = elems[i];
-      gathered.insert(gathered.end(), in_edges.begin() + in_off[t],
-                      in_edges.begin() + in_off[t + 1]);
-    }
-    std::fill(letter_start.begin(), letter_start.end(), 0);
-    for (const auto& e : gathered) ++letter_start[e.first + 1];
-    std::partial_sum(letter_start.begin(), letter_start.end(),
-                     letter_start.begin());
-    by_letter.resize(gathered.size());
-    for (const auto& e : gathered) by_letter[letter_start[e.first]++] = e;
-    // letter_start[a] now ends bucket a; buckets are consecutive.
-    std::size_t begin = 0;
+    // The splitter's states, copied: splitting may reorder its range.
+    splitter.assign(elems.begin() + first[c], elems.begin() + end[c]);
     for (std::size_t a = 0; a < k; ++a) {
-      const std::size_t stop = letter_start[a];
-      if (begin == stop) continue;
       touched.clear();
-      for (std::size_t i = begin; i < stop; ++i) {
-        const State s = by_letter[i].second;
-        const std::uint32_t b = block[s];
-        const std::uint32_t boundary = first[b] + marked[b];
-        if (loc[s] < boundary) continue;  // already marked
-        if (marked[b] == 0) touched.push_back(b);
-        const State other = elems[boundary];
-        std::swap(elems[loc[s]], elems[boundary]);
-        loc[other] = loc[s];
-        loc[s] = boundary;
-        ++marked[b];
+      for (const State t : splitter) {
+        for (std::uint32_t e = in_off[t * k + a]; e < in_off[t * k + a + 1];
+             ++e) {
+          const State s = in_src[e];
+          const std::uint32_t b = block[s];
+          const std::uint32_t boundary = first[b] + marked[b];
+          if (loc[s] < boundary) continue;  // already marked
+          if (marked[b] == 0) touched.push_back(b);
+          const State other = elems[boundary];
+          std::swap(elems[loc[s]], elems[boundary]);
+          loc[other] = loc[s];
+          loc[s] = boundary;
+          ++marked[b];
+        }
       }
-      begin = stop;
       for (std::uint32_t b : touched) {
         const std::uint32_t m = marked[b];
         marked[b] = 0;
@@ -234,8 +220,13 @@ Result<DfaTable> MinimizeTable(const DfaTable& dfa, const Budget& budget) {
     }
   }
 
-  // Quotient automaton, then canonical numbering.
+  // Quotient automaton, then canonical numbering. No block was split: the
+  // input is minimal already (and canonically numbered).
   const std::size_t blocks = first.size();
+  if (blocks == n) {
+    if (n > budget.max_states) return OverBudget(budget.max_states);
+    return input;
+  }
   std::vector<bool> q_accepting(blocks);
   std::vector<State> q_delta(blocks * k);
   for (std::uint32_t b = 0; b < blocks; ++b) {
@@ -286,11 +277,26 @@ Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
     }
   }
 
-  // Key -> state, by open addressing.
-  std::vector<std::pair<std::uint64_t, State>> slots(1024, {0, kNone});
+  // Key -> state: a direct table when the packed keys are short, else
+  // open addressing.
+  constexpr int kDirectBits = 20;  // a 4 MiB table at most
+  std::vector<State> direct(bits <= kDirectBits ? std::size_t{1} << bits : 0,
+                            kNone);
+  std::vector<std::pair<std::uint64_t, State>> slots(direct.empty() ? 1024 : 0,
+                                                     {0, kNone});
   std::vector<std::uint64_t> keys;
   DfaTable out;
   out.letters = k;
+  {
+    std::size_t tuples = 1;
+    for (const DfaTable& p : parts) {
+      tuples = std::min<std::size_t>(tuples * p.num_states(), 1 << 22);
+    }
+    const std::size_t expected = std::min(tuples, budget.max_states);
+    keys.reserve(expected);
+    out.accepting.reserve(expected);
+    out.delta.reserve(expected * k);
+  }
   State decided = kNone;
   auto find_slot = [&](std::vector<std::pair<std::uint64_t, State>>& table,
                        std::uint64_t key) -> std::pair<std::uint64_t, State>& {
@@ -300,8 +306,8 @@ Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
     }
     return table[j];
   };
-  auto intern = [&](std::uint64_t key, bool is_decided) -> State {
-    if (is_decided && decided != kNone) return decided;
+  auto slot_of = [&](std::uint64_t key) -> State* {
+    if (!direct.empty()) return &direct[key];
     if (keys.size() * 2 >= slots.size()) {
       std::vector<std::pair<std::uint64_t, State>> bigger(slots.size() * 2,
                                                           {0, kNone});
@@ -312,7 +318,11 @@ Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
     }
     auto& entry = find_slot(slots, key);
     entry.first = key;
-    State* slot = &entry.second;
+    return &entry.second;
+  };
+  auto intern = [&](std::uint64_t key, bool is_decided) -> State {
+    if (is_decided && decided != kNone) return decided;
+    State* slot = slot_of(key);
     if (*slot != kNone) return *slot;
     *slot = static_cast<State>(keys.size());
     keys.push_back(key);
@@ -327,10 +337,12 @@ Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
   };
 
   std::uint64_t start = 0;
+  bool start_decided = false;
   for (std::size_t i = 0; i < m; ++i) {
     start |= std::uint64_t{parts[i].initial} << shift[i];
+    start_decided = start_decided || parts[i].initial == decisive[i];
   }
-  intern(start, false);
+  intern(start, start_decided);
   StopPoller poller(budget.stop, 64);
   std::vector<const State*> rows(m);
   for (State t = 0; t < keys.size(); ++t) {
@@ -353,7 +365,7 @@ Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
   }
   out.canonical = true;  // discovered breadth-first, letters in order
   if (!minimize) return out;
-  return MinimizeTable(out, budget);
+  return MinimizeTable(std::move(out), budget);
 }
 
 }  // namespace
@@ -369,6 +381,95 @@ bool IgnoresForeignLetters(const DfaTable& dfa,
     }
   }
   return true;
+}
+
+namespace {
+
+// The dead state of a minimal table (a rejecting state that every letter
+// leaves in place; at most one), if any.
+std::optional<State> DeadState(const DfaTable& dfa) {
+  for (State s = 0; s < dfa.num_states(); ++s) {
+    if (dfa.accepting[s]) continue;
+    bool stays = true;
+    for (std::size_t l = 0; l < dfa.letters && stays; ++l) {
+      stays = dfa.Step(s, l) == s;
+    }
+    if (stays) return s;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+bool ProductStaysMinimal(const DfaTable& other, Letter props,
+                         const std::vector<DfaTable>& ignoring,
+                         Letter ignoring_props,
+                         const std::vector<Letter>& letters) {
+  const std::size_t k = letters.size(), n = other.num_states();
+  // (1), and the foreign letters of (2).
+  std::vector<std::size_t> foreign;
+  for (std::size_t l = 0; l < k; ++l) {
+    if ((letters[l] & props) == 0) {
+      foreign.push_back(l);
+    } else if ((letters[l] & ignoring_props) != 0) {
+      return false;
+    }
+  }
+  const std::optional<State> dead = DeadState(other);
+  auto live = [&](State s) { return s != dead; };
+  // (2): one action "#" that keeps liveness and acceptance.
+  for (State s = 0; s < n; ++s) {
+    for (std::size_t l : foreign) {
+      if (other.Step(s, l) != other.Step(s, foreign.front())) return false;
+    }
+    if (live(s) && !foreign.empty()) {
+      const State t = other.Step(s, foreign.front());
+      if (!live(t) || other.accepting[t] != other.accepting[s]) return false;
+    }
+  }
+  // (3): acceptance reached backwards over the letters the others ignore.
+  std::vector<std::vector<State>> preds(n);
+  for (State s = 0; s < n; ++s) {
+    for (std::size_t l = 0; l < k; ++l) {
+      if ((letters[l] & ignoring_props) == 0) {
+        preds[other.Step(s, l)].push_back(s);
+      }
+    }
+  }
+  std::vector<bool> reaches(n, false);
+  std::vector<State> queue;
+  for (State s = 0; s < n; ++s) {
+    if (other.accepting[s]) {
+      reaches[s] = true;
+      queue.push_back(s);
+    }
+  }
+  for (std::size_t i = 0; i < queue.size(); ++i) {
+    for (State p : preds[queue[i]]) {
+      if (!reaches[p]) {
+        reaches[p] = true;
+        queue.push_back(p);
+      }
+    }
+  }
+  for (State s = 0; s < n; ++s) {
+    if (live(s) && !reaches[s]) return false;
+  }
+  // (4): a safe letter.
+  if (foreign.empty()) return true;
+  std::vector<std::optional<State>> dead_of;
+  for (const DfaTable& part : ignoring) dead_of.push_back(DeadState(part));
+  for (std::size_t l : foreign) {
+    bool safe = true;
+    for (std::size_t j = 0; j < ignoring.size() && safe; ++j) {
+      const DfaTable& part = ignoring[j];
+      for (State q = 0; q < part.num_states() && safe; ++q) {
+        safe = q == dead_of[j] || part.Step(q, l) != dead_of[j];
+      }
+    }
+    if (safe) return true;
+  }
+  return false;
 }
 
 Result<DfaTable> ProductTable(std::vector<DfaTable> parts, bool conjunction,

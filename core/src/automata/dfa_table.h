@@ -24,7 +24,7 @@ struct DfaTable {
 };
 
 /// Minimal equivalent table, canonically numbered, initial state 0.
-[[nodiscard]] Result<DfaTable> MinimizeTable(const DfaTable& dfa,
+[[nodiscard]] Result<DfaTable> MinimizeTable(DfaTable dfa,
                                              const Budget& budget);
 
 /// Minimal table of the product (intersection or union) of the minimal
@@ -46,5 +46,32 @@ struct DfaTable {
 [[nodiscard]] bool IgnoresForeignLetters(const DfaTable& dfa,
                                          const std::vector<Letter>& letters,
                                          Letter props);
+
+/// For the intersection of `ignoring` (minimal DFAs over pairwise disjoint
+/// proposition sets whose union is `ignoring_props`, each ignoring foreign
+/// letters) with one more minimal DFA `other` over propositions `props`
+/// disjoint from theirs, which may react to foreign letters: true if the
+/// reachable product with one merged dead state is minimal by this
+/// argument. Suppose that
+///  (1) no letter holds propositions of both sides;
+///  (2) letters without `props` all act alike on `other`, as "#" (they do
+///      for any formula over `props`), and # keeps live states live and
+///      does not change whether a live state accepts;
+///  (3) every live state of `other` reaches acceptance by letters that
+///      hold none of `ignoring_props` (which the others ignore);
+///  (4) some letter without `props` keeps every live state of every
+///      ignoring DFA live (a "safe" letter), or no such letters exist.
+/// Two live tuples (x, r) and (x', r') with x != x' (the ignoring part)
+/// are told apart by a word u of the ignoring side's letters that separates
+/// x and x' (the ignoring product is minimal), followed by a word of
+/// `other`'s own letters that makes r.u accept (1-3). With x = x' and
+/// r != r', a word w separating r and r' in `other` (# spelt with the safe
+/// letter, so x stays live), followed by a word of the ignoring side's
+/// letters that completes x, separates them: those letters act as # on
+/// `other`, which by (2) keeps both verdicts.
+[[nodiscard]] bool ProductStaysMinimal(const DfaTable& other, Letter props,
+                                       const std::vector<DfaTable>& ignoring,
+                                       Letter ignoring_props,
+                                       const std::vector<Letter>& letters);
 
 }  // namespace selp::automata::internal

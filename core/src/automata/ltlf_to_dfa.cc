@@ -21,6 +21,7 @@ using internal::IgnoresForeignLetters;
 using internal::kBddFalse;
 using internal::kBddTrue;
 using internal::MinimizeTable;
+using internal::ProductStaysMinimal;
 using internal::ProductTable;
 using ltl::Formula;
 using ltl::Op;
@@ -372,7 +373,7 @@ Result<DfaTable> TranslateDirect(std::span<const Formula> operands,
   }
   table.accepting = dfa.accepting;
   table.canonical = true;  // discovered breadth-first, letters in order
-  return MinimizeTable(table, budget);
+  return MinimizeTable(std::move(table), budget);
 }
 
 // Translates conjunctions and disjunctions operand by operand (the Boolean
@@ -415,17 +416,33 @@ Result<DfaTable> Translate(Formula f, const Alphabet& alphabet,
     const int bit = alphabet.PropIndex(prop);
     if (bit >= 0) cluster_props[root(i)] |= Letter{1} << bit;
   }
-  std::vector<DfaTable> parts;
-  bool independent = conjunction;
+  // Clusters that ignore foreign letters multiply into a minimal product
+  // (IgnoresForeignLetters); the others are combined (and minimised) first,
+  // and ProductStaysMinimal says whether the product with them still is.
+  std::vector<DfaTable> parts, reactive;
+  Letter ignoring_props = 0, reactive_props = 0;
   for (std::size_t i = 0; i < groups.size(); ++i) {
     if (groups[i].empty()) continue;
     auto part = ProductTable(std::move(groups[i]), conjunction,
                              /*independent=*/false, budget);
     if (!part) return part;
+    if (IgnoresForeignLetters(*part, alphabet.letters(), cluster_props[i])) {
+      ignoring_props |= cluster_props[i];
+      parts.push_back(std::move(*part));
+    } else {
+      reactive_props |= cluster_props[i];
+      reactive.push_back(std::move(*part));
+    }
+  }
+  bool independent = conjunction;
+  if (!reactive.empty()) {
+    auto other = ProductTable(std::move(reactive), conjunction,
+                              /*independent=*/false, budget);
+    if (!other) return other;
     independent =
-        independent &&
-        IgnoresForeignLetters(*part, alphabet.letters(), cluster_props[i]);
-    parts.push_back(std::move(*part));
+        independent && ProductStaysMinimal(*other, reactive_props, parts,
+                                           ignoring_props, alphabet.letters());
+    parts.push_back(std::move(*other));
   }
   if (!boolean.empty()) {
     auto part = TranslateDirect(boolean, conjunction, alphabet, budget);

@@ -8,8 +8,10 @@
 // Run: build/bin/selp_bench_ltl [--benchmark_filter=...]
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -40,22 +42,41 @@ std::vector<PlanningTask> DroneTasks(int constraints) {
   return tasks;
 }
 
-// Builds the minimal one-hot DFA of each task in turn; time is per task.
+double ThreadCpuMs() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 +
+         static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+// Builds the minimal one-hot DFA of each task in turn; time is per task
+// (the mean over the tasks). The counters give the distribution over tasks:
+// each task's fastest build in thread CPU time (robust on a shared
+// machine), then the median and the slowest of those.
 void RunPlanningAutomata(benchmark::State& state,
                          const std::vector<PlanningTask>& tasks) {
   std::size_t i = 0, states = 0;
+  std::vector<double> best_ms(tasks.size(), 1e300);
   for (auto _ : state) {
-    const PlanningTask& task = tasks[i++ % tasks.size()];
+    const std::size_t t = i++ % tasks.size();
+    const PlanningTask& task = tasks[t];
+    const double start = ThreadCpuMs();
     ltl::FormulaFactory factory;
     auto f = ltl::ParseFormula(factory, task.formula).value();
     auto dfa =
         automata::LtlfToDfa(f, automata::Alphabet::OneHot(task.props).value());
     if (!dfa) state.SkipWithError(dfa.error().ToString().c_str());
+    best_ms[t] = std::min(best_ms[t], ThreadCpuMs() - start);
     states += dfa->num_states();
     benchmark::DoNotOptimize(dfa);
   }
   state.counters["states"] = benchmark::Counter(
       static_cast<double>(states), benchmark::Counter::kAvgIterations);
+  std::erase(best_ms, 1e300);  // tasks that did not run
+  if (best_ms.empty()) return;
+  std::sort(best_ms.begin(), best_ms.end());
+  state.counters["task_median_ms"] = best_ms[best_ms.size() / 2];
+  state.counters["task_max_ms"] = best_ms.back();
 }
 
 void BM_DroneNavAutomaton(benchmark::State& state) {
@@ -115,7 +136,8 @@ BENCHMARK(BM_TabletopAutomaton)
     ->Arg(8)
     ->Arg(16)
     ->ArgName("moved")
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3);  // every task several times, also with 16 moved
 
 // The parser on inputs that a recursive-descent parser with naive
 // flattening makes quadratic: 900 kB of `&`, and 9000 nested `a & (...)`.

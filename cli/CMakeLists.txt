@@ -8,10 +8,12 @@ add_executable(selp
   simulate_command.cc
   plan_commands.cc
   translate_command.cc
+  backends_option.cc
   remote.cc
   dataset_command.cc
   eval_command.cc
 )
 target_include_directories(selp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(selp PRIVATE selp::service selp::sim selp::client selp::eval
+                           selp::backends
                            CLI11::CLI11)

@@ -110,7 +110,8 @@ void AddLtlCommands(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"json", "hoa", "dot"}));
   dfa->add_option("--props", flags->props,
                   "the alphabet's propositions (default: the formula's)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->allow_extra_args(false);  // the formula is not a proposition
   dfa->add_option("formula", flags->args, "the formula");
   AddServerOption(dfa, flags->server);
   dfa->callback([flags, limits, &exit_code] {

@@ -9,6 +9,7 @@
 #include "selp/plan/embedded_planner.h"
 #include "selp/service/plan_service.h"
 
+#include "backends_option.h"
 #include "jsonl.h"
 #include "remote.h"
 
@@ -49,10 +50,9 @@ void AddPlanCommands(CLI::App& app, int& exit_code) {
     int tasks{200};
     std::string out;
     std::string server;
+    std::string backends_file;
   };
   auto flags = std::make_shared<Flags>();
-  auto backends = std::make_shared<service::BackendRegistry>(
-      service::BackendRegistry::WithEmbedded());
 
   auto* plan = app.add_subcommand(
       "plan", "Plan: a /plan request body -> a /plan response");
@@ -60,8 +60,14 @@ void AddPlanCommands(CLI::App& app, int& exit_code) {
   plan->add_option("request", flags->request,
                    "file with one request body ('-' = stdin)");
   AddServerOption(plan, flags->server);
-  plan->callback([flags, backends, &exit_code] {
+  AddBackendsFileOption(plan, flags->backends_file);
+  plan->callback([flags, &exit_code] {
     if (!CheckServerUrl(flags->server)) {
+      exit_code = 2;
+      return;
+    }
+    auto backends = LoadBackends(flags->backends_file);
+    if (!backends) {
       exit_code = 2;
       return;
     }

@@ -8,6 +8,7 @@
 #include "selp/common/json_request.h"
 #include "selp/service/translate_service.h"
 
+#include "backends_option.h"
 #include "jsonl.h"
 #include "remote.h"
 
@@ -25,6 +26,8 @@ void AddTranslateCommand(CLI::App& app, int& exit_code) {
     std::int64_t seed{-1};
     double temperature{-1};
     std::string server;
+    std::string backends_file;
+    std::string backend;
   };
   auto flags = std::make_shared<Flags>();
   auto* cmd = app.add_subcommand(
@@ -34,24 +37,33 @@ void AddTranslateCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--jsonl", flags->jsonl,
                 "one /translate body per stdin line, one answer per line");
   cmd->add_option("--props", flags->props,
-                  "the landmark vocabulary (proposition ids)")
-      ->delimiter(',');
+                  "the landmark vocabulary (proposition ids, comma-separated)")
+      ->delimiter(',')
+      ->allow_extra_args(false);  // the command text is not a proposition
   cmd->add_option("--env", flags->env_path,
                   "an environment JSON file giving the vocabulary");
   cmd->add_option("--samples", flags->samples, "candidates to vote over");
   cmd->add_option("--seed", flags->seed, "sampling seed");
   cmd->add_option("--temperature", flags->temperature, "sampling temperature");
   cmd->add_option("text", flags->text, "the command to translate");
+  cmd->add_option("--backend", flags->backend,
+                  "translate with this model backend (default embedded)");
   AddServerOption(cmd, flags->server);
+  AddBackendsFileOption(cmd, flags->backends_file);
   cmd->callback([flags, &exit_code] {
     if (!CheckServerUrl(flags->server)) {
       exit_code = 2;
       return;
     }
+    auto backends = LoadBackends(flags->backends_file);
+    if (!backends) {
+      exit_code = 2;
+      return;
+    }
     service::TranslateLimits limits;
-    Handler handler =
-        LocalOrRemote(flags->server, "/translate", [limits](const json& body) {
-          return service::TranslateJson(body, limits);
+    Handler handler = LocalOrRemote(
+        flags->server, "/translate", [limits, backends](const json& body) {
+          return service::TranslateJson(body, limits, backends.get());
         });
     if (flags->jsonl) {
       exit_code = RunJsonl(std::cin, std::cout, handler);
@@ -78,6 +90,7 @@ void AddTranslateCommand(CLI::App& app, int& exit_code) {
       }
       body["env"] = *env;
     }
+    if (!flags->backend.empty()) body["backend"] = flags->backend;
     if (flags->samples > 0) body["samples"] = flags->samples;
     if (flags->seed >= 0) body["seed"] = flags->seed;
     if (flags->temperature >= 0) body["temperature"] = flags->temperature;

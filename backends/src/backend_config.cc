@@ -3,6 +3,8 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "selp/backends/llamacpp_backend.h"
 #include "selp/backends/openai_backend.h"
@@ -113,6 +115,22 @@ Result<std::vector<NamedBackend>> ParseBackendsJson(std::string_view text) {
     out.push_back({name, std::move(backend)});
   }
   return out;
+}
+
+Result<std::vector<NamedBackend>> LoadBackendsFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  auto backends = in ? ParseBackendsJson(text.str())
+                     : Result<std::vector<NamedBackend>>(MakeError(
+                           ErrorCode::kInvalidArgument, "config.unreadable",
+                           "cannot read the file"));
+  if (!backends) {
+    Error error = backends.error();
+    error.message = path + ": " + error.message;
+    return Unexpected(std::move(error));
+  }
+  return backends;
 }
 
 }  // namespace selp::backends

@@ -13,10 +13,8 @@
 #include <cstring>
 #include <ctime>
 #include <exception>
-#include <fstream>
 #include <iostream>
 #include <map>
-#include <sstream>
 #include <string>
 #include <thread>
 
@@ -126,18 +124,8 @@ int Run(int argc, char** argv) {
   auto backends = std::make_shared<service::BackendRegistry>(
       service::BackendRegistry::WithEmbedded());
   if (!config.backends_file.empty()) {
-    std::ifstream in(config.backends_file);
-    std::stringstream text;
-    text << in.rdbuf();
-    auto extra = in ? backends::ParseBackendsJson(text.str())
-                    : Result<std::vector<backends::NamedBackend>>(MakeError(
-                          ErrorCode::kInvalidArgument, "config.unreadable",
-                          "cannot read the file"));
-    if (!extra) {
-      Error error = extra.error();
-      error.message = config.backends_file + ": " + error.message;
-      return ConfigFailure(error);
-    }
+    auto extra = backends::LoadBackendsFile(config.backends_file);
+    if (!extra) return ConfigFailure(extra.error());
     for (auto& [name, backend] : *extra) {
       backends->Add(name, std::move(backend));
     }

@@ -101,6 +101,9 @@ lines("equiv.jsonl", [{"a": "!b U a", "b": "a | (!b & X(!b U a))"},
                       {"a": "F a", "b": "G a"}, {"a": "F (a", "b": "a"}])
 lines("dfa.jsonl", [{"formula": "F a & G !b", "props": ["a", "b"]},
                     {"formula": "a U", "props": ["a"]}])
+lines("translate.jsonl", [
+    {"text": "visit the lab, then the kitchen", "env": env},
+    {"text": "the weather is lovely", "props": ["a"]}])
 lines("vote.jsonl", [{"candidates": ["F a & F b", "F b & F a", "F a"]},
                      {"candidates": []}])
 with open(f"{work}/plan_bad.json", "w") as f:
@@ -112,6 +115,11 @@ compare plan_jsonl "$work/plan.jsonl" plan --jsonl
 compare plan_once "$work/empty" plan "$source/data/examples/plan_drone.json"
 compare plan_once_error "$work/empty" plan "$work/plan_bad.json"
 compare plan_stdin "$source/data/examples/plan_drone.json" plan -
+compare plan_language "$work/empty" plan \
+  "$source/data/examples/plan_drone_language.json"
+compare translate_jsonl "$work/translate.jsonl" translate --jsonl
+compare translate_once "$work/empty" translate --props lab,office \
+  "go to the lab and avoid the office"
 compare check_jsonl "$work/check.jsonl" check --jsonl
 compare simulate_jsonl "$work/simulate.jsonl" simulate --jsonl
 compare simulate_once "$work/empty" simulate \
@@ -120,6 +128,7 @@ compare equiv_jsonl "$work/equiv.jsonl" ltl equiv --jsonl
 compare equiv_once "$work/empty" ltl equiv 'F a' '!G !a'
 compare dfa_jsonl "$work/dfa.jsonl" ltl dfa --jsonl --alphabet onehot
 compare dfa_dot "$work/empty" ltl dfa --format dot 'F a & G !b'
+compare dfa_props "$work/empty" ltl dfa --props a,b,c 'F a & G !b'
 compare vote_jsonl "$work/vote.jsonl" ltl vote --jsonl
 compare vote_once "$work/empty" ltl vote 'F a & F b' 'F b & F a' 'F a'
 
@@ -142,6 +151,24 @@ timeout 30 "$selp" check --server "not a url" "$work/empty" \
   >/dev/null 2>"$work/badurl.err"
 status=$?
 ((status == 2)) || fail "bad --server URL: exit $status, expected 2"
+
+grep -q '"Fkitchen & Flab & Fstorage"' "$work/plan_language.local.out" ||
+  fail "plan_language: the task's translation is missing"
+grep -q '"G(!office)"\|"G!office"\|"Flab & G!office"' \
+  "$work/translate_once.local.out" ||
+  fail "translate_once: --props before the text was not read as props"
+grep -q '"states": 3' "$work/dfa_props.local.out" ||
+  fail "dfa_props: expected 3 states over props a, b, c"
+
+# A bad --backends-file is a clear error before anything runs.
+echo '{"x": {"kind": "nope", "base_url": "http://127.0.0.1:1"}}' \
+  >"$work/bad_backends.json"
+timeout 30 "$selp" translate --backends-file "$work/bad_backends.json" \
+  --props a "go to a" >/dev/null 2>"$work/bad_backends.err"
+status=$?
+((status == 2)) || fail "bad --backends-file: exit $status, expected 2"
+grep -q 'bad_backends.json' "$work/bad_backends.err" ||
+  fail "bad --backends-file: the message does not name the file"
 
 if ((failures > 0)); then
   echo "$failures check(s) failed; selpd's log:" >&2

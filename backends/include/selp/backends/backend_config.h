@@ -29,4 +29,9 @@ struct NamedBackend {
 [[nodiscard]] Result<std::vector<NamedBackend>> ParseBackendsJson(
     std::string_view text);
 
+/// ParseBackendsJson on the file at `path`; a file that cannot be read is
+/// config.unreadable, and every message starts with the path.
+[[nodiscard]] Result<std::vector<NamedBackend>> LoadBackendsFile(
+    const std::string& path);
+
 }  // namespace selp::backends

@@ -11,12 +11,19 @@
 
 #include "support/ltl_oracles.h"
 #include "support/random_formula.h"
+#include "support/slow_build.h"
 
 namespace selp::automata {
 namespace {
 
 using ltl::Formula;
 using ltl::Op;
+
+// Each external call costs a fork of the test process, which is slow under
+// sanitizers: slow builds compare fewer formulas (the optimised build
+// compares at least 100 per test).
+int Count(int count) { return testing::kSlowBuild ? count / 4 : count; }
+int AtLeast() { return testing::kSlowBuild ? 25 : 100; }
 
 class BuchiOracleTest : public ::testing::Test {
  protected:
@@ -36,6 +43,7 @@ class BuchiOracleTest : public ::testing::Test {
   // formulas are nearly always satisfiable; conjunctions of three small
   // ones over two atoms are a mix.
   void CompareSatisfiability(bool spin, int count, std::uint64_t seed) {
+    count = Count(count);
     std::mt19937_64 rng(seed);
     const auto options = Options(!spin, 7, {"a", "b"});
     int checked = 0, sat = 0;
@@ -61,14 +69,16 @@ class BuchiOracleTest : public ::testing::Test {
     std::cout << (spin ? "spin" : "lbt") << ": " << checked << " of " << count
               << " satisfiability verdicts compared (" << sat
               << " satisfiable)\n";
-    EXPECT_GE(checked, 100);
-    EXPECT_GT(sat, checked / 5);
-    EXPECT_LT(sat, checked * 9 / 10);
+    EXPECT_GE(checked, AtLeast());
+    // A mix of verdicts (in the full run: about 80% satisfiable).
+    EXPECT_GT(sat, testing::kSlowBuild ? 0 : checked / 5);
+    EXPECT_LT(sat, testing::kSlowBuild ? checked : checked * 9 / 10);
   }
 
   // Equivalence of random pairs: small formulas over two atoms (so that
   // some pairs are equivalent), plus each formula against a rewriting.
   void CompareEquivalence(bool spin, int count, std::uint64_t seed) {
+    count = Count(count);
     std::mt19937_64 rng(seed);
     const auto options = Options(!spin, 6, {"a", "b"});
     int checked = 0, equivalent = 0;
@@ -92,7 +102,7 @@ class BuchiOracleTest : public ::testing::Test {
     std::cout << (spin ? "spin" : "lbt") << ": " << checked << " of " << count
               << " equivalence verdicts compared (" << equivalent
               << " equivalent)\n";
-    EXPECT_GE(checked, 100);
+    EXPECT_GE(checked, AtLeast());
     EXPECT_GT(equivalent, 0);
     EXPECT_LT(equivalent, checked);
   }

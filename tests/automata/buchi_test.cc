@@ -13,6 +13,7 @@
 #include "selp/ltl/trace_eval.h"
 
 #include "support/random_formula.h"
+#include "support/slow_build.h"
 #include "support/test_data.h"
 
 namespace selp::automata {
@@ -373,6 +374,9 @@ TEST_F(BuchiTest, SixteenPropositionsStaySymbolic) {
   std::cout << a->num_states() << " states, " << a->num_edges() << " edges\n";
   Expect(text, text + " & G(p4 -> X p5)", true);
   Expect(text, text + " & F p3", false);
+  // Equivalent after reordering and rewriting: both products are explored
+  // in full (0.6 s optimised; too slow for sanitizer builds).
+  if (testing::kSlowBuild) return;
   Expect(text,
          "(!p1 U p0) & G(p2 -> F p3) & G(p4 -> X p5) & "
          "F(p6 & F(p7 & F p8)) & G !p9 & (p10 W p11) & "
@@ -472,7 +476,8 @@ TEST_F(BuchiDataTest, SpotDerivedPairs) {
 
 // Lang2LTL's recorded verdicts (Spot's, as published with the dataset) on
 // model outputs vs ground truth, lifted to atoms a, b, c, ... The whole file
-// (5412 rows with a verdict) takes about 1.5 s in an optimised build.
+// (5412 rows with a verdict) takes about 1.5 s in an optimised build; slow
+// (sanitizer) builds check a deterministic sample.
 // A disagreement is accepted only when it is provably not ours:
 //  - Spot said "equivalent" and our lasso, checked by the independent
 //    evaluator, satisfies exactly one side (Spot's known false positives of
@@ -486,11 +491,15 @@ TEST_F(BuchiDataTest, Lang2LtlRecordedVerdicts) {
   if (!dir) GTEST_SKIP() << "shared development data not found";
   const auto rows =
       testing::ReadJsonl(*dir / "nl2ltl" / "lang2ltl_lifted_verdicts.jsonl");
+  // Slow builds check every 8th row with a verdict.
+  const int stride = testing::kSlowBuild ? 8 : 1;
+  int rows_with_verdict = 0;
   int checked = 0, agree = 0, spot_false_positive = 0, not_spot = 0;
   const auto start = std::chrono::steady_clock::now();
   for (const auto& row : rows) {
     const std::string verdict = row["verdict_orig"];
     if (verdict != "True" && verdict != "False") continue;
+    if (rows_with_verdict++ % stride != 0) continue;
     const std::string a = row["pred"], b = row["truth"];
     const Formula fa = Parse(a), fb = Parse(b);
     auto r = CheckLtlEquivalence(fa, fb);
@@ -528,7 +537,8 @@ TEST_F(BuchiDataTest, Lang2LtlRecordedVerdicts) {
             << " Spot false positives refuted by a checked lasso, " << not_spot
             << " recorded verdicts contradicting Spot's trivial "
             << "identities; " << seconds << " s\n";
-  EXPECT_EQ(checked, 5412);
+  EXPECT_EQ(rows_with_verdict, 5412);
+  EXPECT_EQ(checked, (5412 + stride - 1) / stride);
 }
 
 }  // namespace

@@ -15,8 +15,9 @@ namespace {
 using ltl::Formula;
 using ltl::Op;
 
-// Memory bound: expansions and edges together may hold this many terms per
-// state of the budget (plus a floor, so that tiny budgets still work).
+// Memory bound: expansions and edges together may hold this many words
+// (a term costs one plus its obligations and postponements) per state of
+// the budget, plus a floor so that tiny budgets still work.
 constexpr std::size_t kTermsPerState = 16;
 constexpr std::size_t kTermsFloor = 4096;
 constexpr std::size_t kMaxProps = 64;
@@ -110,8 +111,10 @@ Result<std::unique_ptr<Tableau>> Tableau::Create(
   return t;
 }
 
-Result<void> Tableau::Charge(std::size_t terms) {
-  stored_terms_ += terms;
+Result<void> Tableau::Charge(const Terms& terms) {
+  for (const Term& t : terms) {
+    stored_terms_ += 1 + t.next.size() + t.promises.size();
+  }
   const std::size_t cap = kTermsPerState * budget_.max_states + kTermsFloor;
   if (stored_terms_ > cap) return OverBudget(budget_.max_states);
   return {};
@@ -282,7 +285,7 @@ Result<const Tableau::Terms*> Tableau::Expand(Formula f) {
     if (expanded_[g.id()]) continue;
     auto terms = ExpandNode(g);
     if (!terms) return Unexpected(terms.error());
-    if (auto ok = Charge(terms->size()); !ok) return Unexpected(ok.error());
+    if (auto ok = Charge(*terms); !ok) return Unexpected(ok.error());
     expansion_[g.id()] = std::move(*terms);
     expanded_[g.id()] = true;
   }
@@ -365,7 +368,7 @@ Result<std::span<const GbaEdge>> Tableau::Successors(std::uint32_t s) {
   } else if (terms.size() == 1) {
     Reduce(terms[0].next);
   }
-  if (auto ok = Charge(terms.size()); !ok) return Unexpected(ok.error());
+  if (auto ok = Charge(terms); !ok) return Unexpected(ok.error());
   std::vector<GbaEdge> edges;
   edges.reserve(terms.size());
   for (Term& t : terms) {

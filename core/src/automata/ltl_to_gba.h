@@ -71,7 +71,7 @@ class Tableau {
   // x implies F x, y U x and y W x): same conjunction, fewer states.
   void Reduce(std::vector<std::uint32_t>& obligations) const;
   Result<std::uint32_t> Intern(std::vector<std::uint32_t> obligations);
-  Result<void> Charge(std::size_t terms);
+  Result<void> Charge(const Terms& terms);
 
   Budget budget_;
   StopPoller poller_;

@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <charconv>
+#include <mutex>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -205,16 +206,54 @@ class Client::Impl {
     std::optional<ParsedUrl> parsed = ParseBaseUrl(base_url_);
     if (!parsed) return;
     prefix_ = parsed->prefix;
-    http_ = std::make_unique<httplib::Client>(parsed->scheme_host_port);
-    if (!http_->is_valid()) {
-      http_.reset();
+    scheme_host_port_ = parsed->scheme_host_port;
+    https_ = parsed->https;
+    std::unique_ptr<httplib::Client> first = Connect();
+    if (!first) {
+      scheme_host_port_.clear();  // httplib cannot use the address
       return;
     }
-    http_->set_connection_timeout(options_.connect_timeout);
-    http_->set_read_timeout(options_.read_timeout);
-    http_->set_write_timeout(options_.write_timeout);
-    http_->set_keep_alive(false);
-    http_->set_follow_location(false);
+    idle_.push_back(std::move(first));
+  }
+
+  [[nodiscard]] bool valid() const { return !scheme_host_port_.empty(); }
+  [[nodiscard]] const std::string& base_url() const { return base_url_; }
+
+  // One request, sent again after 429/503 as ClientOptions says. Each call
+  // borrows a configured httplib client from the pool (making one when all
+  // are busy), so concurrent callers do not wait for each other.
+  Result<json> Send(std::string_view method, std::string_view path,
+                    const json* body) {
+    if (!valid()) {
+      return MakeError(
+          ErrorCode::kInvalidArgument, "client.bad_url",
+          "not an http[s]://host[:port][/prefix] URL: '" + base_url_ + "'");
+    }
+    std::unique_ptr<httplib::Client> http = Borrow();
+    if (!http) {
+      return MakeError(ErrorCode::kInvalidArgument, "client.bad_url",
+                       "cannot connect to '" + base_url_ + "'");
+    }
+    Result<json> answer = SendOn(*http, method, path, body);
+    Return(std::move(http));
+    return answer;
+  }
+
+ private:
+  // A configured connection to the server (opened on first use), or null
+  // if httplib refuses the address.
+  std::unique_ptr<httplib::Client> Connect() const {
+    auto http = std::make_unique<httplib::Client>(scheme_host_port_);
+    if (!http->is_valid()) return nullptr;
+    http->set_connection_timeout(options_.connect_timeout);
+    http->set_read_timeout(options_.read_timeout);
+    http->set_write_timeout(options_.write_timeout);
+    // One connection per request: an httplib server (selpd) gives every
+    // open connection a worker thread, so idle kept-alive connections
+    // would hold its workers.
+    http->set_keep_alive(false);
+    http->set_tcp_nodelay(true);  // small requests: no Nagle delay
+    http->set_follow_location(false);
     httplib::Headers headers = {
         {"Accept", "application/json, application/problem+json"},
         {"User-Agent", std::string(kUserAgent)}};
@@ -224,31 +263,40 @@ class Client::Impl {
     for (const auto& [name, value] : options_.headers) {
       headers.emplace(name, value);
     }
-    http_->set_default_headers(std::move(headers));
+    http->set_default_headers(std::move(headers));
     if (!options_.api_key.empty()) {
-      http_->set_bearer_token_auth(options_.api_key);
+      http->set_bearer_token_auth(options_.api_key);
     }
 #ifdef CPPHTTPLIB_OPENSSL_SUPPORT
-    if (parsed->https) {
-      http_->enable_server_certificate_verification(options_.verify_tls);
+    if (https_) {
+      http->enable_server_certificate_verification(options_.verify_tls);
       if (!options_.ca_cert_path.empty()) {
-        http_->set_ca_cert_path(options_.ca_cert_path);
+        http->set_ca_cert_path(options_.ca_cert_path);
       }
     }
 #endif
+    return http;
   }
 
-  [[nodiscard]] bool valid() const { return http_ != nullptr; }
-  [[nodiscard]] const std::string& base_url() const { return base_url_; }
-
-  // One request, sent again after 429/503 as ClientOptions says.
-  Result<json> Send(std::string_view method, std::string_view path,
-                    const json* body) {
-    if (!valid()) {
-      return MakeError(
-          ErrorCode::kInvalidArgument, "client.bad_url",
-          "not an http[s]://host[:port][/prefix] URL: '" + base_url_ + "'");
+  std::unique_ptr<httplib::Client> Borrow() {
+    {
+      std::lock_guard lock(pool_mutex_);
+      if (!idle_.empty()) {
+        std::unique_ptr<httplib::Client> http = std::move(idle_.back());
+        idle_.pop_back();
+        return http;
+      }
     }
+    return Connect();
+  }
+
+  void Return(std::unique_ptr<httplib::Client> http) {
+    std::lock_guard lock(pool_mutex_);
+    if (idle_.size() < kMaxIdleConnections) idle_.push_back(std::move(http));
+  }
+
+  Result<json> SendOn(httplib::Client& http, std::string_view method,
+                      std::string_view path, const json* body) {
     std::string target = prefix_;
     if (path.empty() || path.front() != '/') target += '/';
     target += path;
@@ -258,8 +306,8 @@ class Client::Impl {
     for (int attempt = 0;; ++attempt) {
       const Clock::time_point start = Clock::now();
       httplib::Result result =
-          method == "POST" ? http_->Post(target, payload, "application/json")
-                           : http_->Get(target);
+          method == "POST" ? http.Post(target, payload, "application/json")
+                           : http.Get(target);
       if (!result) return TransportError(result.error(), Clock::now() - start);
       const httplib::Response& response = *result;
       if ((response.status == 429 || response.status == 503) &&
@@ -272,7 +320,6 @@ class Client::Impl {
     }
   }
 
- private:
   tl::unexpected<Error> TransportError(httplib::Error error,
                                        Clock::duration elapsed) const {
     const std::string where = " (" + base_url_ + ")";
@@ -326,10 +373,15 @@ class Client::Impl {
     return Unexpected(ErrorFromProblem(body, status));
   }
 
+  static constexpr std::size_t kMaxIdleConnections = 64;
+
   std::string base_url_;
   ClientOptions options_;
   std::string prefix_;
-  std::unique_ptr<httplib::Client> http_;
+  std::string scheme_host_port_;  // empty: the URL is not usable
+  bool https_{false};
+  std::mutex pool_mutex_;
+  std::vector<std::unique_ptr<httplib::Client>> idle_;
 };
 
 Client::Client(std::string base_url, ClientOptions options)

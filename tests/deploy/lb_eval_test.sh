@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The batch-evaluation topology of docker/compose.yaml and docker/k8s/,
 # without Docker: three selpd replicas and nginx (with docker/nginx.conf) on
-# 127.0.0.1, a dataset evaluated in two shards through the load balancer,
-# the shard reports merged, and the merged report compared with a
-# single-process, in-process run of the same dataset. Every deterministic
+# 127.0.0.1 (scripts/local-cluster.sh), a dataset evaluated in two shards
+# through the load balancer, the shard reports merged, and the merged report
+# compared with a single-process, in-process run of the same dataset. Every deterministic
 # field must be equal (timings are not). Every replica must have served.
 #
 # Usage: lb_eval_test.sh SELPD SELP SOURCE_DIR
@@ -12,59 +12,13 @@ set -euo pipefail
 selpd="$1"
 selp="$2"
 source_dir="$3"
-nginx="$(command -v nginx || echo /usr/sbin/nginx)"
-[[ -x "$nginx" ]] || { echo "lb_eval_test: nginx is not installed (scripts/packages.txt)" >&2; exit 1; }
+# shellcheck source=../../scripts/local-cluster.sh
+source "$source_dir/scripts/local-cluster.sh"
 
 work="$(mktemp -d)"
-chmod 755 "$work"  # nginx's workers may run as another user
-pids=()
-cleanup() {
-  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
-  wait 2>/dev/null || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
-
-free_port() {
-  python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
-}
-
-wait_for() {  # URL: until it answers 200, at most 20 s
-  for _ in $(seq 200); do
-    curl -fsS -o /dev/null --max-time 1 "$1" 2>/dev/null && return 0
-    sleep 0.1
-  done
-  echo "lb_eval_test: $1 did not come up" >&2
-  exit 1
-}
-
-replicas=()
-for i in 0 1 2; do
-  port="$(free_port)"
-  "$selpd" --host 127.0.0.1 --port "$port" --log-level warn \
-    >"$work/selpd-$i.log" 2>&1 &
-  pids+=($!)
-  replicas+=("$port")
-done
-for port in "${replicas[@]}"; do wait_for "http://127.0.0.1:$port/readyz"; done
-
-# docker/nginx.conf with the replicas as upstream servers, listening on a
-# free local port, its files under $work.
-lb_port="$(free_port)"
-servers=""
-for port in "${replicas[@]}"; do
-  servers+="    server 127.0.0.1:$port max_fails=3 fail_timeout=5s;\n"
-done
-sed -e "s|^    server selpd:8080.*|$servers|" \
-    -e "s|listen 8080;|listen 127.0.0.1:$lb_port;|" \
-    -e "s|/tmp/|$work/|g" \
-    -e "s|/dev/stderr|$work/nginx-error.log|" \
-    "$source_dir/docker/nginx.conf" >"$work/nginx.conf"
-grep -q "127.0.0.1:${replicas[2]}" "$work/nginx.conf" ||
-  { echo "lb_eval_test: docker/nginx.conf has no 'server selpd:8080' line" >&2; exit 1; }
-"$nginx" -p "$work" -c "$work/nginx.conf" -g 'daemon off;' &
-pids+=($!)
-wait_for "http://127.0.0.1:$lb_port/healthz"
+trap 'cluster_stop; rm -rf "$work"' EXIT
+cluster_start "$selpd" 3 "$work/cluster" || exit 1
+replicas=("${CLUSTER_REPLICAS[@]}")
 
 "$selp" dataset generate --domain drone --tasks 24 --seed 5 --layouts 6 \
   --out "$work/dataset.jsonl"
@@ -76,11 +30,11 @@ planners=selp,bfs
 
 # Two shards at once through the load balancer, then merged.
 "$selp" eval --dataset "$work/dataset.jsonl" --compare "$planners" \
-  --server "http://127.0.0.1:$lb_port" --concurrency 3 --shard 0/2 \
+  --server "$CLUSTER_URL" --concurrency 3 --shard 0/2 \
   --out "$work/shard-0" --no-progress >/dev/null &
 shard0=$!
 "$selp" eval --dataset "$work/dataset.jsonl" --compare "$planners" \
-  --server "http://127.0.0.1:$lb_port" --concurrency 3 --shard 1/2 \
+  --server "$CLUSTER_URL" --concurrency 3 --shard 1/2 \
   --out "$work/shard-1" --no-progress >/dev/null
 wait "$shard0"
 "$selp" eval merge "$work/shard-0/report.json" "$work/shard-1/report.json" \

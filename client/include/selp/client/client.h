@@ -60,8 +60,9 @@ struct ClientOptions {
 /// - kInvalidArgument "client.bad_url" when the base URL is not
 ///   `http[s]://host[:port][/prefix]`.
 ///
-/// Thread safety: one Client per thread; a Client may be moved between
-/// threads but not used from two at once.
+/// Connections: one per request (selpd gives each open connection a worker
+/// thread); concurrent calls do not wait for each other.
+/// Thread safety: every call may be made from several threads at once.
 class Client {
  public:
   /// `base_url` is `http://host[:port]` or `https://host[:port]`, optionally

@@ -355,6 +355,20 @@ def catalogue(examples):
                           "do not go to the kitchen before the lab"]})
     good("plan from constraints only", "/plan",
          {"env": env, "constraints": ["go to the lab"]})
+    good("plan cosafe", "/plan",
+         {"env": env, "formula": "F lab & (!kitchen U lab)",
+          "semantics": "cosafe"})
+    good("equivalent infinite traces, not equivalent", "/equivalent",
+         {"a": "G F a", "b": "F G a", "semantics": "ltl"})
+    good("equivalent infinite traces, equivalent", "/equivalent",
+         {"a": "X a", "b": "N a", "semantics": "ltl"})
+    good("equivalent finite traces, not equivalent", "/equivalent",
+         {"a": "X a", "b": "N a"})
+    good("vote infinite traces", "/vote",
+         {"candidates": ["G F a", "G F a & F a", "F G a", "("],
+          "semantics": "ltl"})
+    good("translate infinite traces", "/translate",
+         {"text": "go to a", "props": ["a"], "semantics": "ltl"})
     good("plan tabletop selp", "/plan",
          {"env": tabletop, "formula": "F red_block & F green_block"})
     good("check accepted", "/check",
@@ -539,9 +553,12 @@ def catalogue(examples):
         {"env": env, "plan": ["garage"]}, 400, "sim.unknown_action", True)
     bad("equivalent unparsable", "/equivalent", {"a": "F a", "b": "a U"},
         400, "ltl.parse.unexpected_end", True)
-    bad("equivalent infinite traces", "/equivalent",
-        {"a": "F a", "b": "F a", "semantics": "ltl"}, 501,
-        "ltl.semantics_unsupported", True)
+    bad("equivalent unknown semantics", "/equivalent",
+        {"a": "F a", "b": "F a", "semantics": "ctl"}, 400,
+        "voting.unknown_semantics", False)
+    bad("plan cosafe with a safety constraint", "/plan",
+        {"env": env, "formula": "F lab & G !office", "semantics": "cosafe"},
+        400, "plan.not_cosafe", True)
     bad("automaton over budget", "/automaton",
         {"formula": "F(a & X[20] b)", "alphabet": "full"}, 400,
         "automata.budget_exceeded", True)

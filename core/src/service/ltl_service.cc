@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "selp/automata/buchi.h"
 #include "selp/automata/equivalence.h"
 #include "selp/automata/export.h"
 #include "selp/automata/ltlf_to_dfa.h"
@@ -46,14 +47,11 @@ Result<voting::Semantics> SemanticsFrom(
   if (!name) return voting::Semantics::kLtlf;
   auto s = voting::ParseSemantics(*name);
   if (!s) return Unexpected(s.error().WithPointer("/semantics"));
-  if (*s == voting::Semantics::kLtl) {
-    return MakeError(
-        ErrorCode::kUnimplemented, "ltl.semantics_unsupported",
-        "infinite-trace semantics (\"ltl\") is not available yet; "
-        "use \"ltlf\"",
-        {Violation{"/semantics", "not available yet", std::nullopt}});
-  }
   return s;
+}
+
+std::string SemanticsName(voting::Semantics semantics) {
+  return semantics == voting::Semantics::kLtl ? "ltl" : "ltlf";
 }
 
 Result<json> LtlParse(const json& body, const LtlLimits& limits) {
@@ -84,6 +82,19 @@ Result<json> LtlEquivalent(const json& body, const LtlLimits& limits) {
   if (!a) return Unexpected(a.error());
   auto b = ParseAt(factory, *b_text, "/b", limits.parse);
   if (!b) return Unexpected(b.error());
+  if (*semantics == voting::Semantics::kLtl) {
+    // Infinite traces: the witness is a lasso, prefix then cycle forever.
+    auto result = automata::CheckLtlEquivalence(*a, *b, limits.budget);
+    if (!result) return Unexpected(result.error());
+    json witness = nullptr;
+    if (result->witness) {
+      witness = {{"prefix", TraceJson(result->witness->prefix)},
+                 {"cycle", TraceJson(result->witness->cycle)}};
+    }
+    return json{{"equivalent", result->equivalent},
+                {"witness", std::move(witness)},
+                {"semantics", "ltl"}};
+  }
   auto result = automata::CheckLtlfEquivalence(*a, *b, limits.budget);
   if (!result) return Unexpected(result.error());
   return json{{"equivalent", result->equivalent},
@@ -176,7 +187,7 @@ Result<json> LtlVote(const json& body, const LtlLimits& limits) {
               {"votes", std::move(votes)},
               {"confidence", vote->confidence},
               {"syntax_errors", std::move(rejected)},
-              {"semantics", "ltlf"}};
+              {"semantics", SemanticsName(*semantics)}};
 }
 
 }  // namespace selp::service

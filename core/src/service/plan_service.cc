@@ -4,6 +4,7 @@
 
 #include "selp/common/json_request.h"
 #include "selp/domain/environment.h"
+#include "selp/ltl/nnf.h"
 #include "selp/ltl/printer.h"
 #include "selp/plan/embedded_planner.h"
 #include "selp/plan/plan_checker.h"
@@ -142,6 +143,10 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
   auto temperature = reader.Number("temperature", 0, 100);
   auto max_steps = reader.Integer("max_steps", 1, limits.max_steps_limit);
   auto mask_mode = reader.String("mask_mode", false);
+  auto semantics = reader.String("semantics", false);
+  if (semantics && *semantics != "ltlf" && *semantics != "cosafe") {
+    reader.Fail("semantics", "must be \"ltlf\" or \"cosafe\"");
+  }
   if (mask_mode && *mask_mode != "mask" && *mask_mode != "resample") {
     reader.Fail("mask_mode", "must be \"mask\" or \"resample\"");
   }
@@ -193,6 +198,25 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
       main_text ? Parse(factory, *main_text, "/main_formula", limits.ltl.parse)
                 : Result<ltl::Formula>(*formula);
   if (!main_formula) return Unexpected(main_formula.error());
+  const bool cosafe = semantics && *semantics == "cosafe";
+  if (cosafe) {
+    // A plan must be a good prefix: every infinite continuation satisfies
+    // the formula. For a syntactically co-safe formula, the finite traces
+    // that satisfy its LTL negation normal form (X strong) are good
+    // prefixes, so planning against that form in LTLf is sound.
+    for (auto [f, pointer] : {std::pair{&*formula, "/formula"},
+                              std::pair{&*main_formula, "/main_formula"}}) {
+      if (!ltl::IsSyntacticallyCoSafe(*f)) {
+        return MakeError(
+            ErrorCode::kInvalidArgument, "plan.not_cosafe",
+            "semantics \"cosafe\" needs a syntactically co-safe formula "
+            "(in negation normal form only X, F, U, M over literals); '" +
+                ltl::ToString(*f) + "' is not",
+            {Violation{pointer, "not syntactically co-safe", std::nullopt}});
+      }
+      *f = ltl::LtlNegationNormalForm(factory, *f);
+    }
+  }
 
   automata::Budget budget = limits.ltl.budget;
   budget.stop = stop;
@@ -247,6 +271,7 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
   out["estimated_execution_steps"] = estimate;
   out["seed"] = options.seed;
   out["temperature"] = options.temperature;
+  out["semantics"] = cosafe ? "cosafe" : "ltlf";
   const auto done = Clock::now();
   if (translated) out["translation"] = std::move(translated->translation);
   out["timing_ms"] = {{"translation", Ms(start, translated_at)},

@@ -258,7 +258,7 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
               {"nbest", std::move(nbest_json)},
               {"paraphrases", std::move(texts)},
               {"syntax_errors", std::move(rejected)},
-              {"semantics", "ltlf"},
+              {"semantics", SemanticsName(semantics)},
               {"backend", backend_name},
               {"model_calls", model_calls},
               {"timing_ms", ms}};

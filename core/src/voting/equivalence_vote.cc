@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <unordered_map>
 
+#include "selp/automata/buchi.h"
 #include "selp/automata/equivalence.h"
 #include "selp/ltl/printer.h"
 
@@ -16,6 +17,24 @@ Result<Semantics> ParseSemantics(std::string_view name) {
                        "' (expected \"ltlf\" or \"ltl\")");
 }
 
+namespace {
+
+// Under LTL semantics: the key of the first group whose representative is
+// equivalent to `f` (groups are keyed by their index), or a fresh key.
+Result<std::string> LtlGroupKey(ltl::Formula f,
+                                const std::vector<VoteGroup>& groups,
+                                const automata::Budget& budget) {
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    auto same =
+        automata::CheckLtlEquivalence(f, groups[g].representative, budget);
+    if (!same) return Unexpected(same.error());
+    if (same->equivalent) return std::to_string(g);
+  }
+  return std::to_string(groups.size());
+}
+
+}  // namespace
+
 Result<VoteResult> EquivalenceVote(ltl::FormulaFactory& factory,
                                    std::span<const std::string> candidates,
                                    const VoteOptions& options) {
@@ -23,13 +42,12 @@ Result<VoteResult> EquivalenceVote(ltl::FormulaFactory& factory,
     return MakeError(ErrorCode::kInvalidArgument, "voting.no_candidates",
                      "there are no candidates to vote over");
   }
-  if (options.semantics == Semantics::kLtl) {
-    return MakeError(ErrorCode::kUnimplemented, "voting.semantics_unsupported",
-                     "voting under infinite-trace semantics is not available "
-                     "yet; use \"ltlf\"");
-  }
   VoteResult result;
-  // Canonical key per interned formula: duplicates cost nothing.
+  const bool ltl = options.semantics == Semantics::kLtl;
+  // The group of each interned formula, so duplicates cost nothing. LTLf
+  // groups by canonical key (one automaton build per distinct formula);
+  // infinite-trace LTL has no canonical automaton, so a new formula is
+  // compared with each group's representative (Büchi equivalence).
   std::unordered_map<ltl::Formula, std::string> key_of;
   std::unordered_map<std::string, std::size_t> group_of;
   std::size_t parsed = 0;
@@ -41,7 +59,8 @@ Result<VoteResult> EquivalenceVote(ltl::FormulaFactory& factory,
     }
     auto cached = key_of.find(*formula);
     if (cached == key_of.end()) {
-      auto key = automata::CanonicalKey(*formula, options.budget);
+      auto key = ltl ? LtlGroupKey(*formula, result.votes, options.budget)
+                     : automata::CanonicalKey(*formula, options.budget);
       if (!key) {
         if (key.error().code == ErrorCode::kDeadlineExceeded ||
             key.error().code == ErrorCode::kCancelled) {

@@ -27,17 +27,22 @@ struct LtlLimits {
   automata::DfaCache* cache{nullptr};
 };
 
-/// A request's `semantics` (default "ltlf"); "ltl" is recognised but not
-/// available yet (kUnimplemented ltl.semantics_unsupported, /semantics).
+/// A request's `semantics`: "ltlf" (the default) or "ltl" (infinite
+/// traces); anything else is voting.unknown_semantics at /semantics.
 [[nodiscard]] Result<voting::Semantics> SemanticsFrom(
     const std::optional<std::string>& name);
+
+/// "ltlf" or "ltl", as requests spell it.
+std::string SemanticsName(voting::Semantics semantics);
 
 /// {formula, syntax?: "auto"|"infix"|"prefix"} -> {formula, props}
 [[nodiscard]] Result<nlohmann::json> LtlParse(const nlohmann::json& body,
                                               const LtlLimits& limits);
 
-/// {a, b, semantics?: "ltlf"} -> {equivalent, witness: [[props]...] | null,
-/// semantics}
+/// {a, b, semantics?: "ltlf"} -> {equivalent, witness, semantics}: the
+/// witness is null when equivalent, else a shortest trace [[props]...]
+/// accepted by exactly one (ltlf), or a lasso {prefix: [[props]...],
+/// cycle: [[props]...]} (ltl: the cycle repeats forever).
 [[nodiscard]] Result<nlohmann::json> LtlEquivalent(const nlohmann::json& body,
                                                    const LtlLimits& limits);
 

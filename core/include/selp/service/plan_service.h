@@ -17,11 +17,16 @@ struct PlanLimits {
   int max_steps_limit{1000};
 };
 
-/// {env, formula, main_formula?, planner?, backend?, seed?, temperature?,
-///  max_steps?, mask_mode?} -> {plan, formula, main_formula, verdict: {safe,
-///  complete, reason}, automaton: {states, transitions}, decoding: {steps,
-///  masked, model_calls, stop_reason}, estimated_execution_steps, timing_ms,
-///  seed, planner, backend}
+/// {env, formula? | task? + constraints?, main_formula?, planner?, backend?,
+///  seed?, temperature?, max_steps?, mask_mode?, semantics?: "ltlf" |
+///  "cosafe"} -> {plan, formula, main_formula, verdict: {safe, complete,
+///  reason}, automaton: {states, transitions}, decoding: {steps, masked,
+///  model_calls, stop_reason}, estimated_execution_steps, timing_ms, seed,
+///  planner, backend, semantics, translation?}. Under "cosafe" the plan is a
+///  good prefix (every infinite continuation satisfies the formula); the
+///  formulas must be syntactically co-safe (else plan.not_cosafe) and are
+///  answered in their LTL negation normal form, which is what is planned
+///  and checked.
 [[nodiscard]] Result<nlohmann::json> PlanJson(const nlohmann::json& body,
                                               const BackendRegistry& backends,
                                               const PlanLimits& limits,

@@ -49,8 +49,7 @@ struct TranslateLimits {
 /// (backend.unavailable, backend.timeout, ...), translate.no_candidates
 /// (kUnavailable) when no sample parses, environment errors
 /// under /env, translate.no_translation (/text) when the command names no
-/// landmark or matches no pattern, ltl.semantics_unsupported (kUnimplemented)
-/// for "ltl".
+/// landmark or matches no pattern.
 /// Thread safety: a pure function; safe to call concurrently.
 /// `backends` null: only "embedded".
 [[nodiscard]] Result<nlohmann::json> TranslateJson(

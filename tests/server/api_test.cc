@@ -139,8 +139,8 @@ TEST_F(ApiTest, PlanFromLanguageTranslatesEachPartAndConjoins) {
   EXPECT_EQ(answer["main_formula"], "Fkitchen & Flab & Fstorage");
   // The conjunction is the hand-written specification of the example.
   const WireResponse same = Post(
-      "/equivalent", Json{{"a", answer["formula"]},
-                          {"b", ExamplePlanRequest()["formula"]}});
+      "/equivalent",
+      Json{{"a", answer["formula"]}, {"b", ExamplePlanRequest()["formula"]}});
   ASSERT_EQ(same.status, 200) << same.body;
   EXPECT_TRUE(same.BodyJson()["equivalent"].get<bool>());
   EXPECT_TRUE(answer["verdict"]["safe"].get<bool>());
@@ -155,6 +155,31 @@ TEST_F(ApiTest, PlanFromLanguageTranslatesEachPartAndConjoins) {
   ExpectProblem(bad, 400, "translate.no_translation");
   EXPECT_EQ(bad.BodyJson()["errors"][0]["pointer"], "/constraints/1")
       << bad.body;
+}
+
+TEST_F(ApiTest, CosafePlansAreGoodPrefixes) {
+  Json body = ExamplePlanRequest();
+  body.erase("main_formula");
+  body["semantics"] = "cosafe";
+  // "the kitchen, and right after it the lab", X strong: the plan cannot
+  // stop at the kitchen.
+  body["formula"] = "F(kitchen & X lab) & (!storage U lab)";
+  const WireResponse response = Post("/plan", body);
+  ASSERT_EQ(response.status, 200) << response.body;
+  const Json answer = response.BodyJson();
+  EXPECT_EQ(answer["semantics"], "cosafe");
+  EXPECT_EQ(answer["formula"], "F(kitchen & Xlab) & (!storage U lab)");
+  EXPECT_TRUE(answer["verdict"]["safe"].get<bool>());
+  const auto& plan = answer["plan"];
+  const auto kitchen = std::find(plan.begin(), plan.end(), "kitchen");
+  ASSERT_NE(kitchen, plan.end());
+  ASSERT_NE(kitchen + 1, plan.end());
+  EXPECT_EQ(*(kitchen + 1), "lab");
+
+  body["formula"] = "F lab & G !office";  // "never" has no good prefix
+  const WireResponse safety = Post("/plan", body);
+  ExpectProblem(safety, 400, "plan.not_cosafe");
+  EXPECT_EQ(safety.BodyJson()["errors"][0]["pointer"], "/formula");
 }
 
 TEST_F(ApiTest, CheckSimulateEquivalentAutomatonAndVote) {

@@ -67,5 +67,31 @@ TEST(EquivalenceVoteTest, NothingToVoteOn) {
   EXPECT_EQ(junk.error().violations.size(), 3u);
 }
 
+TEST(EquivalenceVoteTest, SemanticsDecideTheGroups) {
+  // G F a and F G a agree on finite traces ("a at the end"), not on
+  // infinite ones; X a and N a the other way round.
+  const std::vector<std::string> candidates = {
+      "G F a", "G F a & F a", "F G a", "X a", "N a", "G(F(a))", "("};
+  ltl::FormulaFactory factory;
+  VoteOptions ltlf;
+  auto finite = EquivalenceVote(factory, candidates, ltlf);
+  ASSERT_TRUE(finite.has_value()) << finite.error().ToString();
+  ASSERT_EQ(finite->votes.size(), 3u);
+  EXPECT_EQ(finite->votes[0].count, 4u);  // GFa, GFa & Fa, FGa, G(F(a))
+  VoteOptions ltl;
+  ltl.semantics = Semantics::kLtl;
+  auto infinite = EquivalenceVote(factory, candidates, ltl);
+  ASSERT_TRUE(infinite.has_value()) << infinite.error().ToString();
+  ASSERT_EQ(infinite->votes.size(), 3u);
+  EXPECT_EQ(infinite->votes[0].formula, "GFa");
+  EXPECT_EQ(infinite->votes[0].count, 3u);  // GFa, GFa & Fa, G(F(a))
+  EXPECT_EQ(infinite->votes[1].count, 2u);  // X a, N a
+  EXPECT_EQ(infinite->votes[1].indices, (std::vector<std::size_t>{3, 4}));
+  EXPECT_EQ(infinite->votes[2].formula, "FGa");
+  EXPECT_EQ(infinite->votes[2].count, 1u);
+  EXPECT_EQ(infinite->syntax_errors.size(), 1u);
+  EXPECT_DOUBLE_EQ(infinite->confidence, 0.5);
+}
+
 }  // namespace
 }  // namespace selp::voting

@@ -136,6 +136,25 @@ TEST(EmbeddedTranslatorTest, RobotMissionPhrasings) {
   EXPECT_TRUE(Equivalent(Top("first put away a then b", ab), "F (a & F b)"));
 }
 
+TEST(EmbeddedTranslatorTest, ButClausesAndUnless) {
+  const std::vector<std::string> ab = {"a", "b"};
+  const std::vector<std::string> abc = {"a", "b", "c"};
+  // "<mission> but <negated clause>": two clauses, conjoined.
+  EXPECT_TRUE(
+      Equivalent(Top("visit a and b but do not go to c until you visit a", abc),
+                 "F a & F b & (!c U a)"));
+  EXPECT_TRUE(Equivalent(Top("go to a but dont visit b right after c", abc),
+                         "F a & G (c -> N !b)"));
+  // "but not until a" qualifies the order of one mission.
+  EXPECT_TRUE(Equivalent(Top("find b but not until you find a first", ab),
+                         "(!b U a) & F b"));
+  // "not b unless a" is "not b until a".
+  EXPECT_TRUE(Equivalent(Top("do not go to b unless you have visited a", ab),
+                         "!b U a"));
+  EXPECT_TRUE(
+      Equivalent(Top("never enter b unless you have been to a", ab), "!b U a"));
+}
+
 TEST(EmbeddedTranslatorTest, NoPatternIsAnErrorNotADefault) {
   auto none = TranslateLifted("hello there", std::vector<std::string>{"a"});
   ASSERT_FALSE(none.has_value());

@@ -451,8 +451,10 @@ Words TemporalOrder(const Command& c) {
     const std::string& w = c.words[i];
     const bool after_word = w == "after" || w == "following" ||
                             (w == "if" && i > 0 && c.words[i - 1] == "only");
+    // "do not visit b unless you have been to a" reads as "... until ...".
     const bool before_word = w == "before" || w == "until" || w == "till" ||
-                             w == "prior" || w == "til" || w == "util";
+                             w == "prior" || w == "til" || w == "util" ||
+                             w == "unless";
     // "a via b" / "a through b": b first; "a but not through b": a first.
     const bool via_word = w == "via" || w == "through";
     // "do not visit b without visiting a": a first.
@@ -523,7 +525,7 @@ Words TemporalOrder(const Command& c) {
       negated = negated || IsNegationWord(c.words[k]);
     }
     bool later_is_left = after_word || w == "until" || w == "till" ||
-                         w == "til" || w == "util" || negated;
+                         w == "til" || w == "util" || w == "unless" || negated;
     if (via_word) later_is_left = !negated;
     for (int l : left) {
       for (int r : right) {
@@ -625,12 +627,13 @@ bool HasAnyOrderCue(const Command& c) {
 }
 
 bool HasOrderedCue(const Command& c) {
-  return c.HasAny({"until",   "till",     "prior",       "only",
-                   "never",   "not",      "cannot",      "cant",
-                   "dont",    "avoid",    "avoiding",    "without",
-                   "latter",  "former",   "specific",    "away",
-                   "bypass",  "strict",   "strictly",    "proceed",
-                   "precede", "precedes", "predecessor", "successor"}) ||
+  return c.HasAny({"until",    "till",    "unless",   "prior",
+                   "only",     "never",   "not",      "cannot",
+                   "cant",     "dont",    "avoid",    "avoiding",
+                   "without",  "latter",  "former",   "specific",
+                   "away",     "bypass",  "strict",   "strictly",
+                   "proceed",  "precede", "precedes", "predecessor",
+                   "successor"}) ||
          c.HasAnyPhrase({"stay away", "keep away", "before visiting",
                          "before going", "before reaching"}) ||
          (c.Has("before") && Negated(c));
@@ -1104,6 +1107,69 @@ std::optional<Readings> ParseCommand(const Command& c, bool allow_split) {
   return ParseSimple(c);
 }
 
+// The words [from, to) of `c` as a command of their own.
+Command Slice(const Command& c, std::size_t from, std::size_t to) {
+  Command part;
+  part.words.assign(c.words.begin() + from, c.words.begin() + to);
+  std::map<int, int> remap;
+  for (std::size_t i = from; i < to; ++i) {
+    const int p = c.prop[i];
+    if (p < 0) {
+      part.prop.push_back(-1);
+      continue;
+    }
+    auto it = remap.find(p);
+    if (it == remap.end()) {
+      it = remap.emplace(p, static_cast<int>(part.props.size())).first;
+      part.props.push_back(c.props[p]);
+    }
+    part.prop.push_back(it->second);
+  }
+  return part;
+}
+
+// "<mission> but <negated clause>" ("visit a and b but do not go to c
+// until you visit a"): two clauses, read separately and conjoined. Only
+// when the second clause starts with a negation and both name landmarks.
+std::optional<Readings> ParseButClause(const Command& c) {
+  const int but = c.Find({"but"});
+  if (but <= 0) return std::nullopt;
+  // "but (please) (you) (do|should|must) not ...".
+  std::size_t neg = static_cast<std::size_t>(but) + 1;
+  while (neg < c.words.size() &&
+         (c.words[neg] == "please" || c.words[neg] == "you" ||
+          c.words[neg] == "do" || c.words[neg] == "should" ||
+          c.words[neg] == "must")) {
+    ++neg;
+  }
+  if (neg + 1 >= c.words.size() || !IsNegationWord(c.words[neg])) {
+    return std::nullopt;
+  }
+  // "but not until / through a" qualifies the mission's own order, and a
+  // second clause that goes on with the sequence ("and then", "finally"),
+  // refers back ("after that") or sets a condition is part of one pattern:
+  // no split.
+  static const std::set<std::string, std::less<>> kQualifier = {
+      "until", "till", "through", "before", "after", "via", "passing"};
+  if (kQualifier.count(c.words[neg + 1]) > 0) return std::nullopt;
+  const Command first = Slice(c, 0, static_cast<std::size_t>(but));
+  const Command second =
+      Slice(c, static_cast<std::size_t>(but) + 1, c.words.size());
+  if (first.props.empty() || second.props.empty() ||
+      second.HasAny({"then", "finally", "if", "first", "revisit", "revisiting",
+                     "but", "afterwards", "afterward"}) ||
+      second.HasAnyPhrase(
+          {"after that", "after this", "after it", "after which"})) {
+    return std::nullopt;
+  }
+  auto a = ParseCommand(first, true);
+  auto b = ParseCommand(second, true);
+  if (!a || a->empty() || !b || b->empty()) return std::nullopt;
+  return Readings{{And({a->front().formula, b->front().formula}),
+                   a->front().score + b->front().score + 1.0,
+                   a->front().pattern + "+" + b->front().pattern}};
+}
+
 }  // namespace
 
 Result<std::vector<Candidate>> TranslateLifted(
@@ -1144,6 +1210,10 @@ Result<std::vector<Candidate>> TranslateLifted(
                      {Violation{"/text", "no landmark found", std::nullopt}});
   }
   std::optional<Readings> readings = ParseCommand(c, true);
+  if (auto split = ParseButClause(c)) {
+    if (!readings) readings.emplace();
+    readings->insert(readings->begin(), split->begin(), split->end());
+  }
   if (!readings || readings->empty()) {
     return MakeError(ErrorCode::kInvalidArgument, "translate.no_translation",
                      "the command matches no known mission pattern",

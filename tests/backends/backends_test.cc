@@ -27,6 +27,7 @@
 #include "selp/backends/llamacpp_backend.h"
 #include "selp/backends/openai_backend.h"
 #include "selp/server/http_server.h"
+#include "selp/service/translate_service.h"
 
 namespace selp::backends {
 namespace {
@@ -1142,6 +1143,35 @@ TEST_F(OpenAiTest, SampleWithNAndSeeds) {
   const auto second = backend->Sample("G(a -> F b)", 4, call);
   ASSERT_TRUE(second.has_value());
   EXPECT_EQ(*first, *second);
+}
+
+// /translate through a model server: a paraphrase request, then one
+// request of `samples` translations per text, each ending at a newline; the
+// fake's byte-level model writes no usable formula, which is a clear
+// backend error, not a crash or a made-up answer.
+TEST_F(OpenAiTest, TranslationThroughTheServer) {
+  Start();
+  auto backend = Make();
+  ASSERT_TRUE(backend);
+  service::BackendRegistry registry;
+  registry.Add("fake", std::shared_ptr<plan::ModelBackend>(std::move(backend)));
+  const nlohmann::json body = {{"text", "go to a and then b"},
+                               {"props", {"a", "b"}},
+                               {"backend", "fake"},
+                               {"samples", 5},
+                               {"paraphrases", 3},
+                               {"seed", 2}};
+  auto r = service::TranslateJson(body, {}, &registry);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().reason, "backend.bad_response") << r.error().ToString();
+  EXPECT_EQ(HttpStatusFor(r.error().code), 503);
+  EXPECT_GE(fake_.requests.load(), 2);  // paraphrases, then translations
+  // The same seed asks the same questions and gets the same answer.
+  const int requests = fake_.requests.load();
+  auto again = service::TranslateJson(body, {}, &registry);
+  ASSERT_FALSE(again.has_value());
+  EXPECT_EQ(again.error().message, r.error().message);
+  EXPECT_EQ(fake_.requests.load(), 2 * requests);
 }
 
 TEST_F(OpenAiTest, SampleLoopsWhenTheServerIgnoresN) {

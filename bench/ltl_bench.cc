@@ -18,6 +18,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "selp/common/allocator.h"
+
 #include "selp/automata/buchi.h"
 #include "selp/automata/equivalence.h"
 #include "selp/automata/ltlf_to_dfa.h"
@@ -289,6 +291,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 }  // namespace selp::bench
 
 int main(int argc, char** argv) {
+  selp::RetainFreedMemory();  // as selpd and selp do
   benchmark::Initialize(&argc, argv);
   selp::bench::RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);

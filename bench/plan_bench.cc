@@ -12,6 +12,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "selp/common/allocator.h"
+
 #include "selp/ltl/parser.h"
 #include "selp/plan/embedded_planner.h"
 #include "selp/plan/plan_checker.h"
@@ -188,6 +190,7 @@ BENCHMARK(BM_PlanTabletop)->Unit(benchmark::kMillisecond);
 }  // namespace selp::bench
 
 int main(int argc, char** argv) {
+  selp::RetainFreedMemory();  // as selpd and selp do
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   int tasks = 200;
   for (int i = 1; i + 1 < argc; ++i) {

@@ -4,12 +4,15 @@
 
 #include "dataset_command.h"
 #include "eval_command.h"
+#include "selp/common/allocator.h"
+
 #include "ltl_commands.h"
 #include "plan_commands.h"
 #include "simulate_command.h"
 #include "translate_command.h"
 
 int main(int argc, char** argv) {
+  selp::RetainFreedMemory();
   CLI::App app{"selp: safe and efficient LTL-constrained robot task planning"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "selp 0.1.0");

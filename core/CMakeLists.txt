@@ -3,6 +3,7 @@
 # common <- ltl <- automata <- voting; link structure enforces it.
 
 add_library(selp_common STATIC
+  src/common/allocator.cc
   src/common/check.cc
   src/common/error.cc
   src/common/json_request.cc

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "selp/backends/backend_config.h"
+#include "selp/common/allocator.h"
 #include "selp/common/log.h"
 #include "selp/server/http_server.h"
 #include "selp/server/openapi.h"
@@ -158,6 +159,7 @@ int Run(int argc, char** argv) {
 }  // namespace selp::server
 
 int main(int argc, char** argv) {
+  selp::RetainFreedMemory();
   try {
     return selp::server::Run(argc, argv);
   } catch (const std::exception& e) {

@@ -18,11 +18,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include "selp/common/allocator.h"
-
 #include "selp/automata/buchi.h"
 #include "selp/automata/equivalence.h"
 #include "selp/automata/ltlf_to_dfa.h"
+#include "selp/common/allocator.h"
 #include "selp/ltl/parser.h"
 #include "selp/voting/equivalence_vote.h"
 

@@ -13,7 +13,6 @@
 #include <benchmark/benchmark.h>
 
 #include "selp/common/allocator.h"
-
 #include "selp/ltl/parser.h"
 #include "selp/plan/embedded_planner.h"
 #include "selp/plan/plan_checker.h"

@@ -2,10 +2,10 @@
 // it reads one request body per line and writes one answer per line.
 #include <CLI/CLI.hpp>
 
-#include "dataset_command.h"
-#include "eval_command.h"
 #include "selp/common/allocator.h"
 
+#include "dataset_command.h"
+#include "eval_command.h"
 #include "ltl_commands.h"
 #include "plan_commands.h"
 #include "simulate_command.h"

@@ -293,7 +293,8 @@ Result<std::vector<std::string>> LlamaCppBackend::Sample(
         json body =
             CompletionBody(options_, prompt, std::max(1, options.max_tokens),
                            options.temperature, options.seed + i);
-        internal::AddStopStrings(body, options_.http.stop, options.stop_strings);
+        internal::AddStopStrings(body, options_.http.stop,
+                                 options.stop_strings);
         auto reply = transport_->PostJson("/completion", body, options.stop);
         if (!reply) return Unexpected(reply.error());
         return Content(name(), *reply);

@@ -1,8 +1,11 @@
 #include "backends_option.h"
 
 #include <iostream>
+#include <memory>
 
 #include "selp/backends/backend_config.h"
+
+#include "remote.h"
 
 namespace selp::cli {
 
@@ -12,18 +15,28 @@ void AddBackendsFileOption(CLI::App* command, std::string& path) {
                       "file selpd reads with --backends-file)");
 }
 
-std::shared_ptr<const service::BackendRegistry> LoadBackends(
-    const std::string& path) {
+std::optional<Handler> HandlerWithBackends(const std::string& url,
+                                           const std::string& backends_file,
+                                           std::string_view path,
+                                           BackendsHandler local) {
+  if (!CheckServerUrl(url)) return std::nullopt;
   auto registry = std::make_shared<service::BackendRegistry>(
       service::BackendRegistry::WithEmbedded());
-  if (path.empty()) return registry;
-  auto extra = backends::LoadBackendsFile(path);
-  if (!extra) {
-    std::cerr << "selp: " << extra.error().ToString() << "\n";
-    return nullptr;
+  if (!backends_file.empty()) {
+    auto extra = backends::LoadBackendsFile(backends_file);
+    if (!extra) {
+      std::cerr << "selp: " << extra.error().ToString() << "\n";
+      return std::nullopt;
+    }
+    for (auto& [name, backend] : *extra) {
+      registry->Add(name, std::move(backend));
+    }
   }
-  for (auto& [name, backend] : *extra) registry->Add(name, std::move(backend));
-  return registry;
+  return LocalOrRemote(
+      url, path,
+      [registry, local = std::move(local)](const nlohmann::json& body) {
+        return local(body, *registry);
+      });
 }
 
 }  // namespace selp::cli

@@ -3,21 +3,33 @@
 // through llama.cpp or an OpenAI-compatible server needs no daemon.
 #pragma once
 
-#include <memory>
+#include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
 #include "selp/service/backend_registry.h"
+
+#include "jsonl.h"
 
 namespace selp::cli {
 
 /// Adds `--backends-file FILE` to `command`, storing the path in `path`.
 void AddBackendsFileOption(CLI::App* command, std::string& path);
 
-/// The embedded backends plus those of `path` (none when empty); null after
-/// printing why when the file is bad.
-std::shared_ptr<const service::BackendRegistry> LoadBackends(
-    const std::string& path);
+/// A local handler that uses model backends.
+using BackendsHandler = std::function<Result<nlohmann::json>(
+    const nlohmann::json&, const service::BackendRegistry&)>;
+
+/// `local` over the embedded backends plus those of `backends_file` (none
+/// when empty), or, with a server `url`, a handler that POSTs to `path`
+/// there (LocalOrRemote). Null after printing why when the URL or the file
+/// is bad.
+std::optional<Handler> HandlerWithBackends(const std::string& url,
+                                           const std::string& backends_file,
+                                           std::string_view path,
+                                           BackendsHandler local);
 
 }  // namespace selp::cli

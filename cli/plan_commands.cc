@@ -62,22 +62,14 @@ void AddPlanCommands(CLI::App& app, int& exit_code) {
   AddServerOption(plan, flags->server);
   AddBackendsFileOption(plan, flags->backends_file);
   plan->callback([flags, &exit_code] {
-    if (!CheckServerUrl(flags->server)) {
-      exit_code = 2;
-      return;
-    }
-    auto backends = LoadBackends(flags->backends_file);
-    if (!backends) {
-      exit_code = 2;
-      return;
-    }
     service::PlanLimits limits;
-    exit_code = RunRequests(flags->jsonl, flags->request,
-                            LocalOrRemote(flags->server, "/plan",
-                                          [backends, limits](const json& body) {
-                                            return service::PlanJson(
-                                                body, *backends, limits);
-                                          }));
+    auto handler = HandlerWithBackends(
+        flags->server, flags->backends_file, "/plan",
+        [limits](const json& body, const service::BackendRegistry& backends) {
+          return service::PlanJson(body, backends, limits);
+        });
+    exit_code =
+        handler ? RunRequests(flags->jsonl, flags->request, *handler) : 2;
   });
 
   auto* check = app.add_subcommand(

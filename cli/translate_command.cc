@@ -51,20 +51,17 @@ void AddTranslateCommand(CLI::App& app, int& exit_code) {
   AddServerOption(cmd, flags->server);
   AddBackendsFileOption(cmd, flags->backends_file);
   cmd->callback([flags, &exit_code] {
-    if (!CheckServerUrl(flags->server)) {
-      exit_code = 2;
-      return;
-    }
-    auto backends = LoadBackends(flags->backends_file);
-    if (!backends) {
-      exit_code = 2;
-      return;
-    }
     service::TranslateLimits limits;
-    Handler handler = LocalOrRemote(
-        flags->server, "/translate", [limits, backends](const json& body) {
-          return service::TranslateJson(body, limits, backends.get());
+    auto maybe_handler = HandlerWithBackends(
+        flags->server, flags->backends_file, "/translate",
+        [limits](const json& body, const service::BackendRegistry& backends) {
+          return service::TranslateJson(body, limits, &backends);
         });
+    if (!maybe_handler) {
+      exit_code = 2;
+      return;
+    }
+    const Handler& handler = *maybe_handler;
     if (flags->jsonl) {
       exit_code = RunJsonl(std::cin, std::cout, handler);
       return;

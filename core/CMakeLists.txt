@@ -9,6 +9,7 @@ add_library(selp_common STATIC
   src/common/json_request.cc
   src/common/log.cc
   src/common/stop_token.cc
+  src/common/xml.cc
 )
 add_library(selp::common ALIAS selp_common)
 target_include_directories(selp_common PUBLIC

@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "selp/common/xml.h"
+
 namespace selp::eval {
 namespace {
 
@@ -18,29 +20,6 @@ std::string Fixed(const json& v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v.get<double>());
   return buf;
-}
-
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // The constraint counts present in any summary, ascending.
@@ -194,7 +173,7 @@ std::string SvgByConstraints(const json& summaries, const std::string& metric,
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg << "<text x=\"" << kLeft + pw / 2 << "\" y=\"22\" text-anchor=\"middle\" "
-      << "font-size=\"15\">" << Escape(title) << "</text>\n";
+      << "font-size=\"15\">" << EscapeXml(title) << "</text>\n";
   // Axes, grid and ticks.
   std::snprintf(buf, sizeof buf,
                 "<path d=\"M%.1f %.1f V%.1f H%.1f\" stroke=\"black\" "
@@ -226,7 +205,7 @@ std::string SvgByConstraints(const json& summaries, const std::string& metric,
                 "<text transform=\"translate(18 %.1f) rotate(-90)\" "
                 "text-anchor=\"middle\">",
                 kTop + ph / 2);
-  svg << buf << Escape(y_label) << "</text>\n";
+  svg << buf << EscapeXml(y_label) << "</text>\n";
   // One line per planner, and the legend.
   for (std::size_t i = 0; i < summaries.size(); ++i) {
     const json& s = summaries[i];
@@ -254,7 +233,7 @@ std::string SvgByConstraints(const json& summaries, const std::string& metric,
                   "y=\"%.1f\">",
                   kLeft + pw + 15, ly, kLeft + pw + 40, ly, color,
                   kLeft + pw + 46, ly + 4);
-    svg << buf << Escape(s.value("planner", "")) << "</text>\n";
+    svg << buf << EscapeXml(s.value("planner", "")) << "</text>\n";
   }
   svg << "</svg>\n";
   return svg.str();

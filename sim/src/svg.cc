@@ -7,6 +7,8 @@
 #include <map>
 #include <string>
 
+#include "selp/common/xml.h"
+
 #include "runners.h"
 
 namespace selp::sim::internal {
@@ -20,29 +22,6 @@ std::string Num(double x) {
   std::string s = buffer;
   if (s == "-0.0") s = "0.0";
   return s;
-}
-
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // Maps world coordinates (metres) into one panel of the picture.
@@ -95,7 +74,7 @@ class Svg {
             const std::string& fill = "#222222") {
     out_ += "<text x=\"" + Num(x) + "\" y=\"" + Num(y) + "\" text-anchor=\"" +
             anchor + "\" font-size=\"" + Num(size) + "\" fill=\"" + fill +
-            "\">" + Escape(text) + "</text>\n";
+            "\">" + EscapeXml(text) + "</text>\n";
   }
   // Content up to EndClip() is clipped to the rectangle.
   void BeginClip(double x, double y, double w, double h) {

@@ -171,6 +171,30 @@ void EvalLassoNode(Formula f, const NamedTrace& word, std::size_t loop,
   }
 }
 
+// Evaluates every distinct node of `f` once, children before parents (no
+// recursion on the formula's depth), with `eval(node, children's values,
+// out)`; the root's value at position 0.
+template <class EvalFn>
+bool EvaluateBottomUp(Formula f, EvalFn eval) {
+  std::vector<Formula> order;
+  ForEachNode(f, [&](Formula g) { order.push_back(g); });
+  std::unordered_map<const FormulaNode*, std::size_t> index;
+  index.reserve(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    index.emplace(order[k].node(), k);
+  }
+  std::vector<Bits> values(order.size());
+  std::vector<const Bits*> kids;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    kids.clear();
+    for (Formula c : order[k].children()) {
+      kids.push_back(&values[index.at(c.node())]);
+    }
+    eval(order[k], kids, values[k]);
+  }
+  return values.back()[0];  // the root is visited last
+}
+
 }  // namespace
 
 bool HoldsLtlOnLasso(Formula f, const NamedTrace& prefix,
@@ -179,47 +203,19 @@ bool HoldsLtlOnLasso(Formula f, const NamedTrace& prefix,
   SELP_THROW_UNLESS(!cycle.empty(), "the cycle of a lasso is non-empty");
   NamedTrace word = prefix;
   word.insert(word.end(), cycle.begin(), cycle.end());
-  std::vector<Formula> order;
-  ForEachNode(f, [&](Formula g) { order.push_back(g); });
-  std::unordered_map<const FormulaNode*, std::size_t> index;
-  index.reserve(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    index.emplace(order[k].node(), k);
-  }
-  std::vector<Bits> values(order.size());
-  std::vector<const Bits*> kids;
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    kids.clear();
-    for (Formula c : order[k].children()) {
-      kids.push_back(&values[index.at(c.node())]);
-    }
-    EvalLassoNode(order[k], word, prefix.size(), kids, values[k]);
-  }
-  return values.back()[0];
+  return EvaluateBottomUp(
+      f, [&](Formula g, const std::vector<const Bits*>& kids, Bits& out) {
+        EvalLassoNode(g, word, prefix.size(), kids, out);
+      });
 }
 
 bool HoldsLtlf(Formula f, const NamedTrace& trace) {
   SELP_THROW_UNLESS(f, "null formula");
   SELP_THROW_UNLESS(!trace.empty(), "LTLf traces are non-empty");
-  // One vector per distinct node, children before parents (no recursion on
-  // the formula's depth).
-  std::vector<Formula> order;
-  ForEachNode(f, [&](Formula g) { order.push_back(g); });
-  std::unordered_map<const FormulaNode*, std::size_t> index;
-  index.reserve(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    index.emplace(order[k].node(), k);
-  }
-  std::vector<Bits> values(order.size());
-  std::vector<const Bits*> kids;
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    kids.clear();
-    for (Formula c : order[k].children()) {
-      kids.push_back(&values[index.at(c.node())]);
-    }
-    EvalNode(order[k], trace, kids, values[k]);
-  }
-  return values.back()[0];  // the root is visited last
+  return EvaluateBottomUp(
+      f, [&](Formula g, const std::vector<const Bits*>& kids, Bits& out) {
+        EvalNode(g, trace, kids, out);
+      });
 }
 
 }  // namespace selp::ltl

@@ -999,13 +999,16 @@ std::vector<bool> NegatedOnly(const Command& c) {
   return out;
 }
 
-Command Restrict(const Command& c, const std::vector<bool>& keep) {
+// The words [from, to) of `c` as a command of their own, keeping as
+// landmarks only those with `keep` (all when null), renumbered.
+Command Sub(const Command& c, std::size_t from, std::size_t to,
+            const std::vector<bool>* keep) {
   Command r;
-  r.words = c.words;
+  r.words.assign(c.words.begin() + from, c.words.begin() + to);
   std::map<int, int> remap;
-  for (std::size_t i = 0; i < c.words.size(); ++i) {
-    int p = c.prop[i];
-    if (p < 0 || !keep[p]) {
+  for (std::size_t i = from; i < to; ++i) {
+    const int p = c.prop[i];
+    if (p < 0 || (keep != nullptr && !(*keep)[p])) {
       r.prop.push_back(-1);
       continue;
     }
@@ -1017,6 +1020,10 @@ Command Restrict(const Command& c, const std::vector<bool>& keep) {
     r.prop.push_back(it->second);
   }
   return r;
+}
+
+Command Restrict(const Command& c, const std::vector<bool>& keep) {
+  return Sub(c, 0, c.words.size(), &keep);
 }
 
 std::optional<Readings> ParseCommand(const Command& c, bool allow_split);
@@ -1107,27 +1114,6 @@ std::optional<Readings> ParseCommand(const Command& c, bool allow_split) {
   return ParseSimple(c);
 }
 
-// The words [from, to) of `c` as a command of their own.
-Command Slice(const Command& c, std::size_t from, std::size_t to) {
-  Command part;
-  part.words.assign(c.words.begin() + from, c.words.begin() + to);
-  std::map<int, int> remap;
-  for (std::size_t i = from; i < to; ++i) {
-    const int p = c.prop[i];
-    if (p < 0) {
-      part.prop.push_back(-1);
-      continue;
-    }
-    auto it = remap.find(p);
-    if (it == remap.end()) {
-      it = remap.emplace(p, static_cast<int>(part.props.size())).first;
-      part.props.push_back(c.props[p]);
-    }
-    part.prop.push_back(it->second);
-  }
-  return part;
-}
-
 // "<mission> but <negated clause>" ("visit a and b but do not go to c
 // until you visit a"): two clauses, read separately and conjoined. Only
 // when the second clause starts with a negation and both name landmarks.
@@ -1152,9 +1138,9 @@ std::optional<Readings> ParseButClause(const Command& c) {
   static const std::set<std::string, std::less<>> kQualifier = {
       "until", "till", "through", "before", "after", "via", "passing"};
   if (kQualifier.count(c.words[neg + 1]) > 0) return std::nullopt;
-  const Command first = Slice(c, 0, static_cast<std::size_t>(but));
+  const Command first = Sub(c, 0, static_cast<std::size_t>(but), nullptr);
   const Command second =
-      Slice(c, static_cast<std::size_t>(but) + 1, c.words.size());
+      Sub(c, static_cast<std::size_t>(but) + 1, c.words.size(), nullptr);
   if (first.props.empty() || second.props.empty() ||
       second.HasAny({"then", "finally", "if", "first", "revisit", "revisiting",
                      "but", "afterwards", "afterward"}) ||

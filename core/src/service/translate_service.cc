@@ -34,10 +34,15 @@ Result<std::string> GroundText(
   return ltl::ToString(translate::Ground(factory, *f, mapping));
 }
 
-// The first proposition of `f` that is not one of `placeholders`, or "".
-std::string ForeignProposition(ltl::Formula f,
-                               std::span<const std::string> placeholders) {
-  for (const std::string& p : ltl::Propositions(f)) {
+// The first proposition of `text` that is not one of `placeholders`, or ""
+// (also when `text` does not parse: the vote reports that).
+std::string ForeignProposition(ltl::FormulaFactory& factory,
+                               const std::string& text,
+                               std::span<const std::string> placeholders,
+                               const ltl::ParseOptions& options) {
+  auto f = ltl::ParseFormula(factory, text, options);
+  if (!f) return "";
+  for (const std::string& p : ltl::Propositions(*f)) {
     if (std::find(placeholders.begin(), placeholders.end(), p) ==
         placeholders.end()) {
       return p;
@@ -161,24 +166,26 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
     model_calls = translation->model_calls;
   }
 
-  // A sample that names propositions outside the command cannot be
-  // grounded: it is rejected like a syntax error, before the vote.
+  // A model's sample that names propositions outside the command cannot be
+  // grounded: it is rejected like a syntax error, before the vote. (The
+  // embedded translator only writes the command's placeholders.)
   std::vector<voting::RejectedCandidate> rejected_samples;
   std::vector<std::string> usable;
   std::vector<std::size_t> usable_index;
   for (std::size_t i = 0; i < drawn.size(); ++i) {
-    if (auto f = ltl::ParseFormula(factory, drawn[i], limits.ltl.parse)) {
-      const std::string foreign = ForeignProposition(*f, placeholders);
-      if (!foreign.empty()) {
-        rejected_samples.push_back(
-            {i, drawn[i],
-             Error{.code = ErrorCode::kInvalidArgument,
-                   .message =
-                       "'" + foreign + "' is not a landmark of the command",
-                   .reason = "translate.unknown_proposition",
-                   .violations = {}}});
-        continue;
-      }
+    const std::string foreign =
+        model ? ForeignProposition(factory, drawn[i], placeholders,
+                                   limits.ltl.parse)
+              : std::string();
+    if (!foreign.empty()) {
+      rejected_samples.push_back(
+          {i, drawn[i],
+           Error{
+               .code = ErrorCode::kInvalidArgument,
+               .message = "'" + foreign + "' is not a landmark of the command",
+               .reason = "translate.unknown_proposition",
+               .violations = {}}});
+      continue;
     }
     usable.push_back(drawn[i]);
     usable_index.push_back(i);

@@ -248,6 +248,20 @@ int BitsFor(std::size_t states) {
   return bits;
 }
 
+// A state of a minimal table that every letter leaves in place and whose
+// acceptance is `accepting` (dead: false, universal: true); at most one.
+std::optional<State> SinkState(const DfaTable& dfa, bool accepting) {
+  for (State s = 0; s < dfa.num_states(); ++s) {
+    if (dfa.accepting[s] != accepting) continue;
+    bool stays = true;
+    for (std::size_t l = 0; l < dfa.letters && stays; ++l) {
+      stays = dfa.Step(s, l) == s;
+    }
+    if (stays) return s;
+  }
+  return std::nullopt;
+}
+
 // The product of parts whose state numbers pack into one 64-bit key.
 Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
                                bool conjunction, bool minimize,
@@ -267,14 +281,7 @@ Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
   constexpr State kNone = ~State{0};
   std::vector<State> decisive(m, kNone);
   for (std::size_t i = 0; i < m; ++i) {
-    const DfaTable& p = parts[i];
-    for (State s = 0; s < p.num_states(); ++s) {
-      bool self_loop = true;
-      for (std::size_t l = 0; l < k && self_loop; ++l) {
-        self_loop = p.Step(s, l) == s;
-      }
-      if (self_loop && p.accepting[s] != conjunction) decisive[i] = s;
-    }
+    decisive[i] = SinkState(parts[i], !conjunction).value_or(kNone);
   }
 
   // Key -> state: a direct table when the packed keys are short, else
@@ -383,24 +390,6 @@ bool IgnoresForeignLetters(const DfaTable& dfa,
   return true;
 }
 
-namespace {
-
-// The dead state of a minimal table (a rejecting state that every letter
-// leaves in place; at most one), if any.
-std::optional<State> DeadState(const DfaTable& dfa) {
-  for (State s = 0; s < dfa.num_states(); ++s) {
-    if (dfa.accepting[s]) continue;
-    bool stays = true;
-    for (std::size_t l = 0; l < dfa.letters && stays; ++l) {
-      stays = dfa.Step(s, l) == s;
-    }
-    if (stays) return s;
-  }
-  return std::nullopt;
-}
-
-}  // namespace
-
 bool ProductStaysMinimal(const DfaTable& other, Letter props,
                          const std::vector<DfaTable>& ignoring,
                          Letter ignoring_props,
@@ -415,7 +404,7 @@ bool ProductStaysMinimal(const DfaTable& other, Letter props,
       return false;
     }
   }
-  const std::optional<State> dead = DeadState(other);
+  const std::optional<State> dead = SinkState(other, false);
   auto live = [&](State s) { return s != dead; };
   // (2): one action "#" that keeps liveness and acceptance.
   for (State s = 0; s < n; ++s) {
@@ -458,7 +447,9 @@ bool ProductStaysMinimal(const DfaTable& other, Letter props,
   // (4): a safe letter.
   if (foreign.empty()) return true;
   std::vector<std::optional<State>> dead_of;
-  for (const DfaTable& part : ignoring) dead_of.push_back(DeadState(part));
+  for (const DfaTable& part : ignoring) {
+    dead_of.push_back(SinkState(part, false));
+  }
   for (std::size_t l : foreign) {
     bool safe = true;
     for (std::size_t j = 0; j < ignoring.size() && safe; ++j) {

@@ -44,6 +44,7 @@ struct EvalFlags {
   double temperature{-1};
   bool no_progress{false};
   std::vector<std::string> reports;  // merge
+  bool allow_partial{false};         // merge
 };
 
 // The in-process services, shared by all workers (all thread-safe).
@@ -249,9 +250,16 @@ int RunMerge(const EvalFlags& flags) {
     return 2;
   }
   if (!(*merged)["complete_merge"].get<bool>()) {
-    std::cerr << "selp: eval merge: warning: only "
+    // A missing shard would silently shrink the test set: refuse unless the
+    // caller asked for a partial merge.
+    std::cerr << "selp: eval merge: "
+              << (flags.allow_partial ? "warning: " : "") << "only "
               << (*merged)["merged_shards"] << " shards of "
-              << reports.front()["shard"].value("count", 1) << "\n";
+              << reports.front()["shard"].value("count", 1)
+              << (flags.allow_partial ? ""
+                                      : " (--allow-partial merges them anyway)")
+              << "\n";
+    if (!flags.allow_partial) return 2;
   }
   const bool as_array = (*merged)["variants"].size() != 1;
   return Output(*merged, flags.json_output, as_array, flags.out);
@@ -302,6 +310,8 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
   merge->add_option("reports", flags->reports, "report.json files")->required();
   merge->add_flag("--json", flags->json_output, "print the summary as JSON");
   merge->add_option("--out", flags->out, "write the merged report files here");
+  merge->add_flag("--allow-partial", flags->allow_partial,
+                  "merge even when some shards are missing");
   merge->callback([flags, &exit_code] { exit_code = RunMerge(*flags); });
   cmd->callback([flags, merge, &exit_code] {
     if (merge->parsed()) return;

@@ -3,10 +3,17 @@
 # installed yet. Idempotent and quiet: when nothing is missing it only says
 # so (no apt-get update). Uses sudo when not run as root.
 #
-# Usage: scripts/install-deps.sh [PACKAGE_LIST]
+# Usage: scripts/install-deps.sh [--build-only] [PACKAGE_LIST]
+#   --build-only   only the packages above the list's "#@ test-only" line:
+#                  what building selp needs (the container image's build stage)
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+build_only=0
+if [[ "${1:-}" == "--build-only" ]]; then
+  build_only=1
+  shift
+fi
 list="${1:-$here/packages.txt}"
 
 if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
@@ -14,7 +21,10 @@ if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>
   exit 1
 fi
 
-mapfile -t wanted < <(sed -e 's/#.*//' -e 's/[[:space:]]//g' "$list" | grep -v '^$')
+section() {
+  if ((build_only)); then sed -n '/^#@ test-only/q;p' "$list"; else cat "$list"; fi
+}
+mapfile -t wanted < <(section | sed -e 's/#.*//' -e 's/[[:space:]]//g' | grep -v '^$')
 
 missing=()
 for package in "${wanted[@]}"; do

@@ -78,6 +78,12 @@ add_test(NAME deploy.lb_eval
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/lb_eval_test.sh
           $<TARGET_FILE:selpd> $<TARGET_FILE:selp> ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.lb_eval PROPERTIES TIMEOUT 300)
+# The container files' structure: Kubernetes' restricted level, images,
+# probes, shards; the compose shape Docker Compose and podman-compose accept.
+add_test(NAME deploy.manifests
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/manifests_test.py
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.manifests PROPERTIES TIMEOUT 60)
 
 # The HTTP contract: schemas/ against the examples and a real selpd.
 add_subdirectory(schemas)

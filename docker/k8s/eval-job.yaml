@@ -1,12 +1,13 @@
 # A sharded batch evaluation through the selpd Service (selpd.yaml): an
 # Indexed Job whose pod k evaluates shard k/N of a generated test set, then
-# a merge Job that combines the shard reports exactly. Every pod generates
-# the same dataset from the same seed, so no input volume is needed; the
-# reports go to a ReadWriteMany volume. Change SHARDS together with
-# completions and parallelism.
-#   kubectl apply -f docker/k8s/eval-job.yaml
+# a merge Job (merge/) that combines the shard reports exactly. Every pod
+# generates the same dataset from the same seed, so no input volume is
+# needed; the reports go to a ReadWriteMany volume (where the cluster's
+# storage classes have none, see docker/README.md). Change SHARDS together
+# with completions and parallelism.
+#   kubectl apply -k docker/k8s
 #   kubectl wait --for=condition=complete job/selp-eval --timeout=2h
-#   kubectl apply -f docker/k8s/eval-merge-job.yaml
+#   kubectl apply -k docker/k8s/merge
 apiVersion: v1
 kind: PersistentVolumeClaim
 metadata:
@@ -31,10 +32,17 @@ spec:
       securityContext:
         runAsNonRoot: true
         runAsUser: 10001
+        runAsGroup: 10001
         fsGroup: 10001
+        seccompProfile: {type: RuntimeDefault}
       containers:
         - name: eval
-          image: selp:latest
+          image: selp:0.1.0
+          imagePullPolicy: IfNotPresent
+          securityContext:
+            allowPrivilegeEscalation: false
+            readOnlyRootFilesystem: true
+            capabilities: {drop: [ALL]}
           env:
             - {name: SHARDS, value: "4"}
             - {name: DOMAIN, value: drone}
@@ -52,8 +60,12 @@ spec:
               --out "/reports/shard-$JOB_COMPLETION_INDEX" --no-progress
           volumeMounts:
             - {name: reports, mountPath: /reports}
+            # The root file system is read-only; the dataset goes here.
+            - {name: tmp, mountPath: /tmp}
           resources:
             requests: {cpu: 500m, memory: 256Mi}
       volumes:
         - name: reports
           persistentVolumeClaim: {claimName: selp-reports}
+        - name: tmp
+          emptyDir: {sizeLimit: 256Mi}

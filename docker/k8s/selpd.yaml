@@ -1,14 +1,16 @@
 # selpd as a horizontally scaled, stateless service: a Deployment, a
-# ClusterIP Service in front of it, and an autoscaler on CPU. Build and push
-# the image from the repository root first (docker/Dockerfile), then:
-#   kubectl apply -f docker/k8s/selpd.yaml
+# ClusterIP Service in front of it, and an autoscaler on CPU. Build the image
+# and push it to your registry first, then apply through the kustomization,
+# which names the image (docker/README.md):
+#   kubectl apply -k docker/k8s
+# The Deployment sets no replica count: the autoscaler owns it (2-20), so a
+# later apply does not reset it. Meets the "restricted" Pod Security level.
 apiVersion: apps/v1
 kind: Deployment
 metadata:
   name: selpd
   labels: {app: selpd}
 spec:
-  replicas: 3
   selector:
     matchLabels: {app: selpd}
   template:
@@ -18,9 +20,13 @@ spec:
       securityContext:
         runAsNonRoot: true
         runAsUser: 10001
+        runAsGroup: 10001
+        fsGroup: 10001
+        seccompProfile: {type: RuntimeDefault}
       containers:
         - name: selpd
-          image: selp:latest
+          image: selp:0.1.0
+          imagePullPolicy: IfNotPresent
           command: ["selpd", "--host", "0.0.0.0", "--port", "8080"]
           env:
             - {name: SELP_LOG_LEVEL, value: warn}
@@ -40,6 +46,7 @@ spec:
           securityContext:
             allowPrivilegeEscalation: false
             readOnlyRootFilesystem: true
+            capabilities: {drop: [ALL]}
 ---
 apiVersion: v1
 kind: Service

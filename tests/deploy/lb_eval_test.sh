@@ -43,29 +43,8 @@ for f in report.json report.md sf_by_constraints.svg et_by_constraints.svg; do
   [[ -s "$work/merged/$f" ]] || { echo "lb_eval_test: merged/$f missing" >&2; exit 1; }
 done
 
-python3 - "$work/single/report.json" "$work/merged/report.json" <<'PY'
-import json, sys
-
-def deterministic(node):
-    """The report without timings (pt, ms, *_ms) and what describes the
-    sharding itself."""
-    skip = {"pt", "ms", "shard", "merged_shards", "complete_merge"}
-    if isinstance(node, dict):
-        return {k: deterministic(v) for k, v in node.items()
-                if k not in skip and not k.endswith("_ms")}
-    if isinstance(node, list):
-        return [deterministic(v) for v in node]
-    return node
-
-single, merged = (deterministic(json.load(open(p))) for p in sys.argv[1:])
-if len(single["tasks"]) != 24:
-    sys.exit(f"lb_eval_test: {len(single['tasks'])} task rows, expected 24")
-if single != merged:
-    for key in sorted(set(single) | set(merged)):
-        if single.get(key) != merged.get(key):
-            print(f"lb_eval_test: '{key}' differs:\n single {json.dumps(single.get(key))[:2000]}\n merged {json.dumps(merged.get(key))[:2000]}", file=sys.stderr)
-    sys.exit(1)
-PY
+python3 "$source_dir/tests/deploy/compare_reports.py" "$work/single/report.json" \
+  "$work/merged/report.json" 24
 
 # The load balancer spread the work: every replica answered /plan calls.
 for port in "${replicas[@]}"; do

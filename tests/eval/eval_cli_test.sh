@@ -60,6 +60,17 @@ assert strip(ra["tasks"]) == strip(rb["tasks"])
 assert [t["index"] for t in rb["tasks"]] == list(range(16))
 PY
 
+# A merge with a shard missing fails unless it is asked for.
+"$selp" eval merge "$work/s0/report.json" "$work/s1/report.json" \
+  --out "$work/partial" >/dev/null 2>"$work/partial.err" &&
+  fail "a merge of 2 of 3 shards succeeded"
+grep -q -- "--allow-partial" "$work/partial.err" || fail "partial merge: no hint"
+"$selp" eval merge "$work/s0/report.json" "$work/s1/report.json" \
+  --allow-partial --json >"$work/partial.json" 2>/dev/null ||
+  fail "eval merge --allow-partial"
+python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); assert isinstance(r, list)' \
+  "$work/partial.json" || fail "partial merge output"
+
 # A malformed row: the line number, exit code 2.
 { head -n 3 "$work/d.jsonl"; echo '{"id": "x", '; } >"$work/bad.jsonl"
 "$selp" eval --dataset "$work/bad.jsonl" --from formula >/dev/null 2>"$work/bad.err"

@@ -1,5 +1,7 @@
 # Combines the shard reports of eval-job.yaml into /reports/merged
-# (report.json, report.md, SVG plots), once every shard has completed.
+# (report.json, report.md, SVG plots), once every shard has completed; it
+# fails when a shard's report is missing.
+#   kubectl apply -k docker/k8s/merge
 apiVersion: batch/v1
 kind: Job
 metadata:
@@ -12,10 +14,17 @@ spec:
       securityContext:
         runAsNonRoot: true
         runAsUser: 10001
+        runAsGroup: 10001
         fsGroup: 10001
+        seccompProfile: {type: RuntimeDefault}
       containers:
         - name: merge
-          image: selp:latest
+          image: selp:0.1.0
+          imagePullPolicy: IfNotPresent
+          securityContext:
+            allowPrivilegeEscalation: false
+            readOnlyRootFilesystem: true
+            capabilities: {drop: [ALL]}
           command: ["/bin/sh", "-c"]
           args:
             - selp eval merge /reports/shard-*/report.json --out /reports/merged

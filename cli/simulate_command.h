@@ -1,5 +1,5 @@
 // `selp simulate`: runs /simulate bodies in-process (physics simulation of
-// a plan, DESIGN §7).
+// a plan, docs/simulation.md).
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -1,4 +1,4 @@
-# libselp_sim: ODE + Eigen physics of the two domains (DESIGN §7). Depends on
+# libselp_sim: ODE + Eigen physics of the two domains (docs/simulation.md). Depends on
 # core's domain types only; never on httplib.
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

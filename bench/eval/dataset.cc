@@ -13,7 +13,7 @@ namespace {
 
 using nlohmann::json;
 
-// The members of a /plan request (DESIGN §4, schemas/plan_request).
+// The members of a /plan request (schemas/plan.request.schema.json).
 const std::set<std::string>& PlanFields() {
   static const std::set<std::string> fields = {
       "env",          "task",      "constraints", "formula",

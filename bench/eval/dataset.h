@@ -1,5 +1,5 @@
 /// @file
-/// Evaluation datasets (DESIGN §8, docs/eval.md): generating them from the
+/// Evaluation datasets (docs/eval.md): generating them from the
 /// seeded task generator and reading them back. A dataset is JSONL; each
 /// row is a /plan request body (`env`, `task`, `constraints`, `formula`,
 /// `main_formula`, `seed`) plus ground-truth fields (`id`, `layout_id`,

@@ -1,6 +1,7 @@
-// The drone in ODE (SIM.md §1.7: a DYN-equivalent rigid body) and the
-// DroneNav run: straight legs between rooms with a trapezoidal carrot and
-// velocity feed-forward (SIM.md §4.2).
+// The drone in ODE (a DYN-equivalent rigid body) and the DroneNav run:
+// straight legs between rooms with a trapezoidal carrot and velocity
+// feed-forward (docs/simulation.md, "Drone integrator" and "Drone legs and
+// arrival").
 #include "selp/sim/drone.h"
 
 #include <algorithm>
@@ -67,7 +68,7 @@ DroneFlight::DroneFlight(const Vec3& start,
                      params_.izz, 0, 0, 0);
   dBodySetMass(ode_->body, &mass);
   // Exact exponential rotation; the gyroscopic term is added explicitly
-  // (this reproduces gym-pybullet-drones' DYN integrator, SIM.md §1.7).
+  // (this reproduces gym-pybullet-drones' DYN integrator, docs/simulation.md).
   dBodySetFiniteRotationMode(ode_->body, 1);
   dBodySetGyroscopicMode(ode_->body, 0);
   dBodySetPosition(ode_->body, start[0], start[1], start[2]);

@@ -78,7 +78,7 @@ struct UrdfJoint {
   Vector3d inertia;
 };
 
-// kuka_iiwa/model.urdf (SIM.md §2.1).
+// kuka_iiwa/model.urdf (docs/simulation.md, "iiwa kinematics").
 const std::array<UrdfJoint, 7>& UrdfTable() {
   static const std::array<UrdfJoint, 7> table{{
       {{0, 0, 0.1575}, {0, 0, 0}, 4.0, {0, -0.03, 0.12}, {0.1, 0.09, 0.02}},

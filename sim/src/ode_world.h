@@ -1,4 +1,4 @@
-// Process- and thread-level ODE set-up (SIM.md §3.4): dInitODE2 once per
+// Process- and thread-level ODE set-up (docs/simulation.md): dInitODE2 once per
 // process, dAllocateODEDataForThread once in every thread that simulates.
 // Plus an owning handle for one world, its collision space and contacts.
 #pragma once

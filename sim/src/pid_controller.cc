@@ -1,5 +1,5 @@
 // DSLPIDControl of gym-pybullet-drones (control/DSLPIDControl.py), CF2X
-// only, transcribed from the description in SIM.md §1.4.
+// only (docs/simulation.md, "Drone PID").
 #include <algorithm>
 #include <cmath>
 #include <numbers>

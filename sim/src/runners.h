@@ -21,7 +21,8 @@ SimulationResult RunTabletop(const domain::Environment& env,
                              std::vector<TrajectorySample>* samples);
 
 /// Floor slabs around the atrium (rooms' bounding box plus a margin), one
-/// ring of four boxes per floor above floor 0 (SIM.md §4.2, optional slabs).
+/// ring of four boxes per floor above floor 0 (docs/simulation.md,
+/// "Atrium building").
 std::vector<StaticBox> BuildingObstacles(const domain::Environment& env);
 
 /// Static geometry of the tabletop scene, shared with the SVG.

@@ -1,4 +1,4 @@
-// TabletopManip in ODE (SIM.md §2.5, §4.3): the iiwa as 7 bodies on hinge
+// TabletopManip in ODE (docs/simulation.md): the iiwa as 7 bodies on hinge
 // velocity motors (no collision geometry), the blocks as dynamic boxes on
 // static pedestals, the boxes as static floors and walls, grasping by a
 // fixed joint. Each plan step is the 8-phase move of cost_model.h, tracked

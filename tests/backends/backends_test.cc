@@ -1,7 +1,7 @@
 // The HTTP model backends against fake llama.cpp and OpenAI-compatible
 // servers (selp::server::HttpServer on 127.0.0.1, port 0). The fakes check
 // the shape of every request the backends send and answer with the
-// documented response shapes (LLM_BACKENDS.md §1, §2), driven by a tiny
+// documented response shapes (backends/README.md), driven by a tiny
 // deterministic byte-level "language model"; fault injection covers refused
 // connections, timeouts, 5xx then success, malformed JSON and wrong shapes.
 #include <unistd.h>

@@ -59,7 +59,7 @@ TEST(ErrorCodeTest, UnknownValueHasAName) {
   EXPECT_EQ(HttpStatusFor(static_cast<ErrorCode>(999)), 500);
 }
 
-// The mapping table of STYLE.md §5.4 (google.rpc code.proto).
+// The mapping table of schemas/README.md, "Errors" (google.rpc code.proto).
 TEST(ErrorCodeTest, HttpStatusFollowsTheMappingTable) {
   struct Row {
     ErrorCode code;

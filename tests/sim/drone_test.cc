@@ -56,7 +56,8 @@ TEST(DroneFlightTest, HoverRecoversFromAnOffsetStart) {
 
 // A 0.5 m step of the position target (no feed-forward). The DSL PID
 // gets within 5 cm fast on every axis, overshoots sideways by a few cm and
-// then creeps in on its integral term (P = 0.4, SIM.md §1.6).
+// then creeps in on its integral term (P = 0.4; see docs/simulation.md,
+// "Drone PID").
 TEST(DroneFlightTest, StepResponsesSettle) {
   for (int axis = 0; axis < 3; ++axis) {
     SCOPED_TRACE(axis);

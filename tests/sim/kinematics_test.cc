@@ -31,7 +31,7 @@ Joints RandomJoints(std::mt19937_64& rng, double fraction) {
 }
 
 TEST(IiwaKinematicsTest, ReferencePoses) {
-  // q = 0: flange at 1.261 m (SIM.md §2.1), tool tip 0.10 m further up.
+  // q = 0: flange at 1.261 m (docs/simulation.md), tool tip 0.10 m further up.
   const Pose zero = IiwaForward({0, 0, 0}, {});
   EXPECT_NEAR(zero.position[0], 0, 1e-12);
   EXPECT_NEAR(zero.position[1], 0, 1e-12);
@@ -97,8 +97,8 @@ TEST(IiwaKinematicsTest, InverseKinematicsReachesRandomPoses) {
   EXPECT_GE(solved, 45);  // a few seeds sit next to singularities
 }
 
-// Every grasp and pre-grasp pose of the generated scenes (SIM.md §4.3:
-// racks and boxes, at the grasp height and 0.15 m above).
+// Every grasp and pre-grasp pose of the generated scenes (racks and boxes, at
+// the grasp height and 0.15 m above; docs/simulation.md, "Tabletop scene").
 TEST(IiwaKinematicsTest, SceneTargetsAreReachableToATenthOfAMillimetre) {
   const domain::Environment env = GenerateTabletopScene(3);
   std::vector<Pose> targets;

@@ -15,8 +15,8 @@ namespace selp::testing {
 std::filesystem::path SourceDir();
 
 /// The shared development data folder: $SELP_SHARED_DATA if set, else
-/// `<source>/../shared/data`. Empty optional when it does not exist, so
-/// data-driven tests can skip on machines without it.
+/// the `shared/data` folder next to the checkout. Empty optional when it does
+/// not exist, so data-driven tests can skip on machines without it.
 std::optional<std::filesystem::path> SharedDataDir();
 
 /// Reads every non-empty line of a JSONL file.

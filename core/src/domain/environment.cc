@@ -82,8 +82,9 @@ std::vector<std::string> Aliases(ObjectReader& r) {
   return aliases ? *aliases : std::vector<std::string>{};
 }
 
-// Rooms without coordinates sit on a square ring around an atrium (SIM.md
-// §4.2): side 2 m, floors 0.5 m apart, alternate floors rotated half a slot.
+// Rooms without coordinates sit on a square ring around an atrium
+// (docs/simulation.md, "Atrium building"): side 2 m, floors 0.5 m apart,
+// alternate floors rotated half a slot.
 Vec3 AtriumSlot(int floor, int index, int rooms_on_floor) {
   constexpr double kSide = 2.0, kFloorHeight = 0.5;
   const double theta =

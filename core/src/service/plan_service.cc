@@ -177,7 +177,7 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
   auto backend = backends.Find(chosen_backend);
   if (!backend) return Unexpected(backend.error());
 
-  // `formula` skips translation (DESIGN §4).
+  // `formula` skips translation.
   std::optional<TranslatedSpec> translated;
   if (!formula_text) {
     auto spec =

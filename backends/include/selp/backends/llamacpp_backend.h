@@ -1,6 +1,6 @@
 /// @file
 /// A ModelBackend over llama.cpp's native HTTP API (`llama-server`):
-/// POST /completion, POST /tokenize, GET /health (LLM_BACKENDS.md §1).
+/// POST /completion, POST /tokenize, GET /health (see backends/README.md).
 #pragma once
 
 #include <memory>

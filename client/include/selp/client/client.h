@@ -1,5 +1,5 @@
 /// @file
-/// The typed C++ client of the selpd HTTP API (DESIGN §4). It sends the same
+/// The typed C++ client of the selpd HTTP API (schemas/). It sends the same
 /// JSON bodies the `selp … --jsonl` modes read and returns the same answers;
 /// a problem+json error response comes back as the `selp::Error` the server
 /// reported (code, reason, message, located violations). It depends only on

@@ -22,13 +22,15 @@ inline constexpr double kPhysicsHz = 240.0;
 inline constexpr double kControlHz = 48.0;
 inline constexpr int kPhysicsPerControl = 5;
 
-// Drone (SIM.md §4.2): straight legs with a trapezoidal speed profile.
+// Drone: straight legs with a trapezoidal speed profile (docs/simulation.md,
+// "Drone legs and arrival").
 inline constexpr double kDroneMaxSpeed = 1.0;   // m/s
 inline constexpr double kDroneMaxAccel = 1.0;   // m/s^2
 inline constexpr double kArrivalRadius = 0.15;  // m from the room centre
 inline constexpr double kArrivalSpeed = 0.2;    // m/s
 
-// Tabletop (SIM.md §4.3): the 8-phase move of one block, tool tip targets.
+// Tabletop: the 8-phase move of one block, tool tip targets
+// (docs/simulation.md, "The 8-phase move").
 inline constexpr double kToolLength = 0.10;       // m beyond the flange
 inline constexpr double kCarrotSpeed = 0.5;       // m/s along the path
 inline constexpr double kToolTurnRate = 2.0;      // rad/s, orientation
@@ -40,7 +42,7 @@ inline constexpr double kPhaseTolerance = 0.01;   // m, phase end
 inline constexpr double kPhaseSettleRate = 0.05;  // rad/s, |qdot| at end
 inline constexpr double kPhaseTimeout = 2.0;      // s after the carrot ends
 
-// KUKA iiwa, standard DH with a_i = 0 (SIM.md §2.1).
+// KUKA iiwa, standard DH with a_i = 0 (docs/simulation.md, "iiwa kinematics").
 inline constexpr std::array<double, 7> kIiwaD{0.36, 0, 0.42, 0, 0.40, 0, 0.081};
 inline constexpr double kHalfPi = 1.57079632679489661923;
 inline constexpr std::array<double, 7> kIiwaAlpha{

@@ -1,9 +1,9 @@
 /// @file
-/// The two planning domains' environments (DESIGN §5): a drone visiting
-/// rooms of a building, and an arm moving blocks from racks into boxes.
-/// Parsed strictly from JSON, with every problem located by a JSON Pointer.
-/// Actions are entity ids, which are also the propositions of formulas.
-/// Depends on common/ only; sim/ builds its scenes from these types.
+/// The two planning domains' environments (docs/environments.md): a drone
+/// visiting rooms of a building, and an arm moving blocks from racks into
+/// boxes. Parsed strictly from JSON, with every problem located by a JSON
+/// Pointer. Actions are entity ids, which are also the propositions of
+/// formulas. Depends on common/ only; sim/ builds its scenes from these types.
 #pragma once
 
 #include <array>
@@ -81,8 +81,8 @@ struct Environment {
 /// True for valid entity ids: `[a-z_][a-z0-9_]*`.
 bool IsValidId(std::string_view id);
 
-/// Parses an environment (DESIGN §5): `{"domain": "drone", "rooms": [...],
-/// "start"?}`, `{"domain": "tabletop", "blocks": [...], "boxes": [...],
+/// Parses an environment (docs/environments.md): `{"domain": "drone", "rooms":
+/// [...], "start"?}`, `{"domain": "tabletop", "blocks": [...], "boxes": [...],
 /// "arm"?}`, or SELP's `{"env_data": {floor: {room: [x, y, z] | null}}}`
 /// (rooms without coordinates are laid out around an atrium). `pointer` is
 /// where the environment sits in the request, for error locations.

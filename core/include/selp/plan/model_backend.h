@@ -1,5 +1,5 @@
 /// @file
-/// The model backend interface (DESIGN §6): one interface, three kinds of
+/// The model backend interface: one interface, three kinds of
 /// call, and a backend says which it supports. `Score` gives
 /// log-probabilities of continuations (so the decoder can renormalise over
 /// the allowed actions exactly); `Choose` is server-side constrained choice;

@@ -1,5 +1,5 @@
 /// @file
-/// Planners (DESIGN §4 `planner`): `selp` (model + automaton-masked
+/// Planners (docs/plan.md, "The planners"): `selp` (model + automaton-masked
 /// decoding), `unconstrained` (the same model, no mask), `reprompt`
 /// (Safety-Chip style: propose, check, re-prompt on violation), `bfs`
 /// (fewest steps over automaton x domain, no geometry) and `optimal`

@@ -1,7 +1,7 @@
 /// @file
 /// Seeded generator of DroneNav- and TabletopManip-like planning tasks:
 /// random layouts (a 3-4 storey atrium with 12 rooms; 16 blocks on 4 racks
-/// with 4 boxes, SIM.md §4.2-4.3), a main task (visit / move a set of
+/// with 4 boxes, docs/simulation.md), a main task (visit / move a set of
 /// items), 1-5 constraints from the mission pattern families, and the
 /// ground-truth LTLf. Train and test layouts come from disjoint seeds.
 /// The English renderings vary (several phrasings per pattern) and are drawn

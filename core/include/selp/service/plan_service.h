@@ -1,6 +1,6 @@
 /// @file
 /// `/plan` and `/check` as JSON-in, JSON-out functions, shared by selpd and
-/// `selp plan|check --jsonl` (DESIGN §4).
+/// `selp plan|check --jsonl` (schemas/README.md).
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -27,7 +27,7 @@ struct TranslateLimits {
 
 /// Request: {text, env? | props?, backend?: "embedded", samples?: 20,
 /// paraphrases?: 1, semantics?: "ltlf", seed?: 0, temperature?: 0.7}.
-/// Exactly one of `env` (an environment, DESIGN §5) and `props` (proposition
+/// Exactly one of `env` (docs/environments.md) and `props` (proposition
 /// ids) gives the vocabulary. The embedded backend has no paraphrase stage:
 /// each of the `paraphrases` rounds draws `samples` candidates from the same
 /// n-best list with its own seed stream. Any other backend of `backends`

@@ -1,5 +1,5 @@
 /// @file
-/// The embedded translator (DESIGN §6): a hand-written pattern grammar of
+/// The embedded translator: a hand-written pattern grammar of
 /// robot-mission English over LIFTED commands (landmarks already replaced by
 /// placeholders, see lifting.h). It recognises the Lang2LTL mission patterns
 /// (visit, sequenced / ordered / strictly ordered visit, patrolling, global /

@@ -1,5 +1,5 @@
 /// @file
-/// Lifting and grounding (DESIGN §6): the landmarks of an environment (or a
+/// Lifting and grounding: the landmarks of an environment (or a
 /// plain list of propositions) are found in a natural-language command and
 /// replaced by placeholders a, b, c, ...; a formula over the placeholders is
 /// grounded back to the landmarks' ids. Depends on common/, ltl/ and

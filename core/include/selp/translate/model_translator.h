@@ -1,6 +1,6 @@
 /// @file
-/// Translation through a text-generating model backend (SELP's pipeline,
-/// DESIGN §6): the lifted command is first explained and paraphrased by the
+/// Translation through a text-generating model backend (SELP's pipeline):
+/// the lifted command is first explained and paraphrased by the
 /// model (the explanation -> paraphrase stage), then each of the texts —
 /// the command and its paraphrases — is translated `samples` times with a
 /// few-shot prompt. The samples go to equivalence voting (by the caller);

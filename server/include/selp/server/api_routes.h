@@ -1,5 +1,5 @@
 /// @file
-/// selpd's API routes: the JSON endpoints of DESIGN §4 over the service
+/// selpd's API routes: the JSON endpoints of schemas/ over the service
 /// functions the CLI's --jsonl modes use, so both take and return the same
 /// bodies. Each request gets a deadline (504 when it passes) that long
 /// computations poll.

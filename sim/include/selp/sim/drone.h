@@ -1,8 +1,8 @@
 /// @file
 /// A Crazyflie 2.x (CF2X) quadrotor as an ODE rigid body, flown by the
 /// DSL cascaded PID of gym-pybullet-drones (position -> attitude -> mixer)
-/// at 48 Hz over 240 Hz physics (SIM.md §0, §1). The ODE world is private to
-/// each DroneFlight, so flights in different threads are independent.
+/// at 48 Hz over 240 Hz physics (docs/simulation.md). The ODE world is private
+/// to each DroneFlight, so flights in different threads are independent.
 #pragma once
 
 #include <array>

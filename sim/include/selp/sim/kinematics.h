@@ -1,8 +1,9 @@
 /// @file
-/// KUKA LBR iiwa kinematics (pybullet_data kuka_iiwa/model.urdf, SIM.md §2):
-/// forward kinematics from the standard DH table plus a 0.10 m tool,
-/// damped-least-squares inverse kinematics (Eigen), and the URDF link frames
-/// and inertias the ODE arm is built from. Pure functions; thread-safe.
+/// KUKA LBR iiwa kinematics (pybullet_data kuka_iiwa/model.urdf,
+/// docs/simulation.md): forward kinematics from the standard DH table plus a
+/// 0.10 m tool, damped-least-squares inverse kinematics (Eigen), and the URDF
+/// link frames and inertias the ODE arm is built from. Pure functions;
+/// thread-safe.
 #pragma once
 
 #include <array>

@@ -1,8 +1,9 @@
 /// @file
 /// Seeded generators of DroneNav-like and TabletopManip-like scenes (the
-/// proposals of SIM.md §4.2 and §4.3), for tests, benchmarks and data
-/// generation. Deterministic: the same seed gives the same scene on every
-/// platform (own integer-to-double mapping, no std distributions).
+/// scenes of docs/simulation.md, "Atrium building" and "Tabletop scene"), for
+/// tests, benchmarks and data generation. Deterministic: the same seed gives
+/// the same scene on every platform (own integer-to-double mapping, no std
+/// distributions).
 #pragma once
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 /// @file
-/// Executes a plan in physics (DESIGN §7): the drone flies to each room in
-/// turn, or the arm moves each block into its target box. Reports execution
-/// time in 48 Hz control steps (ET). Built on ODE (double precision,
+/// Executes a plan in physics (docs/simulation.md): the drone flies to each
+/// room in turn, or the arm moves each block into its target box. Reports
+/// execution time in 48 Hz control steps (ET). Built on ODE (double precision,
 /// dWorldStep) and Eigen; one ODE world per run, so runs in different
 /// threads are independent. Depends on core's domain types only.
 #pragma once

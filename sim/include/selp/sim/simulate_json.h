@@ -1,8 +1,9 @@
 /// @file
-/// The /simulate request and response bodies (DESIGN §4), shared by the CLI
-/// (`selp simulate --jsonl`) and the daemon. Request: `{env, plan,
-/// render?: "svg", trajectory?: bool, max_sim_time_s?}`, read strictly
-/// (unknown fields and wrong types are errors located by JSON Pointer).
+/// The /simulate request and response bodies, shared by the CLI (`selp
+/// simulate --jsonl`) and the daemon; their schemas are
+/// schemas/simulate.*.schema.json. Request: `{env, plan, render?: "svg",
+/// trajectory?: bool, max_sim_time_s?}`, read strictly (unknown fields and
+/// wrong types are errors located by JSON Pointer).
 #pragma once
 
 #include <nlohmann/json_fwd.hpp>

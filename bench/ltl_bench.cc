@@ -209,7 +209,7 @@ BENCHMARK(BM_SharedLtlfPairs)->Unit(benchmark::kMillisecond);
 
 // Infinite-trace (LTL) equivalence, one pair per iteration, cycling through
 // a pair file: the time per pair is directly comparable with Spot's
-// are_equivalent (~2 ms per pair on Spot's test pairs, LTL.md §7). Parsing
+// are_equivalent (~2 ms per pair on Spot's test pairs, docs/ltl.md §6). Parsing
 // is outside the timed loop.
 void RunLtlPairs(benchmark::State& state, const std::string& file,
                  const char* a_key, const char* b_key,

@@ -1,4 +1,4 @@
-// The Büchi construction against independent LTL tools (ORACLES.md §1-2):
+// The Büchi construction against independent LTL tools (docs/ltl.md §6):
 // lbt (GPVW tableau, X supported) and spin (`spin -f` never claims, no X in
 // Debian's build), each with its own emptiness check in tests/support.
 #include <random>
@@ -130,7 +130,7 @@ TEST_F(BuchiOracleTest, EquivalenceAgreesWithSpin) {
   CompareEquivalence(true, 130, 14);
 }
 
-// Spot's --equivalent-to false positive (LTL.md §4): all three disagree
+// Spot's --equivalent-to false positive (docs/ltl.md §6): all three disagree
 // with it.
 TEST_F(BuchiOracleTest, SpotIsomorphismBugPair) {
   if (!testing::HaveLbt()) GTEST_SKIP() << "lbt is not installed";

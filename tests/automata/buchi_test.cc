@@ -186,7 +186,7 @@ TEST_F(BuchiTest, KnownIdentities) {
   Expect("X(a U b)", "X a U X b", true);
   Expect("G X a", "X G a", true);
   Expect("F(a & X b)", "F(a & F b)", false);
-  Expect("((a & c) U b) W c", "b U c", false);  // LTL.md §4: Spot's bug
+  Expect("((a & c) U b) W c", "b U c", false);  // docs/ltl.md §6: Spot's bug
 }
 
 TEST_F(BuchiTest, WitnessesAreShort) {
@@ -487,7 +487,7 @@ TEST_F(BuchiDataTest, SpotDerivedPairs) {
 // A disagreement is accepted only when it is provably not ours:
 //  - Spot said "equivalent" and our lasso, checked by the independent
 //    evaluator, satisfies exactly one side (Spot's known false positives of
-//    the isomorphism shortcut, LTL.md §4);
+//    the isomorphism shortcut, docs/ltl.md §6);
 //  - Spot is recorded as "not equivalent" for two formulas that are the
 //    same formula after Spot's own trivial identities (`F 1 = 1`,
 //    `a & 1 = a`), which spot.are_equivalent cannot answer with false: the

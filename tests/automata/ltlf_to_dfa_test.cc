@@ -54,7 +54,7 @@ std::vector<std::size_t> Word(const Alphabet& alphabet,
 }
 
 TEST_F(LtlfToDfaTest, KnownMinimalSizes) {
-  // Minimal complete DFAs, rejecting sink included (ORACLES.md §3, MONA).
+  // Minimal complete DFAs, rejecting sink included (docs/ltl.md §6, MONA).
   const std::vector<std::pair<std::string, std::size_t>> cases = {
       {"F(a & F b)", 3},
       {"F(a & F(b & F c))", 4},

@@ -105,7 +105,7 @@ Formula Substitute(FormulaFactory& ff, Formula f, Formula from, Formula to) {
 }
 
 // Language-preserving LTLf rewrites applicable at node `g` (X strong, N
-// weak; LTL.md §3).
+// weak; docs/ltl.md §2).
 std::vector<Formula> Rewrites(FormulaFactory& ff, Formula g) {
   std::vector<Formula> out;
   auto kid = [&](std::size_t i) { return g.child(i); };

@@ -142,7 +142,7 @@ TEST_F(LtlfTraceEvalTest, TemporalOperators) {
   EXPECT_TRUE(HoldsLtlf(F(G(a)), T("- a")));
 }
 
-// LTL.md §3: identities that hold (or do not) on finite non-empty traces.
+// docs/ltl.md §2: identities that hold (or do not) on finite non-empty traces.
 TEST_F(LtlfTraceEvalTest, FiniteTraceIdentities) {
   EXPECT_EQ(Difference(G(a), And(a, N(G(a)))), "");
   EXPECT_EQ(Difference(G(a), And(a, X(G(a)))), "a");
@@ -185,7 +185,7 @@ TEST_F(LtlfTraceEvalTest, MonaSizesMatchOraclesTable) {
     Formula formula;
     std::size_t states;
   };
-  // ORACLES.md §3 (its X[!] is our X, its weak X our N).
+  // Minimal sizes from MONA (docs/ltl.md §6).
   const std::vector<Case> cases = {
       {F(And(a, F(b))), 3},
       {F(And(a, F(And(b, F(c))))), 4},

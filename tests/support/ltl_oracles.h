@@ -1,5 +1,5 @@
 // Independent infinite-trace LTL oracles built on Debian's `lbt` and `spin`
-// (ORACLES.md §1-2). Each translates the formula with the external tool
+// (docs/ltl.md §6). Each translates the formula with the external tool
 // (lbt: GPVW tableau to a state-based generalised Büchi automaton in LBTT
 // format; spin: `spin -f` never claim), parses the automaton, and decides
 // emptiness with its own small SCC check: no code is shared with
@@ -23,7 +23,7 @@ bool HaveLbt();
 bool HaveSpin();
 
 /// Seconds allowed per external call. lbt answers in milliseconds; spin's
-/// translator sometimes blows up (ORACLES.md §1), which is then a skip.
+/// translator sometimes blows up (docs/ltl.md §6), which is then a skip.
 inline constexpr double kLbtTimeoutSeconds = 10.0;
 inline constexpr double kSpinTimeoutSeconds = 2.0;
 

@@ -26,7 +26,7 @@ constexpr std::size_t kMaxFullAlphabetProps = 16;
 
 // ---------------------------------------------------------------------------
 // Encoding: one MONA predicate `S<k>(var1 x)` per distinct subformula node,
-// meaning "the subformula holds at position x" (ORACLES.md §3 table). Sharing
+// meaning "the subformula holds at position x" (docs/ltl.md §6). Sharing
 // predicates keeps the program linear in the DAG size and avoids recursion.
 
 class Encoder {

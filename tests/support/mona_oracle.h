@@ -2,7 +2,7 @@
 // formula is encoded in first-order logic over finite strings (`m2l-str`),
 // MONA builds a DFA, and this side parses and normalises it into the
 // minimal complete DFA of the formula's language of NON-EMPTY traces
-// (ORACLES.md §3). Project convention: `X` is the strong next, `N` the weak
+// (docs/ltl.md §6). Project convention: `X` is the strong next, `N` the weak
 // next.
 //
 // Every call runs one `mona` process (bounded to 20 s) on a temporary file.

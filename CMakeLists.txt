@@ -24,6 +24,15 @@ find_package(spdlog 1.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib>=0.11)
+# Automaton pictures (core/src/draw): Graphviz's library with its dot layout
+# and core (SVG) plugins linked in, rather than loaded through the
+# installation's plugin config (no font lookups, no config file needed).
+pkg_check_modules(GRAPHVIZ REQUIRED IMPORTED_TARGET libgvc libcgraph)
+pkg_get_variable(GRAPHVIZ_LIBDIR libgvc libdir)
+find_library(GRAPHVIZ_PLUGIN_DOT gvplugin_dot_layout REQUIRED
+             PATHS ${GRAPHVIZ_LIBDIR}/graphviz NO_DEFAULT_PATH)
+find_library(GRAPHVIZ_PLUGIN_CORE gvplugin_core REQUIRED
+             PATHS ${GRAPHVIZ_LIBDIR}/graphviz NO_DEFAULT_PATH)
 
 # Compile options shared by every target of the project.
 add_library(selp_options INTERFACE)

@@ -10,6 +10,11 @@ if(TARGET selp_test_support)
                                                benchmark::benchmark)
 endif()
 
+add_executable(selp_bench_draw draw_bench.cc bench_tasks.cc)
+target_include_directories(selp_bench_draw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(selp_bench_draw PRIVATE selp::core selp::draw
+                                              benchmark::benchmark)
+
 add_executable(selp_bench_plan plan_bench.cc)
 target_link_libraries(selp_bench_plan PRIVATE selp::core benchmark::benchmark)
 

@@ -106,8 +106,8 @@ void AddLtlCommands(CLI::App& app, int& exit_code) {
   dfa->add_flag("--jsonl", flags->jsonl, "one JSON body per stdin line");
   dfa->add_option("--alphabet", flags->alphabet, "full (default) | onehot")
       ->check(CLI::IsMember({"full", "onehot"}));
-  dfa->add_option("--format", flags->format, "json (default) | hoa | dot")
-      ->check(CLI::IsMember({"json", "hoa", "dot"}));
+  dfa->add_option("--format", flags->format, "json (default) | hoa | dot | svg")
+      ->check(CLI::IsMember({"json", "hoa", "dot", "svg"}));
   dfa->add_option("--props", flags->props,
                   "the alphabet's propositions (default: the formula's)")
       ->delimiter(',')

@@ -100,6 +100,15 @@ add_library(selp_core INTERFACE)
 add_library(selp::core ALIAS selp_core)
 target_link_libraries(selp_core INTERFACE selp_voting selp_plan selp_translate)
 
+# Automaton pictures: the only library that links Graphviz.
+add_library(selp_draw STATIC
+  src/draw/automaton_svg.cc
+)
+add_library(selp::draw ALIAS selp_draw)
+target_link_libraries(selp_draw PUBLIC selp_automata
+                      PRIVATE PkgConfig::GRAPHVIZ ${GRAPHVIZ_PLUGIN_DOT}
+                              ${GRAPHVIZ_PLUGIN_CORE})
+
 # JSON request/response handling shared by the CLI and the daemon.
 add_library(selp_service STATIC
   src/service/backend_registry.cc
@@ -110,4 +119,5 @@ add_library(selp_service STATIC
 )
 add_library(selp::service ALIAS selp_service)
 target_link_libraries(selp_service PUBLIC selp_voting selp_plan selp_translate
-                                   nlohmann_json::nlohmann_json)
+                                   nlohmann_json::nlohmann_json
+                                   PRIVATE selp_draw)

@@ -25,7 +25,7 @@ FROM debian:12 AS runtime
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libcpp-httplib0.11 libspdlog1.10 libfmt9 libode8 \
-      libssl3 zlib1g libbrotli1 curl ca-certificates \
+      libssl3 zlib1g libbrotli1 libgvc6 curl ca-certificates \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --user-group --no-create-home \
       --shell /usr/sbin/nologin selp

@@ -3,7 +3,8 @@
 # ctest as sanity.check_includes:
 #   1. <httplib.h> is included only in server/src/http_*, backends/, client/;
 #   2. core/ includes neither ODE nor httplib, and sim/ does not include
-#      httplib (the module boundaries in README.md);
+#      httplib (the module boundaries in README.md); Graphviz is included
+#      only in core/src/draw/ (the one library linking it);
 #   3. every SELP_* environment variable named in server/ sources is
 #      documented in server/CONFIG.md;
 #   4. no tracked file contains the absolute path of the directory holding
@@ -50,6 +51,9 @@ for f in "${sources[@]}"; do
       backends/* | client/*) ;;
       *) fail "$f includes httplib.h (allowed only in server/src/http_*, backends/, client/)" ;;
     esac
+  fi
+  if grep -Eq "${include_re}graphviz/" "$f" && [[ "$f" != core/src/draw/* ]]; then
+    fail "$f includes Graphviz (allowed only in core/src/draw/)"
   fi
   case "$f" in
     core/*)

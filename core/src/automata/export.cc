@@ -129,9 +129,15 @@ std::vector<Cube> Label(const Dfa& dfa, const std::vector<std::size_t>& group,
   return cubes;
 }
 
+// `s` as a C-style string literal (HOA and DOT); a line break becomes
+// "\n" (in DOT: a centred line break).
 std::string Quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
     if (c == '"' || c == '\\') out += '\\';
     out += c;
   }
@@ -192,14 +198,86 @@ std::string ToDot(const Dfa& dfa, const std::string& name) {
   }
   out << "  init -> " << dfa.initial() << ";\n";
   for (const auto& [edge, group] : Edges(dfa)) {
-    std::string label = NameLabel(dfa, Label(dfa, group, false));
-    std::string escaped;
-    for (char c : label) {
-      if (c == '"' || c == '\\') escaped += '\\';
-      escaped += c;
+    out << "  " << edge.first << " -> " << edge.second
+        << " [label=" << Quote(NameLabel(dfa, Label(dfa, group, false)))
+        << "];\n";
+  }
+  out << "}\n";
+  return out.str();
+}
+
+namespace {
+
+// Comma-joined `names`, broken into lines of about `width` characters.
+std::string JoinWrapped(const std::vector<std::string>& names,
+                        std::size_t width) {
+  std::string out, line;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    std::string item = names[i] + (i + 1 < names.size() ? "," : "");
+    if (!line.empty() && line.size() + 1 + item.size() > width) {
+      out += line + "\n";
+      line.clear();
     }
-    out << "  " << edge.first << " -> " << edge.second << " [label=\""
-        << escaped << "\"];\n";
+    line += (line.empty() ? "" : " ") + item;
+  }
+  return out + line;
+}
+
+// One-hot letters are single actions: name them, or the few left out.
+std::string ActionLabel(const Dfa& dfa, const std::vector<std::size_t>& group) {
+  constexpr std::size_t kWidth = 28;
+  const Alphabet& alphabet = dfa.alphabet();
+  if (group.size() == alphabet.size()) return "any";
+  std::vector<bool> in_group(alphabet.size(), false);
+  for (std::size_t l : group) in_group[l] = true;
+  std::vector<std::string> on, off;
+  for (std::size_t l = 0; l < alphabet.size(); ++l) {
+    const std::string name = alphabet.Names(alphabet.letters()[l]).front();
+    (in_group[l] ? on : off).push_back(name);
+  }
+  if (on.size() > 2 && off.size() < on.size()) {
+    return "not " + JoinWrapped(off, kWidth);
+  }
+  return JoinWrapped(on, kWidth);
+}
+
+}  // namespace
+
+std::size_t NumDrawnEdges(const Dfa& dfa) { return Edges(dfa).size(); }
+
+std::string ToPictureDot(const Dfa& dfa, const std::string& name) {
+  std::ostringstream out;
+  out << "digraph dfa {\n"
+      << "  rankdir=LR; labelloc=t; fontname=\"Helvetica\"; fontsize=13;\n"
+      << "  label=" << Quote(name) << ";\n"
+      << "  node [shape=circle, fontname=\"Helvetica\", fontsize=12, "
+         "style=filled, fillcolor=\"#f4f6fb\", color=\"#34405a\"];\n"
+      << "  edge [fontname=\"Helvetica\", fontsize=10, color=\"#34405a\"];\n"
+      << "  init [shape=point, label=\"\", width=0.08];\n";
+  const auto sink = dfa.sink();
+  for (State s = 0; s < dfa.num_states(); ++s) {
+    out << "  " << s << " [label=\"" << s << "\"";
+    if (dfa.IsAccepting(s))
+      out << ", shape=doublecircle, fillcolor=\"#dff3e4\"";
+    if (sink == s) {
+      out << ", style=\"dashed,filled\", color=\"#9aa0a6\", "
+             "fontcolor=\"#9aa0a6\", fillcolor=\"#fafafa\", "
+             "tooltip=\"rejecting sink\"";
+    }
+    out << "];\n";
+  }
+  out << "  init -> " << dfa.initial() << ";\n";
+  const bool onehot = dfa.alphabet().kind() == AlphabetKind::kOneHot;
+  for (const auto& [edge, group] : Edges(dfa)) {
+    std::string label = onehot ? ActionLabel(dfa, group)
+                               : NameLabel(dfa, Label(dfa, group, false));
+    if (label == "1") label = "true";
+    out << "  " << edge.first << " -> " << edge.second
+        << " [label=" << Quote(label);
+    if (sink == edge.second) {
+      out << ", style=dashed, color=\"#9aa0a6\", fontcolor=\"#80868b\"";
+    }
+    out << "];\n";
   }
   out << "}\n";
   return out.str();

@@ -112,8 +112,9 @@ Result<json> LtlAutomaton(const json& body, const LtlLimits& limits) {
   if (alphabet_name && *alphabet_name != "full" && *alphabet_name != "onehot") {
     reader.Fail("alphabet", "must be \"full\" or \"onehot\"");
   }
-  if (format && *format != "json" && *format != "hoa" && *format != "dot") {
-    reader.Fail("format", "must be \"json\", \"hoa\" or \"dot\"");
+  if (format && *format != "json" && *format != "hoa" && *format != "dot" &&
+      *format != "svg") {
+    reader.Fail("format", "must be \"json\", \"hoa\", \"dot\" or \"svg\"");
   }
   if (auto ok = reader.Finish(); !ok) return Unexpected(ok.error());
 
@@ -143,6 +144,11 @@ Result<json> LtlAutomaton(const json& body, const LtlLimits& limits) {
   out["formula"] = printed;
   if (format && *format == "hoa") out["hoa"] = automata::ToHoa(**dfa, printed);
   if (format && *format == "dot") out["dot"] = automata::ToDot(**dfa, printed);
+  if (format && *format == "svg") {
+    auto svg = draw::AutomatonSvg(**dfa, printed, limits.draw);
+    if (!svg) return Unexpected(svg.error().WithPointer("/format"));
+    out["svg"] = std::move(*svg);
+  }
   return out;
 }
 

@@ -13,6 +13,14 @@ namespace selp::automata {
 /// finite acceptance, Spot's `--to-finite` convention), `name` quoted.
 std::string ToHoa(const Dfa& dfa, const std::string& name = "");
 std::string ToDot(const Dfa& dfa, const std::string& name = "");
+/// DOT meant to be laid out and looked at (automata/draw.h): `name` as the
+/// title, accepting states double circles, the sink and the edges into it
+/// grey and dashed. Over a one-hot alphabet a label lists the actions
+/// ("a, b"; "any"; "not a, b" when most actions are on the edge); over other
+/// alphabets it is the Boolean formula of ToDot. Long labels are wrapped.
+std::string ToPictureDot(const Dfa& dfa, const std::string& name = "");
+/// Distinct (source, destination) pairs: the edges a picture draws.
+std::size_t NumDrawnEdges(const Dfa& dfa);
 /// `{"states", "initial", "accepting": [...], "props", "alphabet",
 ///   "transitions": [{"from", "to", "label", "letters": [[props...]...]}]}`
 /// (edges to the rejecting sink included; `states` counts the sink).

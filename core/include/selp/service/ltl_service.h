@@ -13,6 +13,7 @@
 #include "selp/automata/dfa.h"
 #include "selp/automata/dfa_cache.h"
 #include "selp/common/error.h"
+#include "selp/draw/automaton_svg.h"
 #include "selp/ltl/parser.h"
 #include "selp/voting/equivalence_vote.h"
 
@@ -25,6 +26,8 @@ struct LtlLimits {
   std::size_t max_candidates{10000};
   /// Shared automata (/plan, /automaton); null: build every time.
   automata::DfaCache* cache{nullptr};
+  /// Largest automaton /automaton draws (format svg).
+  draw::DrawBudget draw{};
 };
 
 /// A request's `semantics`: "ltlf" (the default) or "ltl" (infinite
@@ -46,9 +49,11 @@ std::string SemanticsName(voting::Semantics semantics);
 [[nodiscard]] Result<nlohmann::json> LtlEquivalent(const nlohmann::json& body,
                                                    const LtlLimits& limits);
 
-/// {formula, props?, alphabet?: "full"|"onehot", format?: "json"|"hoa"|"dot"}
+/// {formula, props?, alphabet?: "full"|"onehot",
+///  format?: "json"|"hoa"|"dot"|"svg"}
 /// -> {formula, states, initial, accepting, sink, props, alphabet,
-///     transitions, hoa? | dot?}
+///     transitions, hoa? | dot? | svg?}; an automaton over limits.draw asked
+/// for as svg is automaton.too_large_to_draw.
 [[nodiscard]] Result<nlohmann::json> LtlAutomaton(const nlohmann::json& body,
                                                   const LtlLimits& limits);
 

@@ -199,6 +199,12 @@ Result<PlanOutcome> Decode(PlanningProblem& problem, ModelBackend& model,
       }
     }
     const int action = query.candidates[choice];
+    DecodeStep& step = out.trace.emplace_back();
+    step.action = action;
+    step.candidates = static_cast<int>(query.candidates.size());
+    for (std::size_t i = 0; i < allowed.size(); ++i) {
+      if (!allowed[i]) step.masked.push_back(query.candidates[i]);
+    }
     if (action == kDone) {
       out.stop_reason = "done";
       return out;

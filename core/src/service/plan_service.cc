@@ -260,10 +260,24 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
                     {"reason", VerdictReason(*whole, *main)}};
   out["automaton"] = {{"states", dfa.num_states()},
                       {"transitions", dfa.num_transitions()}};
+  json trace = json::array();
+  const auto action_name = [&](int a) {
+    return a < 0 ? std::string("DONE") : (*problem)->actions()[a];
+  };
+  for (std::size_t i = 0; i < outcome->trace.size(); ++i) {
+    const plan::DecodeStep& step = outcome->trace[i];
+    json masked = json::array();
+    for (int a : step.masked) masked.push_back(action_name(a));
+    trace.push_back({{"step", i},
+                     {"action", action_name(step.action)},
+                     {"candidates", step.candidates},
+                     {"masked", std::move(masked)}});
+  }
   out["decoding"] = {{"steps", outcome->steps},
                      {"masked", outcome->masked},
                      {"model_calls", outcome->model_calls},
-                     {"stop_reason", outcome->stop_reason}};
+                     {"stop_reason", outcome->stop_reason},
+                     {"trace", std::move(trace)}};
   double estimate = 0;
   for (std::size_t i = 0; i < outcome->plan.size(); ++i) {
     estimate += cost(i == 0 ? -1 : outcome->plan[i - 1], outcome->plan[i]);

@@ -39,10 +39,21 @@ struct PlanOptions {
   int reprompt_tries{3};
 };
 
+/// One model-guided decoding step: the action taken (-1: DONE, as in
+/// PlanStepQuery::candidates) and
+/// the candidates the automaton ruled out (masked, or proposed and banned).
+struct DecodeStep {
+  int action{0};
+  int candidates{0};
+  std::vector<int> masked;
+};
+
 struct PlanOutcome {
   std::vector<int> plan;  // action indices
-  int steps{0};           // decoding steps (DONE included)
-  int masked{0};          // candidates removed by the mask (or banned)
+  /// The model-guided steps (search planners have none).
+  std::vector<DecodeStep> trace;
+  int steps{0};   // decoding steps (DONE included)
+  int masked{0};  // candidates removed by the mask (or banned)
   int model_calls{0};
   /// Why planning stopped: "done", "max_steps", "dead_end",
   /// "reprompt_exhausted", "search", or "completed_by_search" (a `selp`

@@ -65,3 +65,27 @@ add_custom_command(
   VERBATIM)
 target_sources(selp_server_lib PRIVATE
   src/openapi.cc ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cc)
+
+# GET /: the web console (server/console/ and some data/examples/ requests),
+# compiled into console_files.cc by cmake/SelpEmbedConsole.cmake.
+set(selp_console_examples plan_drone_language plan_drone plan_tabletop
+    plan_env_data check_drone check_props)
+set(selp_console_inputs
+  server/console/index.html server/console/console.css
+  server/console/console.js cmake/SelpEmbedConsole.cmake)
+foreach(name IN LISTS selp_console_examples)
+  list(APPEND selp_console_inputs data/examples/${name}.json)
+endforeach()
+list(TRANSFORM selp_console_inputs PREPEND ${PROJECT_SOURCE_DIR}/)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/console_files.cc
+  COMMAND ${CMAKE_COMMAND} -DCONSOLE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/console
+          -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/data/examples
+          "-DEXAMPLES=${selp_console_examples}"
+          -DOUTPUT_CC=${CMAKE_CURRENT_BINARY_DIR}/console_files.cc
+          -P ${PROJECT_SOURCE_DIR}/cmake/SelpEmbedConsole.cmake
+  DEPENDS ${selp_console_inputs}
+  COMMENT "Embedding the web console"
+  VERBATIM)
+target_sources(selp_server_lib PRIVATE
+  src/console.cc ${CMAKE_CURRENT_BINARY_DIR}/console_files.cc)

@@ -100,6 +100,9 @@ const std::vector<Field>& Fields() {
       {{"tls_key_file", "SELP_TLS_KEY_FILE", "--tls-key-file", "FILE",
         "PEM private key of tls_cert_file"},
        StringField{&ServerConfig::tls_key_file, {}}},
+      {{"console", "SELP_CONSOLE", "--console", "on|off",
+        "serve the web console at GET / (--no-console: off)"},
+       StringField{&ServerConfig::console, {"on", "off"}}},
   };
   return fields;
 }
@@ -387,6 +390,7 @@ nlohmann::json ToJson(const ServerConfig& config) {
       {"api_key_file", config.api_key_file},
       {"tls_cert_file", config.tls_cert_file},
       {"tls_key_file", config.tls_key_file},
+      {"console", config.console},
   };
 }
 

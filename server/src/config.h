@@ -37,6 +37,7 @@ struct ServerConfig {
   std::string api_key_file;   // empty: no authentication
   std::string tls_cert_file;  // both TLS files empty: plain HTTP
   std::string tls_key_file;
+  std::string console{"on"};  // "off": no web console at GET /
 };
 
 // One configurable setting, under its three names.

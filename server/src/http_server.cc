@@ -19,6 +19,7 @@
 #include <map>
 #include <optional>
 #include <random>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -366,6 +367,11 @@ class HttpServer::Impl {
     SELP_THROW_UNLESS(inserted, method, path);
   }
 
+  void AddPublicRoute(std::string method, std::string path, Handler handler) {
+    public_paths_.insert(path);
+    AddRoute(std::move(method), std::move(path), std::move(handler));
+  }
+
   Result<int> Bind() {
     if (bound_.load()) return port_.load();
     if (!server_->is_valid()) {
@@ -491,7 +497,8 @@ class HttpServer::Impl {
     }
     const std::string method = req.method == "HEAD" ? "GET" : req.method;
     if (!key_digests_.empty() && req.path != "/healthz" &&
-        req.path != "/readyz" && !Authorized(req)) {
+        req.path != "/readyz" && !public_paths_.contains(req.path) &&
+        !Authorized(req)) {
       res.set_header("WWW-Authenticate", "Bearer realm=\"selpd\"");
       SetProblem(res, 401, "UNAUTHENTICATED", "auth.unauthenticated",
                  "this server needs 'Authorization: Bearer <API key>'", id);
@@ -648,6 +655,7 @@ class HttpServer::Impl {
   std::vector<std::array<unsigned char, 32>> key_digests_;
   // path -> method -> handler; written only before Bind(), then read-only.
   std::map<std::string, std::map<std::string, Handler>> routes_;
+  std::set<std::string> public_paths_;  // served without an API key
   std::atomic<bool> bound_{false};
   std::atomic<int> port_{0};
   std::atomic<bool> serving_{false};
@@ -664,6 +672,11 @@ Metrics& HttpServer::metrics() { return impl_->metrics(); }
 
 void HttpServer::Route(std::string method, std::string path, Handler handler) {
   impl_->AddRoute(std::move(method), std::move(path), std::move(handler));
+}
+
+void HttpServer::PublicRoute(std::string method, std::string path,
+                             Handler handler) {
+  impl_->AddPublicRoute(std::move(method), std::move(path), std::move(handler));
 }
 
 Result<int> HttpServer::Bind() { return impl_->Bind(); }

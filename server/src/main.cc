@@ -24,6 +24,7 @@
 #include "selp/backends/backend_config.h"
 #include "selp/common/allocator.h"
 #include "selp/common/log.h"
+#include "selp/server/console.h"
 #include "selp/server/http_server.h"
 #include "selp/server/openapi.h"
 #include "selp/service/plan_service.h"
@@ -77,6 +78,9 @@ int Run(int argc, char** argv) {
   bool print_config = false;
   app.add_flag("--print-config", print_config,
                "print the effective configuration as JSON and exit");
+  bool no_console = false;
+  app.add_flag("--no-console", no_console,
+               "no web console at GET / (same as --console off)");
   std::map<std::string_view, std::string> flag_values;
   std::map<std::string_view, CLI::Option*> flag_options;
   for (const ConfigKey& key : ConfigKeys()) {
@@ -112,6 +116,7 @@ int Run(int argc, char** argv) {
       return ConfigFailure(r.error());
     }
   }
+  if (no_console) config.console = "off";
   if (print_config) {
     std::cout << ToJson(config).dump(2) << '\n';
     return 0;
@@ -133,6 +138,7 @@ int Run(int argc, char** argv) {
   }
   AddApiRoutes(server, ToApiOptions(config), std::move(backends));
   AddOpenApiRoute(server);
+  if (config.console == "on") AddConsoleRoutes(server);
   const Result<int> port = server.Bind();
   if (!port) {
     log()->error("{}", port.error().ToString());

@@ -116,6 +116,10 @@ class HttpServer {
   /// "POST", …) and path. `GET` routes also answer `HEAD`.
   /// @throws std::exception if called after Bind() or for a duplicate route.
   void Route(std::string method, std::string path, Handler handler);
+  /// Route() for a path that needs no API key even when keys are configured
+  /// (the console's static files: a browser cannot send a bearer token when
+  /// it loads a page, and they hold no data).
+  void PublicRoute(std::string method, std::string path, Handler handler);
 
   /// Binds the listening socket (any free port when options.port is 0).
   /// @returns the bound port, or kUnavailable ("server.bind_failed").

@@ -92,3 +92,6 @@ selp_add_test(selp_backends_tests
 
 # Datasets and the evaluation harness (bench/eval, selp dataset|eval).
 add_subdirectory(eval)
+
+# The web console in a browser, and the Python client (console.*, clients.*).
+add_subdirectory(console)

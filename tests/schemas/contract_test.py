@@ -62,6 +62,7 @@ ENDPOINTS = {
     "/readyz": ("GET", None, "readyz.response"),
     "/metrics": ("GET", None, None),  # Prometheus text
     "/openapi.json": ("GET", None, None),
+    "/": ("GET", None, None),  # the web console's page (HTML)
 }
 
 # google.rpc code -> HTTP status (common/error.cc HttpStatusFor).
@@ -398,7 +399,7 @@ def catalogue(examples):
     good("equivalent", "/equivalent",
          {"a": "F a & F b", "b": "F b & F a", "semantics": "ltlf"})
     good("not equivalent", "/equivalent", {"a": "F a", "b": "G a"})
-    for fmt in ["json", "hoa", "dot"]:
+    for fmt in ["json", "hoa", "dot", "svg"]:
         good("automaton " + fmt, "/automaton",
              {"formula": "F a & G !b", "format": fmt})
     good("automaton onehot with props", "/automaton",
@@ -504,7 +505,7 @@ def catalogue(examples):
         {"a": "F a", "b": "F a", "semantics": "ctl"}, 400,
         "voting.unknown_semantics", False)
     bad("automaton bad format", "/automaton",
-        {"formula": "F a", "format": "svg"}, 400, "request.invalid_field",
+        {"formula": "F a", "format": "png"}, 400, "request.invalid_field",
         False)
     bad("automaton bad alphabet", "/automaton",
         {"formula": "F a", "alphabet": "binary"}, 400,
@@ -562,6 +563,10 @@ def catalogue(examples):
     bad("automaton over budget", "/automaton",
         {"formula": "F(a & X[20] b)", "alphabet": "full"}, 400,
         "automata.budget_exceeded", True)
+    bad("automaton too large to draw", "/automaton",
+        {"formula": " & ".join(f"F p{i}" for i in range(8)),
+         "alphabet": "onehot", "format": "svg"}, 400,
+        "automaton.too_large_to_draw", True)
     bad("automaton proposition not in props", "/automaton",
         {"formula": "F a", "props": ["b"]}, 400,
         "automata.unknown_proposition", True)
@@ -596,6 +601,12 @@ def check_exchange(failures, schemas, name, status, headers, data,
         failures.check(status == 200 and
                        content_type.startswith("text/plain") and
                        b"# TYPE" in data,
+                       f"{name}: {status} {content_type!r} {data[:100]!r}")
+        return data
+    if name == "GET /":
+        failures.check(status == 200 and
+                       content_type.startswith("text/html") and
+                       data.lstrip().lower().startswith(b"<!doctype html"),
                        f"{name}: {status} {content_type!r} {data[:100]!r}")
         return data
     try:
@@ -688,7 +699,8 @@ def check_semantics(failures, name, path, body, answer):
                        f"{name}: state numbers out of range")
         fmt = body.get("format", "json")
         failures.check((fmt == "hoa") == ("hoa" in answer) and
-                       (fmt == "dot") == ("dot" in answer),
+                       (fmt == "dot") == ("dot" in answer) and
+                       (fmt == "svg") == ("svg" in answer),
                        f"{name}: format {fmt} but keys {sorted(answer)}")
     if path == "/vote":
         failures.check(answer["formula"] == answer["votes"][0]["formula"],
@@ -811,8 +823,8 @@ def check_openapi(failures, schemas, document, openapi_source, component_of,
                                                            {}).items():
                     want = "application/problem+json"
                     if code.startswith("2"):
-                        want = "text/plain" if path == "/metrics" \
-                            else "application/json"
+                        want = {"/metrics": "text/plain",
+                                "/": "text/html"}.get(path, "application/json")
                     failures.check(media == want,
                                    f"{method} {path} {code}: media {media}")
             request = operation.get("requestBody")
@@ -916,6 +928,9 @@ def run_api_keys(failures, schemas, selpd):
             got = server.request("GET", "/healthz")
             check_exchange(failures, schemas, "healthz without API key",
                            *got, 200, None, "healthz.response")
+            # The console's page holds no data; its API calls need the key.
+            got = server.request("GET", "/")
+            check_exchange(failures, schemas, "GET /", *got, 200, None, None)
         finally:
             code = server.stop()
             failures.check(code == 0, f"selpd (API keys) exited with {code}")

@@ -20,7 +20,7 @@ function el(tag, attrs = {}, ...children) {
 }
 
 function show(container, ...children) {
-  container.replaceChildren(...children.flat());
+  container.replaceChildren(...children.flat().filter((c) => c !== null && c !== undefined));
 }
 
 // A non-2xx answer: the problem+json body, kept whole.
@@ -318,6 +318,11 @@ async function runCheck() {
     }
     const answer = await call("POST", "check", body);
     const v = answer.violation;
+    // A violated plan has no completion; the prefix before the violation may.
+    const repair = v && v.step > 0
+      ? await call("POST", "check", { ...body, plan: body.plan.slice(0, v.step) })
+      : null;
+    const completion = v ? repair && repair.completion : answer.completion;
     const steps = body.plan.map((a, i) =>
       el("li", { class: v && v.step === i ? "violating" : v && i > v.step ? "after" : "" },
         el("span", { class: "action" }, a)));
@@ -329,14 +334,15 @@ async function runCheck() {
         el("dt", {}, "reason"), el("dd", {}, v.reason),
         el("dt", {}, "conjunct"), el("dd", {}, el("code", {}, v.conjunct || ""))) : null,
       el("ol", { class: "steps", start: "0" }, steps),
-      answer.completion
-        ? el("p", { id: "completion-line" }, "shortest completion: ",
-            answer.completion.length ? el("code", {}, answer.completion.join(" → ")) : "(none needed)")
+      completion
+        ? el("p", { id: "completion-line" },
+            v ? `shortest completion of the first ${v.step} step(s) instead: ` : "shortest completion: ",
+            completion.length ? el("code", {}, completion.join(" → ")) : "(none needed)")
         : null);
     result.ok = true;
     result.accepted = answer.accepted;
     result.violation = v || null;
-    result.completion = answer.completion || null;
+    result.completion = completion || null;
   } catch (e) {
     show(out, problemView(e));
     result.error = e instanceof Problem ? e.body.reason : String(e.message);

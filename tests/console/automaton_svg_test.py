@@ -46,11 +46,11 @@ class AutomatonSvgTest(unittest.TestCase):
         self.assertEqual(len(pairs), len(answer["transitions"]))
         self.assertEqual(set(edges), pairs | {f"init->{answer['initial']}"})
         for s in states:
-            ellipses = len(nodes[s].findall(f"{SVG}ellipse"))
+            ellipses = len(list(nodes[s].iter(f"{SVG}ellipse")))
             self.assertEqual(ellipses,
                              2 if int(s) in answer["accepting"] else 1, s)
         if answer["sink"] is not None:
-            shape = nodes[str(answer["sink"])].find(f"{SVG}ellipse")
+            shape = next(nodes[str(answer["sink"])].iter(f"{SVG}ellipse"))
             self.assertIn("stroke-dasharray", shape.attrib)
         return answer, nodes, edges
 

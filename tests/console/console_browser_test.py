@@ -76,8 +76,11 @@ class Browser:
         self.from_browser, from_browser_w = os.pipe()
 
         def fds():
-            os.dup2(to_browser_r, 3)
-            os.dup2(from_browser_w, 4)
+            # Through fresh descriptors, so that neither dup2 clobbers the
+            # other's source; 3 and 4 are kept open (pass_fds) for exec.
+            read, write = os.dup(to_browser_r), os.dup(from_browser_w)
+            os.dup2(read, 3)
+            os.dup2(write, 4)
 
         self.process = subprocess.Popen(
             [chromium, "--headless=new", "--remote-debugging-pipe",
@@ -85,7 +88,7 @@ class Browser:
              "--disable-extensions", "--hide-scrollbars",
              "--force-color-profile=srgb", f"--user-data-dir={profile}",
              "about:blank"],
-            preexec_fn=fds, pass_fds=(to_browser_r, from_browser_w),
+            preexec_fn=fds, pass_fds=(3, 4),
             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL)
         os.close(to_browser_r)
@@ -196,10 +199,11 @@ def main():
         print(f"drone from language: {drone['ms']} ms from Plan to drawn "
               f"({seconds:.2f} s with page load)")
         check(drone.get("ok"), f"drone plan ran: {drone}")
-        formula = drone.get("formula", "")
-        check("lab" in formula and "storage" in formula and
-              "kitchen" in formula and "G !office" in formula,
-              f"formula {formula!r} has the goals and G !office")
+        formula = drone.get("formula", "").replace(" ", "")
+        check(all(f"F{goal}" in formula for goal in
+                  ("lab", "storage", "kitchen")) and
+              "G!office" in formula and "!storageUlab" in formula,
+              f"formula {formula!r}: the goals, G !office, !storage U lab")
         plan = drone.get("plan", [])
         check({"lab", "storage", "kitchen"} <= set(plan) and
               "office" not in plan and
@@ -242,6 +246,11 @@ def main():
         marked = browser.evaluate(
             "document.querySelector('#check li.violating .action').textContent")
         check(marked == "office", "the violating step is marked")
+        completion = browser.evaluate(
+            "document.getElementById('completion-line')?.textContent")
+        check(checked.get("completion") == ["lab"] and
+              "lab" in (completion or ""),
+              f"the shortest completion before the violation: {completion!r}")
 
         # A problem is shown with its title, detail and reason.
         browser.run(server.url + "?scenario=plan:plan_drone")

@@ -253,7 +253,7 @@ class EndpointTest(unittest.TestCase):
             (lambda: self.client.vote(s.VoteRequest(candidates=["(", "F"])),
              "voting.no_valid_candidates"),
             (lambda: self.client.translate(s.TranslateRequest(
-                text="go to a")), "translate.no_vocabulary"),
+                text="go to a")), "request.invalid_field"),
         ]
         for call, reason in cases:
             with self.subTest(reason=reason):

@@ -261,8 +261,7 @@ std::string ToPictureDot(const Dfa& dfa, const std::string& name) {
       out << ", shape=doublecircle, fillcolor=\"#dff3e4\"";
     if (sink == s) {
       out << ", style=\"dashed,filled\", color=\"#9aa0a6\", "
-             "fontcolor=\"#9aa0a6\", fillcolor=\"#fafafa\", "
-             "tooltip=\"rejecting sink\"";
+             "fontcolor=\"#9aa0a6\", fillcolor=\"#fafafa\"";
     }
     out << "];\n";
   }

@@ -23,12 +23,14 @@
 #
 # Needs on the host: root (rootful podman), podman and podman-compose (Debian
 # 12: 4.3.1 and 1.0.3), runc, debootstrap for the default base image,
-# python3 with yaml, curl. In restricted sandboxes these containers.conf
-# settings help: default_ulimits = ["nofile=65536:65536", "nproc=4096:4096"]
-# under [containers] where the sandbox lacks CAP_SYS_RESOURCE (podman cannot
-# raise the limits it would copy), runtime = "runc" under [engine] where
-# cgroups are in hybrid mode (crun refuses them), cgroup_manager =
-# "cgroupfs" and events_logger = "file" where there is no systemd.
+# python3 with yaml, curl. Unless CONTAINERS_CONF names a containers.conf of
+# the caller's, the script writes its own for its podman calls, with the
+# settings restricted sandboxes need: default_ulimits = [] under
+# [containers] (containers inherit the host's limits: podman's defaults raise
+# nofile and nproc, which fails where the sandbox lacks CAP_SYS_RESOURCE),
+# runtime = "runc" under [engine] (crun refuses cgroups in hybrid mode),
+# cgroup_manager = "cgroupfs" and events_logger = "file" where there is no
+# systemd.
 # EVAL_TASKS (24) and EVAL_PLANNERS (selp,bfs) size the evaluations.
 set -euo pipefail
 
@@ -41,7 +43,7 @@ while (($# > 0)); do
     --base-image) base_image="$2"; shift 2 ;;
     --skip-build) build=0; shift ;;
     --keep) keep=1; shift ;;
-    -h | --help) sed -n '2,33p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,/^set /p' "${BASH_SOURCE[0]}" | grep '^#' | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "test-containers: unknown option '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -63,6 +65,15 @@ for tool in podman podman-compose python3 curl; do
 done
 [[ "$(id -u)" -eq 0 ]] || die "needs rootful podman: run as root"
 python3 -c 'import yaml' 2>/dev/null || die "needs python3-yaml"
+
+if [[ -z "${CONTAINERS_CONF:-}" ]]; then
+  export CONTAINERS_CONF="$work/containers.conf"
+  {
+    printf '[containers]\ndefault_ulimits = []\n[engine]\nevents_logger = "file"\n'
+    command -v runc >/dev/null && printf 'runtime = "runc"\n'
+    [[ -d /run/systemd/system ]] || printf 'cgroup_manager = "cgroupfs"\n'
+  } >"$CONTAINERS_CONF"
+fi
 
 cleanup() {
   if ((keep)); then
@@ -94,8 +105,14 @@ if ! podman image exists "$base_image"; then
   [[ "$base_image" == localhost/* ]] ||
     die "base image $base_image is missing and only a localhost/ one is made here"
   command -v debootstrap >/dev/null || die "needs debootstrap to make $base_image"
-  say "making $base_image with debootstrap (once; podman keeps it)"
-  debootstrap --variant=minbase bookworm "$work/rootfs" http://deb.debian.org/debian \
+  # The host's own Debian mirror (DEBIAN_MIRROR overrides it).
+  mirror="${DEBIAN_MIRROR:-$(
+    { grep -h '^URIs:' /etc/apt/sources.list.d/*.sources 2>/dev/null | awk '{print $2}'
+      grep -h '^deb ' /etc/apt/sources.list 2>/dev/null | awk '{print $2}'; } |
+      grep -v security | head -n 1)}"
+  [[ -n "$mirror" ]] || die "no Debian mirror in the apt sources: set DEBIAN_MIRROR"
+  say "making $base_image with debootstrap from $mirror (once; podman keeps it)"
+  debootstrap --variant=minbase bookworm "$work/rootfs" "$mirror" \
     >"$work/debootstrap.log" 2>&1 || { tail -20 "$work/debootstrap.log" >&2; die "debootstrap"; }
   tar -C "$work/rootfs" -c . | podman import - "$base_image" >/dev/null
   rm -rf "$work/rootfs"

@@ -87,8 +87,14 @@ selp_add_test(selp_translate_tests
   LIBS selp::service selp::translate)
 
 selp_add_test(selp_backends_tests
-  SOURCES backends/backends_test.cc
+  SOURCES backends/backends_test.cc support/fake_model_server.cc
   LIBS selp::backends selp::server_lib)
+
+# Both backend kinds against a real llama-server; skipped unless
+# SELP_LLAMA_SERVER and SELP_LLAMA_MODELS are set (.ci/run sets them).
+selp_add_test(selp_llama_server_tests
+  SOURCES backends/llama_server_test.cc
+  LIBS selp::backends selp::service)
 
 # Datasets and the evaluation harness (bench/eval, selp dataset|eval).
 add_subdirectory(eval)

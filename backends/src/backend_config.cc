@@ -77,6 +77,15 @@ Result<std::vector<NamedBackend>> ParseBackendsJson(std::string_view text) {
       options.token_grammar_scoring =
           r.Bool("token_grammar_scoring").value_or(true);
       options.cache_prompt = r.Bool("cache_prompt").value_or(true);
+      options.id_slot =
+          static_cast<int>(r.Integer("id_slot", -1, 1024).value_or(-1));
+      options.reproducible = r.Bool("reproducible").value_or(false);
+      const auto grammar = r.String("choice_grammar", false).value_or("tokens");
+      if (grammar == "text") {
+        options.choice_grammar = LlamaCppOptions::ChoiceGrammar::kText;
+      } else if (grammar != "tokens") {
+        r.Fail("choice_grammar", "must be \"tokens\" or \"text\"");
+      }
       if (auto done = r.Finish(); !done) return Unexpected(done.error());
       auto made = LlamaCppBackend::Create(std::move(options));
       if (!made) return Unexpected(made.error().WithPointer(pointer));
@@ -90,17 +99,44 @@ Result<std::vector<NamedBackend>> ParseBackendsJson(std::string_view text) {
       } else if (api != "completions") {
         r.Fail("api", "must be \"completions\" or \"chat\"");
       }
-      const auto choice =
-          r.String("choice_field", false).value_or("structured_outputs");
-      if (choice == "guided_choice") {
-        options.choice_field = OpenAiOptions::ChoiceField::kGuidedChoice;
+      using Choice = OpenAiOptions::ChoiceField;
+      using Score = OpenAiOptions::ScoreMethod;
+      const auto choice = r.String("choice_field", false).value_or("auto");
+      if (choice == "structured_outputs") {
+        options.choice_field = Choice::kStructuredOutputs;
+      } else if (choice == "guided_choice") {
+        options.choice_field = Choice::kGuidedChoice;
+      } else if (choice == "grammar") {
+        options.choice_field = Choice::kGrammar;
       } else if (choice == "none") {
-        options.choice_field = OpenAiOptions::ChoiceField::kNone;
-      } else if (choice != "structured_outputs") {
+        options.choice_field = Choice::kNone;
+      } else if (choice != "auto") {
         r.Fail("choice_field",
-               "must be \"structured_outputs\", \"guided_choice\" or \"none\"");
+               "must be \"auto\", \"structured_outputs\", "
+               "\"guided_choice\", \"grammar\" or \"none\"");
       }
-      options.echo_scoring = r.Bool("echo_scoring").value_or(false);
+      const auto score = r.String("score_method", false);
+      if (!score || *score == "auto") {
+        options.score_method = Score::kAuto;
+      } else if (*score == "echo") {
+        options.score_method = Score::kEcho;
+      } else if (*score == "grammar") {
+        options.score_method = Score::kGrammar;
+      } else if (*score == "none") {
+        options.score_method = Score::kNone;
+      } else {
+        r.Fail("score_method",
+               "must be \"auto\", \"echo\", \"grammar\" or \"none\"");
+      }
+      // The older switch: echo_scoring true/false = score_method echo/none.
+      if (const auto echo = r.Bool("echo_scoring")) {
+        if (score) {
+          r.Fail("echo_scoring", "give score_method or echo_scoring, not both");
+        }
+        options.score_method = *echo ? Score::kEcho : Score::kNone;
+      }
+      options.sampler_fields = r.Bool("sampler_fields").value_or(true);
+      options.reproducible = r.Bool("reproducible").value_or(false);
       options.supports_n = r.Bool("supports_n").value_or(true);
       if (auto done = r.Finish(); !done) return Unexpected(done.error());
       auto made = OpenAiBackend::Create(std::move(options));

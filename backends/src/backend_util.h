@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <cstdio>
 #include <exception>
 #include <optional>
 #include <string>
@@ -101,6 +102,51 @@ inline std::optional<std::size_t> FindChoice(
   const auto it = std::find(choices.begin(), choices.end(), text);
   if (it == choices.end()) return std::nullopt;
   return static_cast<std::size_t>(it - choices.begin());
+}
+
+// A GBNF string literal (code points; `"`, `\` and control characters
+// escaped).
+inline std::string GbnfLiteral(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (u < 0x20 || u == 0x7f) {
+          char buffer[8];
+          std::snprintf(buffer, sizeof buffer, "\\x%02X", u);
+          out += buffer;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+// `root ::= "a" | "b" …`: exactly one of `choices`.
+inline std::string GbnfChoices(const std::vector<std::string>& choices) {
+  std::string grammar = "root ::= ";
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    if (i > 0) grammar += " | ";
+    grammar += GbnfLiteral(choices[i]);
+  }
+  return grammar;
 }
 
 /// At most 80 printable characters of `text`, quoted, for messages.

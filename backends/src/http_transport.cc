@@ -338,9 +338,14 @@ Result<nlohmann::json> HttpTransport::Call(const char* method,
         ok.value = std::move(parsed);
         return ok;
       }
+      const std::string message = ServerMessage(received);
       const std::string detail = "model backend '" + backend + "': " + where +
                                  " answered HTTP " + std::to_string(status) +
-                                 ": " + ServerMessage(received);
+                                 ": " + message;
+      if (status == 500 &&
+          message.find("does not match the expected") != std::string::npos) {
+        return Fail(ErrorCode::kUnavailable, kReasonBadOutput, detail, false);
+      }
       if (status == 408 || status == 429 || (status >= 500 && status != 501)) {
         Attempt retry = Fail(ErrorCode::kUnavailable, kReasonUnavailable,
                              detail, status < 600);

@@ -1,7 +1,7 @@
 #include "selp/backends/llamacpp_backend.h"
 
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <utility>
 
 #include "backend_util.h"
@@ -14,41 +14,6 @@ using internal::ArrayField;
 using internal::BadResponse;
 using internal::StringField;
 using nlohmann::json;
-
-// A GBNF string literal (code points; `"`, `\` and control characters
-// escaped).
-std::string GbnfLiteral(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (u < 0x20 || u == 0x7f) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof buffer, "\\x%02X", u);
-          out += buffer;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
 
 // The settings every /completion request carries: explicit samplers so
 // server defaults (top_k 40, top_p 0.95, min_p 0.05, …) never apply.
@@ -93,11 +58,25 @@ std::optional<double> EntryLogprob(const json& entry) {
   return std::nullopt;
 }
 
+// `<[id]> <[id]> …`: a GBNF sequence of exactly these tokens.
+std::string TokenIdSequence(const std::vector<int>& ids) {
+  std::string out;
+  for (const int id : ids) {
+    out += (out.empty() ? "<[" : " <[") + std::to_string(id) + "]>";
+  }
+  return out;
+}
+
 }  // namespace
 
 Result<std::unique_ptr<LlamaCppBackend>> LlamaCppBackend::Create(
     LlamaCppOptions options) {
   if (options.http.name.empty()) options.http.name = "llamacpp";
+  if (options.reproducible) {
+    options.id_slot = std::max(0, options.id_slot);
+    options.cache_prompt = false;
+    options.http.max_concurrency = 1;
+  }
   auto transport = internal::HttpTransport::Create(options.http);
   if (!transport) return Unexpected(transport.error());
   return std::unique_ptr<LlamaCppBackend>(
@@ -117,14 +96,19 @@ plan::Capabilities LlamaCppBackend::capabilities() const {
       .score = options_.token_grammar_scoring, .choose = true, .sample = true};
 }
 
+plan::BackendInfo LlamaCppBackend::info() const {
+  const bool tokens =
+      options_.choice_grammar == LlamaCppOptions::ChoiceGrammar::kTokens;
+  return {"llamacpp",
+          {{"score_method",
+            options_.token_grammar_scoring ? "token_grammar" : "none"},
+           {"choice_method", tokens ? "token_grammar" : "text_grammar"},
+           {"reproducible", options_.reproducible ? "true" : "false"}}};
+}
+
 std::string LlamaCppBackend::ChoiceGrammar(
     const std::vector<std::string>& choices) {
-  std::string grammar = "root ::= ";
-  for (std::size_t i = 0; i < choices.size(); ++i) {
-    if (i > 0) grammar += " | ";
-    grammar += GbnfLiteral(choices[i]);
-  }
-  return grammar;
+  return internal::GbnfChoices(choices);
 }
 
 Result<std::vector<int>> LlamaCppBackend::Tokenize(const std::string& text,
@@ -160,6 +144,29 @@ Result<std::vector<int>> LlamaCppBackend::Tokenize(const std::string& text,
   return ids;
 }
 
+Result<std::vector<int>> LlamaCppBackend::ContinuationIds(
+    const std::vector<int>& prompt_ids, const std::string& prompt,
+    const std::string& continuation, const StopToken& stop, bool* merged) {
+  auto full = Tokenize(prompt + continuation, true, stop);
+  if (!full) return Unexpected(full.error());
+  std::vector<int> ids;
+  *merged = !(full->size() > prompt_ids.size() &&
+              std::equal(prompt_ids.begin(), prompt_ids.end(), full->begin()));
+  if (!*merged) {
+    ids.assign(full->begin() + static_cast<std::ptrdiff_t>(prompt_ids.size()),
+               full->end());
+  } else {
+    auto alone = Tokenize(continuation, false, stop);
+    if (!alone) return Unexpected(alone.error());
+    ids = std::move(*alone);
+  }
+  if (ids.empty()) {
+    return BadResponse(name(), "/tokenize gave no tokens for " +
+                                   internal::Quote(continuation));
+  }
+  return ids;
+}
+
 Result<std::vector<double>> LlamaCppBackend::Score(
     const std::string& prompt, const std::vector<std::string>& continuations,
     const plan::CallOptions& options) {
@@ -175,34 +182,14 @@ Result<std::vector<double>> LlamaCppBackend::Score(
         [&](std::size_t i) -> Result<double> {
           const std::string& continuation = continuations[i];
           if (continuation.empty()) return 0.0;
-          // The continuation's tokens in context; its standalone tokens
-          // when the boundary merges with the prompt.
-          auto full = Tokenize(prompt + continuation, true, options.stop);
-          if (!full) return Unexpected(full.error());
-          std::vector<int> forced;
-          if (full->size() > prompt_ids->size() &&
-              std::equal(prompt_ids->begin(), prompt_ids->end(),
-                         full->begin())) {
-            forced.assign(
-                full->begin() + static_cast<std::ptrdiff_t>(prompt_ids->size()),
-                full->end());
-          } else {
-            auto alone = Tokenize(continuation, false, options.stop);
-            if (!alone) return Unexpected(alone.error());
-            forced = std::move(*alone);
-          }
-          if (forced.empty()) {
-            return BadResponse(name(), "/tokenize gave no tokens for " +
-                                           internal::Quote(continuation));
-          }
-          std::string grammar = "root ::=";
-          for (const int id : forced) {
-            grammar += " <[" + std::to_string(id) + "]>";
-          }
+          bool merged = false;
+          auto forced = ContinuationIds(*prompt_ids, prompt, continuation,
+                                        options.stop, &merged);
+          if (!forced) return Unexpected(forced.error());
           json body = CompletionBody(options_, json(*prompt_ids),
-                                     static_cast<int>(forced.size()), 0.0,
+                                     static_cast<int>(forced->size()), 0.0,
                                      options.seed);
-          body["grammar"] = grammar;
+          body["grammar"] = "root ::= " + TokenIdSequence(*forced);
           body["n_probs"] = 1;
           body["post_sampling_probs"] = false;
           auto reply = transport_->PostJson("/completion", body, options.stop);
@@ -213,19 +200,19 @@ Result<std::vector<double>> LlamaCppBackend::Score(
             return BadResponse(
                 name(), "/completion answer has no completion_probabilities");
           }
-          if (probs->size() < forced.size()) {
+          if (probs->size() < forced->size()) {
             return BadResponse(name(),
                                "/completion stopped before the forced tokens "
                                "of " +
                                    internal::Quote(continuation));
           }
           double sum = 0.0;
-          for (std::size_t j = 0; j < forced.size(); ++j) {
+          for (std::size_t j = 0; j < forced->size(); ++j) {
             const json& entry = (*probs)[j];
             if (entry.is_object()) {
               const auto id = entry.find("id");
               if (id != entry.end() && id->is_number_integer() &&
-                  id->get<std::int64_t>() != forced[j]) {
+                  id->get<std::int64_t>() != (*forced)[j]) {
                 return BadResponse(name(),
                                    "/completion did not follow the forcing "
                                    "grammar (token-id grammars need a recent "
@@ -266,6 +253,34 @@ Result<std::size_t> LlamaCppBackend::Choose(
     json body = CompletionBody(options_, prompt, n_predict, options.temperature,
                                options.seed);
     body["grammar"] = ChoiceGrammar(choices);
+    if (options_.choice_grammar == LlamaCppOptions::ChoiceGrammar::kTokens) {
+      // The canonical token ids of each choice in context, as Score forces
+      // them; the text grammar when a choice merges with the prompt's end.
+      const auto prompt_ids = Tokenize(prompt, true, options.stop);
+      if (!prompt_ids) return Unexpected(prompt_ids.error());
+      std::vector<bool> merged(choices.size(), false);
+      auto ids = internal::ParallelMap<std::vector<int>>(
+          choices.size(), options_.http.max_concurrency, name(),
+          [&](std::size_t i) -> Result<std::vector<int>> {
+            bool m = false;
+            auto out = ContinuationIds(*prompt_ids, prompt, choices[i],
+                                       options.stop, &m);
+            merged[i] = m;
+            return out;
+          });
+      if (!ids) return Unexpected(ids.error());
+      if (std::find(merged.begin(), merged.end(), true) == merged.end()) {
+        std::string grammar = "root ::= ";
+        std::size_t most = 0;
+        for (std::size_t i = 0; i < ids->size(); ++i) {
+          grammar += (i > 0 ? " | " : "") + TokenIdSequence((*ids)[i]);
+          most = std::max(most, (*ids)[i].size());
+        }
+        body["prompt"] = *prompt_ids;
+        body["grammar"] = std::move(grammar);
+        body["n_predict"] = static_cast<int>(most) + 1;
+      }
+    }
     auto reply = transport_->PostJson("/completion", body, options.stop);
     if (!reply) return Unexpected(reply.error());
     auto content = Content(name(), *reply);
@@ -296,6 +311,9 @@ Result<std::vector<std::string>> LlamaCppBackend::Sample(
         internal::AddStopStrings(body, options_.http.stop,
                                  options.stop_strings);
         auto reply = transport_->PostJson("/completion", body, options.stop);
+        if (!reply && reply.error().reason == kReasonBadOutput) {
+          return std::string();  // one unusable sample, not a failed call
+        }
         if (!reply) return Unexpected(reply.error());
         return Content(name(), *reply);
       });

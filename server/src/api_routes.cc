@@ -110,11 +110,16 @@ void AddApiRoutes(HttpServer& server, const ApiOptions& options,
                  for (const std::string& name : backends->names()) {
                    const auto backend = backends->Find(name);
                    const plan::Capabilities caps = (*backend)->capabilities();
-                   list.push_back({{"name", name},
-                                   {"kind", (*backend)->name()},
-                                   {"score", caps.score},
-                                   {"choose", caps.choose},
-                                   {"sample", caps.sample}});
+                   const plan::BackendInfo info = (*backend)->info();
+                   json entry = {{"name", name},
+                                 {"kind", info.kind},
+                                 {"score", caps.score},
+                                 {"choose", caps.choose},
+                                 {"sample", caps.sample}};
+                   for (const auto& [key, value] : info.details) {
+                     entry[key] = value;
+                   }
+                   list.push_back(std::move(entry));
                  }
                  return JsonResponse({{"backends", list}});
                });

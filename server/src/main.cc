@@ -128,6 +128,13 @@ int Run(int argc, char** argv) {
     auto extra = backends::LoadBackendsFile(config.backends_file);
     if (!extra) return ConfigFailure(extra.error());
     for (auto& [name, backend] : *extra) {
+      // Learn what the model server supports; on failure the backend tries
+      // again on its first call.
+      if (auto ready = backend->Prepare(
+              StopToken::WithTimeout(std::chrono::seconds(10)));
+          !ready) {
+        log()->warn("backend {}: {}", name, ready.error().ToString());
+      }
       backends->Add(name, std::move(backend));
     }
   }

@@ -1,9 +1,9 @@
 // The HTTP model backends against fake llama.cpp and OpenAI-compatible
-// servers (selp::server::HttpServer on 127.0.0.1, port 0). The fakes check
-// the shape of every request the backends send and answer with the
-// documented response shapes (LLM_BACKENDS.md §1, §2), driven by a tiny
-// deterministic byte-level "language model"; fault injection covers refused
-// connections, timeouts, 5xx then success, malformed JSON and wrong shapes.
+// servers (support/fake_model_server.h). The fakes check the shape of every
+// request the backends send and answer with the shapes a real llama-server
+// sends; fault injection covers refused connections, timeouts, 5xx then
+// success, malformed JSON, wrong shapes and unreturnable samples. The real
+// server is exercised by llama_server_test.cc.
 #include <unistd.h>
 
 #include <algorithm>
@@ -24,10 +24,13 @@
 #include <nlohmann/json.hpp>
 #include <sys/socket.h>
 
+#include "selp/backends/backend_config.h"
 #include "selp/backends/llamacpp_backend.h"
 #include "selp/backends/openai_backend.h"
 #include "selp/server/http_server.h"
 #include "selp/service/translate_service.h"
+
+#include "support/fake_model_server.h"
 
 namespace selp::backends {
 namespace {
@@ -38,621 +41,15 @@ using server::HttpRequest;
 using server::HttpResponse;
 using server::HttpServer;
 using server::HttpServerOptions;
+using testing::AddLlamaRoutes;
+using testing::AddOpenAiRoutes;
+using testing::FakeServer;
+using testing::Fault;
+using testing::Generate;
+using testing::OpenAiFakeSettings;
+using testing::ParseStringGrammar;
+using testing::SequenceLogProb;
 using Clock = std::chrono::steady_clock;
-
-// The fake tokenizer: bytes are ids, BOS is kBos, and ": " is the one
-// merged token kColonSpace (so "Plan:" + " x" tokenizes differently in
-// context than standalone).
-constexpr int kBos = 1000;
-constexpr int kColonSpace = 2001;
-
-std::string Piece(int id) {
-  return id == kColonSpace ? std::string(": ")
-                           : std::string(1, static_cast<char>(id));
-}
-
-// ---------------------------------------------------------------------------
-// The fake language model: P(next byte | context) over newline and printable
-// ASCII, with weights from a hash of the last 8 context bytes and the byte.
-
-const std::string& Vocab() {
-  static const std::string vocab = [] {
-    std::string v = "\n";
-    for (char c = ' '; c <= '~'; ++c) v += c;
-    return v;
-  }();
-  return vocab;
-}
-
-double Weight(std::string_view context, char next) {
-  std::uint64_t h = 1469598103934665603ULL;
-  const std::string_view tail =
-      context.substr(context.size() > 8 ? context.size() - 8 : 0);
-  for (const char c : tail)
-    h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
-  h = (h ^ static_cast<unsigned char>(next)) * 1099511628211ULL;
-  h ^= h >> 29;
-  return 1.0 + static_cast<double>(h % 1000) / 50.0;
-}
-
-double LogProb(std::string_view context, char next) {
-  double total = 0;
-  for (const char c : Vocab()) total += Weight(context, c);
-  return std::log(Weight(context, next) / total);
-}
-
-double SequenceLogProb(const std::string& context, const std::string& text) {
-  double sum = 0;
-  std::string ctx = context;
-  for (const char c : text) {
-    sum += LogProb(ctx, c);
-    ctx += c;
-  }
-  return sum;
-}
-
-double Uniform(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
-
-// Index sampled from exp(logits / T); argmax when T <= 0.
-std::size_t SampleIndex(const std::vector<double>& logits, double temperature,
-                        std::mt19937_64& rng) {
-  if (temperature <= 0) {
-    return static_cast<std::size_t>(
-        std::max_element(logits.begin(), logits.end()) - logits.begin());
-  }
-  const double top = *std::max_element(logits.begin(), logits.end());
-  std::vector<double> w;
-  double total = 0;
-  for (const double l : logits) {
-    w.push_back(std::exp((l - top) / temperature));
-    total += w.back();
-  }
-  double u = Uniform(rng) * total;
-  for (std::size_t i = 0; i < w.size(); ++i) {
-    if ((u -= w[i]) <= 0) return i;
-  }
-  return w.size() - 1;
-}
-
-std::string Generate(const std::string& context, int max_tokens,
-                     double temperature, std::mt19937_64& rng) {
-  std::string out;
-  for (int i = 0; i < max_tokens; ++i) {
-    std::vector<double> logits;
-    for (const char c : Vocab()) logits.push_back(LogProb(context + out, c));
-    const char c = Vocab()[SampleIndex(logits, temperature, rng)];
-    if (c == '\n') break;
-    out += c;
-  }
-  return out;
-}
-
-std::size_t ChooseAmong(const std::string& context,
-                        const std::vector<std::string>& choices,
-                        double temperature, std::mt19937_64& rng) {
-  std::vector<double> scores;
-  for (const auto& c : choices) scores.push_back(SequenceLogProb(context, c));
-  return SampleIndex(scores, temperature, rng);
-}
-
-// ---------------------------------------------------------------------------
-// Request validation and GBNF parsing (of the two forms the backend writes).
-
-struct Validator {
-  std::mutex mutex;
-  std::vector<std::string> problems;
-  void Fail(const std::string& what) {
-    std::lock_guard lock(mutex);
-    problems.push_back(what);
-  }
-  bool Require(bool ok, const std::string& what) {
-    if (!ok) Fail(what);
-    return ok;
-  }
-};
-
-// `root ::= "a" | "b"` → {"a", "b"}; `root ::= <[1]> <[2]>` → ids.
-std::optional<std::vector<std::string>> ParseStringGrammar(
-    const std::string& g) {
-  const std::string head = "root ::= ";
-  if (g.rfind(head, 0) != 0) return std::nullopt;
-  std::vector<std::string> out;
-  std::size_t i = head.size();
-  while (true) {
-    if (i >= g.size() || g[i] != '"') return std::nullopt;
-    std::string lit;
-    for (++i; i < g.size() && g[i] != '"'; ++i) {
-      if (g[i] != '\\') {
-        lit += g[i];
-        continue;
-      }
-      if (++i >= g.size()) return std::nullopt;
-      switch (g[i]) {
-        case 'n':
-          lit += '\n';
-          break;
-        case 'r':
-          lit += '\r';
-          break;
-        case 't':
-          lit += '\t';
-          break;
-        case '"':
-          lit += '"';
-          break;
-        case '\\':
-          lit += '\\';
-          break;
-        case 'x':
-          if (i + 2 >= g.size()) return std::nullopt;
-          lit += static_cast<char>(std::stoi(g.substr(i + 1, 2), nullptr, 16));
-          i += 2;
-          break;
-        default:
-          return std::nullopt;
-      }
-    }
-    if (i >= g.size()) return std::nullopt;
-    out.push_back(lit);
-    ++i;
-    if (i == g.size()) return out;
-    if (g.compare(i, 3, " | ") != 0) return std::nullopt;
-    i += 3;
-  }
-}
-
-std::optional<std::vector<int>> ParseTokenGrammar(const std::string& g) {
-  const std::string head = "root ::=";
-  if (g.rfind(head, 0) != 0) return std::nullopt;
-  std::vector<int> ids;
-  std::size_t i = head.size();
-  while (i < g.size()) {
-    if (g.compare(i, 3, " <[") != 0) return std::nullopt;
-    const std::size_t end = g.find("]>", i + 3);
-    if (end == std::string::npos) return std::nullopt;
-    ids.push_back(std::stoi(g.substr(i + 3, end - i - 3)));
-    i = end + 2;
-  }
-  if (ids.empty()) return std::nullopt;
-  return ids;
-}
-
-// ---------------------------------------------------------------------------
-// Fault injection shared by the fakes.
-
-enum class Fault {
-  kNone,
-  kFailFirst,   // the first `fail_count` requests answer 500
-  kSleep,       // handlers sleep `sleep` first
-  kMalformed,   // 200 with a body that is not JSON
-  kWrongShape,  // 200 with JSON of the wrong shape
-  kReject,      // 400
-  kLoading,     // GET /health answers 503
-};
-
-class FakeServer {
- public:
-  FakeServer() {
-    HttpServerOptions options;
-    options.port = 0;
-    options.http_threads = 6;
-    server_ = std::make_unique<HttpServer>(options);
-  }
-  ~FakeServer() { Stop(); }
-
-  void Start() {
-    const Result<int> port = server_->Bind();
-    ASSERT_TRUE(port.has_value()) << port.error().ToString();
-    port_ = *port;
-    thread_ = std::thread([this] { (void)server_->Serve(); });
-    const auto give_up = Clock::now() + 10s;
-    while (!server_->is_running() && Clock::now() < give_up) {
-      std::this_thread::sleep_for(1ms);
-    }
-    ASSERT_TRUE(server_->is_running());
-  }
-  void Stop() {
-    if (thread_.joinable()) {
-      server_->Stop();
-      thread_.join();
-    }
-  }
-  std::string Url(const std::string& prefix = "") const {
-    return "http://127.0.0.1:" + std::to_string(port_) + prefix;
-  }
-
-  // Applies the configured fault; returns a response/error to send instead
-  // of the real answer, if any.
-  std::optional<Result<HttpResponse>> Inject(bool is_health = false) {
-    ++requests;
-    const int now = ++in_flight;
-    int seen = max_in_flight.load();
-    while (now > seen && !max_in_flight.compare_exchange_weak(seen, now)) {
-    }
-    struct Leave {
-      std::atomic<int>& n;
-      ~Leave() { --n; }
-    } leave{in_flight};
-    std::this_thread::sleep_for(delay);
-    switch (fault.load()) {
-      case Fault::kNone:
-        return std::nullopt;
-      case Fault::kFailFirst:
-        if (failed++ < fail_count) {
-          return Result<HttpResponse>(
-              MakeError(ErrorCode::kInternal, "fake.failure", "injected"));
-        }
-        return std::nullopt;
-      case Fault::kSleep:
-        std::this_thread::sleep_for(sleep);
-        return std::nullopt;
-      case Fault::kMalformed:
-        return Result<HttpResponse>(
-            HttpResponse{200, "application/json", "{\"content\": \"x", {}});
-      case Fault::kWrongShape:
-        return std::nullopt;  // handled by each handler
-      case Fault::kReject:
-        return Result<HttpResponse>(MakeError(ErrorCode::kInvalidArgument,
-                                              "fake.rejected",
-                                              "Failed to parse grammar"));
-      case Fault::kLoading:
-        if (is_health) {
-          return Result<HttpResponse>(MakeError(
-              ErrorCode::kUnavailable, "fake.loading", "Loading model"));
-        }
-        return std::nullopt;
-    }
-    return std::nullopt;
-  }
-
-  HttpServer& server() { return *server_; }
-
-  Validator validator;
-  std::atomic<Fault> fault{Fault::kNone};
-  std::atomic<int> fail_count{0};
-  std::atomic<int> failed{0};
-  std::atomic<int> requests{0};
-  std::atomic<int> in_flight{0};
-  std::atomic<int> max_in_flight{0};
-  std::chrono::milliseconds sleep{0};
-  std::chrono::milliseconds delay{0};
-  std::mutex seeds_mutex;
-  std::vector<std::int64_t> seeds;
-
- private:
-  std::unique_ptr<HttpServer> server_;
-  std::thread thread_;
-  int port_{0};
-};
-
-Result<json> ParseBody(FakeServer& fake, const HttpRequest& request) {
-  json body = json::parse(request.body, nullptr, false);
-  if (!fake.validator.Require(body.is_object(), "body is not a JSON object")) {
-    return MakeError(ErrorCode::kInvalidArgument, "fake.bad", "not JSON");
-  }
-  return body;
-}
-
-bool Has(Validator& v, const json& body, const char* key, json::value_t type) {
-  const auto it = body.find(key);
-  bool ok = it != body.end();
-  if (ok && type == json::value_t::number_float) {
-    ok = it->is_number();
-  } else if (ok && type == json::value_t::number_integer) {
-    ok = it->is_number_integer();
-  } else if (ok) {
-    ok = it->type() == type;
-  }
-  return v.Require(ok, std::string("field '") + key + "' missing or mistyped");
-}
-
-// ---------------------------------------------------------------------------
-// The fake llama.cpp server.
-
-void AddLlamaRoutes(FakeServer& fake) {
-  fake.server().Route("GET", "/health",
-                      [&fake](const HttpRequest&) -> Result<HttpResponse> {
-                        if (auto injected = fake.Inject(true)) return *injected;
-                        return server::JsonResponse({{"status", "ok"}});
-                      });
-  fake.server().Route(
-      "POST", "/tokenize",
-      [&fake](const HttpRequest& request) -> Result<HttpResponse> {
-        if (auto injected = fake.Inject()) return *injected;
-        auto body = ParseBody(fake, request);
-        if (!body) return Unexpected(body.error());
-        Validator& v = fake.validator;
-        if (!Has(v, *body, "content", json::value_t::string) ||
-            !Has(v, *body, "add_special", json::value_t::boolean)) {
-          return MakeError(ErrorCode::kInvalidArgument, "fake.bad", "shape");
-        }
-        json tokens = json::array();
-        if ((*body)["add_special"].get<bool>()) tokens.push_back(kBos);
-        const std::string content = (*body)["content"].get<std::string>();
-        for (std::size_t i = 0; i < content.size(); ++i) {
-          if (content.compare(i, 2, ": ") == 0) {
-            tokens.push_back(kColonSpace);
-            ++i;
-          } else {
-            tokens.push_back(static_cast<unsigned char>(content[i]));
-          }
-        }
-        if (fake.fault == Fault::kWrongShape) {
-          return server::JsonResponse({{"tokens", "nope"}});
-        }
-        return server::JsonResponse({{"tokens", tokens}});
-      });
-  fake.server().Route(
-      "POST", "/completion",
-      [&fake](const HttpRequest& request) -> Result<HttpResponse> {
-        if (auto injected = fake.Inject()) return *injected;
-        auto parsed = ParseBody(fake, request);
-        if (!parsed) return Unexpected(parsed.error());
-        const json& body = *parsed;
-        Validator& v = fake.validator;
-        using T = json::value_t;
-        bool ok = Has(v, body, "n_predict", T::number_integer) &&
-                  Has(v, body, "temperature", T::number_float) &&
-                  Has(v, body, "seed", T::number_integer) &&
-                  Has(v, body, "n_probs", T::number_integer) &&
-                  Has(v, body, "cache_prompt", T::boolean) &&
-                  Has(v, body, "top_k", T::number_integer) &&
-                  Has(v, body, "top_p", T::number_float) &&
-                  Has(v, body, "min_p", T::number_float) &&
-                  Has(v, body, "repeat_penalty", T::number_float) &&
-                  Has(v, body, "samplers", T::array);
-        ok = ok && v.Require(body.contains("prompt"), "no prompt");
-        ok = ok && v.Require(body["samplers"] == json::array({"temperature"}),
-                             "samplers must be [\"temperature\"]");
-        ok = ok && v.Require(body["top_k"] == 0 && body["top_p"] == 1.0 &&
-                                 body["min_p"] == 0.0 &&
-                                 body["repeat_penalty"] == 1.0,
-                             "explicit neutral sampler settings");
-        ok =
-            ok && v.Require(body["seed"].get<std::int64_t>() >= 0 &&
-                                body["seed"].get<std::int64_t>() < 0xffffffffLL,
-                            "seed is a fixed uint32");
-        if (!ok)
-          return MakeError(ErrorCode::kInvalidArgument, "fake.bad", "shape");
-        {
-          std::lock_guard lock(fake.seeds_mutex);
-          fake.seeds.push_back(body["seed"].get<std::int64_t>());
-        }
-        // The context as text.
-        std::string context;
-        const json& prompt = body["prompt"];
-        if (prompt.is_string()) {
-          context = prompt.get<std::string>();
-        } else if (v.Require(prompt.is_array(), "prompt: string or ids")) {
-          for (const json& id : prompt) {
-            if (!v.Require(id.is_number_integer(), "prompt ids are ints")) {
-              return MakeError(ErrorCode::kInvalidArgument, "fake.bad", "ids");
-            }
-            if (id.get<int>() == kBos) continue;
-            context += Piece(id.get<int>());
-          }
-        } else {
-          return MakeError(ErrorCode::kInvalidArgument, "fake.bad", "prompt");
-        }
-        std::mt19937_64 rng(body["seed"].get<std::uint64_t>());
-        const double temperature = body["temperature"].get<double>();
-        const int n_predict = body["n_predict"].get<int>();
-        std::string content;
-        json probs = json::array();
-        if (body.contains("grammar")) {
-          if (!Has(v, body, "grammar", T::string)) {
-            return MakeError(ErrorCode::kInvalidArgument, "fake.bad",
-                             "grammar");
-          }
-          const std::string grammar = body["grammar"].get<std::string>();
-          if (auto ids = ParseTokenGrammar(grammar)) {
-            v.Require(static_cast<int>(ids->size()) == n_predict,
-                      "n_predict = forced tokens");
-            v.Require(body["n_probs"].get<int>() >= 1, "n_probs >= 1");
-            std::string ctx = context;
-            for (const int id : *ids) {
-              const std::string piece = Piece(id);
-              probs.push_back({{"id", id},
-                               {"token", piece},
-                               {"logprob", SequenceLogProb(ctx, piece)},
-                               {"bytes", json::array({id})},
-                               {"top_logprobs", json::array()}});
-              ctx += piece;
-              content += piece;
-            }
-          } else if (auto choices = ParseStringGrammar(grammar)) {
-            content =
-                (*choices)[ChooseAmong(context, *choices, temperature, rng)];
-          } else {
-            v.Fail("unparsable grammar: " + grammar);
-            return MakeError(ErrorCode::kInvalidArgument, "fake.bad",
-                             "Failed to parse grammar");
-          }
-        } else {
-          content = Generate(context, n_predict, temperature, rng);
-        }
-        if (fake.fault == Fault::kWrongShape) {
-          return server::JsonResponse({{"content", 42}});
-        }
-        json answer = {{"content", content},
-                       {"stop_type", "eos"},
-                       {"tokens_cached", 0},
-                       {"truncated", false}};
-        if (body["n_probs"].get<int>() > 0) {
-          answer["completion_probabilities"] = probs;
-        }
-        return server::JsonResponse(answer);
-      });
-}
-
-// ---------------------------------------------------------------------------
-// The fake OpenAI-compatible server (vLLM-like), under /v1.
-
-struct OpenAiFakeSettings {
-  bool old_vllm{false};   // rejects structured_outputs, knows guided_choice
-  bool ignores_n{false};  // answers one choice whatever n is
-  std::string api_key;    // required bearer key, if set
-};
-
-void AddOpenAiRoutes(FakeServer& fake, const OpenAiFakeSettings& settings) {
-  const auto check_auth = [&fake, settings](const HttpRequest& request) {
-    if (settings.api_key.empty()) return true;
-    return fake.validator.Require(
-        request.Header("Authorization") == "Bearer " + settings.api_key,
-        "Authorization: Bearer <key>");
-  };
-  fake.server().Route(
-      "GET", "/v1/models",
-      [&fake, check_auth](const HttpRequest& request) -> Result<HttpResponse> {
-        if (auto injected = fake.Inject(true)) return *injected;
-        if (!check_auth(request)) {
-          return MakeError(ErrorCode::kInvalidArgument, "fake.auth", "key");
-        }
-        return server::JsonResponse(
-            {{"object", "list"},
-             {"data", json::array({{{"id", "fake-model"}}})}});
-      });
-  const auto handler = [&fake, settings, check_auth](bool chat) {
-    return [&fake, settings, check_auth,
-            chat](const HttpRequest& request) -> Result<HttpResponse> {
-      if (auto injected = fake.Inject()) return *injected;
-      const auto bad = [] {
-        return MakeError(ErrorCode::kInvalidArgument, "fake.bad", "shape");
-      };
-      if (!check_auth(request)) return bad();
-      auto parsed = ParseBody(fake, request);
-      if (!parsed) return Unexpected(parsed.error());
-      const json& body = *parsed;
-      Validator& v = fake.validator;
-      using T = json::value_t;
-      if (!Has(v, body, "model", T::string) ||
-          !Has(v, body, "max_tokens", T::number_integer) ||
-          !Has(v, body, "temperature", T::number_float) ||
-          !Has(v, body, "n", T::number_integer)) {
-        return bad();
-      }
-      v.Require(body["model"] == "fake-model", "model name");
-      if (body.contains("stop")) {
-        v.Require(body["stop"].is_array() && body["stop"].size() <= 4,
-                  "stop: at most 4 strings");
-      }
-      if (body.contains("seed")) {
-        std::lock_guard lock(fake.seeds_mutex);
-        fake.seeds.push_back(body["seed"].get<std::int64_t>());
-      }
-      const int n = body["n"].get<int>();
-      const double temperature = body["temperature"].get<double>();
-      const std::uint64_t seed =
-          body.contains("seed") ? body["seed"].get<std::uint64_t>() : 0;
-      std::vector<std::string> prompts;
-      if (chat) {
-        if (!Has(v, body, "messages", T::array) ||
-            !v.Require(body["messages"].size() == 1 &&
-                           body["messages"][0]["role"] == "user" &&
-                           body["messages"][0]["content"].is_string(),
-                       "one user message")) {
-          return bad();
-        }
-        prompts.push_back(body["messages"][0]["content"].get<std::string>());
-      } else if (body.contains("prompt") && body["prompt"].is_string()) {
-        prompts.push_back(body["prompt"].get<std::string>());
-      } else if (v.Require(body.contains("prompt") && body["prompt"].is_array(),
-                           "prompt: string or strings")) {
-        for (const json& p : body["prompt"]) {
-          if (!v.Require(p.is_string(), "prompts are strings")) return bad();
-          prompts.push_back(p.get<std::string>());
-        }
-      } else {
-        return bad();
-      }
-      if (fake.fault == Fault::kWrongShape) {
-        return server::JsonResponse(
-            {{"choices", json::array({{{"text", 1}}})}});
-      }
-      json choices = json::array();
-      const auto push = [&](const std::string& text, std::size_t index) {
-        if (chat) {
-          choices.push_back(
-              {{"index", index},
-               {"message", {{"role", "assistant"}, {"content", text}}},
-               {"finish_reason", "stop"}});
-        } else {
-          choices.push_back(
-              {{"index", index}, {"text", text}, {"finish_reason", "stop"}});
-        }
-      };
-      // Echo scoring (completions only).
-      if (body.value("echo", false)) {
-        v.Require(!chat, "echo on chat");
-        v.Require(body["max_tokens"] == 0 && body["logprobs"] == 0,
-                  "echo with max_tokens 0, logprobs 0");
-        for (std::size_t i = 0; i < prompts.size(); ++i) {
-          json tokens = json::array(), lps = json::array(),
-               offsets = json::array();
-          for (std::size_t j = 0; j < prompts[i].size(); ++j) {
-            tokens.push_back(std::string(1, prompts[i][j]));
-            offsets.push_back(j);
-            lps.push_back(
-                j == 0 ? json(nullptr)
-                       : json(LogProb(prompts[i].substr(0, j), prompts[i][j])));
-          }
-          // Answer in reverse order: the backend must use "index".
-          json choice = {{"index", i},
-                         {"text", prompts[i]},
-                         {"finish_reason", "length"},
-                         {"logprobs",
-                          {{"tokens", tokens},
-                           {"token_logprobs", lps},
-                           {"top_logprobs", nullptr},
-                           {"text_offset", offsets}}}};
-          choices.insert(choices.begin(), std::move(choice));
-        }
-        return server::JsonResponse(
-            {{"object", "text_completion"}, {"choices", choices}});
-      }
-      v.Require(prompts.size() == 1, "one prompt");
-      const std::string& prompt = prompts.front();
-      std::optional<std::vector<std::string>> allowed;
-      if (body.contains("structured_outputs")) {
-        if (settings.old_vllm) {
-          return MakeError(ErrorCode::kInvalidArgument, "fake.unknown",
-                           "extra field structured_outputs");
-        }
-        const json& so = body["structured_outputs"];
-        if (!v.Require(so.is_object() && so.contains("choice") &&
-                           so["choice"].is_array(),
-                       "structured_outputs.choice")) {
-          return bad();
-        }
-        allowed = so["choice"].get<std::vector<std::string>>();
-      } else if (body.contains("guided_choice")) {
-        if (!settings.old_vllm) {
-          // vLLM >= 0.12 ignores the removed field: free text comes back.
-        } else if (v.Require(body["guided_choice"].is_array(),
-                             "guided_choice")) {
-          allowed = body["guided_choice"].get<std::vector<std::string>>();
-        }
-      }
-      const int count = settings.ignores_n ? 1 : n;
-      for (int i = 0; i < count; ++i) {
-        std::mt19937_64 rng(seed * 1000003ULL + static_cast<std::uint64_t>(i));
-        if (allowed) {
-          push((*allowed)[ChooseAmong(prompt, *allowed, temperature, rng)],
-               static_cast<std::size_t>(i));
-        } else {
-          push(
-              Generate(prompt, body["max_tokens"].get<int>(), temperature, rng),
-              static_cast<std::size_t>(i));
-        }
-      }
-      return server::JsonResponse({{"choices", choices}});
-    };
-  };
-  fake.server().Route("POST", "/v1/completions", handler(false));
-  fake.server().Route("POST", "/v1/chat/completions", handler(true));
-}
 
 // ---------------------------------------------------------------------------
 // Fixtures.
@@ -712,13 +109,19 @@ TEST_F(LlamaTest, ScoreIsTheSumOfForcedTokenLogprobs) {
   for (std::size_t i = 0; i < kActions.size(); ++i) {
     EXPECT_NEAR((*scores)[i], SequenceLogProb(kPrompt, kActions[i]), 1e-9);
   }
-  // ScorePlanStep's default scores prompt + continuations the same way.
+  // ScorePlanStep's default scores each candidate as its line " id\n".
   plan::PlanStepQuery query;
-  query.prompt = kPrompt;
-  query.continuations = kActions;
+  query.prompt = "Next action (or DONE):";
+  query.continuations = {"lab", "lab_2", "DONE"};
   const auto step = backend->ScorePlanStep(query, call);
   ASSERT_TRUE(step.has_value()) << step.error().ToString();
-  EXPECT_EQ(*step, *scores);
+  ASSERT_EQ(step->size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(
+        (*step)[i],
+        SequenceLogProb(query.prompt, " " + query.continuations[i] + "\n"),
+        1e-9);
+  }
   // Empty list and empty continuation.
   EXPECT_TRUE(backend->Score(kPrompt, {}, call)->empty());
   EXPECT_EQ(backend->Score(kPrompt, {""}, call)->front(), 0.0);
@@ -1044,7 +447,8 @@ class OpenAiTest : public ::testing::Test {
       std::function<void(OpenAiOptions&)> tweak = {}) {
     OpenAiOptions options;
     options.http = FastHttp(fake_.Url("/v1"));
-    options.echo_scoring = true;
+    options.score_method = OpenAiOptions::ScoreMethod::kEcho;
+    options.choice_field = OpenAiOptions::ChoiceField::kStructuredOutputs;
     if (tweak) tweak(options);
     auto backend = OpenAiBackend::Create(options);
     EXPECT_TRUE(backend.has_value()) << backend.error().ToString();
@@ -1240,6 +644,188 @@ TEST_F(OpenAiTest, FaultsHaveTheirReasons) {
   const auto health = backend->Health();
   ASSERT_FALSE(health.has_value());
   EXPECT_EQ(health.error().reason, kReasonUnavailable);
+}
+
+TEST_F(LlamaTest, UnreturnableSamplesAreEmptyAndNotRetried) {
+  fake_.fault = Fault::kBadOutput;  // about half the free-text samples
+  auto backend = Make();
+  ASSERT_TRUE(backend);
+  plan::CallOptions call;
+  call.seed = 5;
+  call.max_tokens = 8;
+  const auto samples = backend->Sample("LTL:", 16, call);
+  ASSERT_TRUE(samples.has_value()) << samples.error().ToString();
+  ASSERT_EQ(samples->size(), 16u);
+  const auto empty = std::count(samples->begin(), samples->end(), "");
+  EXPECT_GT(empty, 0);
+  EXPECT_LT(empty, 16);
+  EXPECT_EQ(fake_.requests.load(), 16) << "a bad sample was retried";
+}
+
+TEST_F(LlamaTest, ChooseForcesCanonicalTokensAndAgreesWithScore) {
+  auto backend = Make();
+  ASSERT_TRUE(backend);
+  EXPECT_EQ(backend->info().kind, "llamacpp");
+  const std::vector<std::string> lines = {" lab\n", " lab_2\n", " DONE\n"};
+  const auto scores = backend->Score("Next:", lines, {});
+  ASSERT_TRUE(scores.has_value()) << scores.error().ToString();
+  plan::CallOptions call;
+  call.temperature = 0.0;
+  const auto greedy = backend->Choose("Next:", lines, call);
+  ASSERT_TRUE(greedy.has_value()) << greedy.error().ToString();
+  EXPECT_EQ(*greedy, static_cast<std::size_t>(
+                         std::max_element(scores->begin(), scores->end()) -
+                         scores->begin()));
+  // "Plan:" + " x" merges at the boundary: the string grammar is used.
+  const auto merged = backend->Choose("Plan:", lines, call);
+  ASSERT_TRUE(merged.has_value()) << merged.error().ToString();
+}
+
+TEST_F(LlamaTest, ReproducibleModePinsOneSlotAndSerialises) {
+  auto backend = Make([](LlamaCppOptions& o) { o.reproducible = true; });
+  ASSERT_TRUE(backend);
+  fake_.delay = 20ms;
+  plan::CallOptions call;
+  call.seed = 1;
+  call.max_tokens = 4;
+  const auto samples = backend->Sample("x", 6, call);
+  ASSERT_TRUE(samples.has_value()) << samples.error().ToString();
+  EXPECT_EQ(fake_.max_in_flight.load(), 1);
+  const auto info = backend->info();
+  EXPECT_NE(
+      std::find(info.details.begin(), info.details.end(),
+                std::pair<std::string, std::string>("reproducible", "true")),
+      info.details.end());
+}
+
+TEST(BackendConfig, KindsAndLlamaOptions) {
+  auto parsed = ParseBackendsJson(R"({
+    "local": {"kind": "llamacpp", "base_url": "http://127.0.0.1:1",
+              "id_slot": 2, "reproducible": true, "choice_grammar": "text"},
+    "v1": {"kind": "openai", "base_url": "http://127.0.0.1:1/v1",
+           "model": "m", "score_method": "grammar", "choice_field": "grammar",
+           "sampler_fields": false}})");
+  ASSERT_TRUE(parsed.has_value()) << parsed.error().ToString();
+  ASSERT_EQ(parsed->size(), 2u);
+  EXPECT_EQ((*parsed)[0].backend->info().kind, "llamacpp");
+  EXPECT_EQ((*parsed)[1].backend->info().kind, "openai");
+  const auto details = (*parsed)[1].backend->info().details;
+  EXPECT_NE(
+      std::find(details.begin(), details.end(),
+                std::pair<std::string, std::string>("score_method", "grammar")),
+      details.end());
+  for (
+      const char* bad :
+      {R"({"x": {"kind": "llamacpp", "base_url": "http://h:1", "id_slot": -2}})",
+       R"({"x": {"kind": "openai", "base_url": "http://h:1", "model": "m",
+                  "score_method": "echo", "echo_scoring": true}})",
+       R"({"x": {"kind": "openai", "base_url": "http://h:1", "model": "m",
+                  "choice_field": "magic"}})"}) {
+    const auto error = ParseBackendsJson(bad);
+    ASSERT_FALSE(error.has_value()) << bad;
+    EXPECT_EQ(error.error().code, ErrorCode::kInvalidArgument) << bad;
+  }
+}
+
+// llama.cpp's /v1: the probe finds grammar scoring and grammar choice, and
+// what GET /backends shows says so.
+TEST_F(OpenAiTest, ProbeFindsLlamaCppGrammarOnV1) {
+  OpenAiFakeSettings settings;
+  settings.llama_v1 = true;
+  Start(settings);
+  auto backend = Make([](OpenAiOptions& o) {
+    o.score_method = OpenAiOptions::ScoreMethod::kAuto;
+    o.choice_field = OpenAiOptions::ChoiceField::kAuto;
+  });
+  ASSERT_TRUE(backend);
+  const auto info_of = [&](const std::string& key) {
+    for (const auto& [k, v] : backend->info().details) {
+      if (k == key) return v;
+    }
+    return std::string("(absent)");
+  };
+  EXPECT_EQ(info_of("probe"), "pending");
+  ASSERT_TRUE(backend->Prepare({}).has_value());
+  EXPECT_EQ(info_of("probe"), "ok");
+  EXPECT_EQ(info_of("score_method"), "grammar");
+  EXPECT_EQ(info_of("choice_method"), "grammar");
+  EXPECT_EQ(info_of("logprobs"), "content");
+  const int probes = fake_.requests.load();
+  ASSERT_TRUE(backend->Prepare({}).has_value());
+  EXPECT_EQ(fake_.requests.load(), probes) << "the probe runs once";
+  const std::vector<std::string> lines = {" lab\n", " lab_2\n", " DONE\n"};
+  const auto scores = backend->Score("Next:", lines, {});
+  ASSERT_TRUE(scores.has_value()) << scores.error().ToString();
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    EXPECT_NEAR((*scores)[i], SequenceLogProb("Next:", lines[i]), 1e-9);
+  }
+  plan::CallOptions call;
+  call.temperature = 0.0;
+  const auto choice = backend->Choose("Next:", lines, call);
+  ASSERT_TRUE(choice.has_value()) << choice.error().ToString();
+  EXPECT_EQ(*choice, static_cast<std::size_t>(
+                         std::max_element(scores->begin(), scores->end()) -
+                         scores->begin()));
+}
+
+// n above the slot count is a 400; the backend falls back to seeded single
+// requests and remembers it.
+TEST_F(OpenAiTest, NPastTheSlotCountFallsBackToSeededRequests) {
+  OpenAiFakeSettings settings;
+  settings.llama_v1 = true;
+  Start(settings);
+  auto backend = Make();
+  ASSERT_TRUE(backend);
+  plan::CallOptions call;
+  call.seed = 100;
+  call.max_tokens = 6;
+  const auto first = backend->Sample("x", 8, call);
+  ASSERT_TRUE(first.has_value()) << first.error().ToString();
+  EXPECT_EQ(first->size(), 8u);
+  EXPECT_EQ(fake_.requests.load(), 9);  // the refused n = 8, then 8 single
+  {
+    std::lock_guard lock(fake_.seeds_mutex);
+    std::vector<std::int64_t> seeds(fake_.seeds.begin() + 1, fake_.seeds.end());
+    std::sort(seeds.begin(), seeds.end());
+    EXPECT_EQ(seeds, (std::vector<std::int64_t>{100, 101, 102, 103, 104, 105,
+                                                106, 107}));
+  }
+  const auto second = backend->Sample("x", 8, call);
+  ASSERT_TRUE(second.has_value());
+  EXPECT_EQ(*first, *second);
+  EXPECT_EQ(fake_.requests.load(), 17);  // no second refusal
+}
+
+TEST_F(OpenAiTest, UnsupportedScoringIsAClearError) {
+  OpenAiFakeSettings settings;
+  settings.llama_v1 = true;
+  Start(settings);
+  auto backend = Make([](OpenAiOptions& o) {
+    o.score_method = OpenAiOptions::ScoreMethod::kNone;
+  });
+  ASSERT_TRUE(backend);
+  const auto scores = backend->Score("x", {" a\n"}, {});
+  ASSERT_FALSE(scores.has_value());
+  EXPECT_EQ(scores.error().code, ErrorCode::kFailedPrecondition);
+  EXPECT_EQ(scores.error().reason, "backend.unsupported");
+}
+
+TEST_F(OpenAiTest, UnreturnableSamplesAreEmpty) {
+  OpenAiFakeSettings settings;
+  settings.llama_v1 = true;
+  Start(settings);
+  fake_.fault = Fault::kBadOutput;
+  auto backend = Make([](OpenAiOptions& o) { o.supports_n = false; });
+  ASSERT_TRUE(backend);
+  plan::CallOptions call;
+  call.seed = 9;
+  call.max_tokens = 6;
+  const auto samples = backend->Sample("LTL:", 12, call);
+  ASSERT_TRUE(samples.has_value()) << samples.error().ToString();
+  const auto empty = std::count(samples->begin(), samples->end(), "");
+  EXPECT_GT(empty, 0);
+  EXPECT_LT(empty, 12);
+  EXPECT_EQ(fake_.requests.load(), 12);
 }
 
 }  // namespace

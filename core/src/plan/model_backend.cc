@@ -11,6 +11,10 @@ tl::unexpected<Error> Unsupported(const std::string& backend,
 
 }  // namespace
 
+BackendInfo ModelBackend::info() const { return {"embedded", {}}; }
+
+Result<void> ModelBackend::Prepare(const StopToken&) { return {}; }
+
 Result<std::vector<double>> ModelBackend::Score(const std::string&,
                                                 const std::vector<std::string>&,
                                                 const CallOptions&) {
@@ -30,7 +34,15 @@ Result<std::vector<std::string>> ModelBackend::Sample(const std::string&, int,
 
 Result<std::vector<double>> ModelBackend::ScorePlanStep(
     const PlanStepQuery& query, const CallOptions& options) {
-  return Score(query.prompt, query.continuations, options);
+  // Each candidate as the line it would be: " <id>\n" after the prompt's
+  // "(or DONE):". The space is the word boundary a tokenizer expects after
+  // ':', and the newline ends the line, so no id is scored as a prefix of
+  // another ("lab" vs "lab_2").
+  std::vector<std::string> lines;
+  lines.reserve(query.continuations.size());
+  for (const std::string& c : query.continuations)
+    lines.push_back(" " + c + "\n");
+  return Score(query.prompt, lines, options);
 }
 
 }  // namespace selp::plan

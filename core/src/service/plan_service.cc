@@ -89,15 +89,21 @@ Error PointAt(Error error, const std::string& pointer) {
 Result<TranslatedSpec> TranslateSpec(
     const json& env_json, const std::optional<std::string>& task,
     const std::vector<std::string>& constraints, std::uint64_t seed,
+    const std::string& backend, const BackendRegistry& backends,
     const PlanLimits& limits, const StopToken& stop) {
   TranslateLimits translate_limits;
   translate_limits.ltl = limits.ltl;
   translate_limits.ltl.budget.stop = stop;
+  int model_calls = 0;
   auto translate_one = [&](const std::string& text,
                            const std::string& pointer) -> Result<json> {
-    json request = {{"text", text}, {"env", env_json}, {"seed", seed}};
-    auto answer = TranslateJson(request, translate_limits);
+    json request = {{"text", text},
+                    {"env", env_json},
+                    {"seed", seed},
+                    {"backend", backend}};
+    auto answer = TranslateJson(request, translate_limits, &backends);
     if (!answer) return Unexpected(PointAt(answer.error(), pointer));
+    model_calls += answer->value("model_calls", 0);
     return json{{"text", text},
                 {"formula", (*answer)["formula"]},
                 {"confidence", (*answer)["confidence"]}};
@@ -120,6 +126,8 @@ Result<TranslatedSpec> TranslateSpec(
     translated_constraints.push_back(std::move(*c));
   }
   spec.translation["constraints"] = std::move(translated_constraints);
+  spec.translation["backend"] = backend;
+  spec.translation["model_calls"] = model_calls;
   for (const std::string& part : parts) {
     spec.formula += (spec.formula.empty() ? "(" : " & (") + part + ")";
   }
@@ -139,6 +147,7 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
   auto constraints = reader.StringArray("constraints", false);
   auto planner_name = reader.String("planner", false);
   auto backend_name = reader.String("backend", false);
+  auto translation_backend = reader.String("translation_backend", false);
   auto seed = reader.Integer("seed", 0, INT64_MAX);
   auto temperature = reader.Number("temperature", 0, 100);
   auto max_steps = reader.Integer("max_steps", 1, limits.max_steps_limit);
@@ -180,10 +189,24 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
   // `formula` skips translation (DESIGN §4).
   std::optional<TranslatedSpec> translated;
   if (!formula_text) {
+    // SELP uses the model for both stages: the plan's backend translates
+    // when it can sample text; otherwise the embedded translator does.
+    std::string translator = "embedded";
+    if (translation_backend) {
+      translator = *translation_backend;
+    } else if ((*backend)->capabilities().sample) {
+      translator = chosen_backend;
+    }
     auto spec =
         TranslateSpec(*env_json, task,
                       constraints ? *constraints : std::vector<std::string>{},
-                      options.seed, limits, stop);
+                      options.seed, translator, backends, limits, stop);
+    if (!spec && translation_backend &&
+        spec.error().reason == "backend.unknown") {
+      Error error = spec.error();
+      for (Violation& v : error.violations) v.pointer = "/translation_backend";
+      return Unexpected(std::move(error));
+    }
     if (!spec) return Unexpected(spec.error());
     translated = std::move(*spec);
     formula_text = translated->formula;

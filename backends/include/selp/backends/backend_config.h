@@ -21,11 +21,14 @@ struct NamedBackend {
 };
 
 /// Keys per backend: kind (required), base_url (required), model,
-/// api ("completions" | "chat"), choice_field ("structured_outputs" |
-/// "guided_choice" | "none"), echo_scoring, supports_n (openai);
-/// token_grammar_scoring, cache_prompt (llamacpp); and for both
-/// api_key_env, ca_cert_file, verify_tls, connect_timeout_s,
-/// read_timeout_s, max_retries, max_concurrency.
+/// api ("completions" | "chat"), choice_field ("auto" |
+/// "structured_outputs" | "guided_choice" | "grammar" | "none"),
+/// score_method ("auto" | "echo" | "grammar" | "none"), echo_scoring (the
+/// older boolean form of score_method echo/none), supports_n,
+/// sampler_fields (openai); token_grammar_scoring, choice_grammar
+/// ("tokens" | "text"), cache_prompt, id_slot (llamacpp); and for both
+/// reproducible, api_key_env, ca_cert_file, verify_tls, connect_timeout_s,
+/// read_timeout_s, max_retries, max_concurrency. docs/llm.md explains them.
 [[nodiscard]] Result<std::vector<NamedBackend>> ParseBackendsJson(
     std::string_view text);
 

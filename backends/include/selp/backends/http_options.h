@@ -26,6 +26,14 @@ inline constexpr std::string_view kReasonBadResponse = "backend.bad_response";
 /// The server refused the request with a 4xx other than 408/429 (bad
 /// grammar, unsupported parameter, wrong API key): kUnavailable, not retried.
 inline constexpr std::string_view kReasonRejected = "backend.rejected";
+/// The server could not turn what the model wrote into an answer (llama.cpp:
+/// HTTP 500 "... does not match the expected ... format", e.g. a lone byte of
+/// a byte-fallback token): kUnavailable, not retried (the same seed writes
+/// the same text). Sample turns it into an empty sample.
+inline constexpr std::string_view kReasonBadOutput = "backend.bad_output";
+/// The server lacks what a call needs (found by the capability probe):
+/// kFailedPrecondition.
+inline constexpr std::string_view kReasonUnsupported = "backend.unsupported";
 /// Invalid backend options (base URL, missing API key variable):
 /// kInvalidArgument, returned by the factories.
 inline constexpr std::string_view kReasonConfig = "backend.config";

@@ -18,15 +18,30 @@ class HttpTransport;
 }
 
 struct LlamaCppOptions {
+  enum class ChoiceGrammar {
+    /// The choices' canonical token ids in context (`<[id]> …`, from
+    /// /tokenize): Choose samples exactly the distribution Score gives.
+    kTokens,
+    /// String literals: the server may spell a choice with any token split,
+    /// so Choose and Score can disagree (older llama.cpp without token-id
+    /// grammars).
+    kText,
+  };
   HttpBackendOptions http;
   /// Score by teacher forcing: tokenize prompt and continuation (/tokenize),
   /// then force the continuation's token ids with a token-id grammar
   /// (`root ::= <[id]> …`, recent llama.cpp) and sum the raw logprobs the
-  /// server reports (§1.10). False: Score is unsupported.
+  /// server reports. False: Score is unsupported.
   bool token_grammar_scoring{true};
+  ChoiceGrammar choice_grammar{ChoiceGrammar::kTokens};
   /// Pin requests to a slot (`id_slot`); -1: any idle slot.
   int id_slot{-1};
   bool cache_prompt{true};
+  /// Same seed, same text: one request at a time, on one slot (id_slot, 0
+  /// unless set), without prompt cache reuse. Concurrent requests on a
+  /// llama.cpp server share batches, whose sizes change the logits in the
+  /// last bits, so parallel samples with the same seed need not repeat.
+  bool reproducible{false};
 };
 
 /// Every request sends explicit sampler settings (`samplers:
@@ -34,8 +49,11 @@ struct LlamaCppOptions {
 /// grammar-constrained choice is an exact masked sample (§1.8).
 ///
 /// - Score: log P(continuation | prompt) at T = 1 (see token_grammar_scoring).
-/// - Choose: a GBNF grammar whose alternatives are exactly the choices.
-/// - Sample(n): n requests with seeds seed … seed+n-1.
+/// - Choose: a GBNF grammar whose alternatives are exactly the choices (as
+///   token ids, see ChoiceGrammar).
+/// - Sample(n): n requests with seeds seed … seed+n-1. A sample the server
+///   cannot return (HTTP 500, backend.bad_output) is an empty string, so it
+///   counts as one unusable sample, not a failed call.
 ///
 /// Thread safety: all methods may be called concurrently; at most
 /// `http.max_concurrency` requests are in flight.
@@ -49,6 +67,7 @@ class LlamaCppBackend final : public plan::ModelBackend {
 
   [[nodiscard]] std::string name() const override;
   [[nodiscard]] plan::Capabilities capabilities() const override;
+  [[nodiscard]] plan::BackendInfo info() const override;
 
   [[nodiscard]] Result<std::vector<double>> Score(
       const std::string& prompt, const std::vector<std::string>& continuations,
@@ -63,8 +82,8 @@ class LlamaCppBackend final : public plan::ModelBackend {
   /// GET /health: ok when the model is loaded (503 while loading).
   [[nodiscard]] Result<void> Health(const StopToken& stop = {});
 
-  /// The GBNF grammar that matches exactly one of `choices` (exposed for
-  /// tests).
+  /// The GBNF grammar that matches exactly one of `choices`, as string
+  /// literals (exposed for tests).
   [[nodiscard]] static std::string ChoiceGrammar(
       const std::vector<std::string>& choices);
 
@@ -73,6 +92,13 @@ class LlamaCppBackend final : public plan::ModelBackend {
                   std::unique_ptr<internal::HttpTransport> transport);
   Result<std::vector<int>> Tokenize(const std::string& text, bool add_special,
                                     const StopToken& stop);
+  // The token ids of `continuation` after `prompt` (tokenized as
+  // `prompt_ids`): in context when the prompt's ids are a prefix of
+  // prompt+continuation's; standalone otherwise (`*merged` set).
+  Result<std::vector<int>> ContinuationIds(const std::vector<int>& prompt_ids,
+                                           const std::string& prompt,
+                                           const std::string& continuation,
+                                           const StopToken& stop, bool* merged);
 
   LlamaCppOptions options_;
   std::unique_ptr<internal::HttpTransport> transport_;

@@ -11,6 +11,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "selp/common/error.h"
@@ -23,6 +24,15 @@ struct Capabilities {
   bool score{false};
   bool choose{false};
   bool sample{false};
+};
+
+/// What GET /backends says about a backend besides its capabilities.
+struct BackendInfo {
+  /// "embedded", "llamacpp", "openai", ...
+  std::string kind;
+  /// Methods the backend uses (configured or learnt by probing the server),
+  /// e.g. {"score_method", "grammar"}, {"probe", "ok"}.
+  std::vector<std::pair<std::string, std::string>> details;
 };
 
 struct CallOptions {
@@ -59,6 +69,13 @@ class ModelBackend {
   virtual ~ModelBackend() = default;
   [[nodiscard]] virtual std::string name() const = 0;
   [[nodiscard]] virtual Capabilities capabilities() const = 0;
+  /// The default: kind "embedded", no details.
+  [[nodiscard]] virtual BackendInfo info() const;
+  /// Finds out what the model server supports (a few small requests), so
+  /// that capabilities() and info() are exact; selpd calls it at start-up,
+  /// and backends that need it also run it on first use. The default does
+  /// nothing.
+  [[nodiscard]] virtual Result<void> Prepare(const StopToken& stop);
 
   /// Log-probability of each continuation after `prompt`.
   [[nodiscard]] virtual Result<std::vector<double>> Score(

@@ -18,15 +18,18 @@ struct PlanLimits {
 };
 
 /// {env, formula? | task? + constraints?, main_formula?, planner?, backend?,
-///  seed?, temperature?, max_steps?, mask_mode?, semantics?: "ltlf" |
-///  "cosafe"} -> {plan, formula, main_formula, verdict: {safe, complete,
-///  reason}, automaton: {states, transitions}, decoding: {steps, masked,
-///  model_calls, stop_reason}, estimated_execution_steps, timing_ms, seed,
-///  planner, backend, semantics, translation?}. Under "cosafe" the plan is a
-///  good prefix (every infinite continuation satisfies the formula); the
-///  formulas must be syntactically co-safe (else plan.not_cosafe) and are
-///  answered in their LTL negation normal form, which is what is planned
-///  and checked.
+///  translation_backend?, seed?, temperature?, max_steps?, mask_mode?,
+///  semantics?: "ltlf" | "cosafe"} -> {plan, formula, main_formula, verdict:
+///  {safe, complete, reason}, automaton: {states, transitions}, decoding:
+///  {steps, masked, model_calls, stop_reason}, estimated_execution_steps,
+///  timing_ms, seed, planner, backend, semantics, translation?}. Under "cosafe"
+///  the plan is a good prefix (every infinite continuation satisfies the
+///  formula); the formulas must be syntactically co-safe (else plan.not_cosafe)
+///  and are answered in their LTL negation normal form, which is what is
+///  planned and checked. `task` and `constraints` are translated (each with its
+///  own vote) by `translation_backend` if given, else by `backend` when it can
+///  sample text, else by the embedded translator; `translation.backend`
+///  names the one used and `translation.model_calls` counts its calls.
 [[nodiscard]] Result<nlohmann::json> PlanJson(const nlohmann::json& body,
                                               const BackendRegistry& backends,
                                               const PlanLimits& limits,

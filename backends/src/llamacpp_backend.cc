@@ -258,7 +258,7 @@ Result<std::size_t> LlamaCppBackend::Choose(
       // them; the text grammar when a choice merges with the prompt's end.
       const auto prompt_ids = Tokenize(prompt, true, options.stop);
       if (!prompt_ids) return Unexpected(prompt_ids.error());
-      std::vector<bool> merged(choices.size(), false);
+      std::vector<char> merged(choices.size(), 0);  // written concurrently
       auto ids = internal::ParallelMap<std::vector<int>>(
           choices.size(), options_.http.max_concurrency, name(),
           [&](std::size_t i) -> Result<std::vector<int>> {
@@ -269,7 +269,7 @@ Result<std::size_t> LlamaCppBackend::Choose(
             return out;
           });
       if (!ids) return Unexpected(ids.error());
-      if (std::find(merged.begin(), merged.end(), true) == merged.end()) {
+      if (std::find(merged.begin(), merged.end(), 1) == merged.end()) {
         std::string grammar = "root ::= ";
         std::size_t most = 0;
         for (std::size_t i = 0; i < ids->size(); ++i) {

@@ -473,12 +473,15 @@ TEST_F(OpenAiTest, EchoScoringInOneRequest) {
         << i;
   }
   EXPECT_EQ(fake_.requests.load(), 1);
+  // A plan step's candidates are scored as lines " id\n".
   plan::PlanStepQuery query;
-  query.prompt = kPrompt;
-  query.continuations = continuations;
+  query.prompt = "Next action (or DONE):";
+  query.continuations = {"kitchen", "DONE"};
   const auto step = backend->ScorePlanStep(query, {});
   ASSERT_TRUE(step.has_value());
-  EXPECT_EQ(*step, *scores);
+  ASSERT_EQ(step->size(), 2u);
+  EXPECT_NEAR((*step)[0], SequenceLogProb(query.prompt, " kitchen\n"), 1e-9);
+  EXPECT_NEAR((*step)[1], SequenceLogProb(query.prompt, " DONE\n"), 1e-9);
 }
 
 TEST_F(OpenAiTest, ChatHasNoScoring) {

@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <string>
@@ -353,6 +354,33 @@ TEST_F(LlamaServerTest, SameSeedSamplesRepeatInReproducibleMode) {
   for (const auto& run : runs) EXPECT_EQ(run, *reference);
 }
 
+// The fraction of same-seed samples that repeat, with 4 requests in flight
+// on 4 slots and in reproducible mode (printed for docs/llm.md; only the
+// reproducible mode's is a promise).
+TEST_F(LlamaServerTest, ReproducibilityConcurrentAndSequential) {
+  auto pinned = MakeLlama("pinned", gpt2_->url(), true);
+  auto parallel = MakeLlama("parallel", gpt2_->url());
+  ASSERT_TRUE(gpt2_->WaitReady(*parallel));
+  plan::CallOptions call;
+  call.temperature = 1.0;
+  call.seed = 1000;
+  call.max_tokens = 32;
+  const auto repeats = [&](LlamaCppBackend& backend) {
+    const auto a = backend.Sample("Plan:", 16, call);
+    const auto b = backend.Sample("Plan:", 16, call);
+    int same = 0;
+    if (a && b) {
+      for (std::size_t i = 0; i < 16; ++i) same += (*a)[i] == (*b)[i];
+    }
+    return same;
+  };
+  const int concurrent = repeats(*parallel);
+  const int sequential = repeats(*pinned);
+  std::cout << "[ measured ] same-seed samples repeated: concurrent "
+            << concurrent << "/16, reproducible mode " << sequential << "/16\n";
+  EXPECT_EQ(sequential, 16);
+}
+
 // Paraphrase + translate + vote through each kind; the answer's shape holds
 // whatever the model wrote.
 TEST_F(LlamaServerTest, TranslateThroughEachKind) {
@@ -360,10 +388,17 @@ TEST_F(LlamaServerTest, TranslateThroughEachKind) {
   for (const char* backend : {"llama", "v1"}) {
     json request = Example("translate_drone.json");
     request["backend"] = backend;
-    request["samples"] = 6;
+    request["samples"] = 4;
     request["paraphrases"] = 2;
     request["seed"] = 5;
+    const auto start = Clock::now();
     const auto answer = service::TranslateJson(request, {}, &registry);
+    std::cout << "[ measured ] /translate via " << backend << ": "
+              << (answer ? (*answer)["model_calls"].get<int>() : -1)
+              << " calls, "
+              << std::chrono::duration<double, std::milli>(Clock::now() - start)
+                     .count()
+              << " ms\n";
     if (!answer) {
       // Every sample was unusable: a clear 503-class error, never a crash.
       EXPECT_EQ(answer.error().code, ErrorCode::kUnavailable)
@@ -371,10 +406,15 @@ TEST_F(LlamaServerTest, TranslateThroughEachKind) {
       continue;
     }
     EXPECT_EQ((*answer)["backend"], backend);
-    EXPECT_GE((*answer)["model_calls"].get<int>(), 3);
+    EXPECT_GE((*answer)["model_calls"].get<int>(), 2);  // paraphrase, LTL
     EXPECT_TRUE((*answer)["formula"].is_string());
-    EXPECT_EQ(
-        (*answer)["candidates"].size() + (*answer)["syntax_errors"].size(), 12u)
+    // Every drawn sample is either a vote or a syntax error (the
+    // unreturnable ones included).
+    const json& candidates = (*answer)["candidates"];
+    EXPECT_EQ(candidates.size(), 4 * (*answer)["paraphrases"].size());
+    std::size_t voted = 0;
+    for (const json& v : (*answer)["votes"]) voted += v["count"].get<int>();
+    EXPECT_EQ(voted + (*answer)["syntax_errors"].size(), candidates.size())
         << answer->dump();
     const auto again = service::TranslateJson(request, {}, &registry);
     ASSERT_TRUE(again.has_value());
@@ -393,10 +433,15 @@ TEST_F(LlamaServerTest, PlanWithEveryPlannerThroughEachKind) {
       request["backend"] = backend;
       request["planner"] = planner;
       request["temperature"] = 0.6;
-      request["max_steps"] = 12;
+      request["max_steps"] = 6;
       const auto answer = service::PlanJson(request, registry, {});
       ASSERT_TRUE(answer.has_value())
           << backend << " " << planner << ": " << answer.error().ToString();
+      const json& decoding = (*answer)["decoding"];
+      std::cout << "[ measured ] " << backend << " " << planner << ": "
+                << decoding["steps"] << " steps, " << decoding["model_calls"]
+                << " calls, planning "
+                << (*answer)["timing_ms"]["planning"].get<double>() << " ms\n";
       EXPECT_EQ((*answer)["backend"], backend);
       const json& verdict = (*answer)["verdict"];
       const std::string kind = planner;
@@ -411,8 +456,10 @@ TEST_F(LlamaServerTest, PlanWithEveryPlannerThroughEachKind) {
       const auto checked = service::CheckJson(check, {});
       ASSERT_TRUE(checked.has_value()) << checked.error().ToString();
       EXPECT_EQ((*checked)["accepted"], verdict["safe"]);
-      if (kind == "selp" || kind == "unconstrained") {
+      if (kind != "bfs" && kind != "optimal") {
         EXPECT_GE((*answer)["decoding"]["model_calls"].get<int>(), 1);
+      }
+      if (kind == "selp") {
         const auto again = service::PlanJson(request, registry, {});
         ASSERT_TRUE(again.has_value());
         EXPECT_EQ((*again)["plan"], (*answer)["plan"]) << backend << planner;

@@ -1,6 +1,6 @@
 /// @file
 /// A ModelBackend over llama.cpp's native HTTP API (`llama-server`):
-/// POST /completion, POST /tokenize, GET /health (LLM_BACKENDS.md §1).
+/// POST /completion, POST /tokenize, GET /health; docs/llm.md.
 #pragma once
 
 #include <memory>
@@ -46,7 +46,7 @@ struct LlamaCppOptions {
 
 /// Every request sends explicit sampler settings (`samplers:
 /// ["temperature"]`, top_k 0, top_p 1, min_p 0, repeat_penalty 1), so that
-/// grammar-constrained choice is an exact masked sample (§1.8).
+/// grammar-constrained choice is an exact masked sample (docs/llm.md).
 ///
 /// - Score: log P(continuation | prompt) at T = 1 (see token_grammar_scoring).
 /// - Choose: a GBNF grammar whose alternatives are exactly the choices (as

@@ -1,7 +1,7 @@
 /// @file
 /// A ModelBackend over any OpenAI-compatible server (vLLM, llama.cpp's /v1,
 /// Ollama, hosted OpenAI): /v1/completions or /v1/chat/completions
-/// (LLM_BACKENDS.md §2).
+/// (docs/llm.md).
 #pragma once
 
 #include <atomic>

@@ -70,8 +70,10 @@ int FreePort() {
 // One llama-server process on 127.0.0.1, stopped by the destructor.
 class LlamaServer {
  public:
+  // `split_slots`: `-np 4 -c 4096`, one KV cache per slot; otherwise the
+  // server's automatic 4 slots over one unified KV cache of 2048.
   LlamaServer(const fs::path& binary, const fs::path& model,
-              const fs::path& grammar) {
+              const fs::path& grammar, bool split_slots) {
     port_ = FreePort();
     log_ =
         fs::temp_directory_path() / ("selp_llama_" + std::to_string(getpid()) +
@@ -86,11 +88,12 @@ class LlamaServer {
                                      "-a",
                                      "tiny",
                                      "-t",
-                                     "1",
-                                     "-c",
-                                     "4096",
-                                     "-np",
-                                     "4"};
+                                     "1"};
+    for (const char* arg :
+         split_slots ? std::vector<const char*>{"-np", "4", "-c", "4096"}
+                     : std::vector<const char*>{"-c", "2048"}) {
+      args.push_back(arg);
+    }
     if (!grammar.empty()) {
       args.push_back("--grammar-file");
       args.push_back(grammar.string());
@@ -171,8 +174,9 @@ class LlamaServerTest : public ::testing::Test {
       return;
     }
     const fs::path dir(models);
-    spm_ = new LlamaServer(binary, dir / "tiny-spm.gguf", dir / "ltl.gbnf");
-    gpt2_ = new LlamaServer(binary, dir / "tiny-gpt2.gguf", {});
+    spm_ =
+        new LlamaServer(binary, dir / "tiny-spm.gguf", dir / "ltl.gbnf", true);
+    gpt2_ = new LlamaServer(binary, dir / "tiny-gpt2.gguf", {}, false);
   }
   static void TearDownTestSuite() {
     delete spm_;
@@ -355,8 +359,9 @@ TEST_F(LlamaServerTest, SameSeedSamplesRepeatInReproducibleMode) {
 }
 
 // The fraction of same-seed samples that repeat, with 4 requests in flight
-// on 4 slots and in reproducible mode (printed for docs/llm.md; only the
-// reproducible mode's is a promise).
+// on the 4 slots of a unified KV cache (llama.cpp's default) and in
+// reproducible mode (printed for docs/llm.md; only the reproducible mode's
+// is a promise).
 TEST_F(LlamaServerTest, ReproducibilityConcurrentAndSequential) {
   auto pinned = MakeLlama("pinned", gpt2_->url(), true);
   auto parallel = MakeLlama("parallel", gpt2_->url());

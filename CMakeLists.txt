@@ -24,6 +24,13 @@ find_package(spdlog 1.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib>=0.11)
+# WordNet (Debian's wordnet-dev; the data is wordnet-base) for grounding.
+find_path(WORDNET_INCLUDE_DIR wn.h REQUIRED)
+find_library(WORDNET_LIBRARY NAMES wordnet REQUIRED)
+add_library(WordNet::WordNet UNKNOWN IMPORTED)
+set_target_properties(WordNet::WordNet PROPERTIES
+  IMPORTED_LOCATION "${WORDNET_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${WORDNET_INCLUDE_DIR}")
 
 # Compile options shared by every target of the project.
 add_library(selp_options INTERFACE)

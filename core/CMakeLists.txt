@@ -89,11 +89,14 @@ target_link_libraries(selp_voting PUBLIC selp_automata)
 # Natural language -> LTL: lifting/grounding and the embedded translator.
 add_library(selp_translate STATIC
   src/translate/embedded_translator.cc
+  src/translate/grounding.cc
+  src/translate/lexicon.cc
   src/translate/lifting.cc
   src/translate/model_translator.cc
 )
 add_library(selp::translate ALIAS selp_translate)
-target_link_libraries(selp_translate PUBLIC selp_voting selp_domain selp_plan)
+target_link_libraries(selp_translate PUBLIC selp_voting selp_domain selp_plan
+                                     PRIVATE WordNet::WordNet)
 
 # Everything in core/, for consumers that want the whole library.
 add_library(selp_core INTERFACE)

@@ -132,8 +132,8 @@ INSTANTIATE_TEST_SUITE_P(ThreeAndFourFloors, BuildingTest,
 
 TEST(DroneRunTest, ARoomUnderTheFloorIsACrash) {
   domain::Environment env;
-  env.rooms = {{"up", 0, {0, 0, 1}, domain::kDefaultRoomSize, {}},
-               {"down", 0, {0.5, 0, -1}, domain::kDefaultRoomSize, {}}};
+  env.rooms = {{"up", 0, {0, 0, 1}, domain::kDefaultRoomSize, {}, {}},
+               {"down", 0, {0.5, 0, -1}, domain::kDefaultRoomSize, {}, {}}};
   auto result = Simulate(env, {"up", "down"});
   ASSERT_TRUE(result);
   EXPECT_FALSE(result->success);
@@ -146,7 +146,7 @@ TEST(DroneRunTest, ARoomUnderTheFloorIsACrash) {
 
 TEST(DroneRunTest, AFarRoomTimesOutWithinTheBudget) {
   domain::Environment env;
-  env.rooms = {{"far", 0, {1000, 0, 1}, domain::kDefaultRoomSize, {}}};
+  env.rooms = {{"far", 0, {1000, 0, 1}, domain::kDefaultRoomSize, {}, {}}};
   SimulationOptions options;
   options.max_sim_time_s = 5;
   auto result = Simulate(env, {"far"}, options);

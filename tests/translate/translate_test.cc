@@ -27,14 +27,16 @@ using nlohmann::json;
 
 domain::Environment DroneEnv() {
   domain::Environment env;
-  env.rooms = {{"red_room", 0, {1, 0, 0.5}, domain::kDefaultRoomSize, {}},
-               {"big_red_room", 0, {2, 0, 0.5}, domain::kDefaultRoomSize, {}},
-               {"kitchen",
-                1,
-                {0, 1, 1.5},
-                domain::kDefaultRoomSize,
-                {"the cooking area", "Galley"}},
-               {"lab", 1, {1, 1, 1.5}, domain::kDefaultRoomSize, {}}};
+  env.rooms = {
+      {"red_room", 0, {1, 0, 0.5}, domain::kDefaultRoomSize, {}, {}},
+      {"big_red_room", 0, {2, 0, 0.5}, domain::kDefaultRoomSize, {}, {}},
+      {"kitchen",
+       1,
+       {0, 1, 1.5},
+       domain::kDefaultRoomSize,
+       {"the cooking area", "Galley"},
+       {}},
+      {"lab", 1, {1, 1, 1.5}, domain::kDefaultRoomSize, {}, {}}};
   return env;
 }
 

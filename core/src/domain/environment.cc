@@ -77,9 +77,10 @@ class EnvReader {
   std::vector<Violation> violations_;
 };
 
-std::vector<std::string> Aliases(ObjectReader& r) {
-  auto aliases = r.StringArray("aliases", false);
-  return aliases ? *aliases : std::vector<std::string>{};
+// An entity's optional `aliases` or `names`.
+std::vector<std::string> Phrases(ObjectReader& r, const char* key) {
+  auto phrases = r.StringArray(key, false);
+  return phrases ? *phrases : std::vector<std::string>{};
 }
 
 // Rooms without coordinates sit on a square ring around an atrium (SIM.md
@@ -224,7 +225,8 @@ Result<Environment> ParseEnvironment(const json& value,
                 reader.ReadVec3(r.Raw("size", false), rp + "/size", true)) {
           room.size = *s;
         }
-        room.aliases = Aliases(r);
+        room.aliases = Phrases(r, "aliases");
+        room.names = Phrases(r, "names");
         reader.Absorb(r.Finish());
         env.rooms.push_back(std::move(room));
       }
@@ -275,7 +277,8 @@ Result<Environment> ParseEnvironment(const json& value,
                 reader.ReadVec3(r.Raw("size", false), bp + "/size", true)) {
           box.size = *s;
         }
-        box.aliases = Aliases(r);
+        box.aliases = Phrases(r, "aliases");
+        box.names = Phrases(r, "names");
         reader.Absorb(r.Finish());
         env.boxes.push_back(std::move(box));
       }
@@ -302,7 +305,8 @@ Result<Environment> ParseEnvironment(const json& value,
             reader.Fail(bp + "/target", "unknown box '" + *t + "'");
           }
         }
-        block.aliases = Aliases(r);
+        block.aliases = Phrases(r, "aliases");
+        block.names = Phrases(r, "names");
         reader.Absorb(r.Finish());
         env.blocks.push_back(std::move(block));
       }
@@ -325,7 +329,8 @@ json EnvironmentToJson(const Environment& env) {
                        {"floor", r.floor},
                        {"position", r.position},
                        {"size", r.size},
-                       {"aliases", r.aliases}});
+                       {"aliases", r.aliases},
+                       {"names", r.names}});
     }
     out["rooms"] = std::move(rooms);
     out["start"] = env.start;
@@ -337,13 +342,15 @@ json EnvironmentToJson(const Environment& env) {
                         {"color", b.color},
                         {"rack", b.rack},
                         {"target", b.target},
-                        {"aliases", b.aliases}});
+                        {"aliases", b.aliases},
+                        {"names", b.names}});
     }
     for (const Box& b : env.boxes) {
       boxes.push_back({{"id", b.id},
                        {"position", b.position},
                        {"size", b.size},
-                       {"aliases", b.aliases}});
+                       {"aliases", b.aliases},
+                       {"names", b.names}});
     }
     out["blocks"] = std::move(blocks);
     out["boxes"] = std::move(boxes);

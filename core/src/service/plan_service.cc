@@ -100,7 +100,8 @@ Result<TranslatedSpec> TranslateSpec(
     if (!answer) return Unexpected(PointAt(answer.error(), pointer));
     return json{{"text", text},
                 {"formula", (*answer)["formula"]},
-                {"confidence", (*answer)["confidence"]}};
+                {"confidence", (*answer)["confidence"]},
+                {"groundings", (*answer)["groundings"]}};
   };
 
   TranslatedSpec spec;

@@ -51,6 +51,48 @@ std::string ForeignProposition(ltl::FormulaFactory& factory,
   return "";
 }
 
+// The request's `props`: ids, or {id, names?} objects.
+Result<std::vector<translate::Landmark>> LandmarksFromProps(const json& props) {
+  auto invalid = [](const std::string& pointer, const std::string& detail) {
+    return MakeError(ErrorCode::kInvalidArgument, "request.invalid_field",
+                     pointer + " " + detail,
+                     {Violation{pointer, detail, std::nullopt}});
+  };
+  if (!props.is_array()) return invalid("/props", "must be an array");
+  std::vector<translate::Landmark> landmarks;
+  for (std::size_t i = 0; i < props.size(); ++i) {
+    const std::string pointer = "/props/" + std::to_string(i);
+    std::string id, id_pointer = pointer;
+    std::vector<std::string> names;
+    if (props[i].is_string()) {
+      id = props[i].get<std::string>();
+    } else if (props[i].is_object()) {
+      ObjectReader entry(props[i], pointer);
+      auto entry_id = entry.String("id", true);
+      auto entry_names = entry.StringArray("names", false);
+      if (auto ok = entry.Finish(); !ok) return Unexpected(ok.error());
+      id = *entry_id;
+      if (entry_names) names = std::move(*entry_names);
+      id_pointer += "/id";
+    } else {
+      return invalid(pointer, "must be a proposition id or {id, names}");
+    }
+    if (!domain::IsValidId(id)) {
+      return invalid(id_pointer, "must match [a-z_][a-z0-9_]*");
+    }
+    landmarks.push_back(translate::MakeLandmark(id, names));
+  }
+  return landmarks;
+}
+
+json GroundingsJson(const std::vector<translate::Grounding>& groundings) {
+  json out = json::array();
+  for (const translate::Grounding& g : groundings) {
+    out.push_back({{"text", g.text}, {"prop", g.prop}, {"score", g.score}});
+  }
+  return out;
+}
+
 }  // namespace
 
 Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
@@ -59,7 +101,7 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
   ObjectReader reader(body);
   auto text = reader.String("text", true);
   const json* env_json = reader.Raw("env", false);
-  auto props = reader.StringArray("props", false);
+  const json* props = reader.Raw("props", false);
   auto backend = reader.String("backend", false);
   auto samples = reader.Integer("samples", 1,
                                 static_cast<std::int64_t>(limits.max_samples));
@@ -72,10 +114,10 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
     reader.Fail("text", "is longer than " +
                             std::to_string(limits.max_text_bytes) + " bytes");
   }
-  if (env_json != nullptr && props) {
+  if (env_json != nullptr && props != nullptr) {
     reader.Fail("props", "give either env or props, not both");
   }
-  if (env_json == nullptr && !props) {
+  if (env_json == nullptr && props == nullptr) {
     reader.Fail("env", "env or props is required (the landmark vocabulary)");
   }
   const std::size_t n_samples =
@@ -111,19 +153,14 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
     if (!env) return Unexpected(env.error());
     landmarks = translate::LandmarksFromEnvironment(*env);
   } else {
-    for (std::size_t i = 0; i < props->size(); ++i) {
-      if (!domain::IsValidId((*props)[i])) {
-        return MakeError(
-            ErrorCode::kInvalidArgument, "request.invalid_field",
-            "/props/" + std::to_string(i) + " is not a proposition id",
-            {Violation{"/props/" + std::to_string(i),
-                       "must match [a-z_][a-z0-9_]*", std::nullopt}});
-      }
-    }
-    landmarks = translate::LandmarksFromProps(*props);
+    auto from_props = LandmarksFromProps(*props);
+    if (!from_props) return Unexpected(from_props.error());
+    landmarks = std::move(*from_props);
   }
 
-  translate::LiftedCommand lifted = translate::Lift(*text, landmarks);
+  auto lifted_or = translate::LiftGrounded(*text, landmarks);
+  if (!lifted_or) return Unexpected(lifted_or.error());
+  const translate::LiftedCommand& lifted = *lifted_or;
   std::vector<std::string> placeholders = lifted.placeholders();
 
   const double temp = temperature.value_or(kDefaultTemperature);
@@ -259,6 +296,7 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
                {{"text", lifted.text},
                 {"formula", ltl::ToString(vote->votes.front().representative)},
                 {"mapping", std::move(mapping_json)}}},
+              {"groundings", GroundingsJson(lifted.groundings)},
               {"votes", std::move(votes)},
               {"confidence", vote->confidence},
               {"candidates", std::move(candidates)},

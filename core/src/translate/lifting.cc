@@ -24,42 +24,43 @@ std::string JoinWords(const std::vector<std::string>& words) {
   return out;
 }
 
+// A name as the grounder reads it ("&" is "and").
 std::string PhraseOf(std::string_view text) {
-  return JoinWords(NormalizeWords(text));
-}
-
-bool WordMatches(const std::string& text_word, const std::string& word,
-                 bool last) {
-  if (text_word == word) return true;
-  // No plural for very short words ("a" must not match "as").
-  if (!last || word.size() < 3) return false;
-  return text_word == word + "s" || text_word == word + "es";
+  std::vector<std::string> words;
+  for (Token& t : Tokenize(text)) words.push_back(std::move(t.word));
+  return JoinWords(words);
 }
 
 bool IsArticle(const std::string& w) {
   return w == "the" || w == "a" || w == "an";
 }
 
-struct Phrase {
-  std::vector<std::string> words;
-  std::size_t landmark{0};
-};
-
-// Length of the longest phrase matching at `pos` (0: none).
-std::size_t MatchAt(const std::vector<std::string>& words, std::size_t pos,
-                    const std::vector<Phrase>& phrases, std::size_t* landmark) {
-  for (const Phrase& p : phrases) {  // sorted longest first
-    if (pos + p.words.size() > words.size()) continue;
-    bool ok = true;
-    for (std::size_t k = 0; k < p.words.size() && ok; ++k) {
-      ok = WordMatches(words[pos + k], p.words[k], k + 1 == p.words.size());
+Result<LiftedCommand> LiftWith(std::string_view text,
+                               std::span<const Landmark> landmarks,
+                               const GroundingOptions& options) {
+  const std::vector<Token> tokens = Tokenize(text);
+  auto groundings = GroundMentions(text, tokens, landmarks, options);
+  if (!groundings) return Unexpected(groundings.error());
+  LiftedCommand lifted;
+  std::map<std::string, std::string> placeholder_of;
+  std::vector<std::string> out;
+  std::size_t next = 0;
+  for (const Grounding& g : *groundings) {
+    for (; next < g.first; ++next) out.push_back(tokens[next].word);
+    if (!out.empty() && IsArticle(out.back())) out.pop_back();
+    auto it = placeholder_of.find(g.prop);
+    if (it == placeholder_of.end()) {
+      std::string name = PlaceholderName(lifted.mapping.size());
+      it = placeholder_of.emplace(g.prop, name).first;
+      lifted.mapping.emplace_back(name, g.prop);
     }
-    if (ok) {
-      *landmark = p.landmark;
-      return p.words.size();
-    }
+    out.push_back(it->second);
+    next = g.end;
   }
-  return 0;
+  for (; next < tokens.size(); ++next) out.push_back(tokens[next].word);
+  lifted.text = JoinWords(out);
+  lifted.groundings = std::move(*groundings);
+  return lifted;
 }
 
 }  // namespace
@@ -94,84 +95,58 @@ std::string PlaceholderName(std::size_t i) {
   return "p" + std::to_string(i);
 }
 
+Landmark MakeLandmark(const std::string& id,
+                      std::span<const std::string> names) {
+  Landmark l{id, {PhraseOf(id)}};
+  for (const std::string& name : names) {
+    std::string phrase = PhraseOf(name);
+    if (!phrase.empty() && std::find(l.phrases.begin(), l.phrases.end(),
+                                     phrase) == l.phrases.end()) {
+      l.phrases.push_back(std::move(phrase));
+    }
+  }
+  return l;
+}
+
 std::vector<Landmark> LandmarksFromProps(std::span<const std::string> props) {
   std::vector<Landmark> out;
-  for (const std::string& p : props) out.push_back({p, {PhraseOf(p)}});
+  for (const std::string& p : props) out.push_back(MakeLandmark(p));
   return out;
 }
 
 std::vector<Landmark> LandmarksFromEnvironment(const domain::Environment& env) {
   std::vector<Landmark> out;
-  auto add = [&](const std::string& id,
-                 const std::vector<std::string>& aliases) {
-    Landmark l{id, {PhraseOf(id)}};
-    for (const std::string& a : aliases) {
-      std::string phrase = PhraseOf(a);
-      if (!phrase.empty()) l.phrases.push_back(phrase);
-    }
-    out.push_back(std::move(l));
+  auto add = [&](const std::string& id, const std::vector<std::string>& aliases,
+                 const std::vector<std::string>& names) {
+    std::vector<std::string> all = aliases;
+    all.insert(all.end(), names.begin(), names.end());
+    out.push_back(MakeLandmark(id, all));
   };
-  for (const domain::Room& r : env.rooms) add(r.id, r.aliases);
+  for (const domain::Room& r : env.rooms) add(r.id, r.aliases, r.names);
   std::map<std::string, int> colour_count;
   for (const domain::Block& b : env.blocks) {
     if (!b.color.empty()) ++colour_count[PhraseOf(b.color)];
   }
   for (const domain::Block& b : env.blocks) {
-    add(b.id, b.aliases);
+    add(b.id, b.aliases, b.names);
     std::string colour = PhraseOf(b.color);
     if (!colour.empty() && colour_count[colour] == 1) {
       out.back().phrases.push_back(colour + " block");
       out.back().phrases.push_back(colour + " cube");
     }
   }
-  for (const domain::Box& b : env.boxes) add(b.id, b.aliases);
+  for (const domain::Box& b : env.boxes) add(b.id, b.aliases, b.names);
   return out;
 }
 
+Result<LiftedCommand> LiftGrounded(std::string_view text,
+                                   std::span<const Landmark> landmarks) {
+  return LiftWith(text, landmarks, {.strict = true});
+}
+
 LiftedCommand Lift(std::string_view text, std::span<const Landmark> landmarks) {
-  std::vector<Phrase> phrases;
-  for (std::size_t i = 0; i < landmarks.size(); ++i) {
-    for (const std::string& p : landmarks[i].phrases) {
-      std::vector<std::string> words = SplitSpaces(p);
-      if (!words.empty()) phrases.push_back({std::move(words), i});
-    }
-  }
-  std::stable_sort(phrases.begin(), phrases.end(),
-                   [](const Phrase& x, const Phrase& y) {
-                     return x.words.size() > y.words.size();
-                   });
-  std::vector<std::string> words = NormalizeWords(text);
-  std::vector<std::string> out;
-  LiftedCommand lifted;
-  std::map<std::size_t, std::string> placeholder_of;
-  auto emit = [&](std::size_t landmark) {
-    auto it = placeholder_of.find(landmark);
-    if (it == placeholder_of.end()) {
-      std::string name = PlaceholderName(lifted.mapping.size());
-      it = placeholder_of.emplace(landmark, name).first;
-      lifted.mapping.emplace_back(name, landmarks[landmark].id);
-    }
-    out.push_back(it->second);
-  };
-  for (std::size_t pos = 0; pos < words.size();) {
-    std::size_t landmark = 0;
-    if (std::size_t n = MatchAt(words, pos, phrases, &landmark); n > 0) {
-      emit(landmark);
-      pos += n;
-      continue;
-    }
-    if (IsArticle(words[pos])) {
-      if (std::size_t n = MatchAt(words, pos + 1, phrases, &landmark); n > 0) {
-        emit(landmark);
-        pos += n + 1;
-        continue;
-      }
-    }
-    out.push_back(words[pos]);
-    ++pos;
-  }
-  lifted.text = JoinWords(out);
-  return lifted;
+  // The lenient grounder has no error to return.
+  return *LiftWith(text, landmarks, {.strict = false});
 }
 
 ltl::Formula Ground(

@@ -35,6 +35,8 @@ struct Room {
   Vec3 position{};  // centre of the room (where the drone hovers), metres
   Vec3 size{kDefaultRoomSize};
   std::vector<std::string> aliases;
+  /// What people call it ("Marlow Theatre"), for grounding commands.
+  std::vector<std::string> names;
 };
 
 struct Block {
@@ -44,6 +46,8 @@ struct Block {
   std::string rack;
   std::string target;  // id of the box it must go into
   std::vector<std::string> aliases;
+  /// What people call it ("Marlow Theatre"), for grounding commands.
+  std::vector<std::string> names;
 };
 
 struct Box {
@@ -51,6 +55,8 @@ struct Box {
   Vec3 position{};  // centre of the box floor, metres
   Vec3 size{kDefaultBoxSize};
   std::vector<std::string> aliases;
+  /// What people call it ("Marlow Theatre"), for grounding commands.
+  std::vector<std::string> names;
 };
 
 struct Arm {

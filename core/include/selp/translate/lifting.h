@@ -1,9 +1,9 @@
 /// @file
-/// Lifting and grounding (DESIGN §6): the landmarks of an environment (or a
-/// plain list of propositions) are found in a natural-language command and
-/// replaced by placeholders a, b, c, ...; a formula over the placeholders is
-/// grounded back to the landmarks' ids. Depends on common/, ltl/ and
-/// domain/ only.
+/// Lifting: the landmarks of an environment (or of a list of propositions)
+/// are found in a natural-language command by the grounder (grounding.h)
+/// and replaced by placeholders a, b, c, ...; a formula over the
+/// placeholders is grounded back to the landmarks' ids. Depends on common/,
+/// ltl/ and domain/ only.
 #pragma once
 
 #include <span>
@@ -15,18 +15,17 @@
 #include "selp/common/error.h"
 #include "selp/domain/environment.h"
 #include "selp/ltl/formula.h"
+#include "selp/translate/grounding.h"
 
 namespace selp::translate {
 
-/// One landmark: its proposition id and the phrases that name it.
-struct Landmark {
-  std::string id;
-  /// Lower-case phrases, words separated by single spaces.
-  std::vector<std::string> phrases;
-};
+/// The landmark `id` named by its words (`_` read as a space) and by
+/// `names` (any case and punctuation).
+Landmark MakeLandmark(const std::string& id,
+                      std::span<const std::string> names = {});
 
-/// The landmarks of `env`: each id with `_` read as a space, its aliases,
-/// and for tabletop blocks "<colour> block" when that colour is unique.
+/// The landmarks of `env`: each id, its aliases and names, and for tabletop
+/// blocks "<colour> block" when that colour is unique.
 std::vector<Landmark> LandmarksFromEnvironment(const domain::Environment& env);
 
 /// Landmarks from bare proposition ids (the request's `props`).
@@ -37,6 +36,8 @@ struct LiftedCommand {
   std::string text;
   /// Placeholders in order of first appearance, paired with landmark ids.
   std::vector<std::pair<std::string, std::string>> mapping;
+  /// The mentions, in command order.
+  std::vector<Grounding> groundings;
 
   /// The placeholders alone, in the same order.
   [[nodiscard]] std::vector<std::string> placeholders() const;
@@ -51,12 +52,17 @@ std::string PlaceholderName(std::size_t i);
 /// into spaces and splits it into words.
 std::vector<std::string> NormalizeWords(std::string_view text);
 
-/// Replaces landmark mentions in `text` by placeholders: case-insensitive,
-/// ignoring punctuation, with a leading article ("the", "a", "an") dropped
-/// and a plural "s"/"es" on a phrase's last word accepted (for words of three
-/// letters or more). At each position the longest matching phrase wins; the
-/// same landmark always gets the same placeholder. Thread safety: a pure
-/// function.
+/// Replaces the landmark mentions of `text` (GroundMentions) by
+/// placeholders, dropping an article right before a mention; the same
+/// landmark always gets the same placeholder. Fails with the grounder's
+/// translate.ambiguous_landmark / translate.unmatched_landmark. Thread
+/// safety: safe to call concurrently.
+[[nodiscard]] Result<LiftedCommand> LiftGrounded(
+    std::string_view text, std::span<const Landmark> landmarks);
+
+/// LiftGrounded without the errors: an ambiguous mention takes its best
+/// landmark and an unmatched one stays as words (for tools that want a
+/// best effort; the services use LiftGrounded).
 LiftedCommand Lift(std::string_view text, std::span<const Landmark> landmarks);
 
 /// Renames the placeholders of `lifted` to their landmark ids (atoms not in

@@ -1,0 +1,836 @@
+#include "selp/translate/grounding.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "lexicon.h"
+
+namespace selp::translate {
+namespace {
+
+// Longest mention, in words.
+constexpr std::size_t kMaxMentionWords = 12;
+// Quality of a word match by kind: the same word after normalisation, a
+// WordNet synonym, initials, a category word (hypernym).
+constexpr double kSynonymQuality = 0.8;
+constexpr double kInitialsQuality = 0.8;
+constexpr double kCategoryQuality = 0.6;
+// A mention of a name's head noun alone ("the bakery") scores at least
+// this (times the match quality) when it misses the rest of the name.
+constexpr double kHeadScore = 0.55;
+// Function words in names ("of", "the") weigh little.
+constexpr double kFunctionWeight = 0.2;
+
+// Words that do not name landmarks on their own: articles, prepositions,
+// conjunctions, pronouns, auxiliaries and the command words of robot
+// missions. They match a name's word only when spelled the same.
+const std::unordered_set<std::string>& FunctionWords() {
+  static const std::unordered_set<std::string> kWords = {
+      "a",        "an",       "the",     "this",     "that",    "these",
+      "those",    "some",     "any",     "each",     "every",   "all",
+      "both",     "either",   "neither", "no",       "none",    "other",
+      "another",  "to",       "of",      "in",       "on",      "at",
+      "by",       "for",      "from",    "with",     "without", "into",
+      "onto",     "through",  "via",     "past",     "over",    "under",
+      "near",     "around",   "toward",  "towards",  "across",  "along",
+      "between",  "behind",   "beyond",  "inside",   "outside", "within",
+      "upon",     "up",       "down",    "out",      "off",     "away",
+      "back",     "and",      "or",      "nor",      "but",     "so",
+      "yet",      "if",       "then",    "than",     "else",    "otherwise",
+      "when",     "whenever", "while",   "until",    "till",    "unless",
+      "before",   "after",    "once",    "twice",    "thrice",  "again",
+      "also",     "as",       "because", "since",    "where",   "wherever",
+      "which",    "who",      "what",    "how",      "i",       "you",
+      "we",       "it",       "its",     "they",     "them",    "your",
+      "my",       "our",      "their",   "he",       "she",     "me",
+      "us",       "is",       "are",     "was",      "were",    "be",
+      "been",     "being",    "am",      "do",       "does",    "did",
+      "dont",     "doesnt",   "not",     "never",    "always",  "eventually",
+      "finally",  "last",     "next",    "later",    "now",     "soon",
+      "still",    "ever",     "must",    "should",   "shall",   "will",
+      "would",    "can",      "cannot",  "cant",     "could",   "may",
+      "might",    "have",     "has",     "had",      "having",  "go",
+      "goes",     "going",    "went",    "gone",     "visit",   "visits",
+      "visiting", "visited",  "reach",   "reaching", "reached", "move",
+      "moving",   "head",     "heading", "walk",     "fly",     "drive",
+      "travel",   "navigate", "enter",   "entering", "leave",   "leaving",
+      "avoid",    "avoiding", "stay",    "staying",  "remain",  "keep",
+      "make",     "sure",     "ensure",  "get",      "come",    "return",
+      "pass",     "find",     "arrive",  "touch",    "put",     "pick",
+      "place",    "there",    "here",    "only",     "just",    "even",
+      "very",     "too",      "least",   "most",     "more",    "less",
+      "same",     "whole",    "way",     "times",    "time",    "order",
+      "end"};
+  return kWords;
+}
+
+bool IsFunction(const std::string& w) { return FunctionWords().count(w) > 0; }
+
+// Nouns that follow "the" without naming a landmark.
+bool IsGenericNoun(const std::string& w) {
+  static const std::unordered_set<std::string> kWords = {"end",
+                                                         "beginning",
+                                                         "start",
+                                                         "rest",
+                                                         "following",
+                                                         "order",
+                                                         "sequence",
+                                                         "route",
+                                                         "path",
+                                                         "task",
+                                                         "mission",
+                                                         "same",
+                                                         "moment",
+                                                         "meantime",
+                                                         "time",
+                                                         "way",
+                                                         "process",
+                                                         "number",
+                                                         "list",
+                                                         "former",
+                                                         "latter",
+                                                         "previous",
+                                                         "above",
+                                                         "below",
+                                                         "aforementioned",
+                                                         "robot",
+                                                         "drone",
+                                                         "arm",
+                                                         "user",
+                                                         "goal",
+                                                         "target",
+                                                         "location",
+                                                         "locations",
+                                                         "place",
+                                                         "places",
+                                                         "landmark",
+                                                         "landmarks",
+                                                         "area",
+                                                         "areas",
+                                                         "spot",
+                                                         "point",
+                                                         "points",
+                                                         "destination",
+                                                         "destinations",
+                                                         "one",
+                                                         "ones",
+                                                         "others",
+                                                         "opposite",
+                                                         "side",
+                                                         "middle",
+                                                         "front",
+                                                         "top",
+                                                         "bottom",
+                                                         "left",
+                                                         "right",
+                                                         "world",
+                                                         "environment",
+                                                         "map",
+                                                         "city",
+                                                         "building"};
+  return kWords.count(w) > 0;
+}
+
+// "two" -> "2", "second" / "2nd" -> "2"; "" for other words.
+std::string NumberValue(const std::string& w) {
+  static const std::map<std::string, int> kNumbers = {
+      {"zero", 0},        {"one", 1},          {"two", 2},
+      {"three", 3},       {"four", 4},         {"five", 5},
+      {"six", 6},         {"seven", 7},        {"eight", 8},
+      {"nine", 9},        {"ten", 10},         {"eleven", 11},
+      {"twelve", 12},     {"thirteen", 13},    {"fourteen", 14},
+      {"fifteen", 15},    {"sixteen", 16},     {"seventeen", 17},
+      {"eighteen", 18},   {"nineteen", 19},    {"twenty", 20},
+      {"thirty", 30},     {"forty", 40},       {"fifty", 50},
+      {"first", 1},       {"second", 2},       {"third", 3},
+      {"fourth", 4},      {"fifth", 5},        {"sixth", 6},
+      {"seventh", 7},     {"eighth", 8},       {"ninth", 9},
+      {"tenth", 10},      {"eleventh", 11},    {"twelfth", 12},
+      {"thirteenth", 13}, {"fourteenth", 14},  {"fifteenth", 15},
+      {"sixteenth", 16},  {"seventeenth", 17}, {"eighteenth", 18},
+      {"nineteenth", 19}, {"twentieth", 20}};
+  if (auto it = kNumbers.find(w); it != kNumbers.end()) {
+    return std::to_string(it->second);
+  }
+  std::size_t digits = 0;
+  while (digits < w.size() &&
+         std::isdigit(static_cast<unsigned char>(w[digits])) != 0) {
+    ++digits;
+  }
+  if (digits == 0) return "";
+  const std::string suffix = w.substr(digits);
+  if (suffix.empty() || suffix == "st" || suffix == "nd" || suffix == "rd" ||
+      suffix == "th") {
+    std::string value = w.substr(0, digits);
+    value.erase(0, std::min(value.find_first_not_of('0'), value.size() - 1));
+    return value;
+  }
+  return "";
+}
+
+bool EndsWith(const std::string& w, std::string_view s) {
+  return w.size() >= s.size() &&
+         w.compare(w.size() - s.size(), s.size(), s) == 0;
+}
+
+// British spellings in American form, by rule (both sides are rewritten,
+// so a rule only has to map the two spellings to one form): theatre /
+// theater, colour / color, organise / organize, analyse / analyze,
+// travelling / traveling, catalogue / catalog.
+std::string CanonicalSpelling(std::string w) {
+  if (w.size() < 5) return w;
+  auto replace_end = [&](std::string_view from, std::string_view to) {
+    if (!EndsWith(w, from)) return false;
+    w.replace(w.size() - from.size(), from.size(), to);
+    return true;
+  };
+  replace_end("tre", "ter") || replace_end("tres", "ters") ||
+      replace_end("bre", "ber") || replace_end("our", "or") ||
+      replace_end("ours", "ors") || replace_end("ise", "ize") ||
+      replace_end("yse", "yze") || replace_end("ogue", "og");
+  if (auto p = w.find("ll");
+      p != std::string::npos && p + 2 < w.size() &&
+      (w.compare(p + 2, 3, "ing") == 0 || w.compare(p + 2, 2, "ed") == 0)) {
+    w.erase(p, 1);
+  }
+  if (auto p = w.find("our");
+      p != std::string::npos && p > 0 && p + 3 < w.size()) {
+    w.erase(p + 1, 1);  // "neighbourhood", "colours"
+  }
+  return w;
+}
+
+// Singular by rule, for words WordNet does not know ("donuts", "marlows").
+std::string RuleSingular(const std::string& w) {
+  if (w.size() <= 3) return w;
+  if (EndsWith(w, "ies")) return w.substr(0, w.size() - 3) + "y";
+  if (EndsWith(w, "ss") || EndsWith(w, "us") || EndsWith(w, "is")) return w;
+  if (EndsWith(w, "ches") || EndsWith(w, "shes") || EndsWith(w, "xes")) {
+    return w.substr(0, w.size() - 2);
+  }
+  if (EndsWith(w, "s")) return w.substr(0, w.size() - 1);
+  return w;
+}
+
+// What a word is compared by.
+struct WordFacts {
+  std::string word;
+  std::vector<std::string> keys;  // sorted, unique
+  internal::WordSense sense;
+  bool function{false};
+  bool number{false};
+};
+
+WordFacts FactsOf(const std::string& word, bool possessive) {
+  WordFacts f;
+  f.word = word;
+  f.function = IsFunction(word);
+  std::vector<std::string> keys{word};
+  if (f.function) {
+    f.keys = keys;
+    return f;
+  }
+  if (std::string n = NumberValue(word); !n.empty()) {
+    keys.push_back(n);
+    f.number = true;
+  }
+  if (possessive && EndsWith(word, "s") && word.size() > 2) {
+    keys.push_back(word.substr(0, word.size() - 1));
+  }
+  f.sense = internal::LookUp(word);
+  for (const std::string& b : f.sense.bases) keys.push_back(b);
+  if (f.sense.bases.empty()) keys.push_back(RuleSingular(word));
+  const std::size_t plain = keys.size();
+  for (std::size_t i = 0; i < plain; ++i) {
+    keys.push_back(CanonicalSpelling(keys[i]));
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  f.keys = std::move(keys);
+  return f;
+}
+
+bool ShareAny(const std::vector<std::string>& x,
+              const std::vector<std::string>& y) {
+  for (const std::string& a : x) {
+    if (std::binary_search(y.begin(), y.end(), a)) return true;
+  }
+  return false;
+}
+
+bool ShareAnyId(const std::vector<long>& x, const std::vector<long>& y) {
+  for (long a : x) {
+    if (std::find(y.begin(), y.end(), a) != y.end()) return true;
+  }
+  return false;
+}
+
+// How well a command word matches a name word, in [0, 1].
+double Quality(const WordFacts& t, const WordFacts& n) {
+  if (t.word == n.word) return 1.0;
+  if (t.function || n.function) return 0.0;
+  if (ShareAny(t.keys, n.keys)) return 1.0;
+  if (t.number || n.number || t.word.size() < 3 || n.word.size() < 3) {
+    return 0.0;
+  }
+  if (ShareAnyId(t.sense.synsets, n.sense.synsets)) return kSynonymQuality;
+  // A category word: the command's noun is a hypernym of the name's.
+  std::vector<long> t_nouns;
+  for (long s : t.sense.synsets) {
+    if (s > 0) t_nouns.push_back(s);
+  }
+  if (ShareAnyId(t_nouns, n.sense.hypernyms)) return kCategoryQuality;
+  return 0.0;
+}
+
+std::vector<std::string> SplitSpaces(std::string_view phrase) {
+  std::vector<std::string> words;
+  std::istringstream in{std::string(phrase)};
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
+}
+
+// A landmark's name as word ids into the vocabulary.
+struct Name {
+  std::vector<int> words;
+  std::vector<double> weights;
+  double total{0};
+  int head{-1};  // index of the last content word, or -1
+};
+
+struct Vocabulary {
+  std::vector<WordFacts> words;
+  std::vector<std::vector<Name>> names;  // per landmark
+};
+
+Vocabulary BuildVocabulary(std::span<const Landmark> landmarks) {
+  Vocabulary v;
+  std::unordered_map<std::string, int> index;
+  std::vector<std::unordered_set<int>> landmarks_of;
+  auto word_id = [&](const std::string& w) {
+    auto [it, added] = index.emplace(w, static_cast<int>(v.words.size()));
+    if (added) {
+      WordFacts facts = FactsOf(w, false);
+      // A single letter in a name is a label, like a number ("room a").
+      if (w.size() == 1 && std::isalpha(static_cast<unsigned char>(w[0]))) {
+        facts.function = false;
+        facts.number = true;
+      }
+      v.words.push_back(std::move(facts));
+      landmarks_of.emplace_back();
+    }
+    return it->second;
+  };
+  v.names.resize(landmarks.size());
+  for (std::size_t l = 0; l < landmarks.size(); ++l) {
+    std::set<std::vector<int>> seen;
+    for (const std::string& phrase : landmarks[l].phrases) {
+      std::vector<int> ids;
+      for (const std::string& w : SplitSpaces(phrase))
+        ids.push_back(word_id(w));
+      if (ids.empty()) continue;
+      for (int id : ids) landmarks_of[id].insert(static_cast<int>(l));
+      std::vector<std::vector<int>> variants{ids};
+      // "floor 2" is also said "the second floor".
+      if (ids.size() > 1 && v.words[ids.back()].number) {
+        std::vector<int> front{ids.back()};
+        front.insert(front.end(), ids.begin(), ids.end() - 1);
+        variants.push_back(std::move(front));
+      }
+      for (std::vector<int>& words : variants) {
+        if (seen.insert(words).second) {
+          v.names[l].push_back({std::move(words), {}, 0, -1});
+        }
+      }
+    }
+  }
+  // Rarity: inverse document frequency over the landmarks.
+  const double n =
+      static_cast<double>(std::max<std::size_t>(1, landmarks.size()));
+  for (std::vector<Name>& names : v.names) {
+    for (Name& name : names) {
+      for (std::size_t k = 0; k < name.words.size(); ++k) {
+        const WordFacts& f = v.words[name.words[k]];
+        double w = std::log(
+            1.0 + n / static_cast<double>(landmarks_of[name.words[k]].size()));
+        if (f.function) w *= kFunctionWeight;
+        name.weights.push_back(w);
+        name.total += w;
+        if (!f.function && !f.number) name.head = static_cast<int>(k);
+      }
+    }
+  }
+  return v;
+}
+
+// A command word with its matches against the vocabulary.
+struct TokenFacts {
+  WordFacts facts;
+  std::unordered_map<int, double> quality;  // word id -> quality
+  std::string letters;  // initials it may stand for ("cpcc"), or ""
+};
+
+// The best alignment of a span with a name: word matches in order, with
+// skipped (extra) command words and skipped (missing) name words.
+struct Alignment {
+  double weight{-1};
+  int matched{0};
+  int content{0};  // matched words that are neither function words nor numbers
+};
+
+bool Better(const Alignment& a, const Alignment& b) {
+  if (a.weight != b.weight) return a.weight > b.weight;
+  return a.matched > b.matched;
+}
+
+class Matcher {
+ public:
+  Matcher(std::string_view text, std::span<const Token> tokens,
+          std::span<const Landmark> landmarks)
+      : text_(text), tokens_(tokens), vocab_(BuildVocabulary(landmarks)) {
+    std::unordered_map<std::string, std::vector<int>> by_key;
+    for (std::size_t w = 0; w < vocab_.words.size(); ++w) {
+      for (const std::string& k : vocab_.words[w].keys) {
+        by_key[k].push_back(static_cast<int>(w));
+      }
+    }
+    facts_.reserve(tokens.size());
+    for (const Token& t : tokens) {
+      TokenFacts tf{FactsOf(t.word, t.possessive), {}, ""};
+      for (std::size_t w = 0; w < vocab_.words.size(); ++w) {
+        const double q = Quality(tf.facts, vocab_.words[w]);
+        if (q > 0) tf.quality[static_cast<int>(w)] = q;
+      }
+      const bool alpha = std::all_of(t.word.begin(), t.word.end(), [](char c) {
+        return std::isalpha(static_cast<unsigned char>(c)) != 0;
+      });
+      if (alpha && !tf.facts.function &&
+          ((t.all_caps && t.word.size() >= 2) ||
+           (t.word.size() >= 3 && !tf.facts.sense.known))) {
+        tf.letters = t.word;
+      }
+      facts_.push_back(std::move(tf));
+    }
+    // Joined neighbours ("gold leaf" -> goldleaf).
+    joined_.resize(tokens.size());
+    for (std::size_t i = 0; i + 1 < tokens.size(); ++i) {
+      if (tokens[i + 1].break_before) continue;
+      WordFacts joined = FactsOf(tokens[i].word + tokens[i + 1].word, false);
+      for (const std::string& k : joined.keys) {
+        if (auto it = by_key.find(k); it != by_key.end()) {
+          joined_[i].insert(it->second.begin(), it->second.end());
+        }
+      }
+    }
+  }
+
+  std::size_t num_landmarks() const { return vocab_.names.size(); }
+
+  // Does token `i` match any word of landmark `l`?
+  bool Touches(std::size_t i, std::size_t l) const {
+    for (const Name& name : vocab_.names[l]) {
+      for (int w : name.words) {
+        if (facts_[i].quality.count(w) > 0) return true;
+      }
+      if (!facts_[i].letters.empty() && name.words.size() >= 2) return true;
+    }
+    return false;
+  }
+
+  struct Score {
+    double score{0};
+    double recall{0};
+    int matched{0};
+  };
+
+  // The score of landmark `l` for tokens [first, end).
+  Score ScoreSpan(std::size_t first, std::size_t end, std::size_t l) const {
+    Score best;
+    for (const Name& name : vocab_.names[l]) {
+      Alignment a = Align(first, end, name);
+      if (a.weight <= 0 || name.total <= 0) continue;
+      const double recall = std::min(1.0, a.weight / name.total);
+      const bool whole = recall > 1.0 - 1e-9;
+      if (a.content == 0 && !whole) continue;
+      const double length = static_cast<double>(end - first);
+      double score = recall * (0.5 + 0.5 * a.matched / length);
+      if (!whole && name.head >= 0) {
+        const int head = name.words[static_cast<std::size_t>(name.head)];
+        for (std::size_t i = first; i < end; ++i) {
+          auto it = facts_[i].quality.find(head);
+          if (it != facts_[i].quality.end() && length == 1) {
+            score = std::max(score, kHeadScore * it->second);
+          }
+        }
+      }
+      if (score > best.score) best = {score, recall, a.matched};
+    }
+    return best;
+  }
+
+ private:
+  Alignment Align(std::size_t first, std::size_t end, const Name& name) const {
+    const std::size_t len = end - first, m = name.words.size();
+    std::vector<Alignment> dp((len + 1) * (m + 1));
+    auto at = [&](std::size_t a, std::size_t b) -> Alignment& {
+      return dp[a * (m + 1) + b];
+    };
+    at(0, 0).weight = 0;
+    auto relax = [&](std::size_t a, std::size_t b, Alignment cand) {
+      if (a <= len && b <= m && Better(cand, at(a, b))) at(a, b) = cand;
+    };
+    for (std::size_t a = 0; a <= len; ++a) {
+      for (std::size_t b = 0; b <= m; ++b) {
+        const Alignment cur = at(a, b);
+        if (cur.weight < 0) continue;
+        if (b < m) relax(a, b + 1, cur);  // a name word the command omits
+        if (a == len) continue;
+        const std::size_t i = first + a;
+        const TokenFacts& t = facts_[i];
+        // An extra word; of function words only an "&".
+        if (!t.facts.function || text_[tokens_[i].span.begin] == '&') {
+          relax(a + 1, b, cur);
+        }
+        const bool content = !t.facts.function && !t.facts.number;
+        if (b < m) {
+          // An article opens no name ("a room" is not room_a).
+          const bool article_label = t.facts.function && a == 0 && m > 1;
+          if (auto it = t.quality.find(name.words[b]);
+              it != t.quality.end() && !article_label) {
+            relax(a + 1, b + 1,
+                  {cur.weight + name.weights[b] * it->second, cur.matched + 1,
+                   cur.content + (content ? 1 : 0)});
+          }
+          // Two command words written as one name word.
+          if (a + 1 < len && joined_[i].count(name.words[b]) > 0) {
+            relax(a + 2, b + 1,
+                  {cur.weight + name.weights[b], cur.matched + 2,
+                   cur.content + 1});
+          }
+          // One command word for two name words ("goldleaf" / gold leaf).
+          if (b + 1 < m && content &&
+              std::binary_search(t.facts.keys.begin(), t.facts.keys.end(),
+                                 vocab_.words[name.words[b]].word +
+                                     vocab_.words[name.words[b + 1]].word)) {
+            relax(a + 1, b + 2,
+                  {cur.weight + name.weights[b] + name.weights[b + 1],
+                   cur.matched + 1, cur.content + 1});
+          }
+          // Initials ("CPCC" for Central Piedmont Community College).
+          if (!t.letters.empty()) {
+            std::size_t pos = 0, k = b;
+            double weight = 0;
+            while (k < m && pos < t.letters.size()) {
+              const WordFacts& w = vocab_.words[name.words[k]];
+              if (w.word[0] == t.letters[pos]) {
+                ++pos;
+              } else if (!w.function) {
+                break;
+              }
+              weight += name.weights[k];
+              ++k;
+            }
+            if (pos == t.letters.size() && k - b >= 2) {
+              relax(a + 1, k,
+                    {cur.weight + kInitialsQuality * weight, cur.matched + 1,
+                     cur.content + 1});
+            }
+          }
+        }
+      }
+    }
+    Alignment best;
+    for (std::size_t b = 0; b <= m; ++b) {
+      if (Better(at(len, b), best)) best = at(len, b);
+    }
+    return best;
+  }
+
+  std::string_view text_;
+  std::span<const Token> tokens_;
+  Vocabulary vocab_;
+  std::vector<TokenFacts> facts_;
+  std::vector<std::unordered_set<int>> joined_;
+};
+
+std::string Quote(std::string_view text) {
+  return "\"" + std::string(text) + "\"";
+}
+
+std::string ScoreText(double score) {
+  char buffer[16];
+  std::snprintf(buffer, sizeof buffer, "%.2f", score);
+  return buffer;
+}
+
+double Rounded(double score) { return std::round(score * 1000.0) / 1000.0; }
+
+Span SpanOf(std::span<const Token> tokens, std::size_t first, std::size_t end) {
+  return {tokens[first].span.begin, tokens[end - 1].span.end};
+}
+
+std::string TextOf(std::string_view text, Span span) {
+  return std::string(text.substr(span.begin, span.end - span.begin));
+}
+
+// A word that may be (part of) a landmark's name where no landmark matched.
+bool NameLike(const Token& t, const WordFacts& f) {
+  if (f.function || f.number || IsGenericNoun(t.word)) return false;
+  if (!std::isalpha(static_cast<unsigned char>(t.word[0]))) return false;
+  return f.sense.place || !f.sense.known;
+}
+
+// Words after which a noun phrase is where the robot goes.
+bool IsMotionCue(const std::string& w) {
+  static const std::unordered_set<std::string> kCues = {
+      "to",       "at",       "into",     "onto",     "visit",  "reach",
+      "enter",    "through",  "via",      "past",     "toward", "towards",
+      "from",     "avoid",    "leave",    "near",     "inside", "around",
+      "visiting", "reaching", "entering", "avoiding", "leaving"};
+  return kCues.count(w) > 0;
+}
+
+}  // namespace
+
+std::vector<Token> Tokenize(std::string_view text) {
+  std::vector<Token> tokens;
+  bool pending_break = false, sentence_end = true;
+  std::size_t i = 0;
+  auto is_word_byte = [](unsigned char c) {
+    return std::isalnum(c) != 0 || c >= 0x80 || c == '\'';
+  };
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '&') {
+      tokens.push_back({"and",
+                        {i, i + 1},
+                        false,
+                        false,
+                        false,
+                        sentence_end,
+                        pending_break});
+      pending_break = sentence_end = false;
+      ++i;
+      continue;
+    }
+    if (!is_word_byte(c) || c == '\'') {
+      if (c == '.') {
+        // An abbreviation's full stop ("K.", "St.") keeps the name going.
+        const bool abbreviation =
+            !tokens.empty() && tokens.back().capitalised &&
+            tokens.back().word.size() <= 3 && tokens.back().span.end == i;
+        if (!abbreviation) pending_break = sentence_end = true;
+      } else if (c == '!' || c == '?') {
+        pending_break = sentence_end = true;
+      } else if (c != '-' && c != '\'' && std::isspace(c) == 0) {
+        pending_break = true;
+      }
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j < text.size() &&
+           is_word_byte(static_cast<unsigned char>(text[j]))) {
+      ++j;
+    }
+    Token t;
+    t.span = {i, j};
+    std::string raw(text.substr(i, j - i));
+    t.possessive =
+        EndsWith(raw, "'s") || EndsWith(raw, "s'") || EndsWith(raw, "\u2019s");
+    bool any_lower = false, any_alpha = false;
+    for (char ch : raw) {
+      const auto u = static_cast<unsigned char>(ch);
+      if (ch == '\'') continue;
+      if (std::isalpha(u) != 0) {
+        any_alpha = true;
+        any_lower = any_lower || std::islower(u) != 0;
+      }
+      t.word += u < 0x80 ? static_cast<char>(std::tolower(u)) : ch;
+    }
+    // Trailing apostrophes ("Dunkin'") and lone quotes make no word.
+    if (t.word.empty()) {
+      i = j;
+      continue;
+    }
+    t.capitalised = std::isupper(static_cast<unsigned char>(raw[0])) != 0;
+    t.all_caps = any_alpha && !any_lower;
+    t.sentence_start = sentence_end;
+    t.break_before = pending_break;
+    pending_break = sentence_end = false;
+    tokens.push_back(std::move(t));
+    i = j;
+  }
+  return tokens;
+}
+
+Result<std::vector<Grounding>> GroundMentions(
+    std::string_view text, std::span<const Token> tokens,
+    std::span<const Landmark> landmarks, const GroundingOptions& options) {
+  const Matcher matcher(text, tokens, landmarks);
+  const std::size_t n = tokens.size();
+
+  // Every span's landmarks with their scores.
+  struct SpanScores {
+    std::size_t first, end;
+    std::vector<std::pair<double, std::size_t>> scores;  // best first
+    std::vector<Matcher::Score> details;                 // same order
+  };
+  std::vector<SpanScores> spans;
+  for (std::size_t first = 0; first < n; ++first) {
+    std::vector<std::size_t> touched;
+    for (std::size_t l = 0; l < matcher.num_landmarks(); ++l) {
+      if (matcher.Touches(first, l)) touched.push_back(l);
+    }
+    if (touched.empty()) continue;
+    for (std::size_t end = first + 1;
+         end <= n && end - first <= kMaxMentionWords; ++end) {
+      if (end - 1 > first && tokens[end - 1].break_before) break;
+      SpanScores s{first, end, {}, {}};
+      std::vector<std::pair<Matcher::Score, std::size_t>> found;
+      for (std::size_t l : touched) {
+        if (!matcher.Touches(end - 1, l)) continue;
+        Matcher::Score score = matcher.ScoreSpan(first, end, l);
+        if (score.score > 0) found.push_back({score, l});
+      }
+      if (found.empty()) continue;
+      std::stable_sort(found.begin(), found.end(),
+                       [](const auto& x, const auto& y) {
+                         return x.first.score > y.first.score;
+                       });
+      for (const auto& [score, l] : found) {
+        s.scores.push_back({score.score, l});
+        s.details.push_back(score);
+      }
+      spans.push_back(std::move(s));
+    }
+  }
+  // Greedy: best score first, then the longer span, then the earlier.
+  std::stable_sort(spans.begin(), spans.end(),
+                   [](const SpanScores& x, const SpanScores& y) {
+                     if (x.scores[0].first != y.scores[0].first) {
+                       return x.scores[0].first > y.scores[0].first;
+                     }
+                     return x.end - x.first > y.end - y.first;
+                   });
+  std::vector<int> owner(n, -1);  // token -> index into `chosen`
+  struct Chosen {
+    std::size_t first, end, landmark;
+    Matcher::Score score;
+    std::size_t length;  // before taking in the rest of the name
+  };
+  std::vector<Chosen> chosen;
+  for (const SpanScores& s : spans) {
+    if (s.scores[0].first < kMinGroundingScore) break;
+    bool free = true;
+    for (std::size_t i = s.first; i < s.end && free; ++i) free = owner[i] < 0;
+    if (!free) continue;
+    if (options.strict && s.scores.size() > 1 &&
+        s.scores[1].first >= kAmbiguityRatio * s.scores[0].first) {
+      const Span span = SpanOf(tokens, s.first, s.end);
+      const std::string mention = TextOf(text, span);
+      std::string list;
+      std::vector<Violation> violations;
+      for (const auto& [score, l] : s.scores) {
+        if (score < kAmbiguityRatio * s.scores[0].first) break;
+        if (!list.empty()) list += ", ";
+        list += landmarks[l].id + " (" + ScoreText(score) + ")";
+        violations.push_back(
+            {"/text",
+             "candidate " + landmarks[l].id + ", score " + ScoreText(score),
+             span});
+      }
+      return MakeError(ErrorCode::kInvalidArgument,
+                       "translate.ambiguous_landmark",
+                       Quote(mention) +
+                           " matches several landmarks about "
+                           "equally: " +
+                           list + "; name the landmark more fully",
+                       std::move(violations));
+    }
+    for (std::size_t i = s.first; i < s.end; ++i) {
+      owner[i] = static_cast<int>(chosen.size());
+    }
+    chosen.push_back(
+        {s.first, s.end, s.scores[0].second, s.details[0], s.end - s.first});
+  }
+  // A mention takes in the rest of its name: capitalised words around it
+  // ("Ruth K. Marlow Theater") and, after a partial name, a place noun
+  // ("the green area").
+  for (std::size_t c = 0; c < chosen.size(); ++c) {
+    Chosen& m = chosen[c];
+    auto capital = [&](std::size_t i) {
+      return tokens[i].capitalised && !tokens[i].sentence_start &&
+             !IsFunction(tokens[i].word);
+    };
+    while (m.first > 0 && owner[m.first - 1] < 0 &&
+           !tokens[m.first].break_before && capital(m.first - 1)) {
+      owner[--m.first] = static_cast<int>(c);
+    }
+    while (m.end < n && owner[m.end] < 0 && !tokens[m.end].break_before &&
+           (capital(m.end) ||
+            (m.score.recall < 1.0 && !IsFunction(tokens[m.end].word) &&
+             internal::LookUp(tokens[m.end].word).place))) {
+      owner[m.end++] = static_cast<int>(c);
+    }
+  }
+  if (options.strict) {
+    // Landmark-like words no mention took.
+    for (std::size_t i = 0; i < n; ++i) {
+      if (owner[i] >= 0) continue;
+      const Token& t = tokens[i];
+      const WordFacts f = FactsOf(t.word, t.possessive);
+      const bool after_cue =
+          i > 0 && !t.break_before && owner[i - 1] < 0 &&
+          (tokens[i - 1].word == "the" || IsMotionCue(tokens[i - 1].word));
+      const bool capital_name =
+          t.capitalised && !f.function && t.word != "i" &&
+          (!t.sentence_start ||
+           (i + 1 < n && owner[i + 1] < 0 && !tokens[i + 1].break_before &&
+            tokens[i + 1].capitalised && !IsFunction(tokens[i + 1].word)));
+      if (!capital_name && !(after_cue && NameLike(t, f))) continue;
+      std::size_t end = i + 1;
+      while (end < n && owner[end] < 0 && !tokens[end].break_before &&
+             !IsFunction(tokens[end].word) &&
+             (tokens[end].capitalised ||
+              NameLike(tokens[end], FactsOf(tokens[end].word, false)))) {
+        ++end;
+      }
+      const Span span = SpanOf(tokens, i, end);
+      const std::string mention = TextOf(text, span);
+      return MakeError(
+          ErrorCode::kInvalidArgument, "translate.unmatched_landmark",
+          Quote(mention) +
+              " looks like a landmark but matches none of the command's "
+              "landmarks; give it as a proposition or as one of a "
+              "proposition's names",
+          {Violation{"/text", "no landmark matches " + Quote(mention), span}});
+    }
+  }
+  std::sort(chosen.begin(), chosen.end(),
+            [](const Chosen& x, const Chosen& y) { return x.first < y.first; });
+  std::vector<Grounding> out;
+  for (const Chosen& m : chosen) {
+    // Words taken in lower the precision part of the score.
+    const auto precision = [&](std::size_t length) {
+      return 0.5 +
+             0.5 * std::min(1.0, m.score.matched / static_cast<double>(length));
+    };
+    const double score =
+        m.score.score * precision(m.end - m.first) / precision(m.length);
+    out.push_back({TextOf(text, SpanOf(tokens, m.first, m.end)),
+                   landmarks[m.landmark].id, Rounded(std::min(score, 1.0)),
+                   m.first, m.end});
+  }
+  return out;
+}
+
+}  // namespace selp::translate

@@ -1,0 +1,129 @@
+#include "lexicon.h"
+
+#include <wn.h>
+
+#include <algorithm>
+#include <mutex>
+#include <unordered_map>
+
+namespace selp::translate::internal {
+namespace {
+
+// Senses of a word that count for synonymy: WordNet lists senses by
+// frequency, and the rare ones join unrelated words ("down" is a sense of
+// "blue").
+constexpr int kSynonymSenses = 2;
+// How far up the first noun sense the place test climbs.
+constexpr int kPlaceDepth = 12;
+// Bounds the cache against commands full of distinct made-up words.
+constexpr std::size_t kMaxCached = 200000;
+
+struct Lexicon {
+  std::mutex mutex;
+  bool available{false};
+  std::vector<long> place_roots;
+  std::unordered_map<std::string, WordSense> cache;
+
+  Lexicon() {
+    available = wninit() == 0;
+    if (!available) return;
+    for (const char* root : {"location", "structure", "facility"}) {
+      std::vector<long> first = Senses(root, NOUN, 1);
+      place_roots.insert(place_roots.end(), first.begin(), first.end());
+    }
+  }
+
+  // The synset offsets of the first `n` senses of `word` as `pos`.
+  static std::vector<long> Senses(const std::string& word, int pos, int n) {
+    std::string buffer = word;
+    std::vector<long> out;
+    if (IndexPtr index = index_lookup(buffer.data(), pos)) {
+      for (int i = 0; i < index->off_cnt && i < n; ++i) {
+        out.push_back(static_cast<long>(index->offset[i]));
+      }
+      free_index(index);
+    }
+    return out;
+  }
+
+  // The hypernyms (and instance hypernyms) of a noun synset.
+  static std::vector<long> Parents(long offset) {
+    std::vector<long> out;
+    std::string empty;
+    SynsetPtr synset = read_synset(NOUN, offset, empty.data());
+    if (synset == nullptr) return out;
+    for (int i = 0; i < synset->ptrcount; ++i) {
+      const int type = synset->ptrtyp[i];
+      if ((type == HYPERPTR || type == INSTANCE) && synset->ppos[i] == NOUN) {
+        out.push_back(synset->ptroff[i]);
+      }
+    }
+    free_synset(synset);
+    return out;
+  }
+
+  WordSense Compute(const std::string& word) {
+    WordSense sense;
+    if (!available || word.empty() || word.size() > 64) return sense;
+    std::string buffer = word;
+    for (char* base = morphstr(buffer.data(), NOUN); base != nullptr;
+         base = morphstr(nullptr, NOUN)) {
+      if (word != base) sense.bases.emplace_back(base);
+    }
+    std::vector<long> nouns = Senses(word, NOUN, kSynonymSenses);
+    if (nouns.empty() && !sense.bases.empty()) {
+      nouns = Senses(sense.bases.front(), NOUN, kSynonymSenses);
+    }
+    std::vector<long> adjectives = Senses(word, ADJ, kSynonymSenses);
+    sense.synsets = nouns;
+    for (long a : adjectives) sense.synsets.push_back(-a);  // own namespace
+    sense.known = !nouns.empty() || !adjectives.empty() ||
+                  !Senses(word, VERB, 1).empty() ||
+                  !Senses(word, ADV, 1).empty();
+    if (nouns.empty()) return sense;
+    std::vector<long> level = Parents(nouns.front());
+    sense.hypernyms = level;
+    for (long p : level) {
+      for (long q : Parents(p)) sense.hypernyms.push_back(q);
+    }
+    // Breadth-first up the first sense for the place test.
+    std::vector<long> frontier{nouns.front()};
+    for (int depth = 0; depth < kPlaceDepth && !frontier.empty(); ++depth) {
+      std::vector<long> next;
+      for (long s : frontier) {
+        if (std::find(place_roots.begin(), place_roots.end(), s) !=
+            place_roots.end()) {
+          sense.place = true;
+          return sense;
+        }
+        for (long p : Parents(s)) next.push_back(p);
+      }
+      frontier = std::move(next);
+    }
+    return sense;
+  }
+};
+
+Lexicon& Instance() {
+  static Lexicon lexicon;
+  return lexicon;
+}
+
+}  // namespace
+
+WordSense LookUp(const std::string& word) {
+  Lexicon& lexicon = Instance();
+  std::lock_guard lock(lexicon.mutex);
+  auto it = lexicon.cache.find(word);
+  if (it != lexicon.cache.end()) return it->second;
+  if (lexicon.cache.size() >= kMaxCached) lexicon.cache.clear();
+  return lexicon.cache.emplace(word, lexicon.Compute(word)).first->second;
+}
+
+bool LexiconAvailable() {
+  Lexicon& lexicon = Instance();
+  std::lock_guard lock(lexicon.mutex);
+  return lexicon.available;
+}
+
+}  // namespace selp::translate::internal

@@ -1,0 +1,39 @@
+/// @file
+/// The English lexicon the grounder consults: Debian's WordNet 3.0 library
+/// (libwordnet, data in wordnet-base) behind a small value interface.
+/// Private to the translate module.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace selp::translate::internal {
+
+/// What WordNet knows about one lower-case word.
+struct WordSense {
+  /// Noun base forms (morphology: "libraries" -> "library", "geese" ->
+  /// "goose"), without the word itself.
+  std::vector<std::string> bases;
+  /// Synsets of the word's two most common noun and adjective senses (so
+  /// "theater" and "theatre" share one, "down" and "blue" do not).
+  std::vector<long> synsets;
+  /// Hypernyms (one and two levels up) of the word's first noun sense:
+  /// "bakery" -> shop, mercantile establishment.
+  std::vector<long> hypernyms;
+  /// The first noun sense lies under location, structure or facility (a
+  /// place a robot could be sent to): "area", "nightclub", "kitchen".
+  bool place{false};
+  /// WordNet knows the word (as any part of speech).
+  bool known{false};
+};
+
+/// Looks `word` up (lower case, ASCII letters/digits). Answers are cached
+/// for the process. Thread safety: safe to call concurrently (the library
+/// keeps global state, so every call into it holds one mutex). Without the
+/// WordNet data every word is unknown and the grounder uses its rules alone.
+WordSense LookUp(const std::string& word);
+
+/// True when the WordNet data could be opened.
+bool LexiconAvailable();
+
+}  // namespace selp::translate::internal

@@ -1,0 +1,430 @@
+// Grounding: landmark mentions named the way people name them, matched to
+// proposition ids and names; the /translate and /plan contract (props
+// objects, entity names, groundings, ambiguity and unmatched errors).
+#include "selp/translate/grounding.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "selp/automata/equivalence.h"
+#include "selp/ltl/parser.h"
+#include "selp/service/backend_registry.h"
+#include "selp/service/plan_service.h"
+#include "selp/service/translate_service.h"
+#include "selp/translate/lifting.h"
+
+#include "support/test_data.h"
+
+namespace selp::translate {
+namespace {
+
+using nlohmann::json;
+
+std::vector<Landmark> Props(std::initializer_list<const char*> ids) {
+  std::vector<Landmark> out;
+  for (const char* id : ids) out.push_back(MakeLandmark(id));
+  return out;
+}
+
+// "text -> prop" for each mention, in command order, or the error reason.
+std::vector<std::string> Mentions(std::string_view text,
+                                  const std::vector<Landmark>& landmarks) {
+  auto lifted = LiftGrounded(text, landmarks);
+  if (!lifted) return {"error: " + lifted.error().reason};
+  std::vector<std::string> out;
+  for (const Grounding& g : lifted->groundings) {
+    out.push_back(g.text + " -> " + g.prop);
+  }
+  return out;
+}
+
+using Strings = std::vector<std::string>;
+
+bool EquivalentLtlf(const std::string& a, const std::string& b) {
+  ltl::FormulaFactory factory;
+  auto fa = ltl::ParseFormula(factory, a);
+  auto fb = ltl::ParseFormula(factory, b);
+  if (!fa || !fb) return false;
+  auto eq = automata::CheckLtlfEquivalence(*fa, *fb);
+  return eq && eq->equivalent;
+}
+
+TEST(GroundingTest, ExtraWordsAroundAName) {
+  auto landmarks = Props({"marlow_theatre", "harbour_cafe", "city_hall"});
+  EXPECT_EQ(
+      Mentions("go to the Ruth K. Marlow Theater, then city hall", landmarks),
+      (Strings{"Ruth K. Marlow Theater -> marlow_theatre",
+               "city hall -> city_hall"}));
+  auto lifted = LiftGrounded("visit the Ruth K. Marlow Theater", landmarks);
+  ASSERT_TRUE(lifted.has_value());
+  EXPECT_EQ(lifted->text, "visit a");
+  const double score = lifted->groundings.at(0).score;
+  EXPECT_GT(score, kMinGroundingScore);
+  EXPECT_LT(score, 1.0);  // the extra words cost something
+}
+
+TEST(GroundingTest, SpellingVariants) {
+  auto landmarks =
+      Props({"marlow_theatre", "harbour_cafe", "civic_centre", "colour_lab"});
+  EXPECT_EQ(Mentions("visit the marlow theater", landmarks),
+            (Strings{"marlow theater -> marlow_theatre"}));
+  EXPECT_EQ(
+      Mentions("go to the Harbor Cafe and the civic center", landmarks),
+      (Strings{"Harbor Cafe -> harbour_cafe", "civic center -> civic_centre"}));
+  EXPECT_EQ(Mentions("never enter the color lab", landmarks),
+            (Strings{"color lab -> colour_lab"}));
+}
+
+TEST(GroundingTest, PartialNames) {
+  auto rooms = Props({"blue_room", "green_room", "red_room"});
+  EXPECT_EQ(Mentions("cross the blue into the green", rooms),
+            (Strings{"blue -> blue_room", "green -> green_room"}));
+  auto lifted = LiftGrounded("go to the green area", rooms);
+  ASSERT_TRUE(lifted.has_value());
+  EXPECT_EQ(lifted->groundings.at(0).text, "green area");
+  EXPECT_EQ(lifted->groundings.at(0).prop, "green_room");
+  EXPECT_EQ(lifted->text, "go to a");
+}
+
+TEST(GroundingTest, NumberWordsAndOrdinals) {
+  auto landmarks = Props({"landmark_1", "landmark_2", "landmark_3"});
+  EXPECT_EQ(
+      Mentions("go to landmark two and then landmark 3", landmarks),
+      (Strings{"landmark two -> landmark_2", "landmark 3 -> landmark_3"}));
+  auto floors = Props({"floor_1", "floor_2", "room_3", "room_4"});
+  EXPECT_EQ(Mentions("fly to the second floor, then room 3", floors),
+            (Strings{"second floor -> floor_2", "room 3 -> room_3"}));
+  EXPECT_EQ(Mentions("visit room four after the 1st floor", floors),
+            (Strings{"room four -> room_4", "1st floor -> floor_1"}));
+}
+
+TEST(GroundingTest, CategoryWordForTheOnlyLandmarkOfItsKind) {
+  auto landmarks = Props({"goldleaf_bakery", "roxy_nightclub", "city_hall"});
+  EXPECT_EQ(
+      Mentions("go to the bakery then the nightclub", landmarks),
+      (Strings{"bakery -> goldleaf_bakery", "nightclub -> roxy_nightclub"}));
+}
+
+TEST(GroundingTest, AbbreviationsAreInitials) {
+  auto landmarks = Props({"central_piedmont_community_college", "city_hall",
+                          "museum_of_fine_arts"});
+  EXPECT_EQ(Mentions("visit CPCC and then the MFA", landmarks),
+            (Strings{"CPCC -> central_piedmont_community_college",
+                     "MFA -> museum_of_fine_arts"}));
+}
+
+TEST(GroundingTest, CompoundsWrittenApartOrTogether) {
+  auto landmarks = Props({"goldleaf_bakery", "sun_flower_cafe"});
+  EXPECT_EQ(
+      Mentions("go to Gold Leaf Bakery then the Sunflower Cafe", landmarks),
+      (Strings{"Gold Leaf Bakery -> goldleaf_bakery",
+               "Sunflower Cafe -> sun_flower_cafe"}));
+}
+
+TEST(GroundingTest, PluralsPossessivesAndAmpersands) {
+  auto landmarks =
+      Props({"marlow_theatre", "barnes_and_noble", "lab", "tom_bakery"});
+  EXPECT_EQ(
+      Mentions("avoid the labs until you reach Marlow's Theatre", landmarks),
+      (Strings{"labs -> lab", "Marlow's Theatre -> marlow_theatre"}));
+  EXPECT_EQ(Mentions("go to Barnes & Noble, then Tom's Bakery", landmarks),
+            (Strings{"Barnes & Noble -> barnes_and_noble",
+                     "Tom's Bakery -> tom_bakery"}));
+  // An id without the "and" still takes "&".
+  EXPECT_EQ(Mentions("go to Barnes & Noble", Props({"barnes_noble"})),
+            (Strings{"Barnes & Noble -> barnes_noble"}));
+}
+
+TEST(GroundingTest, WordNetSynonyms) {
+  auto landmarks = Props({"corner_shop", "city_hall"});
+  EXPECT_EQ(Mentions("stop by the corner store", landmarks),
+            (Strings{"corner store -> corner_shop"}));
+}
+
+TEST(GroundingTest, UserNamesAndTheLongestName) {
+  std::vector<Landmark> landmarks = {
+      MakeLandmark("hall_a", std::vector<std::string>{"Emerson College"}),
+      MakeLandmark("hall_b",
+                   std::vector<std::string>{"Emerson College - Union Hall"}),
+      MakeLandmark("cafe")};
+  EXPECT_EQ(Mentions("visit Emerson College - Union Hall, then Emerson College",
+                     landmarks),
+            (Strings{"Emerson College - Union Hall -> hall_b",
+                     "Emerson College -> hall_a"}));
+}
+
+TEST(GroundingTest, AmbiguousMentionIsAnErrorWithTheCandidates) {
+  auto landmarks = Props({"marlow_theatre", "globe_theatre", "city_hall"});
+  auto lifted = LiftGrounded("go to the theatre then city hall", landmarks);
+  ASSERT_FALSE(lifted.has_value());
+  EXPECT_EQ(lifted.error().reason, "translate.ambiguous_landmark");
+  EXPECT_EQ(lifted.error().code, ErrorCode::kInvalidArgument);
+  ASSERT_EQ(lifted.error().violations.size(), 2u);
+  EXPECT_EQ(lifted.error().violations[0].pointer, "/text");
+  EXPECT_NE(lifted.error().message.find("marlow_theatre"), std::string::npos);
+  EXPECT_NE(lifted.error().message.find("globe_theatre"), std::string::npos);
+  // The span points at the mention.
+  const Span span = *lifted.error().violations[0].span;
+  EXPECT_EQ(std::string("go to the theatre then city hall")
+                .substr(span.begin, span.end - span.begin),
+            "theatre");
+  // Named fully, it is not ambiguous.
+  EXPECT_EQ(Mentions("go to the globe theatre", landmarks),
+            (Strings{"globe theatre -> globe_theatre"}));
+}
+
+TEST(GroundingTest, UnmatchedMentionIsAnErrorNotADroppedWord) {
+  auto landmarks = Props({"marlow_theatre", "city_hall"});
+  auto capital = LiftGrounded("go to Zorblax Tower, then city hall", landmarks);
+  ASSERT_FALSE(capital.has_value());
+  EXPECT_EQ(capital.error().reason, "translate.unmatched_landmark");
+  EXPECT_NE(capital.error().message.find("Zorblax Tower"), std::string::npos);
+  auto place = LiftGrounded("visit city hall and then the library", landmarks);
+  ASSERT_FALSE(place.has_value());
+  EXPECT_EQ(place.error().reason, "translate.unmatched_landmark");
+  EXPECT_NE(place.error().message.find("library"), std::string::npos);
+  // Ordinary words are not landmarks.
+  EXPECT_EQ(
+      Mentions("go to city hall first and stay there until the end", landmarks),
+      (Strings{"city hall -> city_hall"}));
+  // The lenient Lift keeps them as words.
+  LiftedCommand lenient =
+      Lift("go to Zorblax Tower, then city hall", landmarks);
+  EXPECT_EQ(lenient.text, "go to zorblax tower then a");
+}
+
+TEST(GroundingTest, Deterministic) {
+  auto landmarks = Props({"blue_room", "green_room", "landmark_2"});
+  const std::string text = "cross the blue into the green, then landmark two";
+  auto x = LiftGrounded(text, landmarks);
+  auto y = LiftGrounded(text, landmarks);
+  ASSERT_TRUE(x && y);
+  EXPECT_EQ(x->text, y->text);
+  EXPECT_EQ(x->mapping, y->mapping);
+  ASSERT_EQ(x->groundings.size(), y->groundings.size());
+  for (std::size_t i = 0; i < x->groundings.size(); ++i) {
+    EXPECT_EQ(x->groundings[i].prop, y->groundings[i].prop);
+    EXPECT_EQ(x->groundings[i].score, y->groundings[i].score);
+  }
+}
+
+}  // namespace
+}  // namespace selp::translate
+
+namespace selp::service {
+namespace {
+
+using nlohmann::json;
+
+TEST(GroundingServiceTest, PropsObjectsWithNamesAndGroundingsInCommandOrder) {
+  json body = {{"text", "Go to the Ruth K. Marlow Theater, then the bakery"},
+               {"props",
+                {{{"id", "marlow_theatre"}, {"names", {"Marlow Theatre"}}},
+                 "goldleaf_bakery",
+                 {{"id", "x7"}, {"names", {"Harbour Cafe"}}}}},
+               {"seed", 1}};
+  auto r = TranslateJson(body, {});
+  ASSERT_TRUE(r.has_value()) << r.error().ToString();
+  const json& g = (*r)["groundings"];
+  ASSERT_EQ(g.size(), 2u);
+  EXPECT_EQ(g[0]["text"], "Ruth K. Marlow Theater");
+  EXPECT_EQ(g[0]["prop"], "marlow_theatre");
+  EXPECT_EQ(g[1]["prop"], "goldleaf_bakery");
+  for (const json& e : g) {
+    EXPECT_GE(e["score"].get<double>(), 0.0);
+    EXPECT_LE(e["score"].get<double>(), 1.0);
+  }
+  EXPECT_EQ((*r)["lifted"]["text"], "go to a then b");
+  EXPECT_TRUE(translate::EquivalentLtlf(
+      (*r)["formula"], "F (marlow_theatre & F goldleaf_bakery)"));
+
+  // A user-given name grounds a prop whose id says nothing.
+  auto named =
+      TranslateJson({{"text", "visit the harbor cafe"},
+                     {"props", {{{"id", "x7"}, {"names", {"Harbour Cafe"}}}}}},
+                    {});
+  ASSERT_TRUE(named.has_value()) << named.error().ToString();
+  EXPECT_TRUE(translate::EquivalentLtlf((*named)["formula"], "F x7"));
+}
+
+TEST(GroundingServiceTest, PropsEntriesAreStrict) {
+  auto unknown = TranslateJson(
+      {{"text", "go to a"}, {"props", {{{"id", "a"}, {"nick", "x"}}}}}, {});
+  ASSERT_FALSE(unknown.has_value());
+  EXPECT_EQ(unknown.error().reason, "request.invalid_field");
+  EXPECT_EQ(unknown.error().violations.at(0).pointer, "/props/0/nick");
+  auto bad_id = TranslateJson(
+      {{"text", "go to a"}, {"props", {"a", {{"id", "Not An Id"}}}}}, {});
+  ASSERT_FALSE(bad_id.has_value());
+  EXPECT_EQ(bad_id.error().violations.at(0).pointer, "/props/1/id");
+  auto number = TranslateJson({{"text", "go to a"}, {"props", {1}}}, {});
+  ASSERT_FALSE(number.has_value());
+  EXPECT_EQ(number.error().violations.at(0).pointer, "/props/0");
+}
+
+TEST(GroundingServiceTest, AmbiguousAndUnmatchedAre400s) {
+  auto ambiguous =
+      TranslateJson({{"text", "go to the theatre"},
+                     {"props", {"marlow_theatre", "globe_theatre"}}},
+                    {});
+  ASSERT_FALSE(ambiguous.has_value());
+  EXPECT_EQ(ambiguous.error().reason, "translate.ambiguous_landmark");
+  EXPECT_EQ(HttpStatusFor(ambiguous.error().code), 400);
+  auto unmatched = TranslateJson(
+      {{"text", "go to the Zorblax Tower and then the globe theatre"},
+       {"props", {"marlow_theatre", "globe_theatre"}}},
+      {});
+  ASSERT_FALSE(unmatched.has_value());
+  EXPECT_EQ(unmatched.error().reason, "translate.unmatched_landmark");
+  EXPECT_EQ(HttpStatusFor(unmatched.error().code), 400);
+}
+
+json NamedDroneEnv() {
+  return {{"domain", "drone"},
+          {"rooms",
+           {{{"id", "room_a"},
+             {"position", {1, 0, 0.5}},
+             {"names", {"Marlow Theatre"}}},
+            {{"id", "room_b"},
+             {"position", {2, 0, 0.5}},
+             {"aliases", {"the kitchen"}}}}}};
+}
+
+TEST(GroundingServiceTest, EnvironmentEntitiesTakeNames) {
+  auto r = TranslateJson({{"text", "go to the Marlow Theater then the kitchen"},
+                          {"env", NamedDroneEnv()}},
+                         {});
+  ASSERT_TRUE(r.has_value()) << r.error().ToString();
+  EXPECT_EQ((*r)["groundings"][0]["prop"], "room_a");
+  EXPECT_EQ((*r)["groundings"][1]["prop"], "room_b");
+}
+
+TEST(GroundingServiceTest, PlanCarriesGroundingsInItsTranslation) {
+  BackendRegistry backends = BackendRegistry::WithEmbedded();
+  auto r = PlanJson({{"env", NamedDroneEnv()},
+                     {"task", "go to the Marlow Theater then the kitchen"}},
+                    backends, {});
+  ASSERT_TRUE(r.has_value()) << r.error().ToString();
+  const json& g = (*r)["translation"]["task"]["groundings"];
+  ASSERT_EQ(g.size(), 2u);
+  EXPECT_EQ(g[0]["prop"], "room_a");
+  EXPECT_EQ(g[0]["text"], "Marlow Theater");
+  auto ambiguous = PlanJson(
+      {{"env", NamedDroneEnv()}, {"task", "go to the room"}}, backends, {});
+  ASSERT_FALSE(ambiguous.has_value());
+  EXPECT_EQ(ambiguous.error().reason, "translate.ambiguous_landmark");
+  EXPECT_EQ(ambiguous.error().violations.at(0).pointer, "/task");
+}
+
+}  // namespace
+}  // namespace selp::service
+
+// Measurement over the shared development data (skipped without it): the
+// OpenStreetMap commands of 11 cities, each grounded against its city's
+// whole vocabulary (every landmark, with and without its name), and the
+// CleanUp commands against their own props. A row is grounded right when
+// its mentions name exactly the row's propositions. End to end, the voted
+// formula (20 samples) must be equivalent to the row's formula.
+namespace selp::translate {
+namespace {
+
+bool GroundedRight(const json& row, const std::vector<Landmark>& landmarks) {
+  auto lifted = LiftGrounded(row["utterance"].get<std::string>(), landmarks);
+  if (!lifted) return false;
+  std::set<std::string> got, want;
+  for (const Grounding& g : lifted->groundings) got.insert(g.prop);
+  for (const json& p : row["props"]) want.insert(p.get<std::string>());
+  return got == want;
+}
+
+// Every `stride`-th row (SELP_GROUNDING_STRIDE, default 1).
+std::size_t Stride() {
+  const char* s = std::getenv("SELP_GROUNDING_STRIDE");
+  return s != nullptr ? std::max(1, std::atoi(s)) : 1;
+}
+
+TEST(GroundingAccuracyTest, Lang2LtlOsmDevAgainstTheWholeCity) {
+  auto dir = testing::SharedDataDir();
+  if (!dir || !std::filesystem::exists(*dir / "nl2ltl" / "osm_envs_dev.json")) {
+    GTEST_SKIP() << "shared data not available";
+  }
+  std::ifstream envs_file(*dir / "nl2ltl" / "osm_envs_dev.json");
+  const json envs = json::parse(envs_file);
+  std::map<std::string, std::vector<Landmark>> named, bare;
+  std::map<std::string, json> props;
+  for (const auto& [city, entries] : envs.items()) {
+    for (const json& e : entries) {
+      named[city].push_back(
+          MakeLandmark(e["id"], e.value("names", std::vector<std::string>{})));
+      bare[city].push_back(MakeLandmark(e["id"]));
+      props[city].push_back(e);
+    }
+  }
+  const bool verbose = std::getenv("SELP_TRANSLATE_VERBOSE") != nullptr;
+  int n = 0, right_named = 0, right_bare = 0, e2e = 0, index = 0;
+  double ms = 0;
+  const auto rows =
+      testing::ReadJsonl(*dir / "nl2ltl" / "lang2ltl_osm_dev.jsonl");
+  for (std::size_t i = 0; i < rows.size(); i += Stride()) {
+    const json& row = rows[i];
+    const std::string city = row["env"];
+    ++n;
+    const bool ok = GroundedRight(row, named[city]);
+    right_named += ok;
+    right_bare += GroundedRight(row, bare[city]);
+    const auto start = std::chrono::steady_clock::now();
+    auto answer = service::TranslateJson({{"text", row["utterance"]},
+                                          {"props", props[city]},
+                                          {"samples", 20},
+                                          {"seed", ++index}},
+                                         {});
+    ms += std::chrono::duration<double, std::milli>(
+              std::chrono::steady_clock::now() - start)
+              .count();
+    const bool good =
+        answer && EquivalentLtlf((*answer)["formula"], row["ltl"]);
+    e2e += good;
+    if (verbose && !ok) {
+      std::cout << "GROUNDING MISS " << row["utterance"] << "\n  "
+                << (answer ? (*answer)["groundings"].dump()
+                           : answer.error().message)
+                << "\n  want " << row["props"] << "\n";
+    }
+  }
+  std::cout << "lang2ltl_osm_dev: " << n << " commands (stride " << Stride()
+            << ")\n  grounded right, names given: " << 100.0 * right_named / n
+            << " %\n  grounded right, ids only: " << 100.0 * right_bare / n
+            << " %\n  end to end (voted, names given): " << 100.0 * e2e / n
+            << " %\n  mean time per command: " << ms / n << " ms\n";
+  EXPECT_GE(100.0 * right_named / n, 95.0);
+  EXPECT_GE(100.0 * e2e / n, 85.0);
+}
+
+TEST(GroundingAccuracyTest, Lang2LtlCleanupGrounded) {
+  auto dir = testing::SharedDataDir();
+  const auto file = dir ? *dir / "nl2ltl" / "lang2ltl_cleanup_grounded.jsonl"
+                        : std::filesystem::path();
+  if (!dir || !std::filesystem::exists(file)) {
+    GTEST_SKIP() << "shared data not available";
+  }
+  int n = 0, right = 0;
+  for (const json& row : testing::ReadJsonl(file)) {
+    std::vector<Landmark> landmarks;
+    for (const json& p : row["props"]) landmarks.push_back(MakeLandmark(p));
+    ++n;
+    right += GroundedRight(row, landmarks);
+  }
+  std::cout << "lang2ltl_cleanup_grounded: " << n
+            << " commands, grounded right: " << 100.0 * right / n << " %\n";
+  EXPECT_GE(100.0 * right / n, 95.0);
+}
+
+}  // namespace
+}  // namespace selp::translate

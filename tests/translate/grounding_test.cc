@@ -318,7 +318,7 @@ TEST(GroundingServiceTest, PlanCarriesGroundingsInItsTranslation) {
   EXPECT_EQ(g[0]["text"], "Marlow Theater");
   auto ambiguous = PlanJson(
       {{"env", NamedDroneEnv()}, {"task", "go to the room"}}, backends, {});
-  ASSERT_FALSE(ambiguous.has_value());
+  ASSERT_FALSE(ambiguous.has_value()) << ambiguous->dump();
   EXPECT_EQ(ambiguous.error().reason, "translate.ambiguous_landmark");
   EXPECT_EQ(ambiguous.error().violations.at(0).pointer, "/task");
 }

@@ -26,49 +26,38 @@ constexpr double kCategoryQuality = 0.6;
 // A mention of a name's head noun alone ("the bakery") scores at least
 // this (times the match quality) when it misses the rest of the name.
 constexpr double kHeadScore = 0.55;
-// Function words in names ("of", "the") weigh little.
-constexpr double kFunctionWeight = 0.2;
+
+std::unordered_set<std::string> WordSet(std::string_view words) {
+  std::unordered_set<std::string> out;
+  std::istringstream in{std::string(words)};
+  for (std::string w; in >> w;) out.insert(w);
+  return out;
+}
 
 // Words that do not name landmarks on their own: articles, prepositions,
 // conjunctions, pronouns, auxiliaries and the command words of robot
 // missions. They match a name's word only when spelled the same.
 const std::unordered_set<std::string>& FunctionWords() {
-  static const std::unordered_set<std::string> kWords = {
-      "a",        "an",       "the",     "this",     "that",    "these",
-      "those",    "some",     "any",     "each",     "every",   "all",
-      "both",     "either",   "neither", "no",       "none",    "other",
-      "another",  "to",       "of",      "in",       "on",      "at",
-      "by",       "for",      "from",    "with",     "without", "into",
-      "onto",     "through",  "via",     "past",     "over",    "under",
-      "near",     "around",   "toward",  "towards",  "across",  "along",
-      "between",  "behind",   "beyond",  "inside",   "outside", "within",
-      "upon",     "up",       "down",    "out",      "off",     "away",
-      "back",     "and",      "or",      "nor",      "but",     "so",
-      "yet",      "if",       "then",    "than",     "else",    "otherwise",
-      "when",     "whenever", "while",   "until",    "till",    "unless",
-      "before",   "after",    "once",    "twice",    "thrice",  "again",
-      "also",     "as",       "because", "since",    "where",   "wherever",
-      "which",    "who",      "what",    "how",      "i",       "you",
-      "we",       "it",       "its",     "they",     "them",    "your",
-      "my",       "our",      "their",   "he",       "she",     "me",
-      "us",       "is",       "are",     "was",      "were",    "be",
-      "been",     "being",    "am",      "do",       "does",    "did",
-      "dont",     "doesnt",   "not",     "never",    "always",  "eventually",
-      "finally",  "last",     "next",    "later",    "now",     "soon",
-      "still",    "ever",     "must",    "should",   "shall",   "will",
-      "would",    "can",      "cannot",  "cant",     "could",   "may",
-      "might",    "have",     "has",     "had",      "having",  "go",
-      "goes",     "going",    "went",    "gone",     "visit",   "visits",
-      "visiting", "visited",  "reach",   "reaching", "reached", "move",
-      "moving",   "head",     "heading", "walk",     "fly",     "drive",
-      "travel",   "navigate", "enter",   "entering", "leave",   "leaving",
-      "avoid",    "avoiding", "stay",    "staying",  "remain",  "keep",
-      "make",     "sure",     "ensure",  "get",      "come",    "return",
-      "pass",     "find",     "arrive",  "touch",    "put",     "pick",
-      "place",    "there",    "here",    "only",     "just",    "even",
-      "very",     "too",      "least",   "most",     "more",    "less",
-      "same",     "whole",    "way",     "times",    "time",    "order",
-      "end"};
+  static const auto kWords = WordSet(
+      "a an the this that these those some any each every all both "
+      "either neither no none other another to of in on at by for "
+      "from with without into onto through via past over under near "
+      "around toward towards across along between behind beyond "
+      "inside outside within upon up down out off away back and or "
+      "nor but so yet if then than else otherwise when whenever "
+      "while until till unless before after once twice thrice again "
+      "also as because since where wherever which who what how i you "
+      "we it its they them your my our their he she me us is are was "
+      "were be been being am do does did dont doesnt not never "
+      "always eventually finally last next later now soon still ever "
+      "must should shall will would can cannot cant could may might "
+      "have has had having go goes going went gone visit visits "
+      "visiting visited reach reaching reached move moving head "
+      "heading walk fly drive travel navigate enter entering leave "
+      "leaving avoid avoiding stay staying remain keep make sure "
+      "ensure get come return pass find arrive touch put pick place "
+      "there here only just even very too least most more less same "
+      "whole way times time order end");
   return kWords;
 }
 
@@ -76,66 +65,15 @@ bool IsFunction(const std::string& w) { return FunctionWords().count(w) > 0; }
 
 // Nouns that follow "the" without naming a landmark.
 bool IsGenericNoun(const std::string& w) {
-  static const std::unordered_set<std::string> kWords = {"end",
-                                                         "beginning",
-                                                         "start",
-                                                         "rest",
-                                                         "following",
-                                                         "order",
-                                                         "sequence",
-                                                         "route",
-                                                         "path",
-                                                         "task",
-                                                         "mission",
-                                                         "same",
-                                                         "moment",
-                                                         "meantime",
-                                                         "time",
-                                                         "way",
-                                                         "process",
-                                                         "number",
-                                                         "list",
-                                                         "former",
-                                                         "latter",
-                                                         "previous",
-                                                         "above",
-                                                         "below",
-                                                         "aforementioned",
-                                                         "robot",
-                                                         "drone",
-                                                         "arm",
-                                                         "user",
-                                                         "goal",
-                                                         "target",
-                                                         "location",
-                                                         "locations",
-                                                         "place",
-                                                         "places",
-                                                         "landmark",
-                                                         "landmarks",
-                                                         "area",
-                                                         "areas",
-                                                         "spot",
-                                                         "point",
-                                                         "points",
-                                                         "destination",
-                                                         "destinations",
-                                                         "one",
-                                                         "ones",
-                                                         "others",
-                                                         "opposite",
-                                                         "side",
-                                                         "middle",
-                                                         "front",
-                                                         "top",
-                                                         "bottom",
-                                                         "left",
-                                                         "right",
-                                                         "world",
-                                                         "environment",
-                                                         "map",
-                                                         "city",
-                                                         "building"};
+  static const auto kWords = WordSet(
+      "end beginning start rest following order sequence route path "
+      "task mission same moment meantime time way process number "
+      "list former latter previous above below aforementioned robot "
+      "drone arm user goal target location locations place places "
+      "landmark landmarks area areas spot point points destination "
+      "destinations one ones others opposite side middle front top "
+      "bottom left right world environment map city building "
+      "waypoint waypoints");
   return kWords.count(w) > 0;
 }
 
@@ -227,12 +165,14 @@ struct WordFacts {
   internal::WordSense sense;
   bool function{false};
   bool number{false};
+  bool generic{false};  // IsGenericNoun: matched as spelled, not by meaning
 };
 
 WordFacts FactsOf(const std::string& word, bool possessive) {
   WordFacts f;
   f.word = word;
   f.function = IsFunction(word);
+  f.generic = IsGenericNoun(word);
   std::vector<std::string> keys{word};
   if (f.function) {
     f.keys = keys;
@@ -278,7 +218,8 @@ double Quality(const WordFacts& t, const WordFacts& n) {
   if (t.word == n.word) return 1.0;
   if (t.function || n.function) return 0.0;
   if (ShareAny(t.keys, n.keys)) return 1.0;
-  if (t.number || n.number || t.word.size() < 3 || n.word.size() < 3) {
+  if (t.number || n.number || t.word.size() < 3 || n.word.size() < 3 ||
+      t.generic) {
     return 0.0;
   }
   if (ShareAnyId(t.sense.synsets, n.sense.synsets)) return kSynonymQuality;
@@ -357,11 +298,16 @@ Vocabulary BuildVocabulary(std::span<const Landmark> landmarks) {
       static_cast<double>(std::max<std::size_t>(1, landmarks.size()));
   for (std::vector<Name>& names : v.names) {
     for (Name& name : names) {
+      // Function words ("of", "the") weigh nothing unless the name has
+      // nothing else.
+      const bool all_function =
+          std::all_of(name.words.begin(), name.words.end(),
+                      [&](int w) { return v.words[w].function; });
       for (std::size_t k = 0; k < name.words.size(); ++k) {
         const WordFacts& f = v.words[name.words[k]];
         double w = std::log(
             1.0 + n / static_cast<double>(landmarks_of[name.words[k]].size()));
-        if (f.function) w *= kFunctionWeight;
+        if (f.function && !all_function) w = 0;
         name.weights.push_back(w);
         name.total += w;
         if (!f.function && !f.number) name.head = static_cast<int>(k);
@@ -502,7 +448,8 @@ class Matcher {
         const bool content = !t.facts.function && !t.facts.number;
         if (b < m) {
           // An article opens no name ("a room" is not room_a).
-          const bool article_label = t.facts.function && a == 0 && m > 1;
+          const bool article_label = t.facts.function && a == 0 && m > 1 &&
+                                     vocab_.words[name.words[b]].number;
           if (auto it = t.quality.find(name.words[b]);
               it != t.quality.end() && !article_label) {
             relax(a + 1, b + 1,
@@ -581,6 +528,27 @@ std::string TextOf(std::string_view text, Span span) {
   return std::string(text.substr(span.begin, span.end - span.begin));
 }
 
+// The error for a mention that `candidates` (score, landmark) match about
+// equally.
+Error Ambiguous(std::string_view text, Span span,
+                const std::vector<std::pair<double, std::size_t>>& candidates,
+                std::span<const Landmark> landmarks) {
+  std::string list;
+  std::vector<Violation> violations;
+  for (const auto& [score, l] : candidates) {
+    if (!list.empty()) list += ", ";
+    list += landmarks[l].id + " (" + ScoreText(score) + ")";
+    violations.push_back(
+        {"/text",
+         "candidate " + landmarks[l].id + ", score " + ScoreText(score), span});
+  }
+  return Error{ErrorCode::kInvalidArgument,
+               Quote(TextOf(text, span)) +
+                   " matches several landmarks about equally: " + list +
+                   "; name the landmark more fully",
+               "translate.ambiguous_landmark", std::move(violations)};
+}
+
 // A word that may be (part of) a landmark's name where no landmark matched.
 bool NameLike(const Token& t, const WordFacts& f) {
   if (f.function || f.number || IsGenericNoun(t.word)) return false;
@@ -590,11 +558,10 @@ bool NameLike(const Token& t, const WordFacts& f) {
 
 // Words after which a noun phrase is where the robot goes.
 bool IsMotionCue(const std::string& w) {
-  static const std::unordered_set<std::string> kCues = {
-      "to",       "at",       "into",     "onto",     "visit",  "reach",
-      "enter",    "through",  "via",      "past",     "toward", "towards",
-      "from",     "avoid",    "leave",    "near",     "inside", "around",
-      "visiting", "reaching", "entering", "avoiding", "leaving"};
+  static const auto kCues = WordSet(
+      "to at into onto visit reach enter through via past toward "
+      "towards from avoid leave near inside around visiting reaching "
+      "entering avoiding leaving");
   return kCues.count(w) > 0;
 }
 
@@ -630,7 +597,8 @@ std::vector<Token> Tokenize(std::string_view text) {
         if (!abbreviation) pending_break = sentence_end = true;
       } else if (c == '!' || c == '?') {
         pending_break = sentence_end = true;
-      } else if (c != '-' && c != '\'' && std::isspace(c) == 0) {
+      } else if (c == ',' || c == ';' || c == ':' || c == '"') {
+        // Names keep "-", "/", "@", "(...)": "Kneeland St @ Washington St".
         pending_break = true;
       }
       ++i;
@@ -733,28 +701,33 @@ Result<std::vector<Grounding>> GroundMentions(
     bool free = true;
     for (std::size_t i = s.first; i < s.end && free; ++i) free = owner[i] < 0;
     if (!free) continue;
-    if (options.strict && s.scores.size() > 1 &&
-        s.scores[1].first >= kAmbiguityRatio * s.scores[0].first) {
-      const Span span = SpanOf(tokens, s.first, s.end);
-      const std::string mention = TextOf(text, span);
-      std::string list;
-      std::vector<Violation> violations;
-      for (const auto& [score, l] : s.scores) {
-        if (score < kAmbiguityRatio * s.scores[0].first) break;
-        if (!list.empty()) list += ", ";
-        list += landmarks[l].id + " (" + ScoreText(score) + ")";
-        violations.push_back(
-            {"/text",
-             "candidate " + landmarks[l].id + ", score " + ScoreText(score),
-             span});
+    if (options.strict) {
+      // Rivals: every other landmark on the span, also without the
+      // function words at its edges ("the room" may be room_a's "room").
+      std::size_t core_first = s.first, core_end = s.end;
+      while (core_first + 1 < core_end && IsFunction(tokens[core_first].word)) {
+        ++core_first;
       }
-      return MakeError(ErrorCode::kInvalidArgument,
-                       "translate.ambiguous_landmark",
-                       Quote(mention) +
-                           " matches several landmarks about "
-                           "equally: " +
-                           list + "; name the landmark more fully",
-                       std::move(violations));
+      while (core_end - 1 > core_first &&
+             IsFunction(tokens[core_end - 1].word)) {
+        --core_end;
+      }
+      const double best = s.scores[0].first;
+      std::vector<std::pair<double, std::size_t>> rivals{s.scores[0]};
+      for (std::size_t l = 0; l < matcher.num_landmarks(); ++l) {
+        if (l == s.scores[0].second) continue;
+        const double score =
+            std::max(matcher.ScoreSpan(s.first, s.end, l).score,
+                     matcher.ScoreSpan(core_first, core_end, l).score);
+        if (score >= kAmbiguityRatio * best) rivals.push_back({score, l});
+      }
+      if (rivals.size() > 1) {
+        std::stable_sort(
+            rivals.begin() + 1, rivals.end(),
+            [](const auto& x, const auto& y) { return x.first > y.first; });
+        return Unexpected(
+            Ambiguous(text, SpanOf(tokens, s.first, s.end), rivals, landmarks));
+      }
     }
     for (std::size_t i = s.first; i < s.end; ++i) {
       owner[i] = static_cast<int>(chosen.size());

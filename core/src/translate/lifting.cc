@@ -47,7 +47,12 @@ Result<LiftedCommand> LiftWith(std::string_view text,
   std::size_t next = 0;
   for (const Grounding& g : *groundings) {
     for (; next < g.first; ++next) out.push_back(tokens[next].word);
-    if (!out.empty() && IsArticle(out.back())) out.pop_back();
+    // An article right before the mention (not a placeholder "a").
+    if (g.first > 0 && IsArticle(tokens[g.first - 1].word) &&
+        (lifted.groundings.empty() ||
+         lifted.groundings.back().end < g.first)) {
+      out.pop_back();
+    }
     auto it = placeholder_of.find(g.prop);
     if (it == placeholder_of.end()) {
       std::string name = PlaceholderName(lifted.mapping.size());
@@ -56,10 +61,10 @@ Result<LiftedCommand> LiftWith(std::string_view text,
     }
     out.push_back(it->second);
     next = g.end;
+    lifted.groundings.push_back(g);
   }
   for (; next < tokens.size(); ++next) out.push_back(tokens[next].word);
   lifted.text = JoinWords(out);
-  lifted.groundings = std::move(*groundings);
   return lifted;
 }
 

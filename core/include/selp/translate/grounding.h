@@ -43,8 +43,9 @@ struct Token {
   bool possessive{false};
   /// First word of the command or of a sentence in it.
   bool sentence_start{false};
-  /// Punctuation other than "-", "'", "&" or an abbreviation's "." stands
-  /// between this word and the previous one: no mention spans it.
+  /// A comma, semicolon, colon, double quote or sentence end stands between
+  /// this word and the previous one: no mention spans it (names keep "-",
+  /// "/", "@", "(...)" and an abbreviation's ".").
   bool break_before{false};
 };
 

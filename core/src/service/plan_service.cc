@@ -106,7 +106,8 @@ Result<TranslatedSpec> TranslateSpec(
     model_calls += answer->value("model_calls", 0);
     return json{{"text", text},
                 {"formula", (*answer)["formula"]},
-                {"confidence", (*answer)["confidence"]}};
+                {"confidence", (*answer)["confidence"]},
+                {"groundings", (*answer)["groundings"]}};
   };
 
   TranslatedSpec spec;

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -236,25 +237,26 @@ const std::vector<std::string> kLines = {" kitchen\n", " lab\n", " lab_2\n",
 
 bool ValidLogprob(double x) { return std::isfinite(x) && x < 0.0; }
 
-// Score: finite log-probabilities, the same twice; a prefix id is not
-// favoured by construction (" lab\n" ends with its newline). Both
-// tokenizers (SentencePiece, GPT-2 BPE).
+// Score: finite log-probabilities; in reproducible mode the same twice
+// (with requests in flight side by side, batching may move the last bits).
+// " lab\n" and " lab_2\n" are whole lines, so neither is favoured as the
+// other's prefix. Both tokenizers (SentencePiece, GPT-2 BPE).
 TEST_F(LlamaServerTest, LlamaCppScoresEachLineWithItsTerminator) {
-  auto gpt2 = MakeLlama("gpt2", gpt2_->url());
+  auto gpt2 = MakeLlama("gpt2", gpt2_->url(), true);
+  auto spm = MakeLlama("spm", spm_->url(), true);
   ASSERT_TRUE(gpt2_->WaitReady(*gpt2)) << gpt2_->Log();
-  for (LlamaCppBackend* backend : {llama_.get(), gpt2.get()}) {
+  for (LlamaCppBackend* backend : {llama_.get(), spm.get(), gpt2.get()}) {
     const auto first = backend->Score(kStepPrompt, kLines, {});
     ASSERT_TRUE(first.has_value()) << first.error().ToString();
     ASSERT_EQ(first->size(), kLines.size());
     for (const double s : *first) EXPECT_TRUE(ValidLogprob(s)) << s;
+    EXPECT_NE((*first)[1], (*first)[2]);
+    if (backend == llama_.get()) continue;  // 4 in flight
     const auto again = backend->Score(kStepPrompt, kLines, {});
     ASSERT_TRUE(again.has_value()) << again.error().ToString();
     for (std::size_t i = 0; i < kLines.size(); ++i) {
-      EXPECT_NEAR((*first)[i], (*again)[i], 1e-3) << kLines[i];
+      EXPECT_NEAR((*first)[i], (*again)[i], 1e-6) << kLines[i];
     }
-    // Both " lab\n" and " lab_2\n" are whole lines: neither is the other's
-    // prefix, so "lab" no longer scores >= "lab_2" by construction.
-    EXPECT_NE((*first)[1], (*first)[2]);
   }
 }
 
@@ -473,32 +475,68 @@ TEST_F(LlamaServerTest, PlanWithEveryPlannerThroughEachKind) {
   }
 }
 
+// Forwards to a backend and counts its Sample calls.
+class CountingBackend final : public plan::ModelBackend {
+ public:
+  explicit CountingBackend(std::shared_ptr<plan::ModelBackend> inner)
+      : inner_(std::move(inner)) {}
+  std::string name() const override { return inner_->name(); }
+  plan::Capabilities capabilities() const override {
+    return inner_->capabilities();
+  }
+  plan::BackendInfo info() const override { return inner_->info(); }
+  Result<std::vector<double>> Score(const std::string& prompt,
+                                    const std::vector<std::string>& c,
+                                    const plan::CallOptions& o) override {
+    return inner_->Score(prompt, c, o);
+  }
+  Result<std::vector<std::string>> Sample(const std::string& prompt, int n,
+                                          const plan::CallOptions& o) override {
+    ++samples;
+    return inner_->Sample(prompt, n, o);
+  }
+  std::atomic<int> samples{0};
+
+ private:
+  std::shared_ptr<plan::ModelBackend> inner_;
+};
+
 // /plan from language: the plan's backend translates task and constraints
-// and is named in translation.backend; the plan is safe for the formula
-// it got, whatever that is.
+// and is named in translation.backend. The random model's formulas may be
+// unusable or unsatisfiable (a clear error then); a plan it gets is safe.
 TEST_F(LlamaServerTest, PlanFromLanguageTranslatesWithTheBackend) {
-  const service::BackendRegistry registry = Registry();
+  auto counting = std::make_shared<CountingBackend>(llama_);
+  service::BackendRegistry registry = Registry();
+  registry.Add("counted", counting);
   json request = Example("plan_drone_language.json");
-  request["backend"] = "llama";
+  request["backend"] = "counted";
   request["seed"] = 3;
   const auto answer = service::PlanJson(request, registry, {});
+  EXPECT_GE(counting->samples.load(), 2) << "the model did not translate";
   if (!answer) {
-    // The random model's formulas may all be unusable for a text.
-    EXPECT_EQ(answer.error().code, ErrorCode::kUnavailable)
+    EXPECT_TRUE(answer.error().code == ErrorCode::kUnavailable ||
+                answer.error().reason == "planning.unsatisfiable")
         << answer.error().ToString();
   } else {
-    EXPECT_EQ((*answer)["translation"]["backend"], "llama");
-    EXPECT_GE((*answer)["translation"]["model_calls"].get<int>(), 1);
+    EXPECT_EQ((*answer)["translation"]["backend"], "counted");
+    EXPECT_GE((*answer)["translation"]["model_calls"].get<int>(), 2);
     EXPECT_TRUE((*answer)["verdict"]["safe"].get<bool>()) << answer->dump();
   }
   // translation_backend picks the embedded translator instead.
   request["translation_backend"] = "embedded";
+  const int before = counting->samples.load();
   const auto embedded = service::PlanJson(request, registry, {});
   ASSERT_TRUE(embedded.has_value()) << embedded.error().ToString();
+  EXPECT_EQ(counting->samples.load(), before);
   EXPECT_EQ((*embedded)["translation"]["backend"], "embedded");
   EXPECT_EQ((*embedded)["translation"]["model_calls"], 0);
-  EXPECT_EQ((*embedded)["backend"], "llama");
+  EXPECT_EQ((*embedded)["backend"], "counted");
   EXPECT_TRUE((*embedded)["verdict"]["safe"].get<bool>());
+  // An unknown translation_backend is located.
+  request["translation_backend"] = "nope";
+  const auto unknown = service::PlanJson(request, registry, {});
+  ASSERT_FALSE(unknown.has_value());
+  EXPECT_EQ(unknown.error().reason, "backend.unknown");
 }
 
 }  // namespace

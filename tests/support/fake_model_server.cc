@@ -11,18 +11,8 @@ namespace {
 using namespace std::chrono_literals;
 using nlohmann::json;
 
-}  // namespace
-
-std::string Piece(int id) {
-  return id == kColonSpace ? std::string(": ")
-                           : std::string(1, static_cast<char>(id));
-}
-
-// ---------------------------------------------------------------------------
 // The fake language model: P(next byte | context) over newline and printable
 // ASCII, with weights from a hash of the last 8 context bytes and the byte.
-
-namespace {
 const std::string& Vocab() {
   static const std::string vocab = [] {
     std::string v = "\n";
@@ -31,9 +21,7 @@ const std::string& Vocab() {
   }();
   return vocab;
 }
-}  // namespace
 
-namespace {
 double Weight(std::string_view context, char next) {
   std::uint64_t h = 1469598103934665603ULL;
   const std::string_view tail =
@@ -44,32 +32,12 @@ double Weight(std::string_view context, char next) {
   h ^= h >> 29;
   return 1.0 + static_cast<double>(h % 1000) / 50.0;
 }
-}  // namespace
 
-double LogProb(std::string_view context, char next) {
-  double total = 0;
-  for (const char c : Vocab()) total += Weight(context, c);
-  return std::log(Weight(context, next) / total);
-}
-
-double SequenceLogProb(const std::string& context, const std::string& text) {
-  double sum = 0;
-  std::string ctx = context;
-  for (const char c : text) {
-    sum += LogProb(ctx, c);
-    ctx += c;
-  }
-  return sum;
-}
-
-namespace {
 double Uniform(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
-}  // namespace
 
 // Index sampled from exp(logits / T); argmax when T <= 0.
-namespace {
 std::size_t SampleIndex(const std::vector<double>& logits, double temperature,
                         std::mt19937_64& rng) {
   if (temperature <= 0) {
@@ -89,7 +57,37 @@ std::size_t SampleIndex(const std::vector<double>& logits, double temperature,
   }
   return w.size() - 1;
 }
+
+std::size_t ChooseAmong(const std::string& context,
+                        const std::vector<std::string>& choices,
+                        double temperature, std::mt19937_64& rng) {
+  std::vector<double> scores;
+  for (const auto& c : choices) scores.push_back(SequenceLogProb(context, c));
+  return SampleIndex(scores, temperature, rng);
+}
+
 }  // namespace
+
+std::string Piece(int id) {
+  return id == kColonSpace ? std::string(": ")
+                           : std::string(1, static_cast<char>(id));
+}
+
+double LogProb(std::string_view context, char next) {
+  double total = 0;
+  for (const char c : Vocab()) total += Weight(context, c);
+  return std::log(Weight(context, next) / total);
+}
+
+double SequenceLogProb(const std::string& context, const std::string& text) {
+  double sum = 0;
+  std::string ctx = context;
+  for (const char c : text) {
+    sum += LogProb(ctx, c);
+    ctx += c;
+  }
+  return sum;
+}
 
 std::string Generate(const std::string& context, int max_tokens,
                      double temperature, std::mt19937_64& rng) {
@@ -103,16 +101,6 @@ std::string Generate(const std::string& context, int max_tokens,
   }
   return out;
 }
-
-namespace {
-std::size_t ChooseAmong(const std::string& context,
-                        const std::vector<std::string>& choices,
-                        double temperature, std::mt19937_64& rng) {
-  std::vector<double> scores;
-  for (const auto& c : choices) scores.push_back(SequenceLogProb(context, c));
-  return SampleIndex(scores, temperature, rng);
-}
-}  // namespace
 
 // `root ::= "a" | "b"` → {"a", "b"}; `root ::= <[1]> <[2]>` → ids.
 std::optional<std::vector<std::string>> ParseStringGrammar(
@@ -186,12 +174,17 @@ std::optional<std::vector<std::vector<int>>> ParseTokenGrammar(
   return sequences;
 }
 
+namespace {
+
+// llama.cpp's error body.
 HttpResponse LlamaError(int status, const std::string& message,
                         const std::string& type) {
   const json body = {
       {"error", {{"code", status}, {"message", message}, {"type", type}}}};
   return HttpResponse{status, "application/json", body.dump(), {}};
 }
+
+}  // namespace
 
 void FakeServer::Start() {
   const Result<int> port = server_->Bind();

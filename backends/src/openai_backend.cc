@@ -638,15 +638,14 @@ Result<std::vector<std::string>> OpenAiBackend::Sample(
     if (n == 1 || loop_for_n_.load()) return loop();
     auto texts = one_request(n, options.seed);
     if (texts && texts->size() == static_cast<std::size_t>(n)) return texts;
-    // The server ignores or refuses n > 1 (Ollama; llama.cpp past its slot
-    // count), or one of the n samples could not be returned.
-    if (texts ? texts->size() == 1 : MeansUnsupported(texts.error())) {
+    // The server ignores n (Ollama answers one choice) or refuses it
+    // (llama.cpp past its slot count): loop, now and from then on. One of
+    // the n samples could not be returned: loop this time.
+    const bool ignores_n =
+        texts ? texts->size() == 1 : texts.error().reason == kReasonRejected;
+    if (ignores_n || (!texts && texts.error().reason == kReasonBadOutput)) {
       auto looped = loop();
-      if (looped && (!texts || texts->size() == 1)) {
-        if (texts || texts.error().reason == kReasonRejected) {
-          loop_for_n_.store(true);
-        }
-      }
+      if (looped && ignores_n) loop_for_n_.store(true);
       return looped;
     }
     if (!texts) return texts;

@@ -201,10 +201,12 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
         TranslateSpec(*env_json, task,
                       constraints ? *constraints : std::vector<std::string>{},
                       options.seed, translator, backends, limits, stop);
-    if (!spec && translation_backend &&
-        spec.error().reason == "backend.unknown") {
+    if (!spec && translation_backend) {
+      // An unknown or unsuitable translation backend: point at the field.
       Error error = spec.error();
-      for (Violation& v : error.violations) v.pointer = "/translation_backend";
+      for (Violation& v : error.violations) {
+        if (v.pointer == "/backend") v.pointer = "/translation_backend";
+      }
       return Unexpected(std::move(error));
     }
     if (!spec) return Unexpected(spec.error());

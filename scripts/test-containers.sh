@@ -114,6 +114,8 @@ if ! podman image exists "$base_image"; then
   say "making $base_image with debootstrap from $mirror (once; podman keeps it)"
   debootstrap --variant=minbase bookworm "$work/rootfs" "$mirror" \
     >"$work/debootstrap.log" 2>&1 || { tail -20 "$work/debootstrap.log" >&2; die "debootstrap"; }
+  # As Debian's own images: no downloaded packages, no package lists.
+  rm -rf "$work/rootfs"/var/cache/apt/archives/*.deb "$work/rootfs"/var/lib/apt/lists/*
   tar -C "$work/rootfs" -c . | podman import - "$base_image" >/dev/null
   rm -rf "$work/rootfs"
 fi

@@ -10,7 +10,7 @@ if(TARGET selp_test_support)
                                                benchmark::benchmark)
 endif()
 
-add_executable(selp_bench_plan plan_bench.cc)
+add_executable(selp_bench_plan plan_bench.cc bench_tasks.cc)
 target_link_libraries(selp_bench_plan PRIVATE selp::core benchmark::benchmark)
 
 # Simulation benchmarks: real-time factors and ET distributions.

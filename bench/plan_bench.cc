@@ -3,7 +3,12 @@
 // (safe), CP (main task complete), ET (estimated execution steps, mean over
 // safe plans), ET / ET(optimal) on the same tasks, PT (median planning time
 // in-process, automaton included) — then Google Benchmark timings.
+// The on-the-fly product against the full DFA, both in the same run: the
+// mission "visit rooms 0..n-2, never n-1, room 1 only after room 0" for
+// n = 8..64, tabletop tasks moving all 16 of 16 blocks, and `optimal` on
+// the mission (nodes, budget-outs).
 // Run: build/bin/selp_bench_plan [--tasks N] [--benchmark_filter=...]
+// (--tasks 0 skips the quality tables.)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -18,6 +23,8 @@
 #include "selp/plan/plan_checker.h"
 #include "selp/plan/planner.h"
 #include "selp/plan/task_generator.h"
+
+#include "bench_tasks.h"
 
 namespace selp::bench {
 namespace {
@@ -185,6 +192,175 @@ void BM_PlanTabletop(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanTabletop)->Unit(benchmark::kMillisecond);
 
+// The /plan work for one request: the problem (automaton), the plan, and
+// the checks of the whole formula (safe) and the main task (complete).
+struct PlanRun {
+  bool ok{false}, safe{false}, complete{false};
+  std::string error, stop_reason;
+  double ms{0};
+  std::size_t states{0}, searched{0};
+};
+
+PlanRun PlanRequest(const domain::Environment& env, const std::string& text,
+                    const std::string& main_text,
+                    plan::Construction construction, PlannerKind kind) {
+  const auto start = std::chrono::steady_clock::now();
+  ltl::FormulaFactory factory;
+  auto formula = ltl::ParseFormula(factory, text).value();
+  auto main = ltl::ParseFormula(factory, main_text).value();
+  PlanRun run;
+  auto problem =
+      plan::PlanningProblem::Create(env, formula, {}, nullptr, construction);
+  if (!problem) {
+    run.error = problem.error().reason;
+    return run;
+  }
+  plan::EmbeddedPlanner model(plan::ShippedPlannerWeights());
+  plan::PlanOptions options;
+  options.planner = kind;
+  auto outcome =
+      plan::RunPlanner(**problem, &model, plan::MakeStepCost(env), options);
+  if (!outcome) {
+    run.error = outcome.error().reason;
+    return run;
+  }
+  std::vector<std::string> ids;
+  for (int a : outcome->plan) ids.push_back((*problem)->actions()[a]);
+  auto safe = plan::CheckPlan(formula, ids, &env, {});
+  auto complete = plan::CheckPlan(main, ids, &env, {});
+  run.ms = std::chrono::duration<double, std::milli>(
+               std::chrono::steady_clock::now() - start)
+               .count();
+  run.ok = safe && complete;
+  run.safe = safe && safe->accepted;
+  run.complete = complete && complete->accepted;
+  run.stop_reason = outcome->stop_reason;
+  run.states = (*problem)->automaton().num_states();
+  run.searched = outcome->searched;
+  return run;
+}
+
+domain::Environment MissionRooms(int n) {
+  domain::Environment env;
+  env.kind = domain::DomainKind::kDrone;
+  for (int i = 0; i < n; ++i) {
+    env.rooms.push_back(
+        {"r" + std::to_string(i),
+         i % 3,
+         {1.5 * (i % 8), 1.5 * (i / 8 % 4), 0.5 + 3.0 * (i % 3)},
+         domain::kDefaultRoomSize,
+         {}});
+  }
+  return env;
+}
+
+std::pair<std::string, std::string> Mission(int n) {
+  std::string main;
+  for (int i = 0; i + 1 < n; ++i) {
+    main += (i ? " & F r" : "F r") + std::to_string(i);
+  }
+  return {main + " & G !r" + std::to_string(n - 1) + " & (!r1 U r0)", main};
+}
+
+// Benchmark argument: 0 full DFA (what every plan built before), 1 on the
+// fly, 2 automatic (what /plan does now).
+plan::Construction ConstructionOf(std::int64_t arg) {
+  return arg == 0   ? plan::Construction::kFull
+         : arg == 1 ? plan::Construction::kOnTheFly
+                    : plan::Construction::kAuto;
+}
+
+void RunMission(benchmark::State& state, PlannerKind kind) {
+  const int n = static_cast<int>(state.range(0));
+  const domain::Environment env = MissionRooms(n);
+  const auto [text, main] = Mission(n);
+  PlanRun last;
+  int budget_outs = 0;
+  for (auto _ : state) {
+    last = PlanRequest(env, text, main, ConstructionOf(state.range(1)), kind);
+    if (!last.ok || !last.error.empty()) {
+      state.SkipWithError(
+          (last.error.empty() ? "check failed" : last.error).c_str());
+      return;
+    }
+    budget_outs += last.stop_reason == "search_budget";
+  }
+  state.counters["safe"] = last.safe;
+  state.counters["complete"] = last.complete;
+  state.counters["states"] = static_cast<double>(last.states);
+  if (kind == PlannerKind::kOptimal) {
+    state.counters["nodes"] = static_cast<double>(last.searched);
+    state.counters["budget_outs"] = budget_outs;
+  }
+}
+
+void BM_MissionSelp(benchmark::State& state) {
+  RunMission(state, PlannerKind::kSelp);
+}
+void BM_MissionOptimal(benchmark::State& state) {
+  RunMission(state, PlannerKind::kOptimal);
+}
+// construction 0: full DFA (only where it fits: n <= 20), 1: on the fly.
+void MissionArgs(benchmark::internal::Benchmark* b) {
+  for (int n : {8, 12, 16, 20}) b->Args({n, 0});
+  for (int n : {8, 12, 16, 20, 24, 32, 48, 64}) b->Args({n, 1});
+  b->ArgNames({"rooms", "construction"});
+}
+BENCHMARK(BM_MissionSelp)->Apply(MissionArgs)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MissionOptimal)->Apply(MissionArgs)->Unit(benchmark::kMillisecond);
+
+// Tabletop tasks moving all 16 of 16 blocks (plus 1-5 constraints): per
+// task, the fastest of three /plan runs; the mean and the slowest task.
+void BM_TabletopAll16(benchmark::State& state) {
+  std::mt19937_64 rng(77 + 16);
+  std::vector<PlanningTask> tasks;
+  for (int i = 0; i < 20; ++i)
+    tasks.push_back(TabletopTask(rng, 16, 1 + i % 5));
+  domain::Environment env;
+  env.kind = domain::DomainKind::kTabletop;
+  env.boxes.push_back({"box", {0.3, 0.3, 0}, domain::kDefaultBoxSize, {}});
+  for (std::size_t i = 0; i < tasks[0].props.size(); ++i) {
+    env.blocks.push_back({tasks[0].props[i],
+                          {0.05 * static_cast<double>(i % 4) - 0.1,
+                           0.2 + 0.05 * static_cast<double>(i / 4), 0.12},
+                          "red",
+                          "rack_1",
+                          "box",
+                          {}});
+  }
+  const auto kind =
+      state.range(1) == 1 ? PlannerKind::kOptimal : PlannerKind::kSelp;
+  double mean = 0, worst = 0;
+  int solved = 0;
+  for (auto _ : state) {
+    mean = worst = 0;
+    solved = 0;
+    for (const PlanningTask& task : tasks) {
+      double best = 1e300;
+      for (int rep = 0; rep < 3; ++rep) {
+        const PlanRun run = PlanRequest(env, task.formula, task.formula,
+                                        ConstructionOf(state.range(0)), kind);
+        if (!run.error.empty() && run.error != "planning.unsatisfiable") {
+          state.SkipWithError(run.error.c_str());
+          return;
+        }
+        solved += rep == 0 && run.safe;
+        best = std::min(best, run.ms);
+      }
+      mean += best / static_cast<double>(tasks.size());
+      worst = std::max(worst, best);
+    }
+  }
+  state.counters["task_mean_ms"] = mean;
+  state.counters["task_max_ms"] = worst;
+  state.counters["solved"] = solved;
+}
+BENCHMARK(BM_TabletopAll16)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->ArgNames({"construction", "optimal"})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace selp::bench
 
@@ -195,8 +371,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--tasks") == 0) tasks = std::atoi(argv[i + 1]);
   }
-  selp::bench::QualityTable(selp::domain::DomainKind::kDrone, tasks);
-  selp::bench::QualityTable(selp::domain::DomainKind::kTabletop, tasks);
+  if (tasks > 0) {
+    selp::bench::QualityTable(selp::domain::DomainKind::kDrone, tasks);
+    selp::bench::QualityTable(selp::domain::DomainKind::kTabletop, tasks);
+  }
   std::printf("\n");
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

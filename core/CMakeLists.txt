@@ -71,6 +71,7 @@ add_library(selp_plan STATIC
   src/plan/plan_checker.cc
   src/plan/planner.cc
   src/plan/planning_problem.cc
+  src/plan/product_automaton.cc
   src/plan/task_generator.cc
   src/plan/task_phrasing.cc
   ${CMAKE_CURRENT_BINARY_DIR}/shipped_weights.cc

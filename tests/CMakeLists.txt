@@ -58,7 +58,7 @@ selp_add_test(selp_sim_tests
   LIBS selp::sim)
 
 selp_add_test(selp_plan_tests
-  SOURCES plan/planner_test.cc
+  SOURCES plan/planner_test.cc plan/product_test.cc
   LIBS selp::plan)
 
 # The shipped planner weights are what `selp train planner` produces. Run in

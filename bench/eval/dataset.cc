@@ -38,7 +38,7 @@ Result<bool> Satisfiable(const plan::GeneratedTask& task) {
   if (!formula) return Unexpected(formula.error());
   auto problem = plan::PlanningProblem::Create(task.env, *formula, {});
   if (!problem) return Unexpected(problem.error());
-  return (*problem)->LiveGivenDomain((*problem)->dfa().initial(),
+  return (*problem)->LiveGivenDomain((*problem)->automaton().initial(),
                                      (*problem)->InitialDomainState());
 }
 

@@ -331,7 +331,7 @@ Result<TrainingReport> TrainPlanner(const TrainingOptions& options) {
       PlanStepQuery query;
       query.problem = problem->get();
       query.cost = &cost;
-      const automata::Dfa& dfa = (*problem)->dfa();
+      ProductAutomaton& dfa = (*problem)->automaton();
       automata::State q = dfa.initial();
       DomainState d = (*problem)->InitialDomainState();
       for (std::size_t step = 0; step <= optimal->plan.size(); ++step) {

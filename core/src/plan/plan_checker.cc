@@ -74,35 +74,42 @@ Result<CheckResult> CheckPlan(ltl::Formula formula,
     }
   }
 
+  // With an environment, the planning problem's automaton (on the fly
+  // for large specifications); without, the whole minimal DFA.
   std::unique_ptr<PlanningProblem> problem;
-  const automata::Dfa* dfa;
-  automata::Dfa own;
+  std::optional<ProductAutomaton> own;
+  std::shared_ptr<const automata::Dfa> own_dfa;
   if (env != nullptr) {
     auto made = PlanningProblem::Create(*env, formula, budget);
     if (!made) return Unexpected(made.error());
     problem = std::move(*made);
-    dfa = &problem->dfa();
   } else {
     auto alphabet = automata::Alphabet::OneHot(props);
     if (!alphabet) return Unexpected(alphabet.error());
     auto built = automata::LtlfToDfa(formula, *alphabet, budget);
     if (!built) return Unexpected(built.error());
-    own = std::move(*built);
-    dfa = &own;
+    own_dfa = std::make_shared<const automata::Dfa>(std::move(*built));
+    own.emplace(std::vector<ProductAutomaton::Component>{own_dfa},
+                std::vector<std::vector<int>>{{}});
   }
+  ProductAutomaton& automaton = problem ? problem->automaton() : *own;
+  // Live by the constraints alone (the domain's rules aside)?
+  auto live_plain = [&](automata::State q) -> Result<bool> {
+    return problem ? problem->Live(q) : Result<bool>(automaton.MaybeLive(q));
+  };
 
   CheckResult result;
-  automata::State q = dfa->initial();
+  automata::State q = automaton.initial();
   DomainState d = 0;
   if (word.empty()) {
     // No step to blame: a formula no plan can satisfy is an error.
-    bool live = dfa->IsLive(q);
-    if (live && problem) {
-      auto given = problem->LiveGivenDomain(q, d);
-      if (!given) return Unexpected(given.error());
-      live = *given;
+    auto live = live_plain(q);
+    if (!live) return Unexpected(live.error());
+    if (*live && problem) {
+      live = problem->LiveGivenDomain(q, d);
+      if (!live) return Unexpected(live.error());
     }
-    if (!live) {
+    if (!*live) {
       return MakeError(ErrorCode::kInvalidArgument, "planning.unsatisfiable",
                        "no plan " +
                            std::string(problem ? "in this environment " : "") +
@@ -117,9 +124,11 @@ Result<CheckResult> CheckPlan(ltl::Formula formula,
           PlanViolation{static_cast<int>(i), plan[i], "", "domain_rule"};
       break;
     }
-    q = dfa->Step(q, word[i]);
+    q = automaton.Step(q, action);
     if (problem) d = problem->Next(d, action);
-    bool live = dfa->IsLive(q);
+    auto plain = live_plain(q);
+    if (!plain) return Unexpected(plain.error());
+    bool live = *plain;
     std::string reason = "constraint";
     if (live && problem) {
       auto given = problem->LiveGivenDomain(q, d);
@@ -136,7 +145,8 @@ Result<CheckResult> CheckPlan(ltl::Formula formula,
     if (reason == "constraint") {
       v.reason = "combination";
       for (ltl::Formula c : ltl::TopLevelConjuncts(formula)) {
-        auto cd = automata::LtlfToDfa(c, dfa->alphabet(), budget);
+        auto cd =
+            automata::LtlfToDfa(c, automaton.component(0).alphabet(), budget);
         if (!cd) return Unexpected(cd.error());
         automata::State s = cd->initial();
         for (std::size_t j = 0; j <= i; ++j) s = cd->Step(s, word[j]);
@@ -149,14 +159,15 @@ Result<CheckResult> CheckPlan(ltl::Formula formula,
     }
     result.violation = v;
   }
-  result.accepted = !result.violation && !word.empty() && dfa->IsAccepting(q);
+  result.accepted =
+      !result.violation && !word.empty() && automaton.IsAccepting(q);
 
   // The automaton and the direct evaluator of the LTLf definition must
   // agree: a plan we call safe must be safe.
   if (!result.violation && !word.empty()) {
     ltl::NamedTrace trace;
     for (const std::string& a : plan) trace.push_back({a});
-    if (ltl::HoldsLtlf(formula, trace) != dfa->IsAccepting(q)) {
+    if (ltl::HoldsLtlf(formula, trace) != automaton.IsAccepting(q)) {
       return MakeError(ErrorCode::kInternal, "internal",
                        "automaton and evaluator disagree on a plan");
     }
@@ -168,7 +179,9 @@ Result<CheckResult> CheckPlan(ltl::Formula formula,
       if (!rest) return Unexpected(rest.error());
       for (int a : *rest) completion.push_back(props[a]);
     } else {
-      for (std::size_t l : Descend(*dfa, q)) completion.push_back(props[l]);
+      for (std::size_t l : Descend(*own_dfa, automaton.ComponentState(q, 0))) {
+        completion.push_back(props[l]);
+      }
     }
     result.completion = std::move(completion);
   }

@@ -78,7 +78,7 @@ Result<std::vector<double>> CheckedScores(ModelBackend& model,
 Result<PlanOutcome> Decode(PlanningProblem& problem, ModelBackend& model,
                            const StepCostFn& cost, const PlanOptions& options,
                            const StopToken& stop) {
-  const automata::Dfa& dfa = problem.dfa();
+  ProductAutomaton& automaton = problem.automaton();
   const int max_steps = options.max_steps > 0 ? options.max_steps
                                               : std::numeric_limits<int>::max();
   // Drone plans may revisit rooms forever (tabletop plans end by
@@ -89,7 +89,7 @@ Result<PlanOutcome> Decode(PlanningProblem& problem, ModelBackend& model,
                                : std::numeric_limits<int>::max();
   std::mt19937_64 rng(options.seed);
   PlanOutcome out;
-  automata::State q = dfa.initial();
+  automata::State q = automaton.initial();
   DomainState d = problem.InitialDomainState();
   PlanStepQuery query;
   query.problem = &problem;
@@ -142,14 +142,16 @@ Result<PlanOutcome> Decode(PlanningProblem& problem, ModelBackend& model,
       for (std::size_t i = 0; i < query.candidates.size(); ++i) {
         const int c = query.candidates[i];
         if (c == kDone) {
-          allowed[i] = dfa.IsAccepting(q);
+          allowed[i] = automaton.IsAccepting(q);
         } else if (options.planner == PlannerKind::kSelp) {
           auto live =
-              problem.LiveGivenDomain(dfa.Step(q, c), problem.Next(d, c));
+              problem.LiveGivenDomain(automaton.Step(q, c), problem.Next(d, c));
           if (!live) return Unexpected(live.error());
           allowed[i] = *live;
         } else {  // reprompt checks the constraints, not the future
-          allowed[i] = dfa.IsLive(dfa.Step(q, c));
+          auto live = problem.Live(automaton.Step(q, c));
+          if (!live) return Unexpected(live.error());
+          allowed[i] = *live;
         }
       }
     }
@@ -204,19 +206,21 @@ Result<PlanOutcome> Decode(PlanningProblem& problem, ModelBackend& model,
       return out;
     }
     out.plan.push_back(action);
-    q = dfa.Step(q, action);
+    q = automaton.Step(q, action);
     d = problem.Next(d, action);
   }
 }
 
 // Shortest (fewest steps, `cost` empty) or cheapest plan over the product of
-// automaton and domain state, by A*: the automaton's distance to acceptance
-// times the cheapest step is an admissible estimate of the cost to go.
+// automaton and domain state, by A*: the farthest component's distance to
+// acceptance times the cheapest step is an admissible and consistent
+// estimate of the cost to go (exact distance for the full DFA). Beyond
+// `max_nodes` it answers the goal-directed search's completion instead,
+// with the gap between its cost and the best proven lower bound.
 Result<PlanOutcome> Search(PlanningProblem& problem, automata::State start,
                            DomainState start_domain, const StepCostFn* cost,
-                           const automata::Budget& budget,
-                           const StopToken& stop) {
-  const automata::Dfa& dfa = problem.dfa();
+                           std::size_t max_nodes, const StopToken& stop) {
+  ProductAutomaton& automaton = problem.automaton();
   using Node = std::pair<automata::State, DomainState>;
   struct NodeHash {
     std::size_t operator()(const Node& n) const {
@@ -243,7 +247,18 @@ Result<PlanOutcome> Search(PlanningProblem& problem, automata::State start,
     cheapest = std::max(0.0, cheapest);
   }
   auto estimate = [&](automata::State q) {
-    return cheapest * dfa.DistanceToAccepting(q);
+    return cheapest * automaton.DistanceLowerBound(q);
+  };
+  auto plan_cost = [&](const std::vector<int>& plan) {
+    double total = 0;
+    for (std::size_t j = 0; j < plan.size(); ++j) {
+      total +=
+          cost != nullptr
+              ? (*cost)(j == 0 ? problem.LastAction(start_domain) : plan[j - 1],
+                        plan[j])
+              : 1.0;
+    }
+    return total;
   };
   std::vector<Node> nodes{{start, start_domain}};
   std::vector<std::size_t> parent{0};
@@ -256,35 +271,46 @@ Result<PlanOutcome> Search(PlanningProblem& problem, automata::State start,
   std::vector<bool> closed{false};
   while (!queue.empty()) {
     const std::size_t i = queue.top().index;
+    const double lower_bound = queue.top().priority;
     queue.pop();
     if (closed[i]) continue;  // stale entry
     closed[i] = true;
     const double distance = best[i];
     if (poller.Tick()) return Unexpected(stop.StopError("planning"));
     const auto [q, d] = nodes[i];
-    if (dfa.IsAccepting(q)) {  // (never the initial state: plans are non-empty)
+    if (automaton.IsAccepting(
+            q)) {  // (never the initial state: plans are non-empty)
       PlanOutcome out;
       for (std::size_t j = i; j != 0; j = parent[j]) out.plan.push_back(via[j]);
       std::reverse(out.plan.begin(), out.plan.end());
       out.steps = static_cast<int>(out.plan.size()) + 1;
       out.stop_reason = "search";
+      out.searched = nodes.size();
       return out;
     }
     const int last = problem.LastAction(d);
     for (int a = 0; a < static_cast<int>(problem.num_actions()); ++a) {
       if (!problem.Feasible(d, a)) continue;
-      const automata::State t = dfa.Step(q, a);
-      if (!dfa.IsLive(t)) continue;
+      const automata::State t = automaton.Step(q, a);
+      if (!automaton.MaybeLive(t)) continue;
       const Node next{t, problem.Next(d, a)};
       const double step = cost != nullptr ? (*cost)(last, a) : 1.0;
       const double nd = distance + step;
       auto [it, inserted] = index.try_emplace(next, nodes.size());
       if (inserted) {
-        if (nodes.size() >= budget.max_states) {
-          return MakeError(ErrorCode::kInvalidArgument,
-                           "planning.budget_exceeded",
-                           "the plan search needs more than " +
-                               std::to_string(budget.max_states) + " states");
+        if (nodes.size() >= max_nodes) {
+          // Popped priorities never decrease (consistent estimate): no plan
+          // is cheaper than this node's.
+          auto rest = problem.Completion(start, start_domain);
+          if (!rest) return Unexpected(rest.error());
+          if (!*rest) return Unsatisfiable();
+          PlanOutcome out;
+          out.plan = std::move(**rest);
+          out.steps = static_cast<int>(out.plan.size()) + 1;
+          out.stop_reason = "search_budget";
+          out.gap = std::max(0.0, plan_cost(out.plan) - lower_bound);
+          out.searched = nodes.size();
+          return out;
         }
         nodes.push_back(next);
         parent.push_back(i);
@@ -347,9 +373,7 @@ std::string RenderPlanPrompt(const PlanningProblem& problem,
 Result<std::vector<int>> ShortestCompletion(PlanningProblem& problem,
                                             automata::State q, DomainState d,
                                             const StopToken& stop) {
-  automata::Budget budget;
-  budget.stop = stop;
-  auto found = Search(problem, q, d, nullptr, budget, stop);
+  auto found = Search(problem, q, d, nullptr, PlanOptions{}.search_nodes, stop);
   if (!found) return Unexpected(found.error());
   return found->plan;
 }
@@ -358,19 +382,18 @@ Result<PlanOutcome> RunPlanner(PlanningProblem& problem, ModelBackend* model,
                                const StepCostFn& cost,
                                const PlanOptions& options,
                                const StopToken& stop) {
-  auto satisfiable = problem.LiveGivenDomain(problem.dfa().initial(),
-                                             problem.InitialDomainState());
+  const automata::State start = problem.automaton().initial();
+  auto satisfiable =
+      problem.LiveGivenDomain(start, problem.InitialDomainState());
   if (!satisfiable) return Unexpected(satisfiable.error());
   if (!*satisfiable) return Unsatisfiable();
-  automata::Budget budget;
-  budget.stop = stop;
   switch (options.planner) {
     case PlannerKind::kBfs:
-      return Search(problem, problem.dfa().initial(),
-                    problem.InitialDomainState(), nullptr, budget, stop);
+      return Search(problem, start, problem.InitialDomainState(), nullptr,
+                    options.search_nodes, stop);
     case PlannerKind::kOptimal:
-      return Search(problem, problem.dfa().initial(),
-                    problem.InitialDomainState(), &cost, budget, stop);
+      return Search(problem, start, problem.InitialDomainState(), &cost,
+                    options.search_nodes, stop);
     default:
       break;
   }

@@ -1,7 +1,7 @@
 #include "selp/plan/planning_problem.h"
 
 #include <algorithm>
-#include <queue>
+#include <unordered_set>
 
 #include "selp/automata/ltlf_to_dfa.h"
 
@@ -16,7 +16,8 @@ constexpr DomainState kMaskBits = (DomainState{1} << kLastShift) - 1;
 
 Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Create(
     const domain::Environment& env, ltl::Formula formula,
-    const automata::Budget& budget, automata::DfaCache* cache) {
+    const automata::Budget& budget, automata::DfaCache* cache,
+    Construction construction) {
   const std::vector<std::string> actions = env.ActionIds();
   if (env.kind == domain::DomainKind::kTabletop &&
       actions.size() > kMaxTabletopBlocks) {
@@ -37,21 +38,48 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Create(
   }
   auto alphabet = automata::Alphabet::OneHot(actions);
   if (!alphabet) return Unexpected(alphabet.error());
-  auto dfa = automata::BuildDfa(cache, formula, *alphabet, budget);
-  if (!dfa) return Unexpected(dfa.error());
-  return std::unique_ptr<PlanningProblem>(
-      new PlanningProblem(env, formula, std::move(*dfa), budget, cache));
+  std::unique_ptr<PlanningProblem> problem(
+      new PlanningProblem(env, formula, budget, cache));
+  if (auto built = problem->BuildConjuncts(*alphabet); !built) {
+    return Unexpected(built.error());
+  }
+  // The full DFA has at most the product of the conjuncts' sizes.
+  std::size_t bound = 1;
+  for (const Conjunct& c : problem->conjuncts_) {
+    bound = c.dfa->num_states() > kFullProductBound / bound
+                ? kFullProductBound + 1
+                : bound * c.dfa->num_states();
+  }
+  if (construction == Construction::kAuto) {
+    construction = bound <= kFullProductBound ? Construction::kFull
+                                              : Construction::kOnTheFly;
+  }
+  std::vector<ProductAutomaton::Component> components;
+  std::vector<std::vector<int>> mentioned;
+  if (construction == Construction::kFull) {
+    auto dfa = automata::BuildDfa(cache, formula, *alphabet, budget);
+    if (!dfa) return Unexpected(dfa.error());
+    components.push_back(std::move(*dfa));
+    mentioned.emplace_back();  // all letters
+  } else {
+    for (const Conjunct& c : problem->conjuncts_) {
+      components.push_back(c.dfa);
+      mentioned.push_back(c.mentioned);
+      // An action named nowhere is still a letter: an empty list would mean
+      // "all letters", which is also right, only slower.
+    }
+  }
+  problem->construction_ = construction;
+  problem->automaton_ = std::make_unique<ProductAutomaton>(
+      std::move(components), std::move(mentioned));
+  return problem;
 }
 
 PlanningProblem::PlanningProblem(const domain::Environment& env,
-                                 ltl::Formula formula,
-                                 std::shared_ptr<const automata::Dfa> dfa,
-                                 automata::Budget budget,
+                                 ltl::Formula formula, automata::Budget budget,
                                  automata::DfaCache* cache)
     : env_(env),
       formula_(formula),
-      dfa_ptr_(std::move(dfa)),
-      dfa_(*dfa_ptr_),
       actions_(env.ActionIds()),
       budget_(std::move(budget)),
       cache_(cache) {}
@@ -136,12 +164,15 @@ std::pair<std::string, std::string> OrderOf(ltl::Formula c) {
 
 }  // namespace
 
-Result<void> PlanningProblem::BuildConjuncts() {
-  if (conjuncts_built_) return {};
+Result<void> PlanningProblem::BuildConjuncts(
+    const automata::Alphabet& letters) {
   for (ltl::Formula c : ltl::TopLevelConjuncts(formula_)) {
-    auto dfa = automata::BuildDfa(cache_, c, dfa_.alphabet(), budget_);
+    auto dfa = automata::BuildDfa(cache_, c, letters, budget_);
     if (!dfa) return Unexpected(dfa.error());
-    Conjunct conjunct{std::move(*dfa), {}, {-1, -1}};
+    Conjunct conjunct{std::move(*dfa), {}, {}, {-1, -1}};
+    for (const std::string& p : ltl::Propositions(c)) {
+      conjunct.mentioned.push_back(env_.ActionIndex(p));
+    }
     std::vector<std::string> names;
     PositiveAtoms(c, true, names);
     for (const std::string& n : names) {
@@ -157,13 +188,11 @@ Result<void> PlanningProblem::BuildConjuncts() {
     }
     conjuncts_.push_back(std::move(conjunct));
   }
-  conjuncts_built_ = true;
   return {};
 }
 
 Result<std::vector<bool>> PlanningProblem::UnsatisfiedConjuncts(
     const std::vector<int>& plan) {
-  if (auto built = BuildConjuncts(); !built) return Unexpected(built.error());
   std::vector<bool> open;
   for (const Conjunct& c : conjuncts_) {
     automata::State s = c.dfa->initial();
@@ -218,67 +247,88 @@ PlanningProblem::Pair PlanningProblem::Key(automata::State q,
 
 Result<bool> PlanningProblem::LiveGivenDomain(automata::State q,
                                               DomainState d) {
-  if (dfa_.IsAccepting(q)) return true;
-  if (!dfa_.IsLive(q)) return false;
-  const Pair start = Key(q, d);
-  if (auto it = live_.find(start); it != live_.end()) return it->second;
+  return Search(q, d, true, nullptr);
+}
 
-  // Best-first search, nearest-to-acceptance first (plain automaton
-  // distance), until an accepting state: usually straight down the
-  // distance gradient. Exhausting the queue proves every explored pair dead.
-  struct Entry {
-    int priority;
-    std::size_t index;
-    bool operator<(const Entry& o) const {
-      return priority != o.priority ? priority > o.priority : index > o.index;
-    }
+Result<bool> PlanningProblem::Live(automata::State q) {
+  return Search(q, 0, false, nullptr);
+}
+
+Result<std::optional<std::vector<int>>> PlanningProblem::Completion(
+    automata::State q, DomainState d) {
+  std::vector<int> path;
+  auto live = Search(q, d, true, &path);
+  if (!live) return Unexpected(live.error());
+  if (!*live) return std::nullopt;
+  return path;
+}
+
+Result<bool> PlanningProblem::Search(automata::State q, DomainState d,
+                                     bool with_domain, std::vector<int>* path) {
+  ProductAutomaton& p = *automaton_;
+  auto& memo = with_domain ? live_ : live_free_;
+  auto key = [&](automata::State s, DomainState x) {
+    return with_domain ? Key(s, x) : Pair{s, 0};
   };
-  std::vector<Pair> nodes{{q, d}};  // full domain states (for Next)
-  std::vector<std::size_t> parent{0};
-  std::unordered_map<Pair, std::size_t, PairHash> seen{{start, 0}};
-  std::priority_queue<Entry> queue;
-  queue.push({dfa_.DistanceToAccepting(q), 0});
+  if (p.IsAccepting(q)) return true;
+  if (!p.MaybeLive(q)) return false;
+  if (auto it = memo.find(key(q, d)); it != memo.end()) {
+    if (!it->second || path == nullptr) return it->second;
+  }
+
+  // Depth first, the most promising letter first (least total distance of
+  // the components to acceptance): usually straight down to an accepting
+  // state. The search is complete: exhausting it proves every pair it met
+  // dead; finding acceptance proves the pairs on the stack live.
+  struct Frame {
+    automata::State q;
+    DomainState d;
+    std::vector<int> letters;
+    std::size_t next;
+  };
+  std::vector<Frame> stack;
+  stack.push_back({q, d, p.PromisingLetters(q), 0});
+  std::vector<Pair> met{key(q, d)};
+  std::unordered_set<Pair, PairHash> seen{met[0]};
   StopPoller poller(budget_.stop, 256);
-  auto mark_path = [&](std::size_t i) {
-    for (;; i = parent[i]) {
-      live_[Key(nodes[i].first, nodes[i].second)] = true;
-      if (i == 0) break;
-    }
-  };
-  while (!queue.empty()) {
-    if (nodes.size() > budget_.max_states) {
+  while (!stack.empty()) {
+    if (met.size() > budget_.max_states ||
+        p.num_states() > budget_.max_states) {
       return MakeError(ErrorCode::kInvalidArgument, "planning.budget_exceeded",
                        "deciding whether the specification can still be "
                        "satisfied in this environment needs more than " +
                            std::to_string(budget_.max_states) + " states");
     }
     if (poller.Tick()) return Unexpected(budget_.stop.StopError("planning"));
-    const std::size_t i = queue.top().index;
-    queue.pop();
-    const auto [s, x] = nodes[i];
-    for (int a = 0; a < static_cast<int>(actions_.size()); ++a) {
-      if (!Feasible(x, a)) continue;
-      const automata::State t = dfa_.Step(s, a);
-      if (!dfa_.IsLive(t)) continue;
-      const DomainState y = Next(x, a);
-      const Pair k = Key(t, y);
-      if (seen.count(k) != 0) continue;
-      if (auto known = live_.find(k); known != live_.end()) {
-        if (!known->second) continue;
-        mark_path(i);
-        return true;
-      }
-      seen.emplace(k, nodes.size());
-      nodes.push_back({t, y});
-      parent.push_back(i);
-      if (dfa_.IsAccepting(t)) {
-        mark_path(nodes.size() - 1);
-        return true;
-      }
-      queue.push({dfa_.DistanceToAccepting(t), nodes.size() - 1});
+    Frame& f = stack.back();
+    if (f.next == f.letters.size()) {
+      stack.pop_back();
+      continue;
     }
+    const int a = f.letters[f.next++];
+    if (with_domain && !Feasible(f.d, a)) continue;
+    const automata::State t = p.Step(f.q, a);
+    if (!p.MaybeLive(t)) continue;
+    const DomainState y = with_domain ? Next(f.d, a) : 0;
+    const Pair k = key(t, y);
+    bool live = p.IsAccepting(t);
+    if (auto known = memo.find(k); !live && known != memo.end()) {
+      if (!known->second) continue;
+      live = path == nullptr;  // a completion goes on to acceptance
+    }
+    if (live) {
+      for (const Frame& g : stack) memo[key(g.q, g.d)] = true;
+      if (path != nullptr) {
+        path->clear();
+        for (const Frame& g : stack) path->push_back(g.letters[g.next - 1]);
+      }
+      return true;
+    }
+    if (!seen.insert(k).second) continue;
+    met.push_back(k);
+    stack.push_back({t, y, p.PromisingLetters(t), 0});
   }
-  for (const Pair& n : nodes) live_[Key(n.first, n.second)] = false;
+  for (const Pair& k : met) memo[k] = false;
   return false;
 }
 

@@ -248,7 +248,6 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
   auto main = plan::CheckPlan(*main_formula, plan_ids, &*env, {}, budget);
   if (!main) return Unexpected(main.error());
 
-  const automata::Dfa& dfa = (*problem)->dfa();
   json out;
   out["plan"] = plan_ids;
   out["formula"] = ltl::ToString(*formula);
@@ -258,12 +257,28 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
   out["verdict"] = {{"safe", whole->accepted},
                     {"complete", main->accepted},
                     {"reason", VerdictReason(*whole, *main)}};
-  out["automaton"] = {{"states", dfa.num_states()},
-                      {"transitions", dfa.num_transitions()}};
+  const plan::ProductAutomaton& automaton = (*problem)->automaton();
+  if (const automata::Dfa* dfa = (*problem)->full_dfa()) {
+    out["automaton"] = {{"construction", "full"},
+                        {"states", dfa->num_states()},
+                        {"transitions", dfa->num_transitions()},
+                        {"explored", automaton.num_states()}};
+  } else {
+    json sizes = json::array();
+    for (std::size_t i = 0; i < automaton.num_components(); ++i) {
+      sizes.push_back(automaton.component(i).num_states());
+    }
+    out["automaton"] = {{"construction", "on_the_fly"},
+                        {"states", automaton.num_states()},
+                        {"transitions", automaton.num_transitions()},
+                        {"explored", automaton.num_states()},
+                        {"components", std::move(sizes)}};
+  }
   out["decoding"] = {{"steps", outcome->steps},
                      {"masked", outcome->masked},
                      {"model_calls", outcome->model_calls},
                      {"stop_reason", outcome->stop_reason}};
+  if (outcome->gap) out["decoding"]["gap"] = *outcome->gap;
   double estimate = 0;
   for (std::size_t i = 0; i < outcome->plan.size(); ++i) {
     estimate += cost(i == 0 ? -1 : outcome->plan[i - 1], outcome->plan[i]);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -37,6 +38,9 @@ struct PlanOptions {
   int max_steps{0};
   /// `reprompt`: proposals per step before giving up.
   int reprompt_tries{3};
+  /// `bfs`, `optimal` (and completing a wandering `selp` plan): most search
+  /// nodes before answering the goal-directed completion with a `gap`.
+  std::size_t search_nodes{200'000};
 };
 
 struct PlanOutcome {
@@ -47,8 +51,15 @@ struct PlanOutcome {
   /// Why planning stopped: "done", "max_steps", "dead_end",
   /// "reprompt_exhausted", "search", or "completed_by_search" (a `selp`
   /// plan that wandered for 2 x actions + 4 steps is finished by the
-  /// shortest feasible completion, so that it always terminates).
+  /// shortest feasible completion, so that it always terminates), or
+  /// "search_budget" (`bfs` / `optimal` ran out of search nodes: the plan
+  /// is a feasible completion found goal-first, not a proven best one).
   std::string stop_reason;
+  /// With "search_budget": the plan's cost (steps for `bfs`, estimated
+  /// execution steps for `optimal`) minus a proven lower bound on the best.
+  std::optional<double> gap;
+  /// `bfs`, `optimal`: search nodes generated.
+  std::size_t searched{0};
 };
 
 /// Plans with the given planner; `cost` estimates execution time. Models
@@ -65,7 +76,8 @@ struct PlanOutcome {
 
 /// A shortest (fewest steps) feasible continuation from automaton state `q`
 /// and domain state `d` to acceptance (empty if `q` accepts already), or
-/// planning.unsatisfiable.
+/// planning.unsatisfiable. Beyond PlanOptions::search_nodes, a feasible
+/// continuation that need not be the shortest.
 [[nodiscard]] Result<std::vector<int>> ShortestCompletion(
     PlanningProblem& problem, automata::State q, DomainState d,
     const StopToken& stop = {});

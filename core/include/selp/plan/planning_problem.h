@@ -1,11 +1,18 @@
 /// @file
 /// A planning problem: an environment's actions as a one-hot alphabet, the
 /// domain's rules (drone: rooms may be revisited but not twice in a row;
-/// tabletop: each block moves at most once), the specification's minimal
-/// DFA, and liveness *given the domain*: from automaton state q and domain
+/// tabletop: each block moves at most once), the specification's automaton,
+/// and liveness *given the domain*: from automaton state q and domain
 /// state d, can some domain-feasible continuation still reach acceptance?
-/// Liveness is computed lazily with memoisation and a budget.
-/// Depends on automata/ and domain/.
+///
+/// The automaton is a ProductAutomaton: either one component, the whole
+/// minimal DFA ("full"), or one minimal DFA per top-level conjunct stepped
+/// together ("on_the_fly"), chosen when the full DFA could be large (its
+/// size is at most the product of the conjuncts' sizes, which doubles with
+/// each `F room`). Liveness is the same exact question either way: a
+/// goal-directed depth-first search over (automaton state, domain state)
+/// with memoised live and dead pairs, bounded by the budget and its stop
+/// token. Depends on automata/ and domain/.
 #pragma once
 
 #include <cstdint>
@@ -20,6 +27,7 @@
 #include "selp/automata/dfa_cache.h"
 #include "selp/domain/environment.h"
 #include "selp/ltl/formula.h"
+#include "selp/plan/product_automaton.h"
 
 namespace selp::plan {
 
@@ -31,20 +39,38 @@ using DomainState = std::uint64_t;
 /// first step), in 48 Hz control steps.
 using StepCostFn = std::function<double(int previous, int action)>;
 
+/// How the automaton is built: kAuto picks kFull when the product of the
+/// conjuncts' sizes is at most kFullProductBound, else kOnTheFly.
+enum class Construction { kAuto, kFull, kOnTheFly };
+inline constexpr std::size_t kFullProductBound = 4096;
+
 /// Thread safety: not thread-safe (liveness memo grows as it is queried).
 class PlanningProblem {
  public:
-  /// Builds the one-hot DFA of `formula` over `env`'s actions. Fails with
+  /// Builds the one-hot DFAs of `formula`'s top-level conjuncts over
+  /// `env`'s actions (and the whole formula's, for kFull). Fails with
   /// planning.unknown_proposition if the formula mentions a proposition
   /// that is no action of the environment, or with the automaton's error.
   /// Automata come from `cache` when one is given (it must outlive the
   /// problem).
   [[nodiscard]] static Result<std::unique_ptr<PlanningProblem>> Create(
       const domain::Environment& env, ltl::Formula formula,
-      const automata::Budget& budget, automata::DfaCache* cache = nullptr);
+      const automata::Budget& budget, automata::DfaCache* cache = nullptr,
+      Construction construction = Construction::kAuto);
 
   [[nodiscard]] const domain::Environment& env() const { return env_; }
-  [[nodiscard]] const automata::Dfa& dfa() const { return dfa_; }
+  /// The automaton planners step (states grow as they are visited).
+  [[nodiscard]] ProductAutomaton& automaton() { return *automaton_; }
+  [[nodiscard]] const ProductAutomaton& automaton() const {
+    return *automaton_;
+  }
+  /// kFull or kOnTheFly (never kAuto).
+  [[nodiscard]] Construction construction() const { return construction_; }
+  /// The whole minimal DFA (kFull), or null.
+  [[nodiscard]] const automata::Dfa* full_dfa() const {
+    return construction_ == Construction::kFull ? &automaton_->component(0)
+                                                : nullptr;
+  }
   [[nodiscard]] const std::vector<std::string>& actions() const {
     return actions_;
   }
@@ -63,6 +89,14 @@ class PlanningProblem {
   /// (accepting q itself counts)? Memoised; bounded by the budget given at
   /// creation (planning.budget_exceeded).
   [[nodiscard]] Result<bool> LiveGivenDomain(automata::State q, DomainState d);
+  /// Can an accepting state be reached from q by any letters, the domain's
+  /// rules aside (the full DFA's IsLive)? Memoised and budgeted likewise.
+  [[nodiscard]] Result<bool> Live(automata::State q);
+  /// Some feasible continuation from (q, d) to acceptance, found by the
+  /// goal-directed search (not the shortest), or nullopt when (q, d) is
+  /// dead.
+  [[nodiscard]] Result<std::optional<std::vector<int>>> Completion(
+      automata::State q, DomainState d);
 
   /// The task's goals as read from the formula: the actions that occur
   /// positively in the top-level conjuncts that the plan so far does not
@@ -83,7 +117,6 @@ class PlanningProblem {
 
  private:
   PlanningProblem(const domain::Environment& env, ltl::Formula formula,
-                  std::shared_ptr<const automata::Dfa> dfa,
                   automata::Budget budget, automata::DfaCache* cache);
 
   using Pair = std::pair<automata::State, DomainState>;
@@ -94,26 +127,31 @@ class PlanningProblem {
   /// (drone) or the set of moved blocks (tabletop).
   [[nodiscard]] Pair Key(automata::State q, DomainState d) const;
 
+  // The depth-first search behind LiveGivenDomain, Live and Completion
+  // (`with_domain` false: every letter feasible, one domain state).
+  [[nodiscard]] Result<bool> Search(automata::State q, DomainState d,
+                                    bool with_domain, std::vector<int>* path);
+
   const domain::Environment& env_;
   ltl::Formula formula_;
-  std::shared_ptr<const automata::Dfa> dfa_ptr_;  // possibly shared (cache)
-  const automata::Dfa& dfa_;
-  // A top-level conjunct: its DFA, the actions it names positively and the
-  // order it asks for (before, after), or (-1, -1).
+  std::unique_ptr<ProductAutomaton> automaton_;
+  Construction construction_{Construction::kFull};
+  // A top-level conjunct: its DFA, the actions it names (at all, and
+  // positively) and the order it asks for (before, after), or (-1, -1).
   struct Conjunct {
     std::shared_ptr<const automata::Dfa> dfa;
+    std::vector<int> mentioned;
     std::vector<int> goals;
     std::pair<int, int> order;
   };
-  [[nodiscard]] Result<void> BuildConjuncts();
+  [[nodiscard]] Result<void> BuildConjuncts(const automata::Alphabet& letters);
   [[nodiscard]] Result<std::vector<bool>> UnsatisfiedConjuncts(
       const std::vector<int>& plan);
   std::vector<Conjunct> conjuncts_;
-  bool conjuncts_built_{false};
   std::vector<std::string> actions_;
   automata::Budget budget_;
   automata::DfaCache* cache_;
-  std::unordered_map<Pair, bool, PairHash> live_;
+  std::unordered_map<Pair, bool, PairHash> live_, live_free_;
 };
 
 }  // namespace selp::plan

@@ -1,0 +1,94 @@
+/// @file
+/// The on-the-fly product of a specification's components: one minimal
+/// one-hot DFA per top-level conjunct (or a single component, the whole
+/// minimal DFA), stepped together. A product state is a tuple of component
+/// states, numbered in discovery order; successors are computed when first
+/// asked for, so a planner never builds more of the product than it visits.
+///
+/// What is exact without building the product: a state accepts when every
+/// component accepts, and is dead when some component is dead. Liveness in
+/// between needs a search (PlanningProblem::LiveGivenDomain); with a single
+/// component, MaybeLive is exact.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "selp/automata/dfa.h"
+
+namespace selp::plan {
+
+/// Thread safety: not thread-safe (it grows as it is queried).
+class ProductAutomaton {
+ public:
+  using Component = std::shared_ptr<const automata::Dfa>;
+
+  /// `components` share one alphabet (non-empty list). `mentioned[i]` are
+  /// the letters component i tells apart; every other letter must move it
+  /// like the others do (the letters of actions its formula does not name).
+  /// An empty `mentioned` list means: all letters.
+  ProductAutomaton(std::vector<Component> components,
+                   std::vector<std::vector<int>> mentioned);
+
+  [[nodiscard]] automata::State initial() const { return 0; }
+  [[nodiscard]] std::size_t num_letters() const { return num_letters_; }
+  [[nodiscard]] std::size_t num_components() const {
+    return components_.size();
+  }
+  [[nodiscard]] const automata::Dfa& component(std::size_t i) const {
+    return *components_[i];
+  }
+  /// Product states discovered and transitions computed so far.
+  [[nodiscard]] std::size_t num_states() const { return info_.size(); }
+  [[nodiscard]] std::size_t num_transitions() const { return transitions_; }
+
+  [[nodiscard]] automata::State Step(automata::State s, int letter);
+  /// Every component accepts.
+  [[nodiscard]] bool IsAccepting(automata::State s) const {
+    return info_[s].accepting;
+  }
+  /// No component is dead (exact for a single component).
+  [[nodiscard]] bool MaybeLive(automata::State s) const {
+    return info_[s].max_distance >= 0;
+  }
+  /// A lower bound on the letters to acceptance (the farthest component),
+  /// -1 when dead; exact for a single component.
+  [[nodiscard]] int DistanceLowerBound(automata::State s) const {
+    return info_[s].max_distance;
+  }
+  /// The state of component `i` in `s`.
+  [[nodiscard]] automata::State ComponentState(automata::State s,
+                                               std::size_t i) const {
+    return tuples_[s * components_.size() + i];
+  }
+
+  /// Letters ordered most promising first for reaching acceptance from
+  /// `s` (least total component distance after the step), without the
+  /// letters that kill a component. Costs one pass over the components and
+  /// their mentioned letters, not a step per letter.
+  [[nodiscard]] std::vector<int> PromisingLetters(automata::State s) const;
+
+ private:
+  struct Info {
+    bool accepting;
+    int max_distance;  // -1: some component is dead
+  };
+  [[nodiscard]] automata::State Intern(const std::vector<automata::State>& t);
+
+  std::vector<Component> components_;
+  std::size_t num_letters_;
+  // Per component: a letter it does not mention (or -1), and per letter the
+  // components that mention it.
+  std::vector<int> default_letter_;
+  std::vector<std::vector<std::uint32_t>> mentioned_by_;
+  std::vector<automata::State> tuples_;  // num_states x components, flat
+  std::vector<Info> info_;
+  std::unordered_map<std::string, automata::State> index_;  // tuple bytes
+  std::vector<std::vector<automata::State>> successors_;    // lazily sized
+  std::size_t transitions_{0};
+};
+
+}  // namespace selp::plan

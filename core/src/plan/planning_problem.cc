@@ -1,7 +1,6 @@
 #include "selp/plan/planning_problem.h"
 
 #include <algorithm>
-#include <unordered_set>
 
 #include "selp/automata/ltlf_to_dfa.h"
 
@@ -240,6 +239,27 @@ std::size_t PlanningProblem::PairHash::operator()(const Pair& p) const {
   return h * 0xbf58476d1ce4e5b9ULL;
 }
 
+std::pair<std::uint32_t*, bool> PlanningProblem::Memo::TryEmplace(
+    const Pair& k, std::uint32_t value) {
+  if (2 * (size_ + 1) > slots_.size()) {  // grow, re-place every pair
+    std::vector<Slot> old(2 * slots_.size());
+    old.swap(slots_);
+    for (const Slot& slot : old) {
+      if (!slot.used) continue;
+      std::size_t at = PairHash{}(slot.key) & (slots_.size() - 1);
+      while (slots_[at].used) at = (at + 1) & (slots_.size() - 1);
+      slots_[at] = slot;
+    }
+  }
+  std::size_t at = PairHash{}(k) & (slots_.size() - 1);
+  for (; slots_[at].used; at = (at + 1) & (slots_.size() - 1)) {
+    if (slots_[at].key == k) return {&slots_[at].value, false};
+  }
+  slots_[at] = {k, value, true};
+  ++size_;
+  return {&slots_[at].value, true};
+}
+
 PlanningProblem::Pair PlanningProblem::Key(automata::State q,
                                            DomainState d) const {
   return {q, env_.kind == domain::DomainKind::kDrone ? d : (d & kMaskBits)};
@@ -272,9 +292,12 @@ Result<bool> PlanningProblem::Search(automata::State q, DomainState d,
   };
   if (p.IsAccepting(q)) return true;
   if (!p.MaybeLive(q)) return false;
-  if (auto it = memo.find(key(q, d)); it != memo.end()) {
-    if (!it->second || path == nullptr) return it->second;
+  const std::uint32_t search = ++searches_;
+  auto [start, added] = memo.TryEmplace(key(q, d), search);
+  if (!added && *start <= kLive) {
+    if (*start == kDead || path == nullptr) return *start == kLive;
   }
+  *start = search;
 
   // Depth first, the most promising letter first (least total distance of
   // the components to acceptance): usually straight down to an accepting
@@ -283,15 +306,17 @@ Result<bool> PlanningProblem::Search(automata::State q, DomainState d,
   struct Frame {
     automata::State q;
     DomainState d;
-    std::vector<int> letters;
-    std::size_t next;
+    std::vector<int> scores;  // per letter; -1: dead or tried
+    int letter;               // the letter being tried
   };
-  std::vector<Frame> stack;
-  stack.push_back({q, d, p.PromisingLetters(q), 0});
+  std::vector<Frame> stack(1);  // frames above `depth` keep their storage
+  std::size_t depth = 1;
+  stack[0].q = q;
+  stack[0].d = d;
+  p.LetterScores(q, stack[0].scores);
   std::vector<Pair> met{key(q, d)};
-  std::unordered_set<Pair, PairHash> seen{met[0]};
   StopPoller poller(budget_.stop, 256);
-  while (!stack.empty()) {
+  while (depth > 0) {
     if (met.size() > budget_.max_states ||
         p.num_states() > budget_.max_states) {
       return MakeError(ErrorCode::kInvalidArgument, "planning.budget_exceeded",
@@ -300,35 +325,53 @@ Result<bool> PlanningProblem::Search(automata::State q, DomainState d,
                            std::to_string(budget_.max_states) + " states");
     }
     if (poller.Tick()) return Unexpected(budget_.stop.StopError("planning"));
-    Frame& f = stack.back();
-    if (f.next == f.letters.size()) {
-      stack.pop_back();
+    Frame& f = stack[depth - 1];
+    int a = -1;  // the best untried letter
+    for (int l = 0; l < static_cast<int>(f.scores.size()); ++l) {
+      if (f.scores[l] >= 0 && (a < 0 || f.scores[l] < f.scores[a])) a = l;
+    }
+    if (a < 0) {
+      --depth;
       continue;
     }
-    const int a = f.letters[f.next++];
+    f.scores[a] = -1;
+    f.letter = a;
     if (with_domain && !Feasible(f.d, a)) continue;
     const automata::State t = p.Step(f.q, a);
     if (!p.MaybeLive(t)) continue;
     const DomainState y = with_domain ? Next(f.d, a) : 0;
-    const Pair k = key(t, y);
     bool live = p.IsAccepting(t);
-    if (auto known = memo.find(k); !live && known != memo.end()) {
-      if (!known->second) continue;
-      live = path == nullptr;  // a completion goes on to acceptance
+    if (!live) {
+      auto [value, inserted] = memo.TryEmplace(key(t, y), search);
+      if (!inserted) {
+        if (*value == kDead || *value == search) continue;
+        if (*value == kLive && path == nullptr) {
+          live = true;  // (a completion goes on to acceptance)
+        } else {
+          *value = search;  // unsettled by an earlier search: new here
+        }
+      }
     }
     if (live) {
-      for (const Frame& g : stack) memo[key(g.q, g.d)] = true;
+      for (std::size_t i = 0; i < depth; ++i) {
+        *memo.TryEmplace(key(stack[i].q, stack[i].d), kLive).first = kLive;
+      }
       if (path != nullptr) {
         path->clear();
-        for (const Frame& g : stack) path->push_back(g.letters[g.next - 1]);
+        for (std::size_t i = 0; i < depth; ++i) {
+          path->push_back(stack[i].letter);
+        }
       }
       return true;
     }
-    if (!seen.insert(k).second) continue;
-    met.push_back(k);
-    stack.push_back({t, y, p.PromisingLetters(t), 0});
+    met.push_back(key(t, y));
+    if (depth == stack.size()) stack.emplace_back();
+    Frame& g = stack[depth++];
+    g.q = t;
+    g.d = y;
+    p.LetterScores(t, g.scores);
   }
-  for (const Pair& k : met) memo[k] = false;
+  for (const Pair& k : met) *memo.TryEmplace(k, kDead).first = kDead;
   return false;
 }
 

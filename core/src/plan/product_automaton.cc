@@ -4,6 +4,11 @@
 #include <limits>
 
 namespace selp::plan {
+namespace {
+
+constexpr automata::State kNone = std::numeric_limits<automata::State>::max();
+
+}  // namespace
 
 ProductAutomaton::ProductAutomaton(std::vector<Component> components,
                                    std::vector<std::vector<int>> mentioned)
@@ -22,50 +27,70 @@ ProductAutomaton::ProductAutomaton(std::vector<Component> components,
       if (named[a]) mentioned_by_[a].push_back(static_cast<std::uint32_t>(i));
     }
   }
-  std::vector<automata::State> start;
-  for (const Component& c : components_) start.push_back(c->initial());
-  static_cast<void>(Intern(start));  // state 0
+  slots_.assign(64, kNone);
+  for (const Component& c : components_) scratch_.push_back(c->initial());
+  static_cast<void>(Intern());  // state 0
 }
 
-automata::State ProductAutomaton::Intern(
-    const std::vector<automata::State>& t) {
-  std::string key(reinterpret_cast<const char*>(t.data()),
-                  t.size() * sizeof(automata::State));
-  auto [it, inserted] = index_.try_emplace(
-      std::move(key), static_cast<automata::State>(info_.size()));
-  if (!inserted) return it->second;
-  Info info{true, 0};
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const int d = components_[i]->DistanceToAccepting(t[i]);
-    info.accepting = info.accepting && components_[i]->IsAccepting(t[i]);
-    if (d < 0 || info.max_distance < 0) {
-      info.max_distance = -1;
-    } else {
-      info.max_distance = std::max(info.max_distance, d);
+std::uint64_t ProductAutomaton::TupleHash(const automata::State* t) const {
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  for (std::size_t i = 0; i < components_.size(); ++i) {
+    h = (h ^ t[i]) * 0xbf58476d1ce4e5b9ULL;
+    h ^= h >> 29;
+  }
+  return h;
+}
+
+automata::State ProductAutomaton::Intern() {
+  const std::size_t k = components_.size();
+  const std::uint64_t h = TupleHash(scratch_.data());
+  const std::size_t mask = slots_.size() - 1;
+  std::size_t at = h & mask;
+  for (; slots_[at] != kNone; at = (at + 1) & mask) {
+    const automata::State s = slots_[at];
+    if (hashes_[s] == h &&
+        std::equal(scratch_.begin(), scratch_.end(), tuples_.begin() + s * k)) {
+      return s;
     }
   }
-  tuples_.insert(tuples_.end(), t.begin(), t.end());
+  const auto s = static_cast<automata::State>(info_.size());
+  Info info{true, 0};
+  for (std::size_t i = 0; i < k; ++i) {
+    const int d = components_[i]->DistanceToAccepting(scratch_[i]);
+    info.accepting = info.accepting && components_[i]->IsAccepting(scratch_[i]);
+    info.max_distance =
+        d < 0 || info.max_distance < 0 ? -1 : std::max(info.max_distance, d);
+  }
+  tuples_.insert(tuples_.end(), scratch_.begin(), scratch_.end());
   info_.push_back(info);
-  successors_.emplace_back();
-  return it->second;
+  hashes_.push_back(h);
+  successors_.resize(successors_.size() + num_letters_, kNone);
+  slots_[at] = s;
+  if (2 * info_.size() > slots_.size()) {  // grow, re-place every state
+    slots_.assign(2 * slots_.size(), kNone);
+    for (automata::State t = 0; t < info_.size(); ++t) {
+      std::size_t p = hashes_[t] & (slots_.size() - 1);
+      while (slots_[p] != kNone) p = (p + 1) & (slots_.size() - 1);
+      slots_[p] = t;
+    }
+  }
+  return s;
 }
 
 automata::State ProductAutomaton::Step(automata::State s, int letter) {
-  constexpr automata::State kUnknown =
-      std::numeric_limits<automata::State>::max();
-  if (successors_[s].empty()) successors_[s].assign(num_letters_, kUnknown);
-  if (successors_[s][letter] != kUnknown) return successors_[s][letter];
-  std::vector<automata::State> t(components_.size());
+  const std::size_t at = s * num_letters_ + letter;
+  if (successors_[at] != kNone) return successors_[at];
   for (std::size_t i = 0; i < components_.size(); ++i) {
-    t[i] = components_[i]->Step(ComponentState(s, i), letter);
+    scratch_[i] = components_[i]->Step(ComponentState(s, i), letter);
   }
-  const automata::State next = Intern(t);  // may reallocate successors_
-  successors_[s][letter] = next;
+  const automata::State next = Intern();  // may reallocate successors_
+  successors_[at] = next;
   ++transitions_;
   return next;
 }
 
-std::vector<int> ProductAutomaton::PromisingLetters(automata::State s) const {
+void ProductAutomaton::LetterScores(automata::State s,
+                                    std::vector<int>& scores) const {
   // Sum of component distances after each letter: the components that do
   // not mention a letter all move as on their default letter.
   long base = 0;
@@ -82,7 +107,7 @@ std::vector<int> ProductAutomaton::PromisingLetters(automata::State s) const {
       base += default_distance[i];
     }
   }
-  std::vector<std::pair<long, int>> scored;
+  scores.assign(num_letters_, -1);
   for (std::size_t a = 0; a < num_letters_; ++a) {
     long score = base;
     int dead = dead_base;
@@ -102,13 +127,8 @@ std::vector<int> ProductAutomaton::PromisingLetters(automata::State s) const {
         score += d;
       }
     }
-    if (dead == 0) scored.emplace_back(score, static_cast<int>(a));
+    if (dead == 0) scores[a] = static_cast<int>(score);
   }
-  std::sort(scored.begin(), scored.end());
-  std::vector<int> out;
-  out.reserve(scored.size());
-  for (const auto& [score, a] : scored) out.push_back(a);
-  return out;
 }
 
 }  // namespace selp::plan

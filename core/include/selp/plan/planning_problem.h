@@ -20,7 +20,6 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "selp/automata/dfa.h"
@@ -151,7 +150,28 @@ class PlanningProblem {
   std::vector<std::string> actions_;
   automata::Budget budget_;
   automata::DfaCache* cache_;
-  std::unordered_map<Pair, bool, PairHash> live_, live_free_;
+  // Liveness memo: kLive, kDead, or the number of the search that met the
+  // pair without settling it (unknown to later searches). Open addressing:
+  // the searches look a pair up at every step.
+  static constexpr std::uint32_t kDead = 0, kLive = 1;
+  class Memo {
+   public:
+    /// The value of `k`, inserted as `value` if absent; second: inserted.
+    std::pair<std::uint32_t*, bool> TryEmplace(const Pair& k,
+                                               std::uint32_t value);
+    [[nodiscard]] std::size_t size() const { return size_; }
+
+   private:
+    struct Slot {
+      Pair key;
+      std::uint32_t value;
+      bool used{false};
+    };
+    std::vector<Slot> slots_ = std::vector<Slot>(1024);
+    std::size_t size_{0};
+  };
+  Memo live_, live_free_;
+  std::uint32_t searches_{kLive};
 };
 
 }  // namespace selp::plan

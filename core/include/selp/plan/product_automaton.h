@@ -13,8 +13,6 @@
 
 #include <cstdint>
 #include <memory>
-#include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "selp/automata/dfa.h"
@@ -65,18 +63,21 @@ class ProductAutomaton {
     return tuples_[s * components_.size() + i];
   }
 
-  /// Letters ordered most promising first for reaching acceptance from
-  /// `s` (least total component distance after the step), without the
-  /// letters that kill a component. Costs one pass over the components and
-  /// their mentioned letters, not a step per letter.
-  [[nodiscard]] std::vector<int> PromisingLetters(automata::State s) const;
+  /// Per letter, how promising it is for reaching acceptance from `s`:
+  /// the total distance of the components to acceptance after the step
+  /// (lower is better), or -1 when the letter kills a component. Costs one
+  /// pass over the components and their mentioned letters, not a step per
+  /// letter.
+  void LetterScores(automata::State s, std::vector<int>& scores) const;
 
  private:
   struct Info {
     bool accepting;
     int max_distance;  // -1: some component is dead
   };
-  [[nodiscard]] automata::State Intern(const std::vector<automata::State>& t);
+  // The state numbered for the tuple in scratch_, added if new.
+  [[nodiscard]] automata::State Intern();
+  [[nodiscard]] std::uint64_t TupleHash(const automata::State* t) const;
 
   std::vector<Component> components_;
   std::size_t num_letters_;
@@ -86,8 +87,11 @@ class ProductAutomaton {
   std::vector<std::vector<std::uint32_t>> mentioned_by_;
   std::vector<automata::State> tuples_;  // num_states x components, flat
   std::vector<Info> info_;
-  std::unordered_map<std::string, automata::State> index_;  // tuple bytes
-  std::vector<std::vector<automata::State>> successors_;    // lazily sized
+  std::vector<std::uint64_t> hashes_;  // per state, of its tuple
+  // Open addressing over state numbers (kNone: empty), load at most 1/2.
+  std::vector<automata::State> slots_;
+  std::vector<automata::State> scratch_;     // a tuple
+  std::vector<automata::State> successors_;  // num_states x letters, flat
   std::size_t transitions_{0};
 };
 

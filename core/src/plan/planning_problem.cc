@@ -63,9 +63,7 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Create(
   } else {
     for (const Conjunct& c : problem->conjuncts_) {
       components.push_back(c.dfa);
-      mentioned.push_back(c.mentioned);
-      // An action named nowhere is still a letter: an empty list would mean
-      // "all letters", which is also right, only slower.
+      mentioned.push_back(c.mentioned);  // none named: all letters, still right
     }
   }
   problem->construction_ = construction;

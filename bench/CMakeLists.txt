@@ -15,7 +15,7 @@ target_include_directories(selp_bench_draw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(selp_bench_draw PRIVATE selp::core selp::draw
                                               benchmark::benchmark)
 
-add_executable(selp_bench_plan plan_bench.cc)
+add_executable(selp_bench_plan plan_bench.cc bench_tasks.cc)
 target_link_libraries(selp_bench_plan PRIVATE selp::core benchmark::benchmark)
 
 # Simulation benchmarks: real-time factors and ET distributions.

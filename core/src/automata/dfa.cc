@@ -16,11 +16,8 @@ namespace {
 
 using internal::DfaTable;
 
-tl::unexpected<Error> OverBudget(std::size_t max_states) {
-  return MakeError(ErrorCode::kInvalidArgument, "automata.budget_exceeded",
-                   "the automaton needs more than " +
-                       std::to_string(max_states) +
-                       " states (automaton budget)");
+tl::unexpected<Error> OverBudget(const Budget& budget, std::size_t letters) {
+  return Unexpected(BudgetError(budget, letters));
 }
 
 // Renumbers the states reachable from `initial` breadth-first, letters in
@@ -224,9 +221,10 @@ Result<DfaTable> MinimizeTable(DfaTable dfa, const Budget& budget) {
   // input is minimal already (and canonically numbered).
   const std::size_t blocks = first.size();
   if (blocks == n) {
-    if (n > budget.max_states) return OverBudget(budget.max_states);
+    if (n > budget.StateLimit(k)) return OverBudget(budget, k);
     return input;
   }
+  if (blocks > budget.StateLimit(k)) return OverBudget(budget, k);
   std::vector<bool> q_accepting(blocks);
   std::vector<State> q_delta(blocks * k);
   for (std::uint32_t b = 0; b < blocks; ++b) {
@@ -236,7 +234,6 @@ Result<DfaTable> MinimizeTable(DfaTable dfa, const Budget& budget) {
       q_delta[b * k + a] = block[delta[rep * k + a]];
     }
   }
-  if (blocks > budget.max_states) return OverBudget(budget.max_states);
   return Canonical(k, block[0], q_accepting, q_delta);
 }
 
@@ -299,7 +296,7 @@ Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
     for (const DfaTable& p : parts) {
       tuples = std::min<std::size_t>(tuples * p.num_states(), 1 << 22);
     }
-    const std::size_t expected = std::min(tuples, budget.max_states);
+    const std::size_t expected = std::min(tuples, budget.StateLimit(k));
     keys.reserve(expected);
     out.accepting.reserve(expected);
     out.delta.reserve(expected * k);
@@ -352,8 +349,9 @@ Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
   intern(start, start_decided);
   StopPoller poller(budget.stop, 64);
   std::vector<const State*> rows(m);
+  const std::size_t state_limit = budget.StateLimit(k);
   for (State t = 0; t < keys.size(); ++t) {
-    if (keys.size() > budget.max_states) return OverBudget(budget.max_states);
+    if (keys.size() > state_limit) return OverBudget(budget, k);
     if (poller.Tick()) return Unexpected(budget.stop.StopError("automata"));
     const std::uint64_t key = keys[t];
     for (std::size_t i = 0; i < m; ++i) {
@@ -492,6 +490,25 @@ Result<DfaTable> ProductTable(std::vector<DfaTable> parts, bool conjunction,
 }
 
 }  // namespace internal
+
+std::size_t Budget::StateLimit(std::size_t letters) const {
+  const std::size_t row = std::max<std::size_t>(letters, 1) * sizeof(State);
+  return std::min(max_states, max_table_bytes / row);
+}
+
+Error BudgetError(const Budget& budget, std::size_t letters) {
+  const std::size_t limit = budget.StateLimit(letters);
+  std::string why = limit < budget.max_states
+                        ? " states: the automaton budget of " +
+                              std::to_string(budget.max_table_bytes) +
+                              " bytes of transitions over " +
+                              std::to_string(letters) + " letters"
+                        : " states (automaton budget)";
+  return Error{ErrorCode::kInvalidArgument,
+               "the automaton needs more than " + std::to_string(limit) + why,
+               "automata.budget_exceeded",
+               {}};
+}
 
 namespace {
 DfaTable ToTable(const Dfa& dfa) {

@@ -28,13 +28,27 @@ std::string Key(ltl::Formula formula, const Alphabet& alphabet) {
   return key;
 }
 
+// What an entry holds: the transition table, per-state data, the
+// alphabet's letters and the key.
+std::size_t EntryBytes(const Dfa& dfa, const std::string& key) {
+  return dfa.table().size() * sizeof(State) +
+         dfa.num_states() * (sizeof(int) + 1) +
+         dfa.num_letters() * sizeof(Letter) + 2 * key.size() + 256;
+}
+
 }  // namespace
 
-DfaCache::DfaCache(std::size_t capacity) : capacity_(capacity) {}
+DfaCache::DfaCache(std::size_t capacity, std::size_t max_bytes)
+    : capacity_(capacity), max_bytes_(max_bytes) {}
 
 std::size_t DfaCache::size() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return lru_.size();
+}
+
+std::size_t DfaCache::bytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return bytes_;
 }
 
 Result<std::shared_ptr<const Dfa>> DfaCache::Get(ltl::Formula formula,
@@ -46,7 +60,7 @@ Result<std::shared_ptr<const Dfa>> DfaCache::Get(ltl::Formula formula,
     if (auto it = index_.find(key); it != index_.end()) {
       lru_.splice(lru_.begin(), lru_, it->second);
       ++hits_;
-      return it->second->second;
+      return it->second->dfa;
     }
   }
   ++misses_;
@@ -55,16 +69,20 @@ Result<std::shared_ptr<const Dfa>> DfaCache::Get(ltl::Formula formula,
   auto built = LtlfToDfa(formula, alphabet, budget);
   if (!built) return Unexpected(built.error());
   auto dfa = std::make_shared<const Dfa>(std::move(*built));
-  if (capacity_ == 0) return dfa;
+  const std::size_t bytes = EntryBytes(*dfa, key);
+  if (capacity_ == 0 || bytes > max_bytes_) return dfa;
   std::lock_guard<std::mutex> lock(mutex_);
   if (auto it = index_.find(key); it != index_.end()) {
+    bytes_ -= it->second->bytes;
     lru_.erase(it->second);
     index_.erase(it);
   }
-  lru_.emplace_front(key, dfa);
+  lru_.push_front({key, dfa, bytes});
+  bytes_ += bytes;
   index_.emplace(std::move(key), lru_.begin());
-  while (lru_.size() > capacity_) {
-    index_.erase(lru_.back().first);
+  while (lru_.size() > capacity_ || bytes_ > max_bytes_) {
+    bytes_ -= lru_.back().bytes;
+    index_.erase(lru_.back().key);
     lru_.pop_back();
   }
   return dfa;

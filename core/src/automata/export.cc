@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "selp/common/check.h"
+
 namespace selp::automata {
 namespace {
 
@@ -89,16 +91,46 @@ std::string PrintCover(const std::vector<Cube>& cubes, std::size_t n,
   return text;
 }
 
+// Enforces ExportLimits while an export grows.
+class Guard {
+ public:
+  explicit Guard(const ExportLimits& limits)
+      : limits_(limits), poller_(limits_.stop, 256) {}
+  // `bytes`: the size of the export so far.
+  [[nodiscard]] Result<void> Check(std::size_t bytes) {
+    if (bytes > limits_.max_bytes) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       "automata.response_budget_exceeded",
+                       "the automaton's description exceeds the response "
+                       "budget of " +
+                           std::to_string(limits_.max_bytes) + " bytes");
+    }
+    if (poller_.Tick()) return Unexpected(limits_.stop.StopError("automata"));
+    return {};
+  }
+
+ private:
+  const ExportLimits& limits_;
+  StopPoller poller_;
+};
+
+using EdgeMap = std::map<std::pair<State, State>, std::vector<std::size_t>>;
+
 // Edges grouped by (source, destination): the letter indices on each.
-std::map<std::pair<State, State>, std::vector<std::size_t>> Edges(
-    const Dfa& dfa) {
-  std::map<std::pair<State, State>, std::vector<std::size_t>> edges;
+Result<EdgeMap> Edges(const Dfa& dfa, Guard& guard) {
+  EdgeMap edges;
   for (State s = 0; s < dfa.num_states(); ++s) {
+    if (auto ok = guard.Check(0); !ok) return Unexpected(ok.error());
     for (std::size_t l = 0; l < dfa.num_letters(); ++l) {
       edges[{s, dfa.Step(s, l)}].push_back(l);
     }
   }
   return edges;
+}
+
+std::string Unbounded(Result<std::string> text) {
+  SELP_THROW_UNLESS(text.has_value(), "an unbounded export failed");
+  return std::move(*text);
 }
 
 // Label of a group of letters. `exact`: letters outside the alphabet must
@@ -149,6 +181,20 @@ std::string NameLabel(const Dfa& dfa, const std::vector<Cube>& cubes) {
 }  // namespace
 
 std::string ToHoa(const Dfa& dfa, const std::string& name) {
+  return Unbounded(ToHoa(dfa, name, ExportLimits{}));
+}
+
+std::string ToDot(const Dfa& dfa, const std::string& name) {
+  return Unbounded(ToDot(dfa, name, ExportLimits{}));
+}
+
+std::string ToJson(const Dfa& dfa) {
+  return Unbounded(ToJson(dfa, ExportLimits{}));
+}
+
+Result<std::string> ToHoa(const Dfa& dfa, const std::string& name,
+                          const ExportLimits& limits) {
+  Guard guard(limits);
   std::ostringstream out;
   const auto& props = dfa.alphabet().props();
   out << "HOA: v1\n";
@@ -161,11 +207,15 @@ std::string ToHoa(const Dfa& dfa, const std::string& name) {
   out << "properties: trans-labels explicit-labels state-acc deterministic";
   if (dfa.alphabet().kind() == AlphabetKind::kFull) out << " complete";
   out << "\n--BODY--\n";
-  const auto edges = Edges(dfa);
-  auto it = edges.begin();
+  const auto edges = Edges(dfa, guard);
+  if (!edges) return Unexpected(edges.error());
+  auto it = edges->begin();
   for (State s = 0; s < dfa.num_states(); ++s) {
     out << "State: " << s << (dfa.IsAccepting(s) ? " {0}" : "") << "\n";
-    for (; it != edges.end() && it->first.first == s; ++it) {
+    for (; it != edges->end() && it->first.first == s; ++it) {
+      if (auto ok = guard.Check(static_cast<std::size_t>(out.tellp())); !ok) {
+        return Unexpected(ok.error());
+      }
       const auto cubes = Label(dfa, it->second, /*exact=*/true);
       out << "["
           << PrintCover(cubes, props.size(), "&", "t", "f",
@@ -179,7 +229,9 @@ std::string ToHoa(const Dfa& dfa, const std::string& name) {
   return out.str();
 }
 
-std::string ToDot(const Dfa& dfa, const std::string& name) {
+Result<std::string> ToDot(const Dfa& dfa, const std::string& name,
+                          const ExportLimits& limits) {
+  Guard guard(limits);
   std::ostringstream out;
   out << "digraph " << Quote(name.empty() ? "dfa" : name) << " {\n";
   out << "  rankdir=LR;\n  node [shape=circle];\n";
@@ -191,7 +243,12 @@ std::string ToDot(const Dfa& dfa, const std::string& name) {
         << (sink == s ? ", style=dashed" : "") << "];\n";
   }
   out << "  init -> " << dfa.initial() << ";\n";
-  for (const auto& [edge, group] : Edges(dfa)) {
+  const auto edges = Edges(dfa, guard);
+  if (!edges) return Unexpected(edges.error());
+  for (const auto& [edge, group] : *edges) {
+    if (auto ok = guard.Check(static_cast<std::size_t>(out.tellp())); !ok) {
+      return Unexpected(ok.error());
+    }
     std::string label = NameLabel(dfa, Label(dfa, group, false));
     std::string escaped;
     for (char c : label) {
@@ -205,7 +262,8 @@ std::string ToDot(const Dfa& dfa, const std::string& name) {
   return out.str();
 }
 
-std::string ToJson(const Dfa& dfa) {
+Result<std::string> ToJson(const Dfa& dfa, const ExportLimits& limits) {
+  Guard guard(limits);
   nlohmann::json j;
   j["states"] = dfa.num_states();
   j["initial"] = dfa.initial();
@@ -219,11 +277,21 @@ std::string ToJson(const Dfa& dfa) {
   const auto sink = dfa.sink();
   j["sink"] = sink ? nlohmann::json(*sink) : nlohmann::json(nullptr);
   nlohmann::json transitions = nlohmann::json::array();
-  for (const auto& [edge, group] : Edges(dfa)) {
+  const auto edges = Edges(dfa, guard);
+  if (!edges) return Unexpected(edges.error());
+  // The serialised size so far, estimated from what each entry adds.
+  std::size_t bytes = 64 + 8 * dfa.num_states();
+  for (const auto& [edge, group] : *edges) {
     nlohmann::json letters = nlohmann::json::array();
     for (std::size_t l : group) {
-      letters.push_back(dfa.alphabet().Names(dfa.alphabet().letters()[l]));
+      std::vector<std::string> names =
+          dfa.alphabet().Names(dfa.alphabet().letters()[l]);
+      bytes += 3;
+      for (const std::string& n : names) bytes += n.size() + 3;
+      if (auto ok = guard.Check(bytes); !ok) return Unexpected(ok.error());
+      letters.push_back(std::move(names));
     }
+    bytes += 64;
     transitions.push_back({{"from", edge.first},
                            {"to", edge.second},
                            {"label", NameLabel(dfa, Label(dfa, group, false))},

@@ -28,13 +28,6 @@ using ltl::Op;
 
 constexpr State kUnknown = ~State{0};
 
-tl::unexpected<Error> OverBudget(std::size_t max_states) {
-  return MakeError(ErrorCode::kInvalidArgument, "automata.budget_exceeded",
-                   "the automaton needs more than " +
-                       std::to_string(max_states) +
-                       " states (automaton budget)");
-}
-
 // One step of an obligation on one letter. `next` must hold on the rest of
 // the trace if there is a rest; `ends` says whether the obligation holds if
 // the trace ends with this letter.
@@ -253,7 +246,10 @@ class Progression {
 class OnTheFly {
  public:
   OnTheFly(Alphabet a, Budget b)
-      : alphabet(std::move(a)), budget(std::move(b)), progression(alphabet) {}
+      : alphabet(std::move(a)),
+        budget(std::move(b)),
+        state_limit(budget.StateLimit(alphabet.size())),
+        progression(alphabet) {}
 
   State Intern(BddRef next, bool ends) {
     const std::uint64_t key = (std::uint64_t{next} << 1) | (ends ? 1 : 0);
@@ -271,8 +267,8 @@ class OnTheFly {
   Result<State> Step(State s, std::size_t letter) {
     State& slot = successors[s * alphabet.size() + letter];
     if (slot != kUnknown) return slot;
-    if (formulas.size() >= budget.max_states) {
-      return OverBudget(budget.max_states);
+    if (formulas.size() >= state_limit) {
+      return Unexpected(BudgetError(budget, alphabet.size()));
     }
     if (poller.Tick()) return Unexpected(budget.stop.StopError("automata"));
     const auto [next, ends] = progression.Successor(formulas[s], letter);
@@ -311,6 +307,7 @@ class OnTheFly {
 
   Alphabet alphabet;
   Budget budget;
+  std::size_t state_limit;  // by states and by table bytes
   Progression progression;
   StopPoller poller{budget.stop, 64};
   std::unordered_map<std::uint64_t, State> index;

@@ -138,11 +138,24 @@ Result<json> LtlAutomaton(const json& body, const LtlLimits& limits) {
   if (!alphabet) return Unexpected(alphabet.error().WithPointer("/props"));
   auto dfa = automata::BuildDfa(limits.cache, *f, *alphabet, limits.budget);
   if (!dfa) return Unexpected(dfa.error());
-  json out = json::parse(automata::ToJson(**dfa));
+  // The answer is bounded in bytes and by the deadline while it is written.
+  automata::ExportLimits export_limits{limits.max_response_bytes,
+                                       limits.budget.stop};
+  auto json_text = automata::ToJson(**dfa, export_limits);
+  if (!json_text) return Unexpected(json_text.error());
+  export_limits.max_bytes -=
+      std::min(export_limits.max_bytes, json_text->size());
+  json out = json::parse(*json_text);
+  json_text->clear();
   const std::string printed = ltl::ToString(*f);
   out["formula"] = printed;
-  if (format && *format == "hoa") out["hoa"] = automata::ToHoa(**dfa, printed);
-  if (format && *format == "dot") out["dot"] = automata::ToDot(**dfa, printed);
+  if (format && (*format == "hoa" || *format == "dot")) {
+    auto graph = *format == "hoa"
+                     ? automata::ToHoa(**dfa, printed, export_limits)
+                     : automata::ToDot(**dfa, printed, export_limits);
+    if (!graph) return Unexpected(graph.error());
+    out[*format] = std::move(*graph);
+  }
   return out;
 }
 

@@ -23,9 +23,21 @@ using State = std::uint32_t;
 struct Budget {
   /// Most states any intermediate or final automaton may have.
   std::size_t max_states{1'000'000};
+  /// Most bytes of one transition table (states x letters x 4): a full
+  /// alphabet over n propositions has 2^n letters, so the state limit alone
+  /// does not bound memory.
+  std::size_t max_table_bytes{std::size_t{128} << 20};
   /// Deadline / cancellation, polled during construction.
   StopToken stop{};
+
+  /// The most states a table over `letters` letters may have under both
+  /// limits.
+  [[nodiscard]] std::size_t StateLimit(std::size_t letters) const;
 };
+
+/// automata.budget_exceeded for a table over `letters` letters that would
+/// outgrow `budget.StateLimit(letters)` states.
+[[nodiscard]] Error BudgetError(const Budget& budget, std::size_t letters);
 
 /// Thread safety: immutable after construction; safe to share.
 class Dfa {

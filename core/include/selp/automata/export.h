@@ -3,11 +3,22 @@
 /// JSON. Edge labels are Boolean formulas over the alphabet's propositions.
 #pragma once
 
+#include <cstddef>
+#include <limits>
 #include <string>
 
 #include "selp/automata/dfa.h"
+#include "selp/common/error.h"
+#include "selp/common/stop_token.h"
 
 namespace selp::automata {
+
+/// Bounds on writing one export, checked while it is written: its size and
+/// a deadline or cancellation.
+struct ExportLimits {
+  std::size_t max_bytes{std::numeric_limits<std::size_t>::max()};
+  StopToken stop{};
+};
 
 /// HOA v1 with state-based acceptance (`Acceptance: 1 Inf(0)` read as
 /// finite acceptance, Spot's `--to-finite` convention), `name` quoted.
@@ -17,5 +28,14 @@ std::string ToDot(const Dfa& dfa, const std::string& name = "");
 ///   "transitions": [{"from", "to", "label", "letters": [[props...]...]}]}`
 /// (edges to the rejecting sink included; `states` counts the sink).
 std::string ToJson(const Dfa& dfa);
+
+/// The bounded forms: automata.response_budget_exceeded once the text would
+/// pass `limits.max_bytes`, or the stop token's error.
+[[nodiscard]] Result<std::string> ToHoa(const Dfa& dfa, const std::string& name,
+                                        const ExportLimits& limits);
+[[nodiscard]] Result<std::string> ToDot(const Dfa& dfa, const std::string& name,
+                                        const ExportLimits& limits);
+[[nodiscard]] Result<std::string> ToJson(const Dfa& dfa,
+                                         const ExportLimits& limits);
 
 }  // namespace selp::automata

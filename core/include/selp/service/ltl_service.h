@@ -23,6 +23,9 @@ struct LtlLimits {
   automata::Budget budget{};
   /// Most candidates one vote may have.
   std::size_t max_candidates{10000};
+  /// Largest /automaton answer (JSON plus HOA or DOT text), checked while
+  /// it is written: automata.response_budget_exceeded beyond.
+  std::size_t max_response_bytes{std::size_t{64} << 20};
   /// Shared automata (/plan, /automaton); null: build every time.
   automata::DfaCache* cache{nullptr};
 };

@@ -19,8 +19,16 @@ std::string PointerToken(std::string_view key) {
   return out;
 }
 
+namespace {
+
+// Thrown from the parser callback to abandon a parse past its deadline.
+struct ParseStopped {};
+
+}  // namespace
+
 Result<nlohmann::json> ParseJsonBody(std::string_view text,
-                                     std::size_t max_depth) {
+                                     std::size_t max_depth,
+                                     const StopToken& stop) {
   // Reject deep nesting before parsing: nlohmann's parser recurses.
   std::size_t depth = 0;
   bool in_string = false, escaped = false;
@@ -51,20 +59,29 @@ Result<nlohmann::json> ParseJsonBody(std::string_view text,
     }
   }
   try {
-    return nlohmann::json::parse(text);
+    if (!stop.deadline() && !stop.cancelled()) {
+      return nlohmann::json::parse(text);
+    }
+    StopPoller poller(stop, 4096);
+    return nlohmann::json::parse(
+        text, [&poller](int, nlohmann::json::parse_event_t, nlohmann::json&) {
+          if (poller.Tick()) throw ParseStopped{};
+          return true;
+        });
+  } catch (const ParseStopped&) {
+    return Unexpected(stop.StopError("request"));
   } catch (const nlohmann::json::parse_error& e) {
     const std::size_t byte = e.byte > 0 ? e.byte - 1 : 0;
     return MakeError(
         ErrorCode::kInvalidArgument, "request.malformed_json",
         "the body is not valid JSON (at byte " + std::to_string(byte) + ")",
         {Violation{"", "malformed JSON", Span{byte, byte + 1}}});
-  } catch (const nlohmann::json::exception& e) {
-    // Valid syntax the library cannot represent, e.g. a number beyond
-    // double range ("1e999").
-    return MakeError(
-        ErrorCode::kInvalidArgument, "request.malformed_json",
-        std::string("the body is not representable JSON: ") + e.what(),
-        {Violation{"", "unrepresentable value", std::nullopt}});
+  } catch (const nlohmann::json::exception&) {
+    // Valid syntax the library cannot represent: a number beyond double
+    // range ("1e999"). The library's text names its internals: not sent.
+    return MakeError(ErrorCode::kInvalidArgument, "request.malformed_json",
+                     "the body holds a number beyond the range of a double",
+                     {Violation{"", "number out of range", std::nullopt}});
   }
 }
 
@@ -177,20 +194,36 @@ const nlohmann::json* ObjectReader::Raw(std::string_view key, bool required) {
 }
 
 Result<void> ObjectReader::Finish() {
+  // Listing every unknown member of a huge body would make the answer
+  // bigger than the request: the first kMaxViolations are listed, the rest
+  // counted.
+  std::size_t unlisted = 0;
   if (is_object_) {
     for (const auto& [key, value] : value_.items()) {
-      if (std::find(known_.begin(), known_.end(), key) == known_.end()) {
-        violations_.push_back({pointer_ + "/" + PointerToken(key),
-                               "unknown field", std::nullopt});
+      if (std::find(known_.begin(), known_.end(), key) != known_.end()) {
+        continue;
       }
+      if (violations_.size() >= kMaxViolations) {
+        ++unlisted;
+        continue;
+      }
+      violations_.push_back(
+          {pointer_ + "/" + PointerToken(key), "unknown field", std::nullopt});
     }
   }
   if (violations_.empty()) return {};
+  if (violations_.size() > kMaxViolations) {
+    unlisted += violations_.size() - kMaxViolations;
+    violations_.resize(kMaxViolations);
+  }
   std::string message;
   for (const Violation& v : violations_) {
     if (!message.empty()) message += "; ";
     message +=
         (v.pointer.empty() ? std::string("body") : v.pointer) + " " + v.detail;
+  }
+  if (unlisted > 0) {
+    message += "; and " + std::to_string(unlisted) + " more";
   }
   return MakeError(ErrorCode::kInvalidArgument, "request.invalid_field",
                    message, violations_);

@@ -13,12 +13,20 @@
 #include <nlohmann/json.hpp>
 
 #include "selp/common/error.h"
+#include "selp/common/stop_token.h"
 
 namespace selp {
 
-/// Parses a request body; malformed JSON is an error located by byte.
+/// Parses a request body; malformed JSON is an error located by byte. A
+/// parse still running when `stop` stops fails with its error
+/// (request.deadline_exceeded or request.cancelled).
 [[nodiscard]] Result<nlohmann::json> ParseJsonBody(std::string_view text,
-                                                   std::size_t max_depth = 64);
+                                                   std::size_t max_depth = 64,
+                                                   const StopToken& stop = {});
+
+/// Most violations one error lists; ObjectReader::Finish counts the rest in
+/// the message ("and N more").
+inline constexpr std::size_t kMaxViolations = 100;
 
 /// Reads the members of one JSON object. Collects every violation; `Finish`
 /// reports unknown members and returns all problems as one error.

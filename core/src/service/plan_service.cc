@@ -83,6 +83,12 @@ Error PointAt(Error error, const std::string& pointer) {
   for (Violation& v : error.violations) {
     if (v.pointer == "/text") v.pointer = pointer;
   }
+  // The message names the field too.
+  for (std::size_t at = error.message.find("/text"); at != std::string::npos;
+       at = error.message.find("/text", at)) {
+    error.message.replace(at, 5, pointer);
+    at += pointer.size();
+  }
   return error;
 }
 

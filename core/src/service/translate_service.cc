@@ -100,6 +100,15 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
     auto found = backends->Find(backend_name);
     if (!found) return Unexpected(found.error());
     model = *found;
+    // Checked here, where the request's name for the backend is known (the
+    // backend only knows its kind, e.g. "embedded" for embedded_untrained).
+    if (!model->capabilities().sample) {
+      return MakeError(
+          ErrorCode::kInvalidArgument, "backend.unsupported",
+          "backend '" + backend_name +
+              "' cannot sample text, so it cannot translate",
+          {Violation{"/backend", "cannot sample text", std::nullopt}});
+    }
   }
   auto semantics_or = SemanticsFrom(semantics_name);
   if (!semantics_or) return Unexpected(semantics_or.error());
@@ -195,6 +204,15 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
   options.parse = limits.ltl.parse;
   options.budget = limits.ltl.budget;
   const auto no_usable_sample = [&] {
+    if (model == nullptr) {
+      // The embedded translator is deterministic: retrying cannot help, so
+      // this is the request's fault (400), not an unavailable backend.
+      return MakeError(
+          ErrorCode::kInvalidArgument, "translate.no_translation",
+          "the embedded translator found no formula for this "
+          "command",
+          {Violation{"/text", "no usable translation", std::nullopt}});
+    }
     return MakeError(ErrorCode::kUnavailable, "backend.bad_response",
                      "none of the " + std::to_string(drawn.size()) +
                          " samples of backend '" + backend_name +

@@ -1,6 +1,11 @@
 #include "ode_world.h"
 
+#include <cstdarg>
+#include <cstdio>
 #include <mutex>
+#include <string>
+
+#include "selp/common/log.h"
 
 namespace selp::sim::internal {
 namespace {
@@ -8,6 +13,21 @@ namespace {
 std::mutex& InitMutex() {
   static std::mutex mutex;
   return mutex;
+}
+
+std::string Format(const char* format, va_list args) {
+  char text[512];
+  std::vsnprintf(text, sizeof text, format, args);
+  return text;
+}
+
+// ODE prints its messages (e.g. "LCP internal error, s <= 0") to stderr,
+// which would break selpd's JSON log: they go through the log instead.
+void OnOdeMessage(int code, const char* format, va_list args) {
+  log()->warn("ODE message {}: {}", code, Format(format, args));
+}
+void OnOdeDebug(int code, const char* format, va_list args) {
+  log()->error("ODE internal error {}: {}", code, Format(format, args));
 }
 
 }  // namespace
@@ -20,7 +40,14 @@ void EnsureOdeThread() {
   thread_local bool ready = false;
   if (ready) return;
   std::lock_guard<std::mutex> lock(InitMutex());
-  static const bool initialised = dInitODE2(0) != 0;
+  static const bool initialised = [] {
+    dSetMessageHandler(OnOdeMessage);
+    // ODE aborts after its error and debug handlers return; they only make
+    // the reason visible in the log.
+    dSetErrorHandler(OnOdeDebug);
+    dSetDebugHandler(OnOdeDebug);
+    return dInitODE2(0) != 0;
+  }();
   (void)initialised;
   dAllocateODEDataForThread(dAllocateMaskAll);
   ready = true;

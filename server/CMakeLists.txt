@@ -1,13 +1,15 @@
 # selpd, the REST daemon, and selp_server_lib, everything but main() so that
-# tests can link it. Only src/http_*.cc include <httplib.h>; httplib's
-# compile definitions (OpenSSL/zlib/brotli) come from its pkg-config file.
+# tests can link it. The connection layer (src/http_transport.cc) is our
+# own epoll loop over OpenSSL; cpp-httplib is only the client's.
 
 find_package(OpenSSL 3 REQUIRED)
 
 add_library(selp_server_lib STATIC
   src/api_routes.cc
   src/config.cc
+  src/http_framing.cc
   src/http_server.cc
+  src/http_transport.cc
   src/metrics.cc
 )
 add_library(selp::server_lib ALIAS selp_server_lib)
@@ -18,7 +20,7 @@ target_compile_definitions(selp_server_lib PRIVATE
   SELP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(selp_server_lib
   PUBLIC selp::common selp::service nlohmann_json::nlohmann_json
-  PRIVATE selp::sim PkgConfig::HTTPLIB OpenSSL::SSL OpenSSL::Crypto
+  PRIVATE selp::sim OpenSSL::SSL OpenSSL::Crypto
           Threads::Threads)
 
 add_executable(selpd src/main.cc)

@@ -50,7 +50,11 @@ add_subdirectory(sanity)
 
 selp_add_test(selp_server_tests
   SOURCES server/server_test.cc server/api_test.cc
+          server/http_framing_test.cc
   LIBS selp::server_lib)
+# The framing test reaches the connection layer's private header.
+target_include_directories(selp_server_tests
+  PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 
 selp_add_test(selp_sim_tests
   SOURCES sim/cost_model_test.cc sim/drone_test.cc sim/kinematics_test.cc
@@ -92,3 +96,10 @@ selp_add_test(selp_backends_tests
 
 # Datasets and the evaluation harness (bench/eval, selp dataset|eval).
 add_subdirectory(eval)
+
+# Hostile clients against a real selpd (slow clients, framing, budgets,
+# overload, shutdown): tests/server/hostile_test.py, about a minute.
+add_test(NAME server.hostile
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/server/hostile_test.py
+          $<TARGET_FILE:selpd>)
+set_tests_properties(server.hostile PROPERTIES TIMEOUT 240)

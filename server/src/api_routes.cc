@@ -23,8 +23,10 @@ Handler JsonRoute(std::chrono::milliseconds deadline, JsonHandler handler) {
   return [deadline, handler = std::move(handler)](
              const HttpRequest& request) -> Result<HttpResponse> {
     // The deadline starts before parsing: a huge body counts against it.
-    const StopToken stop = StopToken::WithTimeout(deadline);
-    Result<json> body = ParseJsonBody(request.body);
+    // The request's own token stops it early if the client goes away.
+    const StopToken stop =
+        request.stop.Tightened(StopToken::Clock::now() + deadline);
+    Result<json> body = ParseJsonBody(request.body, 64, stop);
     if (!body) return Unexpected(body.error());
     Result<json> answer = handler(*body, stop);
     if (!answer) return Unexpected(answer.error());
@@ -42,14 +44,17 @@ service::LtlLimits WithStop(service::LtlLimits limits, const StopToken& stop) {
 void AddApiRoutes(HttpServer& server, const ApiOptions& options,
                   std::shared_ptr<const service::BackendRegistry> backends) {
   // One automaton cache for all routes; the lambdas below keep it alive.
-  auto cache =
-      std::make_shared<automata::DfaCache>(options.automaton_cache_entries);
+  auto cache = std::make_shared<automata::DfaCache>(
+      options.automaton_cache_entries, options.automaton_cache_bytes);
   server.metrics().AddCallback(
       "selp_automaton_cache_hits_total", "Automata served from the cache",
       "counter", [cache] { return static_cast<double>(cache->hits()); });
   server.metrics().AddCallback(
       "selp_automaton_cache_misses_total", "Automata built on a cache miss",
       "counter", [cache] { return static_cast<double>(cache->misses()); });
+  server.metrics().AddCallback(
+      "selp_automaton_cache_bytes", "Bytes held by cached automata", "gauge",
+      [cache] { return static_cast<double>(cache->bytes()); });
   service::PlanLimits limits = options.limits;
   limits.ltl.cache = cache.get();
   const auto post = [&](const char* path, JsonHandler handler) {

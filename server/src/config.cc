@@ -50,7 +50,7 @@ const std::vector<Field>& Fields() {
       {{"port", "SELP_PORT", "--port", "PORT", "TCP port; 0 picks a free one"},
        IntField{&ServerConfig::port, 0, 65535}},
       {{"http_threads", "SELP_HTTP_THREADS", "--http-threads", "N",
-        "worker threads serving connections"},
+        "compute workers running POST requests"},
        IntField{&ServerConfig::http_threads, 1, 1024}},
       {{"max_body_bytes", "SELP_MAX_BODY_BYTES", "--max-body-bytes", "BYTES",
         "largest accepted request body in bytes (larger: 413)"},
@@ -65,6 +65,22 @@ const std::vector<Field>& Fields() {
         "--keep-alive-timeout-s", "SECONDS",
         "seconds an idle keep-alive connection stays open (whole seconds)"},
        SecondsField{&ServerConfig::keep_alive_timeout_s, 3600}},
+      {{"head_timeout_s", "SELP_HEAD_TIMEOUT_S", "--head-timeout-s", "SECONDS",
+        "seconds to receive a whole request head (past it: 408)"},
+       SecondsField{&ServerConfig::head_timeout_s, 3600}},
+      {{"body_timeout_s", "SELP_BODY_TIMEOUT_S", "--body-timeout-s", "SECONDS",
+        "seconds to receive a whole request body (past it: 408)"},
+       SecondsField{&ServerConfig::body_timeout_s, 3600}},
+      {{"shutdown_grace_s", "SELP_SHUTDOWN_GRACE_S", "--shutdown-grace-s",
+        "SECONDS",
+        "seconds requests in flight may finish after SIGTERM/SIGINT"},
+       SecondsField{&ServerConfig::shutdown_grace_s, 3600}},
+      {{"listen_backlog", "SELP_LISTEN_BACKLOG", "--listen-backlog", "N",
+        "connections the kernel queues before they are accepted"},
+       IntField{&ServerConfig::listen_backlog, 1, 65535}},
+      {{"max_connections", "SELP_MAX_CONNECTIONS", "--max-connections", "N",
+        "open connections (more are closed at once)"},
+       IntField{&ServerConfig::max_connections, 1, 1'000'000}},
       {{"log_level", "SELP_LOG_LEVEL", "--log-level", "LEVEL",
         "trace, debug, info, warn, error, critical or off"},
        StringField{
@@ -75,7 +91,7 @@ const std::vector<Field>& Fields() {
         "wall-clock budget of one request's computation (past it: 504)"},
        SecondsField{&ServerConfig::request_deadline_s, 3600}},
       {{"max_in_flight", "SELP_MAX_IN_FLIGHT", "--max-in-flight", "N",
-        "most POST requests handled at once (more: 429); 0 = 4 x "
+        "most POST requests running or queued (more: 429); 0 = 4 x "
         "http_threads"},
        IntField{&ServerConfig::max_in_flight, 0, 1'000'000}},
       {{"max_automaton_states", "SELP_MAX_AUTOMATON_STATES",
@@ -87,6 +103,20 @@ const std::vector<Field>& Fields() {
         "--automaton-cache-entries", "N",
         "automata kept for reuse across requests (0: no cache)"},
        IntField{&ServerConfig::automaton_cache_entries, 0, 1'000'000}},
+      {{"max_automaton_bytes", "SELP_MAX_AUTOMATON_BYTES",
+        "--max-automaton-bytes", "BYTES",
+        "most bytes of one automaton's transition table (more: 400)"},
+       SizeField{&ServerConfig::max_automaton_bytes, 1024,
+                 std::uint64_t{1} << 40}},
+      {{"automaton_cache_bytes", "SELP_AUTOMATON_CACHE_BYTES",
+        "--automaton-cache-bytes", "BYTES",
+        "bytes the automaton cache may hold (least recently used evicted)"},
+       SizeField{&ServerConfig::automaton_cache_bytes, 0,
+                 std::uint64_t{1} << 40}},
+      {{"max_response_bytes", "SELP_MAX_RESPONSE_BYTES", "--max-response-bytes",
+        "BYTES", "largest /automaton answer in bytes (more: 400)"},
+       SizeField{&ServerConfig::max_response_bytes, 1024,
+                 std::uint64_t{1} << 40}},
       {{"backends_file", "SELP_BACKENDS_FILE", "--backends-file", "FILE",
         "JSON file of model backends (llamacpp, openai) besides the "
         "embedded ones"},
@@ -377,11 +407,19 @@ nlohmann::json ToJson(const ServerConfig& config) {
       {"read_timeout_s", config.read_timeout_s},
       {"write_timeout_s", config.write_timeout_s},
       {"keep_alive_timeout_s", config.keep_alive_timeout_s},
+      {"head_timeout_s", config.head_timeout_s},
+      {"body_timeout_s", config.body_timeout_s},
+      {"shutdown_grace_s", config.shutdown_grace_s},
+      {"listen_backlog", config.listen_backlog},
+      {"max_connections", config.max_connections},
       {"log_level", config.log_level},
       {"request_deadline_s", config.request_deadline_s},
       {"max_in_flight", config.max_in_flight},
       {"max_automaton_states", config.max_automaton_states},
       {"automaton_cache_entries", config.automaton_cache_entries},
+      {"max_automaton_bytes", config.max_automaton_bytes},
+      {"automaton_cache_bytes", config.automaton_cache_bytes},
+      {"max_response_bytes", config.max_response_bytes},
       // Paths only: the keys themselves are never printed or logged.
       {"backends_file", config.backends_file},
       {"api_key_file", config.api_key_file},
@@ -428,6 +466,11 @@ Result<HttpServerOptions> ToHttpServerOptions(const ServerConfig& config) {
   options.read_timeout = Millis(config.read_timeout_s);
   options.write_timeout = Millis(config.write_timeout_s);
   options.keep_alive_timeout = Millis(config.keep_alive_timeout_s);
+  options.head_timeout = Millis(config.head_timeout_s);
+  options.body_timeout = Millis(config.body_timeout_s);
+  options.shutdown_grace = Millis(config.shutdown_grace_s);
+  options.listen_backlog = config.listen_backlog;
+  options.max_connections = static_cast<std::size_t>(config.max_connections);
   options.max_in_flight =
       config.max_in_flight > 0 ? config.max_in_flight : 4 * config.http_threads;
   return options;
@@ -440,6 +483,12 @@ ApiOptions ToApiOptions(const ServerConfig& config) {
       static_cast<std::size_t>(config.automaton_cache_entries);
   options.limits.ltl.budget.max_states =
       static_cast<std::size_t>(config.max_automaton_states);
+  options.limits.ltl.budget.max_table_bytes =
+      static_cast<std::size_t>(config.max_automaton_bytes);
+  options.limits.ltl.max_response_bytes =
+      static_cast<std::size_t>(config.max_response_bytes);
+  options.automaton_cache_bytes =
+      static_cast<std::size_t>(config.automaton_cache_bytes);
   return options;
 }
 

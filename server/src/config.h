@@ -28,11 +28,19 @@ struct ServerConfig {
   double read_timeout_s{5.0};
   double write_timeout_s{5.0};
   double keep_alive_timeout_s{5.0};
+  double head_timeout_s{10.0};
+  double body_timeout_s{60.0};
+  double shutdown_grace_s{10.0};
+  int listen_backlog{1024};
+  int max_connections{4096};
   std::string log_level{"info"};
   double request_deadline_s{30.0};
   int max_in_flight{0};  // 0: 4 x http_threads
   std::uint64_t max_automaton_states{1'000'000};
   int automaton_cache_entries{1024};
+  std::uint64_t max_automaton_bytes{std::uint64_t{128} << 20};
+  std::uint64_t automaton_cache_bytes{std::uint64_t{256} << 20};
+  std::uint64_t max_response_bytes{std::uint64_t{64} << 20};
   std::string backends_file;  // empty: the embedded backends only
   std::string api_key_file;   // empty: no authentication
   std::string tls_cert_file;  // both TLS files empty: plain HTTP

@@ -1,34 +1,30 @@
-// The only place selpd touches cpp-httplib (0.11.4, Debian 12). The
-// fail-safes below exist because of how that version behaves:
-// an exception handler that always sets 500 (otherwise e.what() leaks in a
-// header, or a 200 goes out), an error handler that only fills empty bodies
-// (it runs for every status >= 400), 405 from the pre-routing handler (0.11.4
-// answers 404), and 411 for bodies without Content-Length (0.11.4 applies
-// the payload limit to Content-Length bodies only).
+// HttpServer: exact-path routing, authentication, problem+json, request ids,
+// metrics and the access log, over the connection layer of
+// http_transport.cc, which reads, frames and answers requests on its own I/O
+// thread and runs handlers on bounded worker pools.
 #include "selp/server/http_server.h"
-
-#include <httplib.h>
 
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <cctype>
-#include <cerrno>
-#include <cstring>
 #include <exception>
 #include <map>
 #include <optional>
 #include <random>
 #include <string>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 #include <openssl/crypto.h>
 #include <openssl/evp.h>
 
+#include "selp/common/allocator.h"
 #include "selp/common/check.h"
 #include "selp/common/log.h"
 #include "selp/service/problem.h"
+
+#include "http_framing.h"
+#include "http_transport.h"
 
 #ifndef SELP_VERSION
 #error "SELP_VERSION must be defined by the build"
@@ -37,28 +33,22 @@
 namespace selp::server {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using internal::Admission;
+using internal::Clock;
+using internal::EqualsIgnoreCase;
+using internal::Lane;
+using internal::Reply;
+using internal::RequestHead;
 using Json = nlohmann::json;
 
 constexpr std::string_view kProblemContentType = "application/problem+json";
 constexpr std::string_view kRequestIdHeader = "X-Request-Id";
 constexpr std::size_t kMaxRequestIdLength = 128;
-
-// Start of the request this worker thread is handling; set by the
-// pre-routing handler and consumed by the access logger, which httplib calls
-// on the same thread. Requests httplib rejects before routing have none.
-thread_local std::optional<Clock::time_point> t_request_start;
+// Freed heap memory selpd keeps for reuse before handing it back.
+constexpr std::size_t kTrimAboveBytes = std::size_t{256} << 20;
 
 std::string Dump(const Json& json) {
   return json.dump(-1, ' ', false, Json::error_handler_t::replace);
-}
-
-bool EqualsIgnoreCase(std::string_view a, std::string_view b) {
-  return a.size() == b.size() &&
-         std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) ==
-                  std::tolower(static_cast<unsigned char>(y));
-         });
 }
 
 std::string_view ReasonPhrase(int status) {
@@ -83,10 +73,10 @@ std::string_view ReasonPhrase(int status) {
       return "URI Too Long";
     case 415:
       return "Unsupported Media Type";
-    case 416:
-      return "Range Not Satisfiable";
     case 429:
       return "Too Many Requests";
+    case 431:
+      return "Request Header Fields Too Large";
     case 499:
       return "Client Closed Request";
     case 500:
@@ -102,37 +92,21 @@ std::string_view ReasonPhrase(int status) {
   }
 }
 
-// google.rpc code and reason token for statuses the transport layer
-// produces itself (not from a handler's Error).
-struct TransportProblem {
-  std::string_view code;
-  std::string_view reason;
-  std::string detail;
-};
-
-TransportProblem TransportProblemFor(int status, std::size_t max_body_bytes) {
+// The google.rpc code of a problem the HTTP layer produces itself.
+std::string_view TransportCode(int status) {
   switch (status) {
-    case 400:
-      return {"INVALID_ARGUMENT", "http.bad_request",
-              "the request is not valid HTTP/1.1"};
+    case 401:
+      return "UNAUTHENTICATED";
     case 404:
-      return {"NOT_FOUND", "http.not_found", "no such resource"};
-    case 413:
-      return {"INVALID_ARGUMENT", "http.payload_too_large",
-              "the request body exceeds the limit of " +
-                  std::to_string(max_body_bytes) + " bytes"};
-    case 414:
-      return {"INVALID_ARGUMENT", "http.uri_too_long",
-              "the request line exceeds the server's limit"};
-    case 416:
-      return {"INVALID_ARGUMENT", "http.range_not_satisfiable",
-              "the requested range cannot be served"};
+      return "NOT_FOUND";
+    case 408:
+      return "DEADLINE_EXCEEDED";
+    case 429:
+      return "RESOURCE_EXHAUSTED";
+    case 503:
+      return "UNAVAILABLE";
     default:
-      if (status < 500) {
-        return {"INVALID_ARGUMENT", "http.client_error",
-                "the request was rejected"};
-      }
-      return {"INTERNAL", "internal", "internal server error"};
+      return status < 500 ? "INVALID_ARGUMENT" : "INTERNAL";
   }
 }
 
@@ -159,60 +133,74 @@ std::string NewRequestId() {
   return id;
 }
 
-// The request id of the current exchange: the one the pre-routing handler
-// put on the response, else the client's (if valid), else a new one; it is
-// stored on the response so that every path echoes the same id.
-std::string EnsureRequestId(const httplib::Request& req,
-                            httplib::Response& res) {
-  std::string id = res.get_header_value(std::string(kRequestIdHeader));
-  if (!id.empty()) return id;
-  id = req.get_header_value(std::string(kRequestIdHeader));
-  if (!IsValidRequestId(id)) id = NewRequestId();
-  res.set_header(std::string(kRequestIdHeader), id);
-  return id;
+using Headers = std::vector<std::pair<std::string, std::string>>;
+
+std::string_view FindHeader(const Headers& headers, std::string_view name) {
+  for (const auto& [key, value] : headers) {
+    if (EqualsIgnoreCase(key, name)) return value;
+  }
+  return {};
 }
 
-// A transport-level problem (not from a handler's Error): RFC 9457's
-// about:blank type, whose title is the HTTP reason phrase.
-void SetProblem(httplib::Response& res, int status, std::string_view code,
-                std::string_view reason, std::string_view detail,
+// The client's X-Request-Id if valid, else a new one.
+std::string RequestIdOf(const RequestHead* head) {
+  if (head != nullptr) {
+    const std::string_view id = FindHeader(head->headers, kRequestIdHeader);
+    if (IsValidRequestId(id)) return std::string(id);
+  }
+  return NewRequestId();
+}
+
+Reply MakeReply(int status, std::string_view content_type, std::string body,
                 const std::string& request_id) {
+  Reply reply;
+  reply.status = status;
+  reply.headers = {{"Content-Type", std::string(content_type)},
+                   {std::string(kRequestIdHeader), request_id}};
+  reply.body = std::move(body);
+  return reply;
+}
+
+// A problem of the HTTP layer (not from a handler's Error): RFC 9457's
+// about:blank type, whose title is the HTTP reason phrase.
+Reply ProblemReply(int status, std::string_view reason, std::string_view detail,
+                   const std::string& request_id) {
   const Json body = {
       {"type", "about:blank"},
       {"title", ReasonPhrase(status)},
       {"status", status},
       {"detail", detail},
       {"instance", "urn:selp:request:" + request_id},
-      {"code", code},
+      {"code", TransportCode(status)},
       {"reason", reason},
       {"request_id", request_id},
       {"errors", Json::array()},
   };
-  res.status = status;
-  res.set_content(Dump(body), std::string(kProblemContentType));
+  Reply reply = MakeReply(status, kProblemContentType, Dump(body), request_id);
+  if (status == 429 || status == 503)
+    reply.headers.emplace_back("Retry-After", "1");
+  return reply;
 }
 
 // The problem for a handler's Error, in the shape the CLI shares
 // (selp::service::ProblemJson). Internal errors are logged, not sent.
-void SetErrorProblem(httplib::Response& res, const Error& error,
-                     const std::string& request_id) {
+Reply ErrorReply(const Error& error, const std::string& request_id) {
   const Json body = service::ProblemJson(error, request_id);
   const int status = body.value("status", 500);
   if (status == 500) {
     log()->error("request {}: {}", request_id, error.ToString());
   }
-  if (status == 429 || status == 503) res.set_header("Retry-After", "1");
-  res.status = status;
-  res.set_content(Dump(body), std::string(kProblemContentType));
+  Reply reply = MakeReply(status, kProblemContentType, Dump(body), request_id);
+  if (status == 429 || status == 503)
+    reply.headers.emplace_back("Retry-After", "1");
+  return reply;
 }
 
 // A generic 500 for an exception; the caller has logged what() already.
-void SetInternalError(httplib::Response& res, const std::string& request_id) {
-  const Error error{
-      ErrorCode::kInternal, "unhandled exception", "internal", {}};
-  const Json body = service::ProblemJson(error, request_id);
-  res.status = body.value("status", 500);
-  res.set_content(Dump(body), std::string(kProblemContentType));
+Reply InternalErrorReply(const std::string& request_id) {
+  return ErrorReply(
+      Error{ErrorCode::kInternal, "unhandled exception", "internal", {}},
+      request_id);
 }
 
 std::array<unsigned char, 32> Sha256(std::string_view text) {
@@ -225,10 +213,21 @@ std::array<unsigned char, 32> Sha256(std::string_view text) {
   return digest;
 }
 
-bool ExpectsBody(const std::string& method) {
-  // The methods for which httplib 0.11.4 reads a body.
-  return method == "POST" || method == "PUT" || method == "PATCH" ||
-         method == "DELETE" || method == "PRI";
+// application/json or any structured +json type, parameters allowed.
+bool IsJsonMediaType(std::string_view value) {
+  std::string type(value.substr(0, value.find(';')));
+  while (!type.empty() && (type.back() == ' ' || type.back() == '\t')) {
+    type.pop_back();
+  }
+  std::transform(type.begin(), type.end(), type.begin(), [](unsigned char c) {
+    return static_cast<char>(std::tolower(c));
+  });
+  return type == "application/json" ||
+         (type.starts_with("application/") && type.ends_with("+json"));
+}
+
+bool IsProbe(std::string_view path) {
+  return path == "/healthz" || path == "/readyz";
 }
 
 }  // namespace
@@ -236,10 +235,7 @@ bool ExpectsBody(const std::string& method) {
 std::string_view Version() { return SELP_VERSION; }
 
 std::string_view HttpRequest::Header(std::string_view name) const {
-  for (const auto& [key, value] : headers) {
-    if (EqualsIgnoreCase(key, name)) return value;
-  }
-  return {};
+  return FindHeader(headers, name);
 }
 
 HttpResponse JsonResponse(const nlohmann::json& body, int status) {
@@ -253,91 +249,47 @@ class HttpServer::Impl {
  public:
   explicit Impl(HttpServerOptions options) : options_(std::move(options)) {
     SELP_THROW_UNLESS(options_.http_threads > 0, options_.http_threads);
-    SELP_THROW_UNLESS(
-        options_.tls_cert_file.empty() == options_.tls_key_file.empty(),
-        "TLS needs both a certificate and a key");
-    if (options_.tls_cert_file.empty()) {
-      server_ = std::make_unique<httplib::Server>();
-    } else {
-      server_ = std::make_unique<httplib::SSLServer>(
-          options_.tls_cert_file.c_str(), options_.tls_key_file.c_str());
-    }
     for (const std::string& key : options_.api_keys) {
       SELP_THROW_UNLESS(!key.empty(), "empty API key");
       key_digests_.push_back(Sha256(key));
     }
-    const auto threads = static_cast<std::size_t>(options_.http_threads);
-    server_->new_task_queue = [threads] {
-      return new httplib::ThreadPool(threads);
-    };
-    server_->set_payload_max_length(options_.max_body_bytes);
-    server_->set_read_timeout(options_.read_timeout);
-    server_->set_write_timeout(options_.write_timeout);
-    // httplib takes whole seconds here; round up.
-    server_->set_keep_alive_timeout(std::max<time_t>(
-        1, static_cast<time_t>((options_.keep_alive_timeout.count() + 999) /
-                               1000)));
-
-    // httplib's default also sets SO_REUSEPORT, which lets a second selpd
-    // bind the same port and silently share its traffic.
-    server_->set_socket_options([](::socket_t sock) {
-      int yes = 1;
-      ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-    });
-
-    // Without it a response written in two pieces (headers, body) waits
-    // for the client's delayed ACK: ~40 ms per keep-alive request.
-    server_->set_tcp_nodelay(true);
-    // httplib closes a keep-alive connection after 5 requests by default;
-    // the reconnect storms that causes overflow its listen backlog of 5.
-    server_->set_keep_alive_max_count(10000);
-
-    server_->set_pre_routing_handler(
-        [this](const httplib::Request& req, httplib::Response& res) {
-          return PreRoute(req, res);
-        });
-    // Every method goes through one dispatcher that matches exact paths;
-    // httplib's regex routing is not used.
-    const httplib::Server::Handler dispatch =
-        [this](const httplib::Request& req, httplib::Response& res) {
-          Dispatch(req, res);
-        };
-    server_->Get(".*", dispatch);
-    server_->Post(".*", dispatch);
-    server_->Put(".*", dispatch);
-    server_->Patch(".*", dispatch);
-    server_->Delete(".*", dispatch);
-    server_->Options(".*", dispatch);
-    server_->set_exception_handler([](const httplib::Request& req,
-                                      httplib::Response& res,
-                                      std::exception_ptr error) {
-      const std::string id = EnsureRequestId(req, res);
-      try {
-        if (error) std::rethrow_exception(error);
-      } catch (const std::exception& e) {
-        log()->error("request {}: unhandled exception: {}", id, e.what());
-      } catch (...) {
-        log()->error("request {}: unhandled non-standard exception", id);
-      }
-      SetInternalError(res, id);
-    });
-    server_->set_error_handler(httplib::Server::HandlerWithResponse(
-        [max_body = options_.max_body_bytes](const httplib::Request& req,
-                                             httplib::Response& res) {
-          const std::string id = EnsureRequestId(req, res);
-          if (!res.body.empty()) {
-            return httplib::Server::HandlerResponse::Unhandled;
-          }
-          const TransportProblem problem =
-              TransportProblemFor(res.status, max_body);
-          SetProblem(res, res.status, problem.code, problem.reason,
-                     problem.detail, id);
-          return httplib::Server::HandlerResponse::Handled;
-        }));
-    server_->set_logger(
-        [this](const httplib::Request& req, const httplib::Response& res) {
-          LogAccess(req, res);
-        });
+    internal::TransportOptions transport;
+    transport.host = options_.host;
+    transport.port = options_.port;
+    transport.listen_backlog = options_.listen_backlog;
+    transport.max_connections = options_.max_connections;
+    transport.max_body_bytes = options_.max_body_bytes;
+    transport.head_timeout = options_.head_timeout;
+    transport.body_timeout = options_.body_timeout;
+    transport.read_timeout = options_.read_timeout;
+    transport.write_timeout = options_.write_timeout;
+    transport.keep_alive_timeout = options_.keep_alive_timeout;
+    transport.shutdown_grace = options_.shutdown_grace;
+    transport.max_in_flight = options_.max_in_flight > 0
+                                  ? options_.max_in_flight
+                                  : 4 * options_.http_threads;
+    // More workers than requests admitted would never run.
+    transport.compute_workers =
+        std::min(options_.http_threads, transport.max_in_flight);
+    transport.tls_cert_file = options_.tls_cert_file;
+    transport.tls_key_file = options_.tls_key_file;
+    max_in_flight_ = transport.max_in_flight;
+    transport_ = std::make_unique<internal::Transport>(
+        std::move(transport),
+        internal::TransportHandlers{
+            [this](const RequestHead& head, Clock::time_point start) {
+              return Admit(head, start);
+            },
+            [this](internal::Request&& request) {
+              return Handle(std::move(request));
+            },
+            [this](int status, std::string_view reason, std::string detail,
+                   const RequestHead* head, Clock::time_point start) {
+              const std::string id = RequestIdOf(head);
+              Reply reply = ProblemReply(status, reason, detail, id);
+              LogAccess(head, reply, start);
+              return reply;
+            }});
 
     AddRoute("GET", "/healthz", [](const HttpRequest&) -> Result<HttpResponse> {
       return JsonResponse({{"status", "ok"}, {"version", Version()}});
@@ -349,10 +301,10 @@ class HttpServer::Impl {
       HttpResponse response;
       response.content_type = "text/plain; version=0.0.4; charset=utf-8";
       response.body = metrics_.Render(
-          {{"selp_http_in_flight", "POST requests being handled",
-            in_flight_.load()},
+          {{"selp_http_in_flight", "POST requests running or queued",
+            transport_->in_flight()},
            {"selp_http_max_in_flight", "limit of POST requests in flight",
-            options_.max_in_flight}});
+            max_in_flight_}});
       return Result<HttpResponse>(std::move(response));
     });
   }
@@ -367,209 +319,105 @@ class HttpServer::Impl {
   }
 
   Result<int> Bind() {
-    if (bound_.load()) return port_.load();
-    if (!server_->is_valid()) {
-      return MakeError(ErrorCode::kUnavailable, "server.tls_invalid",
-                       "cannot serve TLS with certificate '" +
-                           options_.tls_cert_file + "' and key '" +
-                           options_.tls_key_file +
-                           "' (unreadable, malformed or not a pair)");
-    }
-    errno = 0;
-    int port = -1;
-    if (options_.port == 0) {
-      port = server_->bind_to_any_port(options_.host);
-    } else if (server_->bind_to_port(options_.host, options_.port)) {
-      port = options_.port;
-    }
-    if (port <= 0) {
-      const int saved = errno;
-      return MakeError(
-          ErrorCode::kUnavailable, "server.bind_failed",
-          "cannot listen on " + options_.host + ":" +
-              std::to_string(options_.port) +
-              (saved != 0 ? std::string(": ") + std::strerror(saved)
-                          : std::string()));
-    }
-    port_ = port;
-    bound_ = true;
+    Result<int> port = transport_->Bind();
+    if (port) bound_ = true;
     return port;
   }
 
   Result<void> Serve() {
-    if (!bound_.load()) {
-      Result<int> bound = Bind();
-      if (!bound) return Unexpected(bound.error());
-    }
-    // Dekker-style handshake with Stop(): either Stop() sees serving_ and
-    // waits for the listener to run, or this sees stop_requested_.
-    serving_ = true;
-    bool ok = true;
-    if (!stop_requested_.load()) ok = server_->listen_after_bind();
-    serving_ = false;
-    if (!ok && !stop_requested_.load()) {
-      return MakeError(ErrorCode::kUnavailable, "server.accept_failed",
-                       "the listening socket failed");
-    }
-    return {};
+    bound_ = true;
+    return transport_->Serve();
   }
-
-  void Stop() {
-    stop_requested_ = true;
-    while (serving_.load()) {
-      if (server_->is_running()) {
-        server_->stop();
-        return;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-  }
-
-  bool is_running() const { return server_->is_running(); }
+  void Stop() { transport_->Stop(); }
+  bool is_running() const { return transport_->is_running(); }
   Metrics& metrics() { return metrics_; }
-  int port() const { return port_.load(); }
+  int port() const { return transport_->port(); }
 
  private:
-  httplib::Server::HandlerResponse PreRoute(const httplib::Request& req,
-                                            httplib::Response& res) {
-    using httplib::Server;
-    t_request_start = Clock::now();
-    const std::string id = EnsureRequestId(req, res);
-
-    // httplib 0.11.4 enforces the payload limit only on Content-Length
-    // bodies and reads a body-less POST until the read timeout.
-    if (req.has_header("Transfer-Encoding")) return LengthRequired(res, id);
-
-    const auto route = routes_.find(req.path);
-    if (route != routes_.end() && !Allows(route->second, req.method)) {
-      // Answering here leaves any body unread, and httplib would parse it as
-      // the next request on the connection; requests with a body get their
-      // 405 from Dispatch() instead, after httplib has consumed the body.
-      const std::string length = req.get_header_value("Content-Length");
-      if (length.empty() || length == "0") {
-        SetMethodNotAllowed(req, res, route->second, id);
-        return Server::HandlerResponse::Handled;
+  // On the I/O thread, before the body is read: everything that can be
+  // decided from the head (route, method, authentication, media type).
+  Admission Admit(const RequestHead& head, Clock::time_point start) {
+    Admission admission;
+    const auto answer = [&](int status, std::string_view reason,
+                            std::string detail, bool after_body) {
+      const std::string id = RequestIdOf(&head);
+      Reply reply = ProblemReply(status, reason, detail, id);
+      if (status == 401) {
+        reply.headers.emplace_back("WWW-Authenticate",
+                                   "Bearer realm=\"selpd\"");
       }
-      return Server::HandlerResponse::Unhandled;
-    }
-    if (ExpectsBody(req.method) && !req.has_header("Content-Length")) {
-      return LengthRequired(res, id);
-    }
-    return Server::HandlerResponse::Unhandled;
-  }
-
-  static httplib::Server::HandlerResponse LengthRequired(
-      httplib::Response& res, const std::string& id) {
-    // The body stays unread and the connection unusable: ask the client to
-    // close it.
-    res.set_header("Connection", "close");
-    SetProblem(res, 411, "INVALID_ARGUMENT", "http.length_required",
-               "request bodies must be sent with a Content-Length header", id);
-    return httplib::Server::HandlerResponse::Handled;
-  }
-
-  static void SetMethodNotAllowed(const httplib::Request& req,
-                                  httplib::Response& res,
-                                  const std::map<std::string, Handler>& methods,
-                                  const std::string& id) {
-    res.set_header("Allow", AllowHeader(methods));
-    SetProblem(res, 405, "INVALID_ARGUMENT", "http.method_not_allowed",
-               req.method + " is not allowed on " + req.path, id);
-  }
-
-  void Dispatch(const httplib::Request& req, httplib::Response& res) {
-    const std::string id = EnsureRequestId(req, res);
-    const auto route = routes_.find(req.path);
+      LogAccess(&head, reply, start);
+      admission.answer = std::move(reply);
+      admission.after_body = after_body;
+      return admission;
+    };
+    const auto route = routes_.find(head.path);
     if (route == routes_.end()) {
-      SetProblem(res, 404, "NOT_FOUND", "http.not_found",
-                 "no route for " + req.method + " " + req.path, id);
-      return;
+      return answer(404, "http.not_found",
+                    "no route for " + head.method + " " + head.path, true);
     }
-    if (!Allows(route->second, req.method)) {
-      SetMethodNotAllowed(req, res, route->second, id);
-      return;
+    if (!Allows(route->second, head.method)) {
+      Admission refused =
+          answer(405, "http.method_not_allowed",
+                 head.method + " is not allowed on " + head.path, true);
+      refused.answer->headers.emplace_back("Allow", AllowHeader(route->second));
+      return refused;
     }
-    const std::string method = req.method == "HEAD" ? "GET" : req.method;
-    if (!key_digests_.empty() && req.path != "/healthz" &&
-        req.path != "/readyz" && !Authorized(req)) {
-      res.set_header("WWW-Authenticate", "Bearer realm=\"selpd\"");
-      SetProblem(res, 401, "UNAUTHENTICATED", "auth.unauthenticated",
-                 "this server needs 'Authorization: Bearer <API key>'", id);
-      return;
+    if (!key_digests_.empty() && !IsProbe(head.path) && !Authorized(head)) {
+      // Before the body is read: unauthenticated bodies cost nothing.
+      return answer(401, "auth.unauthenticated",
+                    "this server needs 'Authorization: Bearer <API key>'",
+                    false);
     }
-    std::optional<InFlight> in_flight;
-    if (method == "POST") {
-      if (!IsJsonMediaType(req.get_header_value("Content-Type"))) {
-        SetProblem(res, 415, "INVALID_ARGUMENT", "http.unsupported_media_type",
-                   "request bodies must be JSON (Content-Type: "
-                   "application/json)",
-                   id);
-        return;
-      }
-      in_flight.emplace(in_flight_);
-      if (options_.max_in_flight > 0 &&
-          in_flight->count() > options_.max_in_flight) {
-        res.set_header("Retry-After", "1");
-        SetProblem(res, 429, "RESOURCE_EXHAUSTED", "server.overloaded",
-                   "the server is at its limit of " +
-                       std::to_string(options_.max_in_flight) +
-                       " requests in flight; retry later",
-                   id);
-        return;
-      }
+    if (head.method == "POST" &&
+        !IsJsonMediaType(FindHeader(head.headers, "Content-Type"))) {
+      return answer(415, "http.unsupported_media_type",
+                    "request bodies must be JSON (Content-Type: "
+                    "application/json)",
+                    true);
     }
-    HttpRequest request{req.method, req.path, req.body, {}, id};
-    request.headers.assign(req.headers.begin(), req.headers.end());
+    admission.lane = IsProbe(head.path) ? Lane::kInline
+                     : head.method == "GET" || head.method == "HEAD"
+                         ? Lane::kLight
+                         : Lane::kCompute;
+    return admission;
+  }
 
-    // The one place where handler failures turn into responses.
+  // On a worker (or the I/O thread for probes): runs the route's handler.
+  // The one place where handler failures turn into responses.
+  Reply Handle(internal::Request&& incoming) {
+    const RequestHead& head = incoming.head;
+    const std::string id = RequestIdOf(&head);
+    const std::string method = head.method == "HEAD" ? "GET" : head.method;
+    const Handler& handler = routes_.at(head.path).at(method);
+    HttpRequest request{head.method,  head.path, std::move(incoming.body),
+                        head.headers, id,        incoming.stop};
+    Reply reply;
     try {
-      Result<HttpResponse> result = route->second.at(method)(request);
+      Result<HttpResponse> result = handler(request);
       if (result) {
-        res.status = result->status;
-        for (const auto& [name, value] : result->headers) {
-          res.set_header(name, value);
+        reply = MakeReply(result->status, result->content_type,
+                          std::move(result->body), id);
+        for (auto& header : result->headers) {
+          reply.headers.push_back(std::move(header));
         }
-        res.set_content(std::move(result->body), result->content_type);
       } else {
-        SetErrorProblem(res, result.error(), id);
+        reply = ErrorReply(result.error(), id);
       }
     } catch (const std::exception& e) {
-      log()->error("request {}: {} {} threw: {}", id, req.method, req.path,
+      log()->error("request {}: {} {} threw: {}", id, head.method, head.path,
                    e.what());
-      SetInternalError(res, id);
+      reply = InternalErrorReply(id);
     } catch (...) {
       log()->error("request {}: {} {} threw a non-standard exception", id,
-                   req.method, req.path);
-      SetInternalError(res, id);
+                   head.method, head.path);
+      reply = InternalErrorReply(id);
     }
-  }
-
-  // Counts a request as in flight for its lifetime.
-  class InFlight {
-   public:
-    explicit InFlight(std::atomic<int>& counter)
-        : counter_(counter), count_(++counter) {}
-    ~InFlight() { --counter_; }
-    InFlight(const InFlight&) = delete;
-    InFlight& operator=(const InFlight&) = delete;
-    [[nodiscard]] int count() const { return count_; }
-
-   private:
-    std::atomic<int>& counter_;
-    int count_;
-  };
-
-  // application/json or any structured +json type, parameters allowed.
-  static bool IsJsonMediaType(std::string_view value) {
-    std::string type(value.substr(0, value.find(';')));
-    while (!type.empty() && (type.back() == ' ' || type.back() == '\t')) {
-      type.pop_back();
-    }
-    std::transform(type.begin(), type.end(), type.begin(), [](unsigned char c) {
-      return static_cast<char>(std::tolower(c));
-    });
-    return type == "application/json" ||
-           (type.starts_with("application/") && type.ends_with("+json"));
+    LogAccess(&head, reply, incoming.start);
+    // After a peak (a large automaton), give the memory back rather than
+    // keep the resident size at its high-water mark for good.
+    TrimFreedMemoryAbove(kTrimAboveBytes);
+    return reply;
   }
 
   static bool Allows(const std::map<std::string, Handler>& methods,
@@ -591,12 +439,11 @@ class HttpServer::Impl {
   // Whether the request carries one of the API keys. Compares SHA-256
   // digests in constant time and always checks every key, so neither the
   // position of the first wrong byte nor the key's length leaks.
-  bool Authorized(const httplib::Request& req) const {
-    const std::string header = req.get_header_value("Authorization");
+  bool Authorized(const RequestHead& head) const {
+    const std::string_view header = FindHeader(head.headers, "Authorization");
     constexpr std::string_view kScheme = "Bearer ";
     if (header.size() <= kScheme.size() ||
-        !EqualsIgnoreCase(std::string_view(header).substr(0, kScheme.size()),
-                          kScheme)) {
+        !EqualsIgnoreCase(header.substr(0, kScheme.size()), kScheme)) {
       return false;
     }
     const auto presented = Sha256(header.substr(kScheme.size()));
@@ -608,51 +455,50 @@ class HttpServer::Impl {
     return match;
   }
 
-  void LogAccess(const httplib::Request& req, const httplib::Response& res) {
-    // Not covered by httplib's exception handler, hence the catch-all.
+  // One metrics observation and one access-log line per answer.
+  void LogAccess(const RequestHead* head, const Reply& reply,
+                 Clock::time_point start) {
     try {
-      const std::optional<Clock::time_point> start = t_request_start;
-      t_request_start.reset();
+      const std::string_view path =
+          head != nullptr ? std::string_view(head->path) : "";
+      const std::string_view method =
+          head != nullptr ? std::string_view(head->method) : "";
       // Unknown paths share one label, so that scanners cannot grow the
       // series without bound.
-      const bool known = routes_.contains(req.path);
-      metrics_.ObserveRequest(
-          known ? req.path : "unmatched",
-          known || req.method.size() <= 8 ? req.method : "other", res.status,
-          start ? std::chrono::duration<double>(Clock::now() - *start).count()
-                : 0.0);
-      if (req.path == "/healthz" && res.status < 400) return;
-      Json line = {
-          {"request_id", res.get_header_value(std::string(kRequestIdHeader))},
-          {"method", req.method},
-          {"path", req.path},
-          {"status", res.status},
-          {"bytes", res.body.size()},
+      const bool known = routes_.contains(std::string(path));
+      const double seconds =
+          std::chrono::duration<double>(Clock::now() - start).count();
+      metrics_.ObserveRequest(known ? path : "unmatched",
+                              known || method.size() <= 8 ? method : "other",
+                              reply.status, seconds);
+      if (path == "/healthz" && reply.status < 400) return;
+      const Json line = {
+          {"request_id", RequestIdHeader(reply)},
+          {"method", method},
+          {"path", path},
+          {"status", reply.status},
+          {"bytes", reply.body.size()},
+          {"duration_ms", seconds * 1000.0},
       };
-      if (start) {
-        line["duration_ms"] =
-            std::chrono::duration<double, std::milli>(Clock::now() - *start)
-                .count();
-      } else {
-        line["duration_ms"] = nullptr;
-      }
       log()->info("{}", Dump(line));
     } catch (...) {
+      // Logging must never fail a request.
     }
   }
 
+  static std::string_view RequestIdHeader(const Reply& reply) {
+    return FindHeader(reply.headers, kRequestIdHeader);
+  }
+
   HttpServerOptions options_;
-  std::unique_ptr<httplib::Server> server_;
   Metrics metrics_;
   // SHA-256 digests of the accepted API keys; empty: no authentication.
   std::vector<std::array<unsigned char, 32>> key_digests_;
   // path -> method -> handler; written only before Bind(), then read-only.
   std::map<std::string, std::map<std::string, Handler>> routes_;
   std::atomic<bool> bound_{false};
-  std::atomic<int> port_{0};
-  std::atomic<bool> serving_{false};
-  std::atomic<bool> stop_requested_{false};
-  std::atomic<int> in_flight_{0};
+  int max_in_flight_{0};
+  std::unique_ptr<internal::Transport> transport_;
 };
 
 HttpServer::HttpServer(HttpServerOptions options)

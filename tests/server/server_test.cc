@@ -168,8 +168,7 @@ TEST_F(ServerTest, WrongMethodIsProblem405WithAllow) {
 
 TEST_F(ServerTest, WrongMethodWithBodyKeepsTheConnectionUsable) {
   // The 405 must not leave the body behind to be parsed as the next request
-  // on the same keep-alive connection. (httplib 0.11.4 does not support
-  // pipelining, so the second request waits for the first response.)
+  // on the same keep-alive connection.
   Connection connection(port_);
   ASSERT_TRUE(connection.connected());
   connection.Send(WithBody("POST", "/healthz", R"({"x": 1})", true));
@@ -206,7 +205,7 @@ TEST_F(ServerTest, OversizedBodyIsProblem413) {
 }
 
 TEST_F(ServerTest, ChunkedBodyIsProblem411) {
-  // httplib 0.11.4 would read a chunked body without the payload limit.
+  // Chunked bodies are not accepted: their size is not known up front.
   const std::string chunk(4 * kMaxBody, 'x');
   std::ostringstream hex;
   hex << std::hex << chunk.size();

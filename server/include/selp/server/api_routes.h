@@ -19,6 +19,8 @@ struct ApiOptions {
   std::chrono::milliseconds deadline{std::chrono::seconds(30)};
   /// Entries of the shared automaton cache (0: no cache).
   std::size_t automaton_cache_entries{1024};
+  /// Bytes the cached automata may hold (least recently used evicted).
+  std::size_t automaton_cache_bytes{std::size_t{256} << 20};
 };
 
 /// Registers POST /translate, /plan, /check, /simulate, /equivalent,

@@ -1,9 +1,10 @@
 /// @file
 /// The HTTP front end of selpd: a small JSON server with exact-path routes,
 /// RFC 9457 `application/problem+json` for every non-2xx response, request
-/// ids and one access-log line per request. It is a pimpl over cpp-httplib;
-/// only server/src/http_*.cc see httplib, and nothing in core/ depends on
-/// this module.
+/// ids and one access-log line per request. One I/O thread frames requests
+/// strictly (RFC 9112) under deadlines and hands them to a fixed pool of
+/// compute workers through a bounded queue; health probes never wait for
+/// that pool. Nothing in core/ depends on this module.
 #pragma once
 
 #include <chrono>
@@ -18,6 +19,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "selp/common/error.h"
+#include "selp/common/stop_token.h"
 #include "selp/server/metrics.h"
 
 namespace selp::server {
@@ -31,15 +33,28 @@ struct HttpServerOptions {
   std::string host{"127.0.0.1"};
   /// TCP port; 0 binds any free port (see HttpServer::port()).
   int port{8080};
-  /// Worker threads of the connection pool.
+  /// Compute workers: POST handlers run on these (GET routes on two
+  /// separate workers, /healthz and /readyz on the I/O thread).
   int http_threads{8};
+  /// Pending connections the kernel queues before accept().
+  int listen_backlog{1024};
+  /// Open connections; more are closed on accept.
+  std::size_t max_connections{4096};
   /// Largest accepted request body; larger ones get 413.
   std::size_t max_body_bytes{std::size_t{16} << 20};
+  /// The whole request head, from its first byte (408 past it).
+  std::chrono::milliseconds head_timeout{std::chrono::seconds(10)};
+  /// The whole request body (408 past it).
+  std::chrono::milliseconds body_timeout{std::chrono::seconds(60)};
+  /// The longest silence while a request arrives (408 past it).
   std::chrono::milliseconds read_timeout{std::chrono::seconds(5)};
+  /// The longest a response write may make no progress.
   std::chrono::milliseconds write_timeout{std::chrono::seconds(5)};
   std::chrono::milliseconds keep_alive_timeout{std::chrono::seconds(5)};
-  /// Most POST requests handled at once; more get 429 with Retry-After.
-  /// 0: no limit. GET routes (health, metrics) are never refused.
+  /// After Stop(): how long requests in flight may still finish.
+  std::chrono::milliseconds shutdown_grace{std::chrono::seconds(10)};
+  /// Most POST requests running or queued; more get 429 with Retry-After.
+  /// 0: 4 x http_threads. GET routes are never counted.
   int max_in_flight{0};
   /// Accepted bearer API keys. Empty: no authentication. Otherwise every
   /// route but /healthz and /readyz needs `Authorization: Bearer <key>`
@@ -60,6 +75,8 @@ struct HttpRequest {
   std::vector<std::pair<std::string, std::string>> headers;
   /// The client's valid `X-Request-Id`, or a generated one.
   std::string request_id;
+  /// Cancelled when the client disconnects; handlers pass it on.
+  StopToken stop;
 
   /// The first value of header `name` (case-insensitive), or "" if absent.
   [[nodiscard]] std::string_view Header(std::string_view name) const;
@@ -90,16 +107,15 @@ using Handler = std::function<Result<HttpResponse>(const HttpRequest&)>;
 ///
 /// Built-in routes: `GET /healthz` → `{"status":"ok","version":…}`,
 /// `GET /readyz` → `{"ready":true}` and `GET /metrics` (Prometheus text). Every
-/// non-2xx response, including those httplib itself produces (400, 404, 413,
-/// 414), is problem+json with `type`, `title`, `status`, `detail`, `instance`,
-/// `code`, `reason` and `request_id`. A known path requested with another
-/// method gets 405 with `Allow`. Request bodies need a `Content-Length` (411
-/// otherwise, because httplib 0.11.4 does not bound chunked or unframed
-/// bodies). Every response carries `X-Request-Id`: the client's if it is 1–128
-/// characters of
+/// non-2xx response, including those of the HTTP layer (400 bad framing,
+/// 404, 408, 411, 413, 414, 431), is problem+json with `type`, `title`,
+/// `status`, `detail`, `instance`, `code`, `reason` and `request_id`. A known
+/// path requested with another method gets 405 with `Allow`. Request bodies
+/// need a `Content-Length` (411 otherwise; no chunked bodies). Every response
+/// carries `X-Request-Id`: the client's if it is 1–128 characters of
 /// `[A-Za-z0-9._:-]`, else a generated one. POST bodies must be JSON
 /// (`Content-Type: application/json` or `…+json`; 415 otherwise), and at
-/// most `max_in_flight` POST requests run at once (429 beyond).
+/// most `max_in_flight` POST requests run or wait at once (429 beyond).
 ///
 /// Thread safety: Route() must be called before Serve(). Serve() runs on one
 /// thread; Stop(), is_running() and port() may be called from any thread.
@@ -125,7 +141,8 @@ class HttpServer {
   /// called. @returns kUnavailable if binding or accepting failed.
   [[nodiscard]] Result<void> Serve();
 
-  /// Makes Serve() return after in-flight requests finish. Safe to call
+  /// Makes Serve() stop accepting, close idle connections, let requests in
+  /// flight finish for up to `shutdown_grace`, and return. Safe to call
   /// before or during Serve(), repeatedly, and from any thread (not from a
   /// signal handler).
   void Stop();

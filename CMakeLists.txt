@@ -9,6 +9,7 @@ set(SELP_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefi
 cmake_dependent_option(SELP_BUILD_TESTS "Build the test suite" ON
                        "PROJECT_IS_TOP_LEVEL" OFF)
 option(SELP_BUILD_BENCH "Build the benchmarks" ON)
+option(SELP_BUILD_FUZZERS "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
@@ -55,4 +56,7 @@ if(SELP_BUILD_TESTS)
 endif()
 if(SELP_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SELP_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

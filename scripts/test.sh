@@ -38,8 +38,9 @@ if ((sanitize)); then
               -DSELP_BUILD_BENCH=OFF)
   # The sanitizer run covers the compiled tests. The repository sanity
   # checks do not depend on the build, and the weights reproduction is a
-  # long optimised computation: both run in the normal build.
-  ctest_args+=(--exclude-regex '^(sanity|repro)\.')
+  # long optimised computation: both run in the normal build, as does the
+  # hostile-client suite, whose latency bounds assume an optimised selpd.
+  ctest_args+=(--exclude-regex '^((sanity|repro)\.|server\.hostile$)')
   export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 else

@@ -89,4 +89,9 @@ for target in json:json_request_fuzzer ltl:ltl_parser_fuzzer \
       "$work/$corpus.log" || tail -3 "$work/$corpus.log"
   fi
 done
+if ((status)); then
+  echo "run_fuzzers: a target failed (its input is above)"
+else
+  echo "run_fuzzers: 3 targets, ${seconds} s each, no failure"
+fi
 exit "$status"

@@ -12,6 +12,7 @@ add_executable(selp
   remote.cc
   dataset_command.cc
   eval_command.cc
+  translator_commands.cc
 )
 target_include_directories(selp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(selp PRIVATE selp::service selp::sim selp::client selp::eval

@@ -303,8 +303,8 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
   merge->add_flag("--json", flags->json_output, "print the summary as JSON");
   merge->add_option("--out", flags->out, "write the merged report files here");
   merge->callback([flags, &exit_code] { exit_code = RunMerge(*flags); });
-  cmd->callback([flags, merge, &exit_code] {
-    if (merge->parsed()) return;
+  cmd->callback([cmd, &exit_code, flags] {
+    if (!cmd->get_subcommands().empty()) return;  // merge, translate
     exit_code = RunEval(*flags);
   });
 }

@@ -10,6 +10,7 @@
 #include "plan_commands.h"
 #include "simulate_command.h"
 #include "translate_command.h"
+#include "translator_commands.h"
 
 int main(int argc, char** argv) {
   selp::RetainFreedMemory();
@@ -23,6 +24,8 @@ int main(int argc, char** argv) {
   selp::cli::AddTranslateCommand(app, exit_code);
   selp::cli::AddDatasetCommand(app, exit_code);
   selp::cli::AddEvalCommand(app, exit_code);
+  selp::cli::AddTranslatorCommands(*app.get_subcommand("train"),
+                                   *app.get_subcommand("eval"), exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }

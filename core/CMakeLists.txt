@@ -87,13 +87,30 @@ add_library(selp::voting ALIAS selp_voting)
 target_link_libraries(selp_voting PUBLIC selp_automata)
 
 # Natural language -> LTL: lifting/grounding and the embedded translator.
+# The translator scorer's weights are compiled in from data/, like the
+# planner's.
+set(SELP_TRANSLATOR_WEIGHTS_FILE ${PROJECT_SOURCE_DIR}/data/translator_weights.json)
+set(SELP_TRANSLATOR_WEIGHTS "")
+if(EXISTS ${SELP_TRANSLATOR_WEIGHTS_FILE})
+  file(READ ${SELP_TRANSLATOR_WEIGHTS_FILE} SELP_TRANSLATOR_WEIGHTS)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SELP_TRANSLATOR_WEIGHTS_FILE})
+endif()
+configure_file(src/translate/shipped_translator_weights.cc.in
+               ${CMAKE_CURRENT_BINARY_DIR}/shipped_translator_weights.cc @ONLY)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
 add_library(selp_translate STATIC
   src/translate/embedded_translator.cc
   src/translate/lifting.cc
   src/translate/model_translator.cc
+  src/translate/reader.cc
+  src/translate/translator_scorer.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/shipped_translator_weights.cc
 )
 add_library(selp::translate ALIAS selp_translate)
-target_link_libraries(selp_translate PUBLIC selp_voting selp_domain selp_plan)
+target_include_directories(selp_translate PRIVATE src/translate)
+target_link_libraries(selp_translate PUBLIC selp_voting selp_domain selp_plan
+                                     PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # Everything in core/, for consumers that want the whole library.
 add_library(selp_core INTERFACE)

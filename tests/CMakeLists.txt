@@ -84,6 +84,7 @@ add_subdirectory(schemas)
 
 selp_add_test(selp_translate_tests
   SOURCES translate/translate_test.cc translate/model_translator_test.cc
+          translate/reader_test.cc
   LIBS selp::service selp::translate)
 
 selp_add_test(selp_backends_tests

@@ -6,8 +6,9 @@ add_library(selp_eval STATIC
   runner.cc
   metrics.cc
   report.cc
+  translation_eval.cc
 )
 add_library(selp::eval ALIAS selp_eval)
 target_include_directories(selp_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(selp_eval PUBLIC selp::plan nlohmann_json::nlohmann_json
+target_link_libraries(selp_eval PUBLIC selp::plan selp::service nlohmann_json::nlohmann_json
                                 PRIVATE Threads::Threads)

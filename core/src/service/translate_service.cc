@@ -135,7 +135,10 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
   int model_calls = 0;
   std::vector<translate::Candidate> nbest;
   if (!model) {
-    auto list = translate::TranslateLifted(lifted.text, placeholders);
+    auto list = translate::TranslateLifted(
+        lifted.text, placeholders,
+        limits.weights != nullptr ? *limits.weights
+                                  : translate::ShippedTranslatorWeights());
     if (!list) return Unexpected(list.error());
     nbest = std::move(*list);
     drawn.reserve(n_samples * n_paraphrases);

@@ -9,55 +9,33 @@
 #include <sstream>
 
 #include "selp/common/check.h"
+#include "selp/translate/translator_scorer.h"
+
+#include "formula_text.h"
+#include "readers.h"
 
 namespace selp::translate {
 namespace {
 
-using Words = std::vector<std::string>;
+using internal::And;
+using internal::F;
+using internal::G;
+using internal::GlobalAvoidance;
+using internal::Iff;
+using internal::Implies;
+using internal::M;
+using internal::Not;
+using internal::Par;
+using internal::Patrolling;
+using internal::Reading;
+using internal::Readings;
+using internal::Sequenced;
+using internal::U;
+using internal::Visit;
+using internal::Words;
+using internal::X;
 using List = std::initializer_list<std::string_view>;
 
-// ---------------------------------------------------------------------------
-// Formula text builders (Spot syntax, every operand parenthesised).
-
-std::string Par(const std::string& f) { return "(" + f + ")"; }
-std::string F(const std::string& f) { return "F " + Par(f); }
-std::string G(const std::string& f) { return "G " + Par(f); }
-std::string X(const std::string& f) { return "X " + Par(f); }
-std::string Not(const std::string& f) { return "!" + Par(f); }
-std::string U(const std::string& a, const std::string& b) {
-  return Par(a) + " U " + Par(b);
-}
-std::string M(const std::string& a, const std::string& b) {
-  return Par(a) + " M " + Par(b);
-}
-std::string Implies(const std::string& a, const std::string& b) {
-  return Par(a) + " -> " + Par(b);
-}
-std::string Iff(const std::string& a, const std::string& b) {
-  return Par(a) + " <-> " + Par(b);
-}
-std::string And(const std::vector<std::string>& fs) {
-  if (fs.size() == 1) return fs.front();
-  std::string out;
-  for (const std::string& f : fs) {
-    if (!out.empty()) out += " & ";
-    out += Par(f);
-  }
-  return out;
-}
-
-std::string Visit(const Words& ps) {
-  std::vector<std::string> fs;
-  for (const std::string& p : ps) fs.push_back(F(p));
-  return And(fs);
-}
-std::string Sequenced(const Words& ps) {
-  std::string f = F(ps.back());
-  for (std::size_t i = ps.size() - 1; i-- > 0;) f = F(ps[i] + " & " + Par(f));
-  return f;
-}
-// F (p0 & X/F (p1 & ...)): `immediate[i]` makes step i+1 follow p_i at
-// the very next step.
 std::string SequencedSteps(const Words& ps,
                            const std::vector<bool>& immediate) {
   std::string tail = ps.back();
@@ -80,16 +58,6 @@ std::string StrictlyOrdered(const Words& ps) {
     const std::string& p = ps[i];
     fs.push_back(U(Not(p), U(p, U(Not(p), ps[i + 1]))));
   }
-  return And(fs);
-}
-std::string Patrolling(const Words& ps) {
-  std::vector<std::string> fs;
-  for (const std::string& p : ps) fs.push_back(G(F(p)));
-  return And(fs);
-}
-std::string GlobalAvoidance(const Words& ps) {
-  std::vector<std::string> fs;
-  for (const std::string& p : ps) fs.push_back(G(Not(p)));
   return And(fs);
 }
 // At least n visits (maximal blocks of p) to p.
@@ -213,13 +181,6 @@ std::optional<int> NumberWord(const std::string& w) {
   }
   return std::nullopt;
 }
-
-struct Reading {
-  std::string formula;
-  double score;
-  std::string pattern;
-};
-using Readings = std::vector<Reading>;
 
 // ---------------------------------------------------------------------------
 // Restricted avoidance: one landmark and a number of visits.
@@ -1158,10 +1119,21 @@ std::optional<Readings> ParseButClause(const Command& c) {
 
 }  // namespace
 
-Result<std::vector<Candidate>> TranslateLifted(
-    std::string_view lifted_text, std::span<const std::string> placeholders) {
+namespace internal {
+
+Readings ReadPatterns(std::string_view lifted_text,
+                      std::span<const std::string> placeholders) {
   Command c;
-  std::istringstream in{std::string(lifted_text)};
+  // Lifted text has no punctuation; a caller's commas and stops separate
+  // words like spaces.
+  std::string text(lifted_text);
+  for (char& ch : text) {
+    if (ch == ',' || ch == ';' || ch == '.' || ch == ':' || ch == '!' ||
+        ch == '?') {
+      ch = ' ';
+    }
+  }
+  std::istringstream in{text};
   for (std::string w; in >> w;) {
     for (char& ch : w) {
       if (ch >= 'A' && ch <= 'Z') ch = static_cast<char>(ch - 'A' + 'a');
@@ -1190,34 +1162,41 @@ Result<std::vector<Candidate>> TranslateLifted(
     c.prop.push_back(static_cast<int>(seen - c.props.begin()));
     if (seen == c.props.end()) c.props.push_back(w);
   }
-  if (c.props.empty()) {
-    return MakeError(ErrorCode::kInvalidArgument, "translate.no_translation",
-                     "the command names no known landmark or proposition",
-                     {Violation{"/text", "no landmark found", std::nullopt}});
-  }
+  if (c.props.empty()) return {};
   std::optional<Readings> readings = ParseCommand(c, true);
   if (auto split = ParseButClause(c)) {
     if (!readings) readings.emplace();
     readings->insert(readings->begin(), split->begin(), split->end());
   }
-  if (!readings || readings->empty()) {
-    return MakeError(ErrorCode::kInvalidArgument, "translate.no_translation",
-                     "the command matches no known mission pattern",
-                     {Violation{"/text", "no pattern matched", std::nullopt}});
-  }
+  if (!readings) return {};
+  std::stable_sort(
+      readings->begin(), readings->end(),
+      [](const Reading& a, const Reading& b) { return a.score > b.score; });
+  return *readings;
+}
+
+}  // namespace internal
+
+Result<std::vector<Candidate>> TranslateLifted(
+    std::string_view lifted_text, std::span<const std::string> placeholders,
+    const TranslatorWeights& weights) {
+  auto pool = PoolCandidates(lifted_text, placeholders);
+  if (!pool) return Unexpected(pool.error());
   std::vector<Candidate> out;
-  for (Reading& r : *readings) {
-    bool duplicate =
-        std::any_of(out.begin(), out.end(),
-                    [&](const Candidate& x) { return x.formula == r.formula; });
-    if (!duplicate) {
-      out.push_back({std::move(r.formula), r.score, std::move(r.pattern)});
-    }
+  out.reserve(pool->size());
+  for (PooledCandidate& c : *pool) {
+    out.push_back({std::move(c.formula), weights.Score(c.features),
+                   std::move(c.pattern)});
   }
   std::stable_sort(
       out.begin(), out.end(),
       [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   return out;
+}
+
+Result<std::vector<Candidate>> TranslateLifted(
+    std::string_view lifted_text, std::span<const std::string> placeholders) {
+  return TranslateLifted(lifted_text, placeholders, ShippedTranslatorWeights());
 }
 
 std::vector<std::size_t> SampleCandidates(std::span<const Candidate> candidates,

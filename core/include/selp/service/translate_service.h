@@ -13,6 +13,7 @@
 #include "selp/common/error.h"
 #include "selp/service/backend_registry.h"
 #include "selp/service/ltl_service.h"
+#include "selp/translate/translator_scorer.h"
 
 namespace selp::service {
 
@@ -23,6 +24,9 @@ struct TranslateLimits {
   std::size_t max_text_bytes{64 * 1024};
   /// Most candidates one request may draw (samples x paraphrases).
   std::size_t max_samples{1000};
+  /// The embedded translator's scorer weights (the shipped ones when null;
+  /// `selp eval translate` evaluates freshly trained ones).
+  const translate::TranslatorWeights* weights{nullptr};
 };
 
 /// Request: {text, env? | props?, backend?: "embedded", samples?: 20,

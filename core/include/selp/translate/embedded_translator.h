@@ -1,13 +1,14 @@
 /// @file
-/// The embedded translator (DESIGN §6): a hand-written pattern grammar of
-/// robot-mission English over LIFTED commands (landmarks already replaced by
-/// placeholders, see lifting.h). It recognises the Lang2LTL mission patterns
-/// (visit, sequenced / ordered / strictly ordered visit, patrolling, global /
-/// past / future avoidance, upper / lower / exact restricted avoidance,
-/// delayed / prompt reaction, bound delay, wait) from their cue words and
-/// the order of the placeholders, and returns a scored n-best list of
-/// candidate formulas in Spot syntax. Sampling from the list is seeded and
-/// deterministic. Depends on common/ only (formulas are produced as text).
+/// The embedded translator over LIFTED commands (landmarks already replaced
+/// by placeholders, see lifting.h). Two readers propose formulas: a pattern
+/// grammar of the Lang2LTL mission patterns (visit, sequenced / ordered /
+/// strictly ordered visit, patrolling, global / past / future avoidance,
+/// upper / lower / exact restricted avoidance, delayed / prompt reaction,
+/// bound delay, wait) and a compositional reader that splits the command
+/// into clauses, gives each a meaning and composes them by their
+/// connectives (docs/translate.md). The learned scorer
+/// (translator_scorer.h) ranks their union into a scored n-best list in
+/// Spot syntax. Sampling from the list is seeded and deterministic.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "selp/common/error.h"
+#include "selp/translate/translator_scorer.h"
 
 namespace selp::translate {
 
@@ -30,13 +32,18 @@ struct Candidate {
   std::string pattern;
 };
 
-/// Parses a lifted command. `placeholders` are the words of `lifted_text`
-/// that stand for landmarks. Fails with translate.no_translation (code
-/// kInvalidArgument) when the command names no placeholder or matches no
-/// pattern; it never falls back to a default formula.
+/// Reads a lifted command. `placeholders` are the words of `lifted_text`
+/// that stand for landmarks or propositions; every formula names only
+/// those. Scores are the scorer's log-linear scores with `weights` (the
+/// shipped ones by default). Fails with translate.no_translation (code
+/// kInvalidArgument) when the command names no placeholder or neither
+/// reader reads it; it never falls back to a default formula.
 /// Thread safety: a pure function.
 [[nodiscard]] Result<std::vector<Candidate>> TranslateLifted(
     std::string_view lifted_text, std::span<const std::string> placeholders);
+[[nodiscard]] Result<std::vector<Candidate>> TranslateLifted(
+    std::string_view lifted_text, std::span<const std::string> placeholders,
+    const TranslatorWeights& weights);
 
 /// Draws `n` indices from `candidates` with probabilities proportional to
 /// exp(score / temperature) (temperature 0: always the best), using a

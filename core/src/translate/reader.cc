@@ -1,0 +1,1193 @@
+// The compositional reader (docs/translate.md, "How the reader reads a
+// command"): words -> clauses and connectives -> a tree with scope -> a
+// mission (a sequence of steps plus standing constraints) -> formulas.
+#include <algorithm>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "formula_text.h"
+#include "readers.h"
+
+namespace selp::translate::internal {
+namespace {
+
+using WordSet = std::set<std::string, std::less<>>;
+
+enum class Conn {
+  kNone,  // a clause, not a connective
+  kAnd,
+  kThen,
+  kBefore,
+  kAfter,
+  kUntil,
+  kUnless,
+  kIf,
+  kWhenever,
+  kWhen,
+  kOnce,
+  kOnlyAfter,
+  kOtherwise,
+  kWithout,
+  kResult,  // between a leading condition and what it conditions
+};
+
+bool IsPrefixable(Conn c) {
+  return c == Conn::kIf || c == Conn::kWhenever || c == Conn::kWhen ||
+         c == Conn::kOnce || c == Conn::kAfter || c == Conn::kBefore ||
+         c == Conn::kUntil || c == Conn::kUnless || c == Conn::kOnlyAfter;
+}
+
+// One clause (conn == kNone) or one connective.
+struct Item {
+  Conn conn{Conn::kNone};
+  Words words;
+  std::vector<int> atom;  // per word: index into atoms, or -1
+  Words atoms;            // distinct placeholders, by first appearance
+  bool implicit{false};   // split at a verb, not at a connective word
+  bool immediate{false};  // "right after"
+};
+
+const WordSet& NegationWords() {
+  static const WordSet k = {
+      "never",  "not",     "no",       "dont",      "doesnt",     "cannot",
+      "cant",   "avoid",   "avoiding", "avoided",   "avoids",     "shouldnt",
+      "mustnt", "wont",    "nowhere",  "forbidden", "prohibited", "banned",
+      "nor",    "neither", "refrain",  "isnt",      "arent",      "none",
+      "evade",  "evading", "shun",     "bypass",    "bypassing",  "away",
+      "stayout"};
+  return k;
+}
+const WordSet& OnsetWords() {
+  static const WordSet k = {
+      "go",       "visit",  "reach",  "avoid",  "avoiding",  "never",  "do",
+      "dont",     "stay",   "keep",   "always", "make",      "head",   "move",
+      "navigate", "travel", "return", "come",   "enter",     "remain", "wait",
+      "patrol",   "drive",  "fly",    "walk",   "proceed",   "ensure", "find",
+      "you",      "please", "must",   "should", "eventually"};
+  return k;
+}
+const WordSet& MotionWords() {
+  static const WordSet k = {
+      "go",       "goes",     "going",      "visit",   "visiting",  "visited",
+      "reach",    "reached",  "reaching",   "move",    "moving",    "head",
+      "heading",  "navigate", "navigating", "travel",  "traveling", "enter",
+      "entering", "arrive",   "arriving",   "get",     "drive",     "fly",
+      "walk",     "find",     "come",       "pass",    "passing",   "touch",
+      "touching", "approach", "return",     "proceed", "way",       "stop",
+      "explore"};
+  return k;
+}
+const WordSet& StateWords() {
+  static const WordSet k = {
+      "holds",    "hold",     "true",         "happens",  "happen",  "occurs",
+      "occur",    "is",       "are",          "be",       "becomes", "become",
+      "observed", "seen",     "detected",     "answered", "granted", "issued",
+      "raised",   "set",      "on",           "high",     "active",  "enabled",
+      "sent",     "received", "acknowledged", "served",   "false",   "off",
+      "low",      "valid",    "ready",        "done",     "busy",    "open",
+      "closed"};
+  return k;
+}
+
+bool HasAny(const Item& c, const WordSet& ws) {
+  return std::any_of(c.words.begin(), c.words.end(),
+                     [&](const std::string& w) { return ws.count(w) > 0; });
+}
+bool HasPhrase(const Item& c, std::string_view phrase) {
+  std::istringstream in{std::string(phrase)};
+  Words p;
+  for (std::string w; in >> w;) p.push_back(w);
+  for (std::size_t i = 0; i + p.size() <= c.words.size(); ++i) {
+    if (std::equal(p.begin(), p.end(), c.words.begin() + i)) return true;
+  }
+  return false;
+}
+bool HasAnyPhrase(const Item& c, std::initializer_list<std::string_view> ps) {
+  return std::any_of(ps.begin(), ps.end(),
+                     [&](std::string_view p) { return HasPhrase(c, p); });
+}
+
+// ---------------------------------------------------------------------------
+// Words -> items.
+
+class Splitter {
+ public:
+  Splitter(Words words, std::span<const std::string> placeholders)
+      : w_(std::move(words)), ph_(placeholders.begin(), placeholders.end()) {}
+
+  std::vector<Item> Run() {
+    for (i_ = 0; i_ < w_.size();) {
+      if (auto conn = ConnectiveAt()) {
+        Emit(*conn);
+        continue;
+      }
+      if (ImplicitBreak()) Emit(Conn::kAnd, /*implicit=*/true);
+      AddWord(w_[i_]);
+      ++i_;
+    }
+    FlushClause();
+    return Tidy(std::move(items_));
+  }
+
+ private:
+  bool IsAtom(std::size_t k) const {
+    return k < w_.size() &&
+           std::find(ph_.begin(), ph_.end(), w_[k]) != ph_.end();
+  }
+  bool At(std::initializer_list<std::string_view> phrase) const {
+    std::size_t k = i_;
+    for (std::string_view p : phrase) {
+      if (k >= w_.size() || w_[k] != p) return false;
+      ++k;
+    }
+    return true;
+  }
+  const std::string& Word(std::size_t k) const {
+    static const std::string kEmpty;
+    return k < w_.size() ? w_[k] : kEmpty;
+  }
+  // An atom is ahead before the next connective word or break.
+  bool AtomAhead(std::size_t from) const {
+    static const WordSet kStops = {"then", ",", "and", "but", "if", "until"};
+    for (std::size_t k = from; k < w_.size(); ++k) {
+      if (IsAtom(k)) return true;
+      if (kStops.count(w_[k]) > 0) return false;
+    }
+    return false;
+  }
+
+  // The connective starting at i_ (and consumes it), if any.
+  std::optional<Conn> ConnectiveAt() {
+    auto take = [&](std::size_t n, Conn c) {
+      i_ += n;
+      return std::optional<Conn>(c);
+    };
+    const std::string& w = w_[i_];
+    const std::string& next = Word(i_ + 1);
+    const std::string& prev = i_ > 0 ? w_[i_ - 1] : Word(w_.size());
+    static const WordSet kAnaphora = {
+        "that",  "this",      "which",      "it",  "those",     "these",
+        "doing", "finishing", "completing", "all", "everything"};
+    if (w == ",") {
+      // "a, b and c" is a list.
+      if (IsAtom(i_ + 1) ||
+          ((next == "and" || next == "or") && IsAtom(i_ + 2))) {
+        ++i_;
+        return std::nullopt;  // dropped
+      }
+      return take(1, Conn::kAnd);
+    }
+    if (w == "and" || w == "or") {
+      if (w == "and" &&
+          (next == "then" || next == "finally" || next == "lastly" ||
+           next == "later" || next == "next" || next == "afterwards")) {
+        return take(2, Conn::kThen);
+      }
+      if (w == "and" && next == "after" && kAnaphora.count(Word(i_ + 2))) {
+        return take(3, Conn::kThen);
+      }
+      if (w == "and" && next == "also") return take(2, Conn::kAnd);
+      if (w == "and" && cur_has_atom_ && OnsetWords().count(next) > 0 &&
+          next != "you") {
+        return take(1, Conn::kAnd);
+      }
+      return std::nullopt;
+    }
+    if (w == "then" || w == "finally" || w == "lastly" || w == "afterwards" ||
+        w == "afterward" || w == "thereafter" || w == "subsequently") {
+      return take(1, Conn::kThen);
+    }
+    if (w == "followed" && next == "by") return take(2, Conn::kThen);
+    if (w == "after" && kAnaphora.count(next) > 0) return take(2, Conn::kThen);
+    if (w == "once" && kAnaphora.count(next) > 0 && next != "all") {
+      return take(2, Conn::kThen);  // "once that is done"
+    }
+    if (w == "but" || w == "also" || w == ";" || w == "while" ||
+        w == "whilst") {
+      if (w == "but" && (next == "not" || next == "never") &&
+          (Word(i_ + 2) == "until" || Word(i_ + 2) == "before")) {
+        return take(3, Conn::kOnlyAfter);
+      }
+      if (w == "but" && next == "only" &&
+          (Word(i_ + 2) == "after" || Word(i_ + 2) == "once")) {
+        return take(3, Conn::kOnlyAfter);
+      }
+      if (w == "but" && next == "not" &&
+          (Word(i_ + 2) == "through" || Word(i_ + 2) == "via" ||
+           Word(i_ + 2) == "past")) {
+        return take(3, Conn::kWithout);
+      }
+      if (w == "but" && next == "not" && AtomAhead(i_ + 2)) {
+        return take(2, Conn::kWithout);  // "a but not b"
+      }
+      return take(1, Conn::kAnd);
+    }
+    if (w == "as" && next == "well" && Word(i_ + 2) == "as") {
+      return take(3, Conn::kAnd);
+    }
+    if (w == "only" &&
+        (next == "after" || next == "if" || next == "once" || next == "when")) {
+      return take(2, Conn::kOnlyAfter);
+    }
+    // "b must hold right after": an adverb, not a connective.
+    const bool trailing = i_ + 1 >= w_.size() || next == ",";
+    if (w == "after" && !trailing) {
+      if (prev == "right" || prev == "immediately" || prev == "directly" ||
+          prev == "just") {
+        cur_immediate_ = true;
+      }
+      return take(1, Conn::kAfter);
+    }
+    if (w == "before" && !trailing) return take(1, Conn::kBefore);
+    if (w == "prior" && next == "to") return take(2, Conn::kBefore);
+    if (w == "until" || w == "till" || w == "til" || w == "untill") {
+      return take(1, Conn::kUntil);
+    }
+    if (w == "up" && next == "until") return take(2, Conn::kUntil);
+    if (w == "unless") return take(1, Conn::kUnless);
+    if (w == "if" && next == "not") return take(2, Conn::kOtherwise);
+    if (w == "otherwise" || w == "else") return take(1, Conn::kOtherwise);
+    if (w == "or" && next == "else") return take(2, Conn::kOtherwise);
+    if (w == "if" || (w == "in" && next == "case") ||
+        (w == "provided" && next == "that")) {
+      if (prev == "even" || prev == "as") return std::nullopt;
+      return take(w == "if" ? 1 : 2, Conn::kIf);
+    }
+    if (w == "whenever" || w == "anytime") return take(1, Conn::kWhenever);
+    if ((w == "every" || w == "each" || w == "any") &&
+        (next == "time" || next == "moment")) {
+      return take(2, Conn::kWhenever);
+    }
+    if (w == "when") return take(1, Conn::kWhen);
+    if (w == "as" && next == "soon" && Word(i_ + 2) == "as") {
+      return take(3, Conn::kWhen);
+    }
+    if (w == "once") {
+      static const WordSet kCount = {"least", "most",  "exactly", "only",
+                                     "just",  "than",  "more",    "one",
+                                     "and",   "again", "visit"};
+      static const WordSet kSubject = {"you",   "we",   "i",     "it",
+                                       "the",   "they", "robot", "drone",
+                                       "after", "your", "a",     "an"};
+      if (kCount.count(prev) > 0 && !IsAtom(i_ + 1)) return std::nullopt;
+      if (IsAtom(i_ + 1) || kSubject.count(next) > 0) {
+        return take(1, Conn::kOnce);
+      }
+      return std::nullopt;
+    }
+    if (w == "without" && AtomAhead(i_ + 1)) return take(1, Conn::kWithout);
+    return std::nullopt;
+  }
+
+  // A verb after an atom starts a new clause ("go to a avoiding b"); a
+  // second subject does in a leading condition ("whenever a happens b
+  // must hold").
+  bool ImplicitBreak() const {
+    if (!cur_has_atom_ || cur_.words.empty()) return false;
+    const std::string& w = w_[i_];
+    const std::string& prev = cur_.words.back();
+    static const WordSet kGlue = {"and",  "or",     "nor",    "not",     "to",
+                                  "do",   "dont",   "must",   "should",  "will",
+                                  "can",  "please", "never",  "always",  "you",
+                                  "also", "then",   "either", "neither", "of",
+                                  "from", "at",     "in",     "the"};
+    if (kGlue.count(prev) > 0) return false;
+    if (OnsetWords().count(w) > 0 && AtomAhead(i_ + 1)) return true;
+    return in_condition_ && IsAtom(i_) && !cur_last_atom_;
+  }
+
+  void AddWord(const std::string& w) {
+    const bool atom = std::find(ph_.begin(), ph_.end(), w) != ph_.end();
+    cur_.words.push_back(w);
+    if (!atom) {
+      cur_.atom.push_back(-1);
+      cur_last_atom_ = false;
+      return;
+    }
+    auto it = std::find(cur_.atoms.begin(), cur_.atoms.end(), w);
+    cur_.atom.push_back(static_cast<int>(it - cur_.atoms.begin()));
+    if (it == cur_.atoms.end()) cur_.atoms.push_back(w);
+    cur_has_atom_ = true;
+    cur_last_atom_ = true;
+  }
+  void FlushClause() {
+    if (!cur_.words.empty()) items_.push_back(std::move(cur_));
+    cur_ = Item{};
+    cur_has_atom_ = false;
+    cur_last_atom_ = false;
+  }
+  void Emit(Conn c, bool implicit = false) {
+    const bool prefix = cur_.words.empty();
+    FlushClause();
+    Item item;
+    item.conn = c;
+    item.implicit = implicit;
+    item.immediate = cur_immediate_;
+    cur_immediate_ = false;
+    items_.push_back(std::move(item));
+    // A leading condition ends at its first verb or second subject.
+    in_condition_ = prefix && IsPrefixable(c);
+  }
+
+  // Merges implicit clauses that name nothing back into their neighbour,
+  // collapses runs of connectives and marks the end of leading conditions.
+  static std::vector<Item> Tidy(std::vector<Item> items) {
+    std::vector<Item> out;
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      Item& it = items[k];
+      if (it.conn == Conn::kNone && it.atoms.empty() && !out.empty() &&
+          out.back().conn == Conn::kAnd && out.back().implicit &&
+          out.size() >= 2) {
+        out.pop_back();
+        Item& prev = out.back();
+        for (const std::string& w : it.words) {
+          prev.words.push_back(w);
+          prev.atom.push_back(-1);
+        }
+        continue;
+      }
+      if (it.conn != Conn::kNone && !out.empty() &&
+          out.back().conn != Conn::kNone) {
+        Conn& last = out.back().conn;
+        // ", then" / "then, " -> then; "and if" keeps both.
+        if (!IsPrefixable(it.conn) && it.conn != Conn::kOtherwise) {
+          if (it.conn == Conn::kThen || last == Conn::kAnd) {
+            if (!IsPrefixable(last)) last = it.conn;
+          }
+          continue;
+        }
+        if (last == Conn::kAnd || last == Conn::kThen) {
+          // keep: "go to a, and if ..."
+        }
+      }
+      out.push_back(std::move(it));
+    }
+    while (!out.empty() && out.back().conn != Conn::kNone) out.pop_back();
+    while (!out.empty() && out.front().conn != Conn::kNone &&
+           !IsPrefixable(out.front().conn)) {
+      out.erase(out.begin());
+    }
+    // A leading condition's clause is followed by what it conditions.
+    for (std::size_t k = 0; k + 2 < out.size(); ++k) {
+      const bool leading = IsPrefixable(out[k].conn) &&
+                           (k == 0 || out[k - 1].conn != Conn::kNone) &&
+                           out[k + 1].conn == Conn::kNone;
+      if (!leading) continue;
+      Conn& c = out[k + 2].conn;
+      if (c == Conn::kAnd || c == Conn::kThen) c = Conn::kResult;
+    }
+    return out;
+  }
+
+  Words w_;
+  Words ph_;
+  std::size_t i_{0};
+  std::vector<Item> items_;
+  Item cur_;
+  bool cur_has_atom_{false};
+  bool cur_last_atom_{false};
+  bool in_condition_{false};
+  bool cur_immediate_{false};
+};
+
+// ---------------------------------------------------------------------------
+// Clause meanings.
+
+enum class Kind {
+  kNone,       // names nothing
+  kVisit,      // F a (& F b), or a route F (a & F b)
+  kState,      // a holds now (conditions, general specifications)
+  kNext,       // X a
+  kAvoid,      // G !a
+  kStay,       // G a
+  kRepeat,     // G F a
+  kExclusive,  // G !(a & b)
+  kFormula,    // a whole formula (counting, responses)
+};
+
+struct Meaning {
+  Kind kind{Kind::kNone};
+  Words atoms;  // temporal order
+  bool ordered{false};
+  std::string formula;  // kFormula
+  double score{0};
+  std::string pattern;
+};
+using Meanings = std::vector<Meaning>;
+
+// The placeholders of a visit clause in temporal order: a route cue after
+// a target ("to b through a", "to b by first visiting a", "to b from a")
+// puts what follows it first; before every atom ("from a to b", "through a
+// to b", "past a to b") the text order stands.
+Words RouteOrder(const Item& c, bool* route) {
+  static const WordSet kRoute = {"through", "via",    "past", "passing",
+                                 "from",    "across", "thru", "first"};
+  static const WordSet kTo = {"to",    "into",  "toward", "towards",
+                              "reach", "until", "then"};
+  Words before, moved, after;
+  int state = 0;  // 0: before a cue, 1: in the via part, 2: after "to"
+  *route = false;
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    const std::string& w = c.words[i];
+    const bool cue = kRoute.count(w) > 0 ||
+                     (w == "by" && i + 1 < c.words.size() &&
+                      (c.words[i + 1] == "way" || c.words[i + 1] == "first"));
+    if (cue) {
+      *route = true;
+      if (!before.empty() && state == 0) state = 1;
+      continue;
+    }
+    if (state == 1 && kTo.count(w) > 0) state = 2;
+    if (c.atom[i] < 0) continue;
+    Words& dst = state == 0 ? before : state == 1 ? moved : after;
+    if (std::find(before.begin(), before.end(), w) == before.end() &&
+        std::find(moved.begin(), moved.end(), w) == moved.end() &&
+        std::find(after.begin(), after.end(), w) == after.end()) {
+      dst.push_back(w);
+    }
+  }
+  Words out = moved;
+  out.insert(out.end(), before.begin(), before.end());
+  out.insert(out.end(), after.begin(), after.end());
+  return out;
+}
+
+std::string Conj(const Words& atoms, bool negate) {
+  std::vector<std::string> fs;
+  for (const std::string& a : atoms) fs.push_back(negate ? Not(a) : a);
+  return And(fs);
+}
+
+bool CountCue(const Item& c) {
+  static const WordSet kCount = {"twice", "thrice", "times", "exactly",
+                                 "precisely"};
+  if (HasAny(c, kCount)) return true;
+  if (HasAnyPhrase(c, {"at most", "at least", "more than", "fewer than",
+                       "less than", "only once", "just once", "one time",
+                       "no more than", "a single time"})) {
+    return true;
+  }
+  // Adverbial "once" after an atom ("visit a once").
+  for (std::size_t i = 1; i < c.words.size(); ++i) {
+    if (c.words[i] == "once" && c.atom[i - 1] >= 0) return true;
+  }
+  return false;
+}
+
+Meanings ReadClause(const Item& c, bool forced_negative) {
+  if (c.atoms.empty()) return {{Kind::kNone, {}, false, "", 0, "none"}};
+  bool route = false;
+  Words order = RouteOrder(c, &route);
+  const bool neg = forced_negative || HasAny(c, NegationWords()) ||
+                   HasAnyPhrase(c, {"stay out", "keep out", "steer clear",
+                                    "keep clear", "stay clear"});
+  const bool motion = HasAny(c, MotionWords());
+  const bool state = HasAny(c, StateWords()) && !motion;
+  const bool eventual =
+      HasAny(c, {"eventually", "later", "future", "ultimately", "finally"}) ||
+      HasAnyPhrase(c, {"sooner or later", "at some point", "some time",
+                       "in the end", "at some time"});
+  const bool always = HasAny(c, {"always", "globally", "invariably",
+                                 "constantly", "forever", "permanently"}) ||
+                      HasAnyPhrase(c, {"at all times", "all the time",
+                                       "every step", "at every", "each step"});
+  const bool next =
+      HasAny(c, {"next", "immediately", "instantly", "directly"}) ||
+      HasAnyPhrase(c, {"right after", "right away", "right afterwards",
+                       "the step after", "one step later"});
+  const bool repeat =
+      HasAny(c, {"infinitely", "repeatedly", "patrol", "patrolling",
+                 "endlessly", "perpetually", "continuously", "continually",
+                 "regularly", "periodically", "recurrently", "cyclically"}) ||
+      HasAnyPhrase(
+          c, {"again and again", "over and over", "keep visiting", "keep going",
+              "keep returning", "keep coming", "always eventually",
+              "never stop", "not stop", "dont stop", "without end"});
+  const bool stay = HasAny(c, {"stay", "remain", "wait", "staying", "remaining",
+                               "stays", "remains", "keep", "keeps"}) &&
+                    !repeat;
+  const bool leave = HasAny(
+      c, {"leave", "leaving", "exit", "exiting", "depart", "abandon", "quit"});
+  const bool together =
+      HasAny(c, {"together", "simultaneously", "both", "concurrently"}) ||
+      HasAnyPhrase(c, {"same time", "at once", "mutually exclusive",
+                       "same moment", "same step"});
+
+  if (!forced_negative && CountCue(c)) {
+    std::ostringstream text;
+    for (const std::string& w : c.words) text << w << ' ';
+    Meanings out;
+    for (const Reading& r : ReadPatterns(text.str(), c.atoms)) {
+      out.push_back(
+          {Kind::kFormula, c.atoms, false, r.formula, r.score, r.pattern});
+    }
+    if (!out.empty()) return out;
+  }
+  // "each a is followed by b", "every a is answered by b sooner or later".
+  if (c.atoms.size() >= 2 && !neg && c.atom[0] < 0) {
+    std::size_t first = 0;
+    while (first < c.words.size() && c.atom[first] < 0) ++first;
+    bool quantified = false;
+    for (std::size_t i = 0; i < first; ++i) {
+      quantified = quantified || c.words[i] == "each" ||
+                   c.words[i] == "every" || c.words[i] == "any" ||
+                   c.words[i] == "all";
+    }
+    if (quantified) {
+      const Words trig(c.atoms.begin(), c.atoms.end() - 1);
+      const std::string& resp = c.atoms.back();
+      const std::string t = Conj(trig, false);
+      if (next) {
+        return {{Kind::kFormula, c.atoms, false, G(Implies(t, X(resp))), 0,
+                 "response_next"}};
+      }
+      return {{Kind::kFormula, c.atoms, false, G(Implies(t, F(resp))), 0,
+               "response"},
+              {Kind::kFormula, c.atoms, false, G(Implies(t, resp)), -1.5,
+               "invariant_implication"}};
+    }
+  }
+  if (neg) {
+    const bool stop = HasAny(c, {"stop", "stopping", "cease", "end"});
+    if (stop && !forced_negative) {
+      return {{Kind::kRepeat, order, false, "", 0, "patrolling"}};
+    }
+    if (leave && !forced_negative) {
+      return {{Kind::kStay, order, false, "", 0, "stay"},
+              {Kind::kAvoid, order, false, "", -2, "avoid"}};
+    }
+    if (together && c.atoms.size() >= 2) {
+      return {{Kind::kExclusive, order, false, "", 0, "mutual_exclusion"},
+              {Kind::kAvoid, order, false, "", -1.5, "avoid"}};
+    }
+    return {{Kind::kAvoid, order, false, "", 0, "avoid"}};
+  }
+  if (repeat || (always && motion && !stay)) {
+    return {{Kind::kRepeat, order, false, "", 0, "patrolling"},
+            {Kind::kVisit, order, false, "", -2, "visit"}};
+  }
+  if (stay || (always && !eventual)) {
+    return {{Kind::kStay, order, false, "", 0, "stay"},
+            {Kind::kVisit, order, false, "", -2, "visit"}};
+  }
+  if (next && !motion) {
+    return {{Kind::kNext, order, false, "", 0, "next"},
+            {Kind::kState, order, false, "", -1.5, "state"}};
+  }
+  if (state && !eventual) {
+    return {{Kind::kState, order, false, "", 0, "state"},
+            {Kind::kVisit, order, false, "", -1, "visit"}};
+  }
+  const bool ordered =
+      route || HasAny(c, {"order", "sequence", "respectively", "sequentially",
+                          "successively", "consecutively"});
+  if (next && c.atoms.size() == 1) {
+    return {{Kind::kNext, order, false, "", 0, "next"},
+            {Kind::kVisit, order, false, "", -1, "visit"}};
+  }
+  if (c.atoms.size() == 1)
+    return {{Kind::kVisit, order, false, "", 0, "visit"}};
+  const bool any_order =
+      HasAnyPhrase(c, {"any order", "no order", "no particular", "no specific",
+                       "whatever order"});
+  if (ordered && !any_order) {
+    return {{Kind::kVisit, order, true, "", 0, "route"},
+            {Kind::kVisit, order, false, "", -1.5, "visit"}};
+  }
+  return {{Kind::kVisit, order, false, "", 0, "visit"},
+          {Kind::kVisit, order, true, "", -1.5, "route"}};
+}
+
+// ---------------------------------------------------------------------------
+// The tree and its missions.
+
+struct Node {
+  enum class Type { kLeaf, kSeq, kAnd, kUntil, kCond, kOnlyAfter, kWithout };
+  Type type{Type::kAnd};
+  Conn conn{Conn::kNone};
+  bool immediate{false};  // "right after"
+  int leaf{-1};           // index into the leaves' meanings
+  std::vector<Node> kids;
+};
+
+// A mission: steps reached in order, each optionally guarded ("!b until
+// a") or immediate (the step right after the previous one), plus standing
+// constraints.
+struct Step {
+  std::string event;
+  std::string guard;
+  bool immediate{false};
+  std::vector<std::string> scoped;  // constraints from this step on
+};
+struct Mission {
+  std::vector<Step> steps;
+  std::vector<std::string> constraints;
+};
+
+std::string ToFormula(const Mission& m) {
+  std::string tail;
+  for (std::size_t i = m.steps.size(); i-- > 0;) {
+    const Step& s = m.steps[i];
+    std::vector<std::string> inner{s.event};
+    inner.insert(inner.end(), s.scoped.begin(), s.scoped.end());
+    if (!tail.empty()) inner.push_back(tail);
+    const std::string in = And(inner);
+    tail = !s.guard.empty()         ? U(s.guard, in)
+           : (s.immediate && i > 0) ? X(in)
+                                    : F(in);
+  }
+  std::vector<std::string> parts;
+  if (!tail.empty()) parts.push_back(tail);
+  parts.insert(parts.end(), m.constraints.begin(), m.constraints.end());
+  if (parts.empty()) return "";
+  return And(parts);
+}
+
+class Composer {
+ public:
+  explicit Composer(std::vector<Item> items) : items_(std::move(items)) {}
+
+  std::optional<Node> Parse() {
+    if (items_.empty()) return std::nullopt;
+    return Parse(0, items_.size());
+  }
+  int clauses() const { return static_cast<int>(leaves_.size()); }
+  int dangling() const {
+    return static_cast<int>(std::count_if(
+        leaves_.begin(), leaves_.end(),
+        [](const Meanings& m) { return m.front().kind == Kind::kNone; }));
+  }
+
+  // Alternative readings: every choice at its first option, then each
+  // choice point in turn at each of its other options.
+  Readings Emit(const Node& root) {
+    // The choice points are the leaves plus node-level options, numbered
+    // while walking; a first walk counts them.
+    choice_.clear();
+    options_.clear();
+    Walk(root);
+    Readings out;
+    const std::vector<int> counts = options_;
+    choice_.assign(counts.size(), 0);
+    auto add = [&] {
+      score_ = 0;
+      pattern_.clear();
+      next_point_ = 0;
+      Mission m = MissionOf(root, false);
+      const std::string f = ToFormula(m);
+      if (!f.empty()) out.push_back({f, score_, "reader:" + pattern_});
+    };
+    add();
+    for (std::size_t p = 0; p < counts.size(); ++p) {
+      for (int o = 1; o < counts[p]; ++o) {
+        choice_.assign(counts.size(), 0);
+        choice_[p] = o;
+        add();
+        if (out.size() >= 24) return out;
+      }
+    }
+    return out;
+  }
+
+ private:
+  // ---- parsing -------------------------------------------------------
+  Node Leaf(std::size_t k, bool forced_negative) {
+    Node n;
+    n.type = Node::Type::kLeaf;
+    n.leaf = static_cast<int>(leaves_.size());
+    leaves_.push_back(ReadClause(items_[k], forced_negative));
+    return n;
+  }
+
+  Node Parse(std::size_t lo, std::size_t hi) {
+    if (lo >= hi) return Node{};
+    if (IsPrefixable(items_[lo].conn)) return ParseLeading(lo, hi);
+    // The first leading condition takes the rest of the command.
+    std::size_t end = hi;
+    for (std::size_t k = lo + 1; k < hi; ++k) {
+      if (IsPrefixable(items_[k].conn) && items_[k - 1].conn != Conn::kNone) {
+        end = k;
+        break;
+      }
+    }
+    for (Conn split : {Conn::kAnd, Conn::kThen}) {
+      std::vector<std::size_t> at;
+      for (std::size_t k = lo; k < end; ++k) {
+        if (items_[k].conn == split) at.push_back(k);
+      }
+      if (end < hi && !at.empty() && at.back() == end - 1) {
+        // "go to a and if ...": the connective before the condition.
+      } else if (end < hi) {
+        continue;
+      }
+      if (at.empty()) continue;
+      Node n;
+      n.type = split == Conn::kAnd ? Node::Type::kAnd : Node::Type::kSeq;
+      std::size_t from = lo;
+      for (std::size_t k : at) {
+        n.kids.push_back(Parse(from, k));
+        from = k + 1;
+      }
+      n.kids.push_back(Parse(from, hi));
+      return n;
+    }
+    if (hi - lo == 1) {
+      return items_[lo].conn == Conn::kNone ? Leaf(lo, false) : Node{};
+    }
+    // Infix: <clause> <connective> <rest>.
+    const Conn c = items_[lo + 1].conn;
+    const bool left_negative =
+        items_[lo].conn == Conn::kNone &&
+        (HasAny(items_[lo], NegationWords()) ||
+         HasAnyPhrase(items_[lo], {"stay out", "keep out", "steer clear"}));
+    Node left = Leaf(lo, false);
+    Node n;
+    switch (c) {
+      case Conn::kUntil:
+      case Conn::kUnless:
+        n.type = Node::Type::kUntil;
+        n.kids = {left, Parse(lo + 2, hi)};
+        return n;
+      case Conn::kBefore:
+        if (left_negative) {
+          n.type = Node::Type::kUntil;
+          n.kids = {left, Parse(lo + 2, hi)};
+        } else {
+          n.type = Node::Type::kSeq;
+          n.kids = {left, Parse(lo + 2, hi)};
+        }
+        return n;
+      case Conn::kAfter:
+      case Conn::kOnce:
+        n.type = Node::Type::kCond;
+        n.conn = c;
+        n.immediate = items_[lo + 1].immediate;
+        n.kids = {Parse(lo + 2, hi), left};
+        return n;
+      case Conn::kIf:
+      case Conn::kWhen:
+      case Conn::kWhenever:
+        n.type = Node::Type::kCond;
+        n.conn = c;
+        n.kids = {Parse(lo + 2, hi), left};
+        return n;
+      case Conn::kOnlyAfter:
+        n.type = Node::Type::kOnlyAfter;
+        n.kids = {left, Parse(lo + 2, hi)};
+        return n;
+      case Conn::kWithout: {
+        n.type = left_negative ? Node::Type::kUntil : Node::Type::kWithout;
+        Node right = lo + 3 == hi && items_[lo + 2].conn == Conn::kNone
+                         ? Leaf(lo + 2, !left_negative)
+                         : Parse(lo + 2, hi);
+        n.kids = {left, right};
+        return n;
+      }
+      default:
+        n.type = Node::Type::kAnd;
+        n.kids = {left, Parse(lo + 2, hi)};
+        return n;
+    }
+  }
+
+  Node ParseLeading(std::size_t lo, std::size_t hi) {
+    const Conn c = items_[lo].conn;
+    if (lo + 1 >= hi || items_[lo + 1].conn != Conn::kNone) return Node{};
+    if (lo + 2 >= hi || items_[lo + 2].conn != Conn::kResult) {
+      return Leaf(lo + 1, false);  // a dangling condition
+    }
+    Node cond = Leaf(lo + 1, false);
+    std::size_t otherwise = hi;
+    for (std::size_t k = lo + 3; k < hi; ++k) {
+      if (items_[k].conn == Conn::kOtherwise) {
+        otherwise = k;
+        break;
+      }
+    }
+    Node result = Parse(lo + 3, otherwise);
+    Node n;
+    switch (c) {
+      case Conn::kBefore:
+        // "before b, visit a"; "before reaching b, never enter c".
+        n.type = Node::Type::kUntil;
+        n.kids = {result, cond};
+        if (!IsNegativeLeaf(result)) {
+          n.type = Node::Type::kSeq;
+          n.kids = {result, cond};
+        }
+        return n;
+      case Conn::kUntil:
+      case Conn::kUnless:
+        n.type = Node::Type::kUntil;
+        n.kids = {result, cond};
+        return n;
+      case Conn::kOnlyAfter:
+        n.type = Node::Type::kOnlyAfter;
+        n.kids = {result, cond};
+        return n;
+      default:
+        n.type = Node::Type::kCond;
+        n.conn = c;
+        n.immediate = items_[lo].immediate;
+        n.kids = {cond, result};
+        if (otherwise < hi) n.kids.push_back(Parse(otherwise + 1, hi));
+        return n;
+    }
+  }
+
+  bool IsNegativeLeaf(const Node& n) const {
+    return n.type == Node::Type::kLeaf &&
+           leaves_[n.leaf].front().kind == Kind::kAvoid;
+  }
+
+  // ---- choice points ---------------------------------------------------
+  // Walks the tree in the same order as MissionOf, recording how many
+  // options each choice point has.
+  void Walk(const Node& n) {
+    if (n.type == Node::Type::kLeaf) {
+      options_.push_back(static_cast<int>(leaves_[n.leaf].size()));
+      return;
+    }
+    options_.push_back(NodeOptions(n));
+    for (const Node& k : n.kids) Walk(k);
+  }
+  static int NodeOptions(const Node& n) {
+    switch (n.type) {
+      case Node::Type::kSeq:
+      case Node::Type::kUntil:
+      case Node::Type::kWithout:
+        return 2;
+      case Node::Type::kCond:
+        return n.conn == Conn::kWhenever ? 1 : 2;
+      default:
+        return 1;
+    }
+  }
+  // The option at the next choice point, with its score cost.
+  int Choose(double cost_per_option = 1.5) {
+    const int o = choice_[next_point_++];
+    score_ -= cost_per_option * o;
+    return o;
+  }
+
+  // ---- missions ----------------------------------------------------------
+  Mission MissionOf(const Node& n, bool under_cond) {
+    switch (n.type) {
+      case Node::Type::kLeaf:
+        return LeafMission(n);
+      case Node::Type::kSeq:
+        return SeqMission(n, under_cond);
+      case Node::Type::kAnd: {
+        Choose();
+        std::vector<Mission> parts;
+        for (const Node& k : n.kids) parts.push_back(MissionOf(k, under_cond));
+        return Conjoin(parts);
+      }
+      case Node::Type::kUntil:
+        return UntilMission(n, under_cond);
+      case Node::Type::kOnlyAfter: {
+        Choose();
+        // "b only after a": !b until a, and b.
+        Mission left = MissionOf(n.kids[0], under_cond);
+        Mission right = MissionOf(n.kids[1], under_cond);
+        pattern_ += "only_after;";
+        Mission m = right;
+        if (m.steps.empty() || left.steps.empty())
+          return Conjoin({left, right});
+        m.steps.front().guard = Conj(Events(left), true);
+        for (const Step& s : left.steps) m.steps.push_back(s);
+        m.constraints.insert(m.constraints.end(), left.constraints.begin(),
+                             left.constraints.end());
+        return m;
+      }
+      case Node::Type::kWithout: {
+        const int o = Choose();
+        Mission goal = MissionOf(n.kids[0], under_cond);
+        Mission avoid = MissionOf(n.kids[1], under_cond);
+        if (o == 0 && !goal.steps.empty()) {
+          // "go to a without touching b": b is avoided on the way to a.
+          pattern_ += "restricted_avoidance;";
+          goal.steps.front().guard = Conj(avoided_, true);
+          return goal;
+        }
+        pattern_ += "global_avoidance;";
+        return Conjoin({goal, avoid});
+      }
+      case Node::Type::kCond:
+        return CondMission(n, under_cond);
+    }
+    return {};
+  }
+
+  Mission LeafMission(const Node& n) {
+    const Meanings& ms = leaves_[n.leaf];
+    const int o = choice_[next_point_++];
+    const Meaning& m = ms[static_cast<std::size_t>(o)];
+    score_ += m.score;
+    pattern_ += m.pattern + ";";
+    Mission out;
+    avoided_.clear();
+    switch (m.kind) {
+      case Kind::kNone:
+        break;
+      case Kind::kVisit:
+        if (m.ordered || m.atoms.size() == 1) {
+          for (const std::string& a : m.atoms)
+            out.steps.push_back({a, "", false, {}});
+        } else {
+          for (const std::string& a : m.atoms) out.constraints.push_back(F(a));
+        }
+        break;
+      case Kind::kState:
+        out.steps.push_back({Conj(m.atoms, false), "", false, {}});
+        state_leaf_ = true;
+        break;
+      case Kind::kNext:
+        out.steps.push_back({Conj(m.atoms, false), "", true, {}});
+        break;
+      case Kind::kAvoid:
+        avoided_ = m.atoms;
+        out.constraints.push_back(GlobalAvoidance(m.atoms));
+        break;
+      case Kind::kStay:
+        out.constraints.push_back(G(Conj(m.atoms, false)));
+        held_ = m.atoms;
+        break;
+      case Kind::kRepeat:
+        out.constraints.push_back(Patrolling(m.atoms));
+        break;
+      case Kind::kExclusive:
+        out.constraints.push_back(G(Not(Conj(m.atoms, false))));
+        break;
+      case Kind::kFormula:
+        out.constraints.push_back(m.formula);
+        break;
+    }
+    return out;
+  }
+
+  static Words Events(const Mission& m) {
+    Words out;
+    for (const Step& s : m.steps) out.push_back(s.event);
+    return out;
+  }
+
+  static Mission Conjoin(const std::vector<Mission>& parts) {
+    // One part with steps keeps them; the others' constraints join it.
+    int with_steps = 0;
+    for (const Mission& p : parts) with_steps += p.steps.empty() ? 0 : 1;
+    Mission out;
+    for (const Mission& p : parts) {
+      if (with_steps == 1 && !p.steps.empty()) {
+        out.steps = p.steps;
+        out.constraints.insert(out.constraints.end(), p.constraints.begin(),
+                               p.constraints.end());
+      } else if (with_steps <= 1) {
+        out.constraints.insert(out.constraints.end(), p.constraints.begin(),
+                               p.constraints.end());
+      } else {
+        const std::string f = ToFormula(p);
+        if (!f.empty()) out.constraints.push_back(f);
+      }
+    }
+    return out;
+  }
+
+  Mission SeqMission(const Node& n, bool under_cond) {
+    // Option 0: a constraint stated after a step holds throughout; option
+    // 1: only from that step on ("go to a, then avoid b").
+    const int scope = Choose();
+    Mission out;
+    for (const Node& k : n.kids) {
+      Mission m = MissionOf(k, under_cond);
+      if (scope == 1 && !out.steps.empty()) {
+        for (std::string& c : m.constraints) {
+          out.steps.back().scoped.push_back(std::move(c));
+        }
+        m.constraints.clear();
+      }
+      out.steps.insert(out.steps.end(), m.steps.begin(), m.steps.end());
+      out.constraints.insert(out.constraints.end(), m.constraints.begin(),
+                             m.constraints.end());
+    }
+    pattern_ += scope == 1 ? "sequence_scoped;" : "sequence;";
+    return out;
+  }
+
+  Mission UntilMission(const Node& n, bool under_cond) {
+    // Option 0: the left clause holds until the right one ("avoid b until
+    // a": !b U a; "stay at a until b": a U b); option 1: the left clause
+    // holds throughout and the right one is a goal.
+    const int o = Choose();
+    avoided_.clear();
+    held_.clear();
+    Mission left = MissionOf(n.kids[0], under_cond);
+    const Words avoided = avoided_;
+    const Words held = held_;
+    Mission right = MissionOf(n.kids[1], under_cond);
+    if (right.steps.empty()) return Conjoin({left, right});
+    std::string guard;
+    if (!avoided.empty()) guard = Conj(avoided, true);
+    if (!held.empty()) guard = Conj(held, false);
+    if (guard.empty() || o == 1) {
+      pattern_ += "until_goal;";
+      // "keep going until you reach b": b is the goal.
+      Mission m = left;
+      m.steps.insert(m.steps.end(), right.steps.begin(), right.steps.end());
+      m.constraints.insert(m.constraints.end(), right.constraints.begin(),
+                           right.constraints.end());
+      return m;
+    }
+    pattern_ += "until;";
+    Mission m = right;
+    m.steps.front().guard = guard;
+    // The left clause's own constraints other than the guarded one stay.
+    for (const std::string& c : left.constraints) {
+      if (c != GlobalAvoidance(avoided) && c != G(Conj(held, false))) {
+        m.constraints.push_back(c);
+      }
+    }
+    return m;
+  }
+
+  // The present-tense reading of a condition: "you visit a" -> a.
+  std::string Trigger(const Node& n, bool under_cond) {
+    if (n.type == Node::Type::kLeaf) {
+      const int o = choice_[next_point_++];
+      const Meaning& m = leaves_[n.leaf][static_cast<std::size_t>(o)];
+      score_ += m.score;
+      pattern_ += "trigger;";
+      if (m.kind == Kind::kAvoid) return Conj(m.atoms, true);
+      if (m.kind == Kind::kFormula) return m.formula;
+      return Conj(m.atoms, false);
+    }
+    return ToFormula(MissionOf(n, under_cond));
+  }
+
+  // The response: "go to b" -> F b, "b holds" -> b, "b next" -> X b.
+  std::string Response(const Mission& m) {
+    if (m.steps.size() == 1 && m.steps.front().guard.empty() &&
+        m.steps.front().scoped.empty()) {
+      std::vector<std::string> parts;
+      const Step& s = m.steps.front();
+      if (s.immediate) {
+        parts.push_back(X(s.event));
+      } else if (state_leaf_) {
+        parts.push_back(s.event);
+      } else {
+        parts.push_back(F(s.event));
+      }
+      parts.insert(parts.end(), m.constraints.begin(), m.constraints.end());
+      return And(parts);
+    }
+    return ToFormula(m);
+  }
+
+  // "G !b" read at one step: "!b".
+  static Mission NextOnly(Mission m) {
+    for (std::string& c : m.constraints) {
+      if (c.rfind("G (", 0) == 0 && c.back() == ')') {
+        c = c.substr(3, c.size() - 4);
+      }
+    }
+    return m;
+  }
+
+  Mission CondMission(const Node& n, bool under_cond) {
+    const int o = Choose();
+    const std::string trigger = Trigger(n.kids[0], true);
+    state_leaf_ = false;
+    Mission result = MissionOf(n.kids[1], true);
+    std::string response = Response(result);
+    std::string otherwise;
+    if (n.kids.size() > 2) {
+      state_leaf_ = false;
+      otherwise = Response(MissionOf(n.kids[2], true));
+    }
+    Mission out;
+    if (response.empty()) return out;
+    if (n.conn == Conn::kAfter || n.conn == Conn::kOnce) {
+      if (!result.steps.empty() && o == 0) {
+        // "after a, go to b": a sequence.
+        pattern_ += "after_sequence;";
+        out.steps.push_back({trigger, "", false, {}});
+        out.steps.insert(out.steps.end(), result.steps.begin(),
+                         result.steps.end());
+        if (n.immediate) out.steps[1].immediate = true;
+        out.constraints = result.constraints;
+        return out;
+      }
+      pattern_ += "after_reaction;";
+      // "after a, avoid b": from the step after a on.
+      std::string r = result.steps.empty() ? X(response) : response;
+      if (n.immediate && result.steps.empty()) {
+        // "never b right after a": not b at the next step.
+        r = X(ToFormula(NextOnly(result)));
+      }
+      out.constraints.push_back(G(Implies(trigger, r)));
+      return out;
+    }
+    std::string rule = Implies(trigger, response);
+    if (!otherwise.empty()) {
+      rule = And({rule, Implies(Not(trigger), otherwise)});
+    }
+    const bool standing = !under_cond && (n.conn == Conn::kWhenever || o == 0);
+    pattern_ += standing ? "reaction;" : "implication;";
+    out.constraints.push_back(standing ? G(rule) : rule);
+    return out;
+  }
+
+  std::vector<Item> items_;
+  std::vector<Meanings> leaves_;
+  std::vector<int> choice_;
+  std::vector<int> options_;
+  std::size_t next_point_{0};
+  double score_{0};
+  std::string pattern_;
+  Words avoided_;
+  Words held_;
+  bool state_leaf_{false};
+};
+
+Words Tokenize(std::string_view text) {
+  Words out;
+  std::string cur;
+  auto flush = [&] {
+    if (!cur.empty()) out.push_back(std::move(cur));
+    cur.clear();
+  };
+  for (char ch : text) {
+    if (ch >= 'A' && ch <= 'Z') ch = static_cast<char>(ch - 'A' + 'a');
+    if ((ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_') {
+      cur += ch;
+    } else if (ch == '\'') {
+      // "don't" -> "dont"
+    } else if (ch == ',' || ch == ';' || ch == '.' || ch == ':') {
+      flush();
+      out.push_back(ch == ';' ? ";" : ",");
+    } else {
+      flush();
+    }
+  }
+  flush();
+  return out;
+}
+
+}  // namespace
+
+Composition ReadClauses(std::string_view lifted_text,
+                        std::span<const std::string> placeholders) {
+  Composition out;
+  std::vector<Item> items = Splitter(Tokenize(lifted_text), placeholders).Run();
+  Composer composer(std::move(items));
+  std::optional<Node> root = composer.Parse();
+  if (!root) return out;
+  out.clauses = composer.clauses();
+  out.dangling = composer.dangling();
+  out.readings = composer.Emit(*root);
+  return out;
+}
+
+}  // namespace selp::translate::internal

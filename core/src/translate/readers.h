@@ -1,0 +1,40 @@
+// The embedded translator's two readers (private to selp_translate): the
+// pattern grammar over a whole command and the compositional reader over
+// its clauses. Both return alternative readings with heuristic scores; the
+// learned scorer (translator_scorer.h) ranks their union.
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace selp::translate::internal {
+
+struct Reading {
+  std::string formula;
+  /// Heuristic log-score of the reader; higher is better.
+  double score{0};
+  std::string pattern;
+};
+using Readings = std::vector<Reading>;
+
+/// The pattern grammar (the Lang2LTL mission patterns from cue words and
+/// placeholder order). Empty when no pattern matches.
+Readings ReadPatterns(std::string_view lifted_text,
+                      std::span<const std::string> placeholders);
+
+/// The compositional reader: splits the command into clauses at its
+/// connectives, gives each clause a meaning and composes the meanings by
+/// the connectives. `clauses` is the number of clauses it found and
+/// `dangling` the number of clauses that name no placeholder (a sign the
+/// split went wrong). Empty readings when the command does not parse.
+struct Composition {
+  Readings readings;
+  int clauses{0};
+  int dangling{0};
+};
+Composition ReadClauses(std::string_view lifted_text,
+                        std::span<const std::string> placeholders);
+
+}  // namespace selp::translate::internal

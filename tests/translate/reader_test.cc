@@ -1,0 +1,230 @@
+// The compositional reader and the learned scorer: one test per failure
+// class (routes, avoidance scope, general specifications, long commands)
+// with sentences written for these tests, the property that every emitted
+// formula parses and names only the command's atoms, and the scorer's
+// training reproducibility.
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "selp/automata/equivalence.h"
+#include "selp/ltl/formula.h"
+#include "selp/ltl/parser.h"
+#include "selp/translate/embedded_translator.h"
+#include "selp/translate/translator_scorer.h"
+
+namespace selp::translate {
+namespace {
+
+bool Equivalent(const std::string& a, const std::string& b) {
+  ltl::FormulaFactory factory;
+  auto fa = ltl::ParseFormula(factory, a);
+  auto fb = ltl::ParseFormula(factory, b);
+  if (!fa || !fb) return false;
+  auto eq = automata::CheckLtlfEquivalence(*fa, *fb);
+  return eq && eq->equivalent;
+}
+
+// The best reading of `text` over `atoms`.
+std::string Top(std::string_view text, std::vector<std::string> atoms) {
+  auto r = TranslateLifted(text, atoms);
+  if (!r) return "error: " + r.error().reason;
+  return r->front().formula;
+}
+
+// Whether some reading among the first `k` is equivalent to `want`.
+bool InTop(std::string_view text, std::vector<std::string> atoms,
+           const std::string& want, std::size_t k) {
+  auto r = TranslateLifted(text, atoms);
+  if (!r) return false;
+  for (std::size_t i = 0; i < std::min(k, r->size()); ++i) {
+    if (Equivalent((*r)[i].formula, want)) return true;
+  }
+  return false;
+}
+
+void ExpectReads(std::string_view text, std::vector<std::string> atoms,
+                 const std::string& want) {
+  const std::string got = Top(text, atoms);
+  EXPECT_TRUE(Equivalent(got, want))
+      << "'" << text << "' read as " << got << ", want " << want;
+}
+
+const std::vector<std::string> kAB = {"a", "b"};
+const std::vector<std::string> kABC = {"a", "b", "c"};
+const std::vector<std::string> kABCD = {"a", "b", "c", "d"};
+
+TEST(ReaderTest, RoutesAreSequences) {
+  ExpectReads("drive through a to b", kAB, "F (a & F b)");
+  ExpectReads("head to b via a", kAB, "F (a & F b)");
+  ExpectReads("make your way to b by way of a", kAB, "F (a & F b)");
+  ExpectReads("walk past a to b", kAB, "F (a & F b)");
+  ExpectReads("fly from a to b", kAB, "F (a & F b)");
+  ExpectReads("get to b by first visiting a", kAB, "F (a & F b)");
+  ExpectReads("keep going until you reach b", {"b"}, "F b");
+  ExpectReads("go to c passing through a and then b", kABC,
+               "F (a & F (b & F c))");
+}
+
+TEST(ReaderTest, AvoidanceScope) {
+  // Restricted: avoided on the way to the goal (the datasets' reading of
+  // "to a but not through b" and "do not visit b without visiting a").
+  ExpectReads("go to a without touching b", kAB, "!b U a");
+  ExpectReads("avoid b until you reach a", kAB, "!b U a");
+  ExpectReads("never enter b before a", kAB, "!b U a");
+  // "always" makes the avoidance global.
+  ExpectReads("navigate to a, always avoiding b", kAB, "F a & G !b");
+  ExpectReads("navigate to a always avoiding b", kAB, "F a & G !b");
+  ExpectReads("do not leave a", {"a"}, "G a");
+  ExpectReads("you must never leave a", {"a"}, "G a");
+  // The other scope stays an alternative reading.
+  EXPECT_TRUE(InTop("go to a without touching b", kAB, "F a & G !b", 4));
+}
+
+TEST(ReaderTest, GeneralSpecificationEnglish) {
+  const std::vector<std::string> rq = {"request", "grant"};
+  ExpectReads("every request is eventually followed by grant", rq,
+               "G (request -> F grant)");
+  ExpectReads("each a is answered by b sooner or later", kAB,
+               "G (a -> F b)");
+  ExpectReads("p and q are never true together", {"p", "q"}, "G !(p & q)");
+  ExpectReads("whenever a happens, b must hold right after", kAB,
+               "G (a -> X b)");
+  ExpectReads("keep a until b", kAB, "a U b");
+  ExpectReads("a holds until b holds", kAB, "a U b");
+  ExpectReads("a happens infinitely often", {"a"}, "G F a");
+  ExpectReads("a happens at most once", {"a"}, "!F (a & (a U (!a & (!a U F a))))");
+  ExpectReads("if a holds then eventually b, otherwise c must hold", kABC,
+               "G ((a -> F b) & (!a -> c))");
+  ExpectReads("if a holds then if b holds then c must hold", kABC,
+               "G (a -> (b -> c))");
+  ExpectReads("b is always true", {"b"}, "G b");
+}
+
+TEST(ReaderTest, LongCommands) {
+  ExpectReads("go to a, then b, then c and finally d", kABCD,
+               "F (a & F (b & F (c & F d)))");
+  ExpectReads("visit a and then b, after that head to c", kABC,
+               "F (a & F (b & F c))");
+  ExpectReads("once you reach a, go to b, then c", kABC,
+               "F (a & F (b & F c))");
+  ExpectReads("before going to c, visit a and then b", kABC,
+               "F (a & F (b & F c))");
+  ExpectReads("go to a then b then c but never d", kABCD,
+               "F (a & F (b & F c)) & G !d");
+  ExpectReads("visit a, avoid d until you reach b, then go to c", kABCD,
+               "F (a & (!d U (b & F c)))");
+}
+
+// Every reading of many generated sentences parses and names only the
+// sentence's atoms.
+TEST(ReaderTest, EveryFormulaParsesAndNamesOnlyKnownAtoms) {
+  const std::vector<std::string> atoms = {"a", "b", "c", "d", "h",
+                                          "request", "grant"};
+  const std::vector<std::string> words = {
+      "go",      "to",       "visit",  "then",   "and",     "after",
+      "before",  "until",    "unless", "never",  "avoid",   "always",
+      "if",      "whenever", "once",   "you",    "reach",   "stay",
+      "at",      "keep",     "through", "via",   "from",    "without",
+      "but",     "not",      "do",     "leave",  "holds",   "happens",
+      "next",    "right",    "twice",  "at most", "exactly", "times",
+      "infinitely", "often", "otherwise", ",",   "finally", "together",
+      "eventually", "each",  "is",     "followed", "by",    "while"};
+  std::mt19937 rng(7);
+  int read = 0;
+  for (int n = 0; n < 3000; ++n) {
+    std::string text;
+    const int len = 2 + static_cast<int>(rng() % 14);
+    for (int k = 0; k < len; ++k) {
+      if (rng() % 3 == 0) {
+        text += atoms[rng() % atoms.size()];
+      } else {
+        text += words[rng() % words.size()];
+      }
+      text += ' ';
+    }
+    auto r = TranslateLifted(text, atoms);
+    if (!r) {
+      EXPECT_EQ(r.error().reason, "translate.no_translation") << text;
+      continue;
+    }
+    ++read;
+    for (const Candidate& c : *r) {
+      ltl::FormulaFactory factory;
+      auto f = ltl::ParseFormula(factory, c.formula);
+      ASSERT_TRUE(f.has_value()) << text << " -> " << c.formula;
+      ltl::ForEachNode(*f, [&](ltl::Formula node) {
+        if (node.op() != ltl::Op::kAtom) return;
+        EXPECT_NE(std::find(atoms.begin(), atoms.end(), node.name()),
+                  atoms.end())
+            << text << " -> " << c.formula;
+        EXPECT_NE(text.find(node.name()), std::string::npos)
+            << text << " -> " << c.formula;
+      });
+    }
+  }
+  EXPECT_GT(read, 1500);
+}
+
+TEST(ReaderTest, DeterministicList) {
+  const std::string text = "once you reach a, go to b, then c but never d";
+  auto x = TranslateLifted(text, kABCD);
+  auto y = TranslateLifted(text, kABCD);
+  ASSERT_TRUE(x && y);
+  ASSERT_EQ(x->size(), y->size());
+  for (std::size_t i = 0; i < x->size(); ++i) {
+    EXPECT_EQ((*x)[i].formula, (*y)[i].formula);
+    EXPECT_EQ((*x)[i].score, (*y)[i].score);
+  }
+}
+
+std::vector<TranslatorExample> SmallTrainingSet() {
+  return {
+      {"go to a then b", {"a", "b"}, "F (a & F b)"},
+      {"visit b after a", {"b", "a"}, "F (a & F b)"},
+      {"never go to a", {"a"}, "G !a"},
+      {"avoid b until you reach a", {"b", "a"}, "!b U a"},
+      {"go to a without touching b", {"a", "b"}, "!b U a"},
+      {"keep visiting a", {"a"}, "G F a"},
+      {"go to a, then b, always avoiding c", {"a", "b", "c"},
+       "F (a & F b) & G !c"},
+      {"whenever a happens b must hold right after", {"a", "b"},
+       "G (a -> X b)"},
+  };
+}
+
+TEST(TranslatorScorerTest, TrainingIsReproducibleAndLearns) {
+  const std::vector<TranslatorExample> examples = SmallTrainingSet();
+  TranslatorTrainingOptions options;
+  options.seed = 5;
+  options.epochs = 20;
+  auto a = TrainTranslatorScorer(examples, options);
+  auto b = TrainTranslatorScorer(examples, options);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(TranslatorWeightsToJson(a->weights),
+            TranslatorWeightsToJson(b->weights));
+  EXPECT_EQ(a->examples, 8);
+  EXPECT_GE(a->top1_trained, a->top1_untrained);
+  EXPECT_EQ(a->top1_trained, a->reachable);
+  options.seed = 6;
+  auto c = TrainTranslatorScorer(examples, options);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_NE(TranslatorWeightsToJson(a->weights),
+            TranslatorWeightsToJson(c->weights));
+  // The file format round-trips.
+  auto parsed = ParseTranslatorWeights(TranslatorWeightsToJson(a->weights));
+  ASSERT_TRUE(parsed.has_value());
+  EXPECT_EQ(parsed->weights, a->weights.weights);
+}
+
+TEST(TranslatorScorerTest, BadWeightsAreAnError) {
+  auto bad = ParseTranslatorWeights(R"({"features": ["x"], "weights": []})");
+  ASSERT_FALSE(bad.has_value());
+  EXPECT_EQ(bad.error().reason, "translator.bad_weights");
+  EXPECT_FALSE(ParseTranslatorWeights("[1, 2]").has_value());
+}
+
+}  // namespace
+}  // namespace selp::translate
+

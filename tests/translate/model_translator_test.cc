@@ -127,7 +127,7 @@ TEST(ModelTranslatorTest, PipelineParaphrasesThenSamplesEachText) {
                                       "kindly go to a and then to b"}));
   EXPECT_EQ(r->explanation, "The robot must do what is asked.");
   ASSERT_EQ(r->candidates.size(), 12u);
-  EXPECT_EQ(r->candidates.front(), "F (a & (F (b)))");
+  EXPECT_EQ(r->candidates.front(), "F(a & Fb)");
   EXPECT_EQ(r->model_calls, 4);
   // The paraphrase call may write several lines; translations end at one.
   ASSERT_EQ(model.stops_seen.size(), 4u);

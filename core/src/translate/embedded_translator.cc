@@ -318,6 +318,13 @@ std::optional<Readings> ParseRestricted(const Command& c) {
 // Patrolling.
 
 bool IsPatrolling(const Command& c) {
+  // "keep going until you reach a" ends at a.
+  if (c.HasAny({"until", "till"}) &&
+      c.HasAnyPhrase({"keep going", "keep moving", "keep driving",
+                      "keep walking", "keep flying", "continue going",
+                      "continue moving", "continue driving"})) {
+    return false;
+  }
   // "avoid a forever" is an avoidance; "never stop visiting a" is not.
   if (Negated(c) && !c.HasAny({"stop", "stopping", "cease", "ceasing", "finite",
                                "end", "limit", "limits", "stops"})) {
@@ -417,7 +424,10 @@ Words TemporalOrder(const Command& c) {
                              w == "prior" || w == "til" || w == "util" ||
                              w == "unless";
     // "a via b" / "a through b": b first; "a but not through b": a first.
-    const bool via_word = w == "via" || w == "through";
+    // "to b by way of a", "to b by first visiting a": a first.
+    const bool via_word =
+        w == "via" || w == "through" || w == "past" ||
+        ((w == "way" || w == "first") && i > 0 && c.words[i - 1] == "by");
     // "do not visit b without visiting a": a first.
     // "reach a without passing b": a first.
     if (w == "without" && i + 1 < c.words.size() &&
@@ -613,7 +623,8 @@ bool HasSequenceCue(const Command& c) {
                    "sequentially", "before",        "last",         "lastly",
                    "second",       "third",         "thereafter",   "via",
                    "through",      "consecutively", "successively", "from",
-                   "sequential"});
+                   "sequential",   "past"}) ||
+         c.HasPhrase("by way of");
 }
 
 // For consecutive landmarks of `order`, whether the later one is reached

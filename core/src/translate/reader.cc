@@ -177,7 +177,9 @@ class Splitter {
         ++i_;
         return std::nullopt;  // dropped
       }
-      return take(1, Conn::kAnd);
+      // Clauses between commas are steps in order; a constraint among
+      // them still holds throughout (the sequence's first option).
+      return take(1, Conn::kThen);
     }
     if (w == "and" || w == "or") {
       if (w == "and" &&
@@ -929,6 +931,7 @@ class Composer {
     pattern_ += m.pattern + ";";
     Mission out;
     avoided_.clear();
+    held_.clear();
     switch (m.kind) {
       case Kind::kNone:
         break;
@@ -943,6 +946,7 @@ class Composer {
       case Kind::kState:
         out.steps.push_back({Conj(m.atoms, false), "", false, {}});
         state_leaf_ = true;
+        held_ = m.atoms;  // "a holds until b"
         break;
       case Kind::kNext:
         out.steps.push_back({Conj(m.atoms, false), "", true, {}});

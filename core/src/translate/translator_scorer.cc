@@ -295,8 +295,20 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
     }
     const std::vector<std::string> ops = Ops(p.parsed);
     for (const std::string& o : ops) f.emplace_back("op:" + o, 1);
+    const bool grammar_top = p.grammar.present && p.grammar.rank == 0;
+    const bool reader_top = p.reader.present && p.reader.rank == 0;
+    if (reader_top && comp.clauses >= 2) {
+      f.emplace_back("reader_top*multi_clause", 1);
+    }
+    if (comp.clauses >= 3 && comp.dangling == 0) {
+      if (reader_top) f.emplace_back("reader_top*long", 1);
+      if (grammar_top) f.emplace_back("grammar_top*long", 1);
+    }
     for (const std::string& c : cues) {
       f.emplace_back("cue:" + c + "*src:" + src, 1);
+      // Which reader to trust depends on the cues.
+      if (grammar_top) f.emplace_back("cue:" + c + "*grammar_top", 1);
+      if (reader_top) f.emplace_back("cue:" + c + "*reader_top", 1);
       for (const std::string& o : ops) {
         f.emplace_back("cue:" + c + "*op:" + o, 1);
       }

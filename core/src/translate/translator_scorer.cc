@@ -449,9 +449,16 @@ Result<TranslatorTrainingReport> TrainTranslatorScorer(
       }
     }
   }
+  // Features no example showed keep their untrained weights (with no
+  // usable example at all, the result is the untrained model).
+  report.weights = untrained;
   for (std::size_t j = 0; j < names.size(); ++j) {
     const double v = w[static_cast<Eigen::Index>(j)];
-    if (v != 0) report.weights.weights[names[j]] = v;
+    if (v != 0) {
+      report.weights.weights[names[j]] = v;
+    } else {
+      report.weights.weights.erase(names[j]);
+    }
   }
   for (const Row& row : rows) {
     std::size_t best = 0;

@@ -360,9 +360,7 @@ class Splitter {
           }
           continue;
         }
-        if (last == Conn::kAnd || last == Conn::kThen) {
-          // keep: "go to a, and if ..."
-        }
+        // "go to a, and if ...": both stay.
       }
       out.push_back(std::move(it));
     }
@@ -719,12 +717,9 @@ class Composer {
       for (std::size_t k = lo; k < end; ++k) {
         if (items_[k].conn == split) at.push_back(k);
       }
-      if (end < hi && !at.empty() && at.back() == end - 1) {
-        // "go to a and if ...": the connective before the condition.
-      } else if (end < hi) {
-        continue;
-      }
-      if (at.empty()) continue;
+      // Before a leading condition only the connective right before it
+      // splits ("go to a and if ...").
+      if (at.empty() || (end < hi && at.back() != end - 1)) continue;
       Node n;
       n.type = split == Conn::kAnd ? Node::Type::kAnd : Node::Type::kSeq;
       std::size_t from = lo;

@@ -313,8 +313,8 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
   merge->add_flag("--allow-partial", flags->allow_partial,
                   "merge even when some shards are missing");
   merge->callback([flags, &exit_code] { exit_code = RunMerge(*flags); });
-  cmd->callback([flags, merge, &exit_code] {
-    if (merge->parsed()) return;
+  cmd->callback([cmd, &exit_code, flags] {
+    if (!cmd->get_subcommands().empty()) return;  // merge, translate
     exit_code = RunEval(*flags);
   });
 }

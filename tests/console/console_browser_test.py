@@ -126,13 +126,19 @@ class Browser:
                            returnByValue=True)
         return result.get("result", {}).get("value")
 
-    def run(self, url):
-        """Loads `url` and waits for the page's scenario to finish; returns
-        its outcome and the wall-clock seconds it took."""
+    def run(self, url, script=None):
+        """Loads `url` (then runs `script`, if given) and waits for the
+        page's scenario to finish; returns its outcome and the wall-clock
+        seconds it took."""
         self.send("Emulation.setDeviceMetricsOverride", width=1440,
                   height=1000, deviceScaleFactor=1, mobile=False)
         started = time.monotonic()
         self.send("Page.navigate", url=url)
+        if script:
+            while self.evaluate("document.getElementById('plan-example')"
+                                "?.options.length") in (None, 0):
+                time.sleep(0.05)
+            self.evaluate(script)
         give_up = started + SCENARIO_TIMEOUT_S
         while time.monotonic() < give_up:
             state = self.evaluate("document.body && document.body.dataset.state")
@@ -269,6 +275,27 @@ def main():
         browser.close()
         server.stop()
         shutil.rmtree(profile, ignore_errors=True)
+
+    # With API keys: the page loads without one; its API calls send the key
+    # typed into the key field.
+    with tempfile.TemporaryDirectory() as tmp:
+        keys = pathlib.Path(tmp) / "keys"
+        keys.write_text("console-test-key\n")
+        keyed = Selpd(args.selpd, "--api-key-file", str(keys))
+        browser = Browser(chromium, pathlib.Path(tmp) / "profile")
+        try:
+            refused, _ = browser.run(
+                keyed.url, "runScenario('check:check_drone')")
+            check(refused.get("error") == "auth.unauthenticated",
+                  f"without the key: {refused}")
+            accepted, _ = browser.run(
+                keyed.url, "document.getElementById('api-key').value = "
+                "'console-test-key'; runScenario('check:check_drone')")
+            check(accepted.get("ok") and accepted.get("violation"),
+                  f"with the key: {accepted}")
+        finally:
+            browser.close()
+            keyed.stop()
 
     off = Selpd(args.selpd, "--no-console")
     try:

@@ -202,6 +202,15 @@ class EndpointTest(unittest.TestCase):
                          len(answer.syntax_errors), len(answer.candidates))
         self.assertIsInstance(answer.lifted, s.Lifted)
 
+    def test_example_script(self):
+        result = subprocess.run(
+            [sys.executable, str(HERE.parent / "examples" / "plan_drone.py"),
+             "--server", self.server.url], capture_output=True, text=True,
+            timeout=120, env={**os.environ, "PYTHONPATH": str(HERE.parent)})
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertRegex(result.stdout, r"plan: +\w+ -> ")
+        self.assertRegex(result.stdout, r"ET: +\d+\.\d+ s")
+
     # ------------------------------------------------------------ errors
 
     def assertProblem(self, call, status, reason, pointer=None):

@@ -129,5 +129,43 @@ TEST(ExportTest, DotMentionsEveryState) {
   EXPECT_NE(dot.find("doublecircle"), std::string::npos);
 }
 
+TEST(ExportTest, PictureDotNamesActionsOverOneHot) {
+  // F a & G !b over {a, b, c, d}: from the start, b goes to the sink,
+  // a to acceptance, c and d stay; afterwards every action but b stays.
+  static ltl::FormulaFactory factory;
+  auto f = ltl::ParseFormula(factory, "F a & G !b").value();
+  const Dfa dfa =
+      LtlfToDfa(f, Alphabet::OneHot({"a", "b", "c", "d"}).value()).value();
+  const std::string dot = ToPictureDot(dfa, "F a & G !b");
+  EXPECT_NE(dot.find("label=\"F a & G !b\""), std::string::npos) << dot;
+  EXPECT_NE(dot.find("[label=\"c, d\"]"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("[label=\"not b\"]"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("[label=\"any\""), std::string::npos) << dot;
+  EXPECT_NE(dot.find("doublecircle"), std::string::npos);
+  EXPECT_NE(dot.find("dashed"), std::string::npos);  // the sink
+  // 0 -> 0, 0 -> acc, 0 -> sink, acc -> acc, acc -> sink, sink -> sink.
+  EXPECT_EQ(dfa.num_states(), 3u);
+  EXPECT_EQ(NumDrawnEdges(dfa), 6u);
+}
+
+TEST(ExportTest, PictureDotWrapsLongActionLists) {
+  std::vector<std::string> props;
+  std::string formula = "F goal";
+  for (int i = 0; i < 12; ++i) {
+    props.push_back("room_" + std::to_string(i));
+    if (i < 7) formula += " & G !room_" + std::to_string(i);
+  }
+  props.push_back("goal");
+  static ltl::FormulaFactory factory;
+  auto f = ltl::ParseFormula(factory, formula).value();
+  const Dfa dfa = LtlfToDfa(f, Alphabet::OneHot(props).value()).value();
+  const std::string dot = ToPictureDot(dfa);
+  // The start's self-loop, "room_7, ..., room_11", is broken into lines of
+  // about 28 characters.
+  EXPECT_NE(dot.find("\"room_7, room_8, room_9,\\nroom_10, room_11\""),
+            std::string::npos)
+      << dot;
+}
+
 }  // namespace
 }  // namespace selp::automata

@@ -187,6 +187,9 @@ def main():
     parser.add_argument("--selpd", required=True)
     parser.add_argument("--out-dir", required=True, type=pathlib.Path)
     parser.add_argument("--chromium", default=None)
+    parser.add_argument("--measure", type=int, default=0, metavar="N",
+                        help="only time N Plan runs of each example and "
+                             "print the medians (no checks)")
     args = parser.parse_args()
     chromium = args.chromium or shutil.which("chromium") or \
         shutil.which("chromium-browser")
@@ -199,6 +202,19 @@ def main():
     server = Selpd(args.selpd)
     profile = tempfile.mkdtemp(prefix="selp-console-test-")
     browser = Browser(chromium, profile)
+    if args.measure:
+        try:
+            for name in ("plan_drone_language", "plan_drone", "plan_tabletop"):
+                times = sorted(browser.run(f"{server.url}?scenario=plan:{name}")
+                               [0]["ms"] for _ in range(args.measure))
+                print(f"{name}: median {times[len(times) // 2]} ms from Plan "
+                      f"to everything drawn (min {times[0]}, max {times[-1]}, "
+                      f"{args.measure} runs)")
+        finally:
+            browser.close()
+            server.stop()
+            shutil.rmtree(profile, ignore_errors=True)
+        return 0
     try:
         drone, seconds = browser.run(server.url + "?scenario=plan:plan_drone_language")
         browser.screenshot(args.out_dir / "console_plan_drone.png")

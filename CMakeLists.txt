@@ -33,6 +33,13 @@ find_library(GRAPHVIZ_PLUGIN_DOT gvplugin_dot_layout REQUIRED
              PATHS ${GRAPHVIZ_LIBDIR}/graphviz NO_DEFAULT_PATH)
 find_library(GRAPHVIZ_PLUGIN_CORE gvplugin_core REQUIRED
              PATHS ${GRAPHVIZ_LIBDIR}/graphviz NO_DEFAULT_PATH)
+# WordNet (Debian's wordnet-dev; the data is wordnet-base) for grounding.
+find_path(WORDNET_INCLUDE_DIR wn.h REQUIRED)
+find_library(WORDNET_LIBRARY NAMES wordnet REQUIRED)
+add_library(WordNet::WordNet UNKNOWN IMPORTED)
+set_target_properties(WordNet::WordNet PROPERTIES
+  IMPORTED_LOCATION "${WORDNET_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${WORDNET_INCLUDE_DIR}")
 
 # Compile options shared by every target of the project.
 add_library(selp_options INTERFACE)

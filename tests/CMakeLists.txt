@@ -78,17 +78,30 @@ add_test(NAME deploy.lb_eval
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/lb_eval_test.sh
           $<TARGET_FILE:selpd> $<TARGET_FILE:selp> ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.lb_eval PROPERTIES TIMEOUT 300)
+# The container files' structure: Kubernetes' restricted level, images,
+# probes, shards; the compose shape Docker Compose and podman-compose accept.
+add_test(NAME deploy.manifests
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/manifests_test.py
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.manifests PROPERTIES TIMEOUT 60)
 
 # The HTTP contract: schemas/ against the examples and a real selpd.
 add_subdirectory(schemas)
 
 selp_add_test(selp_translate_tests
   SOURCES translate/translate_test.cc translate/model_translator_test.cc
+          translate/grounding_test.cc
   LIBS selp::service selp::translate)
 
 selp_add_test(selp_backends_tests
-  SOURCES backends/backends_test.cc
+  SOURCES backends/backends_test.cc support/fake_model_server.cc
   LIBS selp::backends selp::server_lib)
+
+# Both backend kinds against a real llama-server; skipped unless
+# SELP_LLAMA_SERVER and SELP_LLAMA_MODELS are set (.ci/run sets them).
+selp_add_test(selp_llama_server_tests
+  SOURCES backends/llama_server_test.cc
+  LIBS selp::backends selp::service)
 
 # Datasets and the evaluation harness (bench/eval, selp dataset|eval).
 add_subdirectory(eval)

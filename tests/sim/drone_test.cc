@@ -56,7 +56,8 @@ TEST(DroneFlightTest, HoverRecoversFromAnOffsetStart) {
 
 // A 0.5 m step of the position target (no feed-forward). The DSL PID
 // gets within 5 cm fast on every axis, overshoots sideways by a few cm and
-// then creeps in on its integral term (P = 0.4, SIM.md §1.6).
+// then creeps in on its integral term (P = 0.4; see docs/simulation.md,
+// "Drone PID").
 TEST(DroneFlightTest, StepResponsesSettle) {
   for (int axis = 0; axis < 3; ++axis) {
     SCOPED_TRACE(axis);
@@ -132,8 +133,8 @@ INSTANTIATE_TEST_SUITE_P(ThreeAndFourFloors, BuildingTest,
 
 TEST(DroneRunTest, ARoomUnderTheFloorIsACrash) {
   domain::Environment env;
-  env.rooms = {{"up", 0, {0, 0, 1}, domain::kDefaultRoomSize, {}},
-               {"down", 0, {0.5, 0, -1}, domain::kDefaultRoomSize, {}}};
+  env.rooms = {{"up", 0, {0, 0, 1}, domain::kDefaultRoomSize, {}, {}},
+               {"down", 0, {0.5, 0, -1}, domain::kDefaultRoomSize, {}, {}}};
   auto result = Simulate(env, {"up", "down"});
   ASSERT_TRUE(result);
   EXPECT_FALSE(result->success);
@@ -146,7 +147,7 @@ TEST(DroneRunTest, ARoomUnderTheFloorIsACrash) {
 
 TEST(DroneRunTest, AFarRoomTimesOutWithinTheBudget) {
   domain::Environment env;
-  env.rooms = {{"far", 0, {1000, 0, 1}, domain::kDefaultRoomSize, {}}};
+  env.rooms = {{"far", 0, {1000, 0, 1}, domain::kDefaultRoomSize, {}, {}}};
   SimulationOptions options;
   options.max_sim_time_s = 5;
   auto result = Simulate(env, {"far"}, options);

@@ -77,13 +77,15 @@ class EnvReader {
   std::vector<Violation> violations_;
 };
 
-std::vector<std::string> Aliases(ObjectReader& r) {
-  auto aliases = r.StringArray("aliases", false);
-  return aliases ? *aliases : std::vector<std::string>{};
+// An entity's optional `aliases` or `names`.
+std::vector<std::string> Phrases(ObjectReader& r, const char* key) {
+  auto phrases = r.StringArray(key, false);
+  return phrases ? *phrases : std::vector<std::string>{};
 }
 
-// Rooms without coordinates sit on a square ring around an atrium (SIM.md
-// §4.2): side 2 m, floors 0.5 m apart, alternate floors rotated half a slot.
+// Rooms without coordinates sit on a square ring around an atrium
+// (docs/simulation.md, "Atrium building"): side 2 m, floors 0.5 m apart,
+// alternate floors rotated half a slot.
 Vec3 AtriumSlot(int floor, int index, int rooms_on_floor) {
   constexpr double kSide = 2.0, kFloorHeight = 0.5;
   const double theta =
@@ -224,7 +226,8 @@ Result<Environment> ParseEnvironment(const json& value,
                 reader.ReadVec3(r.Raw("size", false), rp + "/size", true)) {
           room.size = *s;
         }
-        room.aliases = Aliases(r);
+        room.aliases = Phrases(r, "aliases");
+        room.names = Phrases(r, "names");
         reader.Absorb(r.Finish());
         env.rooms.push_back(std::move(room));
       }
@@ -275,7 +278,8 @@ Result<Environment> ParseEnvironment(const json& value,
                 reader.ReadVec3(r.Raw("size", false), bp + "/size", true)) {
           box.size = *s;
         }
-        box.aliases = Aliases(r);
+        box.aliases = Phrases(r, "aliases");
+        box.names = Phrases(r, "names");
         reader.Absorb(r.Finish());
         env.boxes.push_back(std::move(box));
       }
@@ -302,7 +306,8 @@ Result<Environment> ParseEnvironment(const json& value,
             reader.Fail(bp + "/target", "unknown box '" + *t + "'");
           }
         }
-        block.aliases = Aliases(r);
+        block.aliases = Phrases(r, "aliases");
+        block.names = Phrases(r, "names");
         reader.Absorb(r.Finish());
         env.blocks.push_back(std::move(block));
       }
@@ -325,7 +330,8 @@ json EnvironmentToJson(const Environment& env) {
                        {"floor", r.floor},
                        {"position", r.position},
                        {"size", r.size},
-                       {"aliases", r.aliases}});
+                       {"aliases", r.aliases},
+                       {"names", r.names}});
     }
     out["rooms"] = std::move(rooms);
     out["start"] = env.start;
@@ -337,13 +343,15 @@ json EnvironmentToJson(const Environment& env) {
                         {"color", b.color},
                         {"rack", b.rack},
                         {"target", b.target},
-                        {"aliases", b.aliases}});
+                        {"aliases", b.aliases},
+                        {"names", b.names}});
     }
     for (const Box& b : env.boxes) {
       boxes.push_back({{"id", b.id},
                        {"position", b.position},
                        {"size", b.size},
-                       {"aliases", b.aliases}});
+                       {"aliases", b.aliases},
+                       {"names", b.names}});
     }
     out["blocks"] = std::move(blocks);
     out["boxes"] = std::move(boxes);

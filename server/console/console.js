@@ -126,19 +126,20 @@ function translationView(text, answer) {
       el("tr", { class: i === 0 ? "winner" : "" },
         el("td", { class: "num" }, v.count), el("td", {}, el("code", {}, v.formula)))));
   const candidates = (answer.candidates || []).map((c) => el("li", {}, el("code", {}, c)));
-  const groundings = answer.groundings
-    ? el("details", {}, el("summary", {}, "groundings"),
-        el("pre", {}, JSON.stringify(answer.groundings, null, 1)))
+  const groundings = (answer.groundings || []).length
+    ? el("p", { class: "groundings" }, "grounded: ",
+        answer.groundings.map((g, i) => el("span", {}, i ? ", " : "",
+          `“${g.text}” → `, el("code", {}, g.prop), ` (${Number(g.score).toFixed(2)})`)))
     : null;
   return el("div", { class: "translated" },
     el("p", { class: "text" }, `“${text}”`),
     el("p", {}, el("code", { class: "formula" }, answer.formula), " ",
       el("span", { class: "badge" }, `confidence ${Number(answer.confidence).toFixed(2)}`)),
+    groundings,
     votes,
     candidates.length
       ? el("details", {}, el("summary", {}, `${candidates.length} candidates`), el("ul", {}, candidates))
-      : null,
-    groundings);
+      : null);
 }
 
 function verdictView(plan) {

@@ -245,6 +245,10 @@ def main():
             "document.querySelector('#simulation-svg svg')"
             ".getBoundingClientRect().width > 100")
         check(sim_svg, "simulation picture drawn")
+        grounded = browser.evaluate(
+            "document.getElementById('translation').textContent")
+        check("grounded:" in (grounded or "") and "→ kitchen" in grounded,
+              "the translation shows the groundings")
         masked = browser.evaluate(
             "document.getElementById('plan-steps').textContent")
         check("masked" in (masked or ""), "plan steps show masked actions")

@@ -20,12 +20,12 @@ Environment = dict[str, Any]
 
 __all__ = [
     "Environment", "Body", "PlanRequest", "Verdict", "AutomatonSize",
-    "DecodeStep", "Decoding", "Translated", "PlanTranslation", "PlanTiming",
-    "PlanResponse", "CheckRequest", "Violation", "CheckResponse",
+    "DecodeStep", "Decoding", "Grounding", "Translated", "PlanTranslation",
+    "PlanTiming", "PlanResponse", "CheckRequest", "Violation", "CheckResponse",
     "SimulateRequest", "Leg", "SimulateResponse", "EquivalentRequest",
     "EquivalentResponse", "AutomatonRequest", "Transition",
     "AutomatonResponse", "VoteRequest", "VoteGroup", "CandidateError",
-    "VoteResponse", "TranslateRequest", "Lifted", "Scored",
+    "VoteResponse", "Landmark", "TranslateRequest", "Lifted", "Scored",
     "TranslateResponse", "Backend", "BackendsResponse", "HealthResponse",
     "ReadyResponse", "ProblemDetail"
 ]
@@ -107,6 +107,7 @@ class PlanRequest(Body):
     semantics: Optional[str] = None  # "ltlf" | "cosafe"
     planner: Optional[str] = None  # selp, unconstrained, reprompt, bfs, optimal
     backend: Optional[str] = None
+    translation_backend: Optional[str] = None
     seed: Optional[int] = None
     temperature: Optional[float] = None
     max_steps: Optional[int] = None
@@ -149,10 +150,21 @@ class Decoding(Body):
 
 
 @_body
+class Grounding(Body):
+    """A landmark mention, the proposition it was grounded to, how well."""
+
+    text: str
+    prop: str
+    score: float
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+@_body
 class Translated(Body):
     text: str
     formula: str
     confidence: float
+    groundings: Optional[list[Grounding]] = None
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -160,6 +172,8 @@ class Translated(Body):
 class PlanTranslation(Body):
     constraints: list[Translated]
     task: Optional[Translated] = None
+    backend: Optional[str] = None
+    model_calls: Optional[int] = None
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -356,10 +370,19 @@ class VoteResponse(Body):
 # ----------------------------------------------------------------- /translate
 
 @_body
+class Landmark(Body):
+    """A proposition with the names people use for it (TranslateRequest)."""
+
+    id: str
+    names: Optional[list[str]] = None
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+@_body
 class TranslateRequest(Body):
     text: str
     env: Optional[Environment] = None
-    props: Optional[list[str]] = None
+    props: Optional[list[str | Landmark]] = None
     backend: Optional[str] = None
     samples: Optional[int] = None
     paraphrases: Optional[int] = None
@@ -389,6 +412,7 @@ class Scored(Body):
 class TranslateResponse(Body):
     formula: str
     lifted: Lifted
+    groundings: list[Grounding]
     votes: list[VoteGroup]
     confidence: float
     candidates: list[str]
@@ -412,6 +436,12 @@ class Backend(Body):
     score: bool
     choose: bool
     sample: bool
+    api: Optional[str] = None
+    score_method: Optional[str] = None
+    choice_method: Optional[str] = None
+    reproducible: Optional[str] = None
+    logprobs: Optional[str] = None
+    probe: Optional[str] = None
     extra: dict[str, Any] = field(default_factory=dict)
 
 

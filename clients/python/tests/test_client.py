@@ -201,6 +201,9 @@ class EndpointTest(unittest.TestCase):
         self.assertEqual(sum(v.count for v in answer.votes) +
                          len(answer.syntax_errors), len(answer.candidates))
         self.assertIsInstance(answer.lifted, s.Lifted)
+        self.assertIn("kitchen", [g.prop for g in answer.groundings])
+        self.assertTrue(all(isinstance(g, s.Grounding)
+                            for g in answer.groundings))
 
     def test_example_script(self):
         result = subprocess.run(

@@ -232,8 +232,8 @@ async function runPlan() {
   try {
     const body = planRequest();
     const texts = body.formula ? [] : [body.task, ...body.constraints].filter(Boolean);
-    // The translations shown are /translate's (candidates and votes); /plan
-    // translates the same texts itself.
+    // /plan's answer has each text's formula but not the votes and
+    // candidates: /translate gives those.
     const translations = Promise.allSettled(texts.map((text) =>
       call("POST", "translate", { text, env: body.env, samples: 10, seed: body.seed ?? 0 })));
     let plan;
@@ -283,15 +283,22 @@ async function runPlan() {
   return result;
 }
 
+// One view per text: /plan's own translation (formula, confidence,
+// groundings) when there is one, with /translate's votes and candidates.
 async function translationsView(texts, translations, plan) {
   if (!texts.length) {
     return el("p", { class: "muted" },
       plan ? "The formula was given directly; nothing to translate." : "Nothing to translate.");
   }
   const settled = await translations;
-  return texts.map((text, i) => settled[i].status === "fulfilled"
-    ? translationView(text, settled[i].value)
-    : el("div", {}, el("p", { class: "text" }, `“${text}”`), problemView(settled[i].reason)));
+  const planned = plan && plan.translation
+    ? [plan.translation.task, ...plan.translation.constraints].filter(Boolean) : [];
+  return texts.map((text, i) => {
+    const own = planned[i] || {};
+    if (settled[i].status === "fulfilled") return translationView(text, { ...settled[i].value, ...own });
+    if (own.formula) return translationView(text, own);
+    return el("div", {}, el("p", { class: "text" }, `“${text}”`), problemView(settled[i].reason));
+  });
 }
 
 // ---------------------------------------------------------------- check tab

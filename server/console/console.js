@@ -126,19 +126,20 @@ function translationView(text, answer) {
       el("tr", { class: i === 0 ? "winner" : "" },
         el("td", { class: "num" }, v.count), el("td", {}, el("code", {}, v.formula)))));
   const candidates = (answer.candidates || []).map((c) => el("li", {}, el("code", {}, c)));
-  const groundings = answer.groundings
-    ? el("details", {}, el("summary", {}, "groundings"),
-        el("pre", {}, JSON.stringify(answer.groundings, null, 1)))
+  const groundings = (answer.groundings || []).length
+    ? el("p", { class: "groundings" }, "grounded: ",
+        answer.groundings.map((g, i) => el("span", {}, i ? ", " : "",
+          `“${g.text}” → `, el("code", {}, g.prop), ` (${Number(g.score).toFixed(2)})`)))
     : null;
   return el("div", { class: "translated" },
     el("p", { class: "text" }, `“${text}”`),
     el("p", {}, el("code", { class: "formula" }, answer.formula), " ",
       el("span", { class: "badge" }, `confidence ${Number(answer.confidence).toFixed(2)}`)),
+    groundings,
     votes,
     candidates.length
       ? el("details", {}, el("summary", {}, `${candidates.length} candidates`), el("ul", {}, candidates))
-      : null,
-    groundings);
+      : null);
 }
 
 function verdictView(plan) {
@@ -231,8 +232,8 @@ async function runPlan() {
   try {
     const body = planRequest();
     const texts = body.formula ? [] : [body.task, ...body.constraints].filter(Boolean);
-    // The translations shown are /translate's (candidates and votes); /plan
-    // translates the same texts itself.
+    // /plan's answer has each text's formula but not the votes and
+    // candidates: /translate gives those.
     const translations = Promise.allSettled(texts.map((text) =>
       call("POST", "translate", { text, env: body.env, samples: 10, seed: body.seed ?? 0 })));
     let plan;
@@ -282,15 +283,22 @@ async function runPlan() {
   return result;
 }
 
+// One view per text: /plan's own translation (formula, confidence,
+// groundings) when there is one, with /translate's votes and candidates.
 async function translationsView(texts, translations, plan) {
   if (!texts.length) {
     return el("p", { class: "muted" },
       plan ? "The formula was given directly; nothing to translate." : "Nothing to translate.");
   }
   const settled = await translations;
-  return texts.map((text, i) => settled[i].status === "fulfilled"
-    ? translationView(text, settled[i].value)
-    : el("div", {}, el("p", { class: "text" }, `“${text}”`), problemView(settled[i].reason)));
+  const planned = plan && plan.translation
+    ? [plan.translation.task, ...plan.translation.constraints].filter(Boolean) : [];
+  return texts.map((text, i) => {
+    const own = planned[i] || {};
+    if (settled[i].status === "fulfilled") return translationView(text, { ...settled[i].value, ...own });
+    if (own.formula) return translationView(text, own);
+    return el("div", {}, el("p", { class: "text" }, `“${text}”`), problemView(settled[i].reason));
+  });
 }
 
 // ---------------------------------------------------------------- check tab

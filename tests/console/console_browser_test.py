@@ -126,13 +126,19 @@ class Browser:
                            returnByValue=True)
         return result.get("result", {}).get("value")
 
-    def run(self, url):
-        """Loads `url` and waits for the page's scenario to finish; returns
-        its outcome and the wall-clock seconds it took."""
+    def run(self, url, script=None):
+        """Loads `url` (then runs `script`, if given) and waits for the
+        page's scenario to finish; returns its outcome and the wall-clock
+        seconds it took."""
         self.send("Emulation.setDeviceMetricsOverride", width=1440,
                   height=1000, deviceScaleFactor=1, mobile=False)
         started = time.monotonic()
         self.send("Page.navigate", url=url)
+        if script:
+            while self.evaluate("document.getElementById('plan-example')"
+                                "?.options.length") in (None, 0):
+                time.sleep(0.05)
+            self.evaluate(script)
         give_up = started + SCENARIO_TIMEOUT_S
         while time.monotonic() < give_up:
             state = self.evaluate("document.body && document.body.dataset.state")
@@ -181,6 +187,9 @@ def main():
     parser.add_argument("--selpd", required=True)
     parser.add_argument("--out-dir", required=True, type=pathlib.Path)
     parser.add_argument("--chromium", default=None)
+    parser.add_argument("--measure", type=int, default=0, metavar="N",
+                        help="only time N Plan runs of each example and "
+                             "print the medians (no checks)")
     args = parser.parse_args()
     chromium = args.chromium or shutil.which("chromium") or \
         shutil.which("chromium-browser")
@@ -193,6 +202,19 @@ def main():
     server = Selpd(args.selpd)
     profile = tempfile.mkdtemp(prefix="selp-console-test-")
     browser = Browser(chromium, profile)
+    if args.measure:
+        try:
+            for name in ("plan_drone_language", "plan_drone", "plan_tabletop"):
+                times = sorted(browser.run(f"{server.url}?scenario=plan:{name}")
+                               [0]["ms"] for _ in range(args.measure))
+                print(f"{name}: median {times[len(times) // 2]} ms from Plan "
+                      f"to everything drawn (min {times[0]}, max {times[-1]}, "
+                      f"{args.measure} runs)")
+        finally:
+            browser.close()
+            server.stop()
+            shutil.rmtree(profile, ignore_errors=True)
+        return 0
     try:
         drone, seconds = browser.run(server.url + "?scenario=plan:plan_drone_language")
         browser.screenshot(args.out_dir / "console_plan_drone.png")
@@ -223,6 +245,10 @@ def main():
             "document.querySelector('#simulation-svg svg')"
             ".getBoundingClientRect().width > 100")
         check(sim_svg, "simulation picture drawn")
+        grounded = browser.evaluate(
+            "document.getElementById('translation').textContent")
+        check("grounded:" in (grounded or "") and "→ kitchen" in grounded,
+              "the translation shows the groundings")
         masked = browser.evaluate(
             "document.getElementById('plan-steps').textContent")
         check("masked" in (masked or ""), "plan steps show masked actions")
@@ -269,6 +295,27 @@ def main():
         browser.close()
         server.stop()
         shutil.rmtree(profile, ignore_errors=True)
+
+    # With API keys: the page loads without one; its API calls send the key
+    # typed into the key field.
+    with tempfile.TemporaryDirectory() as tmp:
+        keys = pathlib.Path(tmp) / "keys"
+        keys.write_text("console-test-key\n")
+        keyed = Selpd(args.selpd, "--api-key-file", str(keys))
+        browser = Browser(chromium, pathlib.Path(tmp) / "profile")
+        try:
+            refused, _ = browser.run(
+                keyed.url, "runScenario('check:check_drone')")
+            check(refused.get("error") == "auth.unauthenticated",
+                  f"without the key: {refused}")
+            accepted, _ = browser.run(
+                keyed.url, "document.getElementById('api-key').value = "
+                "'console-test-key'; runScenario('check:check_drone')")
+            check(accepted.get("ok") and accepted.get("violation"),
+                  f"with the key: {accepted}")
+        finally:
+            browser.close()
+            keyed.stop()
 
     off = Selpd(args.selpd, "--no-console")
     try:

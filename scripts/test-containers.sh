@@ -178,7 +178,13 @@ status="$(timeout 900 podman wait "$eval_container")" || die "the eval job did n
 podman logs "$eval_container" >"$work/eval.log" 2>&1 || true
 [[ "$status" == 0 ]] || { tail -20 "$work/eval.log" >&2; die "the eval job exited $status"; }
 compose_s=$((SECONDS - compose_start))
-podman cp "$eval_container:/reports" "$work/compose" || die "no /reports in the eval job"
+# The report is in the job's volume (podman cp of a stopped container reads
+# the image's directory, not the volume mounted over it).
+reports_volume="$(podman inspect --format \
+  '{{range .Mounts}}{{if eq .Destination "/reports"}}{{.Name}}{{end}}{{end}}' "$eval_container")"
+[[ -n "$reports_volume" ]] || die "the eval job has no /reports volume"
+podman run --rm -v "$reports_volume:/reports:ro" -v "$work:/out:Z" --user 0 \
+  --entrypoint cp "$image" -r /reports /out/compose || die "cannot read the eval job's report"
 for f in report.json report.md sf_by_constraints.svg et_by_constraints.svg; do
   [[ -s "$work/compose/$f" ]] || die "compose: $f missing"
 done

@@ -385,6 +385,36 @@ TEST_F(ApiTest, BadInputCatalogue) {
   EXPECT_EQ(Post("/plan", ExamplePlanRequest()).status, 200);
 }
 
+TEST_F(ApiTest, TranslateGroundsNamedLandmarks) {
+  const Json props = {{{"id", "marlow_theatre"}, {"names", {"Marlow Theatre"}}},
+                      "globe_theatre",
+                      "goldleaf_bakery"};
+  WireResponse r =
+      Post("/translate",
+           Json{{"text", "visit the Ruth K. Marlow Theater, then the bakery"},
+                {"props", props}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  const Json groundings = r.BodyJson()["groundings"];
+  ASSERT_EQ(groundings.size(), 2u) << r.body;
+  EXPECT_EQ(groundings[0]["text"], "Ruth K. Marlow Theater");
+  EXPECT_EQ(groundings[0]["prop"], "marlow_theatre");
+  EXPECT_EQ(groundings[1]["prop"], "goldleaf_bakery");
+
+  r = Post("/translate", Json{{"text", "go to the theatre"}, {"props", props}});
+  ExpectProblem(r, 400, "translate.ambiguous_landmark");
+  const Json problem = r.BodyJson();
+  ASSERT_EQ(problem["errors"].size(), 2u) << r.body;
+  EXPECT_EQ(problem["errors"][0]["pointer"], "/text");
+  EXPECT_NE(problem["detail"].get<std::string>().find("globe_theatre"),
+            std::string::npos);
+
+  r = Post("/translate",
+           Json{{"text", "go to Zorblax Tower"}, {"props", props}});
+  ExpectProblem(r, 400, "translate.unmatched_landmark");
+  EXPECT_NE(r.BodyJson()["detail"].get<std::string>().find("Zorblax Tower"),
+            std::string::npos);
+}
+
 TEST_F(ApiTest, TransportProblems) {
   // Not JSON.
   WireResponse r =

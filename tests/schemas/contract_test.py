@@ -415,6 +415,20 @@ def catalogue(examples):
         "translate.no_translation", True)
     bad("translate without vocabulary", "/translate", {"text": "go to a"},
         400, "request.invalid_field", False)
+    good("translate with named props", "/translate",
+         {"text": "visit the Ruth K. Marlow Theater, then city hall",
+          "props": [{"id": "marlow_theatre", "names": ["Marlow Theatre"]},
+                    "city_hall"]})
+    bad("translate ambiguous landmark", "/translate",
+        {"text": "go to the theatre",
+         "props": ["marlow_theatre", "globe_theatre"]}, 400,
+        "translate.ambiguous_landmark", True)
+    bad("translate unmatched landmark", "/translate",
+        {"text": "go to Zorblax Tower", "props": ["city_hall"]}, 400,
+        "translate.unmatched_landmark", True)
+    bad("translate prop with unknown member", "/translate",
+        {"text": "go to a", "props": [{"id": "a", "nick": "b"}]}, 400,
+        "request.invalid_field", False)
     good("vote", "/vote", {"candidates": ["F a & F b", "F b & F a", "F a"],
                            "semantics": "ltlf"})
     good("vote with errors", "/vote", {"candidates": ["F a", "G (", ")"]})

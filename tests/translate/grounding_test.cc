@@ -126,6 +126,11 @@ TEST(GroundingTest, CompoundsWrittenApartOrTogether) {
       Mentions("go to Gold Leaf Bakery then the Sunflower Cafe", landmarks),
       (Strings{"Gold Leaf Bakery -> goldleaf_bakery",
                "Sunflower Cafe -> sun_flower_cafe"}));
+  // Matched whole, not as "bakery" with its neighbours taken in.
+  auto lifted = LiftGrounded("go to the gold leaf bakery", landmarks);
+  ASSERT_TRUE(lifted.has_value());
+  EXPECT_EQ(lifted->groundings.at(0).text, "gold leaf bakery");
+  EXPECT_EQ(lifted->groundings.at(0).score, 1.0);
 }
 
 TEST(GroundingTest, PluralsPossessivesAndAmpersands) {

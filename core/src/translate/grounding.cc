@@ -384,7 +384,9 @@ class Matcher {
   bool Touches(std::size_t i, std::size_t l) const {
     for (const Name& name : vocab_.names[l]) {
       for (int w : name.words) {
-        if (facts_[i].quality.count(w) > 0) return true;
+        if (facts_[i].quality.count(w) > 0 || joined_[i].count(w) > 0) {
+          return true;
+        }
       }
       if (!facts_[i].letters.empty() && name.words.size() >= 2) return true;
     }

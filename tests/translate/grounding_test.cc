@@ -408,8 +408,8 @@ TEST(GroundingAccuracyTest, Lang2LtlOsmDevAgainstTheWholeCity) {
             << " %\n  grounded right, ids only: " << 100.0 * right_bare / n
             << " %\n  end to end (voted, names given): " << 100.0 * e2e / n
             << " %\n  mean time per command: " << ms / n << " ms\n";
-  EXPECT_GE(100.0 * right_named / n, 95.0);
-  EXPECT_GE(100.0 * e2e / n, 85.0);
+  EXPECT_GE(100.0 * right_named / n, 99.0);  // measured 99.9
+  EXPECT_GE(100.0 * e2e / n, 95.0);          // measured 97.1
 }
 
 TEST(GroundingAccuracyTest, Lang2LtlCleanupGrounded) {
@@ -428,7 +428,7 @@ TEST(GroundingAccuracyTest, Lang2LtlCleanupGrounded) {
   }
   std::cout << "lang2ltl_cleanup_grounded: " << n
             << " commands, grounded right: " << 100.0 * right / n << " %\n";
-  EXPECT_GE(100.0 * right / n, 95.0);
+  EXPECT_GE(100.0 * right / n, 99.0);  // measured 99.6
 }
 
 }  // namespace

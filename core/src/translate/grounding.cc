@@ -330,6 +330,7 @@ struct Alignment {
   double weight{-1};
   int matched{0};
   int content{0};  // matched words that are neither function words nor numbers
+  int exact{0};    // content words matched as spelled (not by meaning)
 };
 
 bool Better(const Alignment& a, const Alignment& b) {
@@ -409,7 +410,10 @@ class Matcher {
       const bool whole = recall > 1.0 - 1e-9;
       if (a.content == 0 && !whole) continue;
       const double length = static_cast<double>(end - first);
-      double score = recall * (0.5 + 0.5 * a.matched / length);
+      // Meaning alone ("single" for "ace") grounds only a name's head.
+      double score = a.exact == 0 && !whole
+                         ? 0
+                         : recall * (0.5 + 0.5 * a.matched / length);
       if (!whole && name.head >= 0) {
         const int head = name.words[static_cast<std::size_t>(name.head)];
         for (std::size_t i = first; i < end; ++i) {
@@ -454,15 +458,16 @@ class Matcher {
                                      vocab_.words[name.words[b]].number;
           if (auto it = t.quality.find(name.words[b]);
               it != t.quality.end() && !article_label) {
+            const int exact = content && it->second == 1.0 ? 1 : 0;
             relax(a + 1, b + 1,
                   {cur.weight + name.weights[b] * it->second, cur.matched + 1,
-                   cur.content + (content ? 1 : 0)});
+                   cur.content + (content ? 1 : 0), cur.exact + exact});
           }
           // Two command words written as one name word.
           if (a + 1 < len && joined_[i].count(name.words[b]) > 0) {
             relax(a + 2, b + 1,
                   {cur.weight + name.weights[b], cur.matched + 2,
-                   cur.content + 1});
+                   cur.content + 1, cur.exact + 1});
           }
           // One command word for two name words ("goldleaf" / gold leaf).
           if (b + 1 < m && content &&
@@ -471,7 +476,7 @@ class Matcher {
                                      vocab_.words[name.words[b + 1]].word)) {
             relax(a + 1, b + 2,
                   {cur.weight + name.weights[b] + name.weights[b + 1],
-                   cur.matched + 1, cur.content + 1});
+                   cur.matched + 1, cur.content + 1, cur.exact + 1});
           }
           // Initials ("CPCC" for Central Piedmont Community College).
           if (!t.letters.empty()) {
@@ -490,7 +495,7 @@ class Matcher {
             if (pos == t.letters.size() && k - b >= 2) {
               relax(a + 1, k,
                     {cur.weight + kInitialsQuality * weight, cur.matched + 1,
-                     cur.content + 1});
+                     cur.content + 1, cur.exact + 1});
             }
           }
         }

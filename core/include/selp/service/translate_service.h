@@ -28,7 +28,8 @@ struct TranslateLimits {
 /// Request: {text, env? | props?, backend?: "embedded", samples?: 20,
 /// paraphrases?: 1, semantics?: "ltlf", seed?: 0, temperature?: 0.7}.
 /// Exactly one of `env` (an environment, DESIGN §5) and `props` (proposition
-/// ids) gives the vocabulary. The embedded backend has no paraphrase stage:
+/// ids, or {id, names?} objects) gives the vocabulary; the command's
+/// landmark mentions are grounded to it first (grounding.h). The embedded backend has no paraphrase stage:
 /// each of the `paraphrases` rounds draws `samples` candidates from the same
 /// n-best list with its own seed stream. Any other backend of `backends`
 /// that can sample text translates with SELP's pipeline
@@ -36,7 +37,8 @@ struct TranslateLimits {
 /// (`paraphrases` - 1 paraphrases) and each text is translated `samples`
 /// times; unparsable samples are syntax errors.
 ///
-/// Response: {formula, lifted: {text, formula, mapping: {placeholder: id}},
+/// Response: {formula, groundings: [{text, prop, score}] (command order),
+/// lifted: {text, formula, mapping: {placeholder: id}},
 /// votes: [{formula, count, members}], confidence, candidates: [formula...]
 /// (the drawn samples, grounded, in draw order), nbest: [{formula, score,
 /// pattern}] (embedded only), paraphrases: [lifted texts translated],
@@ -48,8 +50,9 @@ struct TranslateLimits {
 /// (a backend that cannot sample text), the backend's call errors
 /// (backend.unavailable, backend.timeout, ...), translate.no_candidates
 /// (kUnavailable) when no sample parses, environment errors
-/// under /env, translate.no_translation (/text) when the command names no
-/// landmark or matches no pattern.
+/// under /env, translate.ambiguous_landmark / translate.unmatched_landmark
+/// (/text) from grounding, translate.no_translation (/text) when the
+/// command names no landmark or matches no pattern.
 /// Thread safety: a pure function; safe to call concurrently.
 /// `backends` null: only "embedded".
 [[nodiscard]] Result<nlohmann::json> TranslateJson(

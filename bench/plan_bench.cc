@@ -249,6 +249,7 @@ domain::Environment MissionRooms(int n) {
          i % 3,
          {1.5 * (i % 8), 1.5 * (i / 8 % 4), 0.5 + 3.0 * (i % 3)},
          domain::kDefaultRoomSize,
+         {},
          {}});
   }
   return env;
@@ -318,7 +319,7 @@ void BM_TabletopAll16(benchmark::State& state) {
     tasks.push_back(TabletopTask(rng, 16, 1 + i % 5));
   domain::Environment env;
   env.kind = domain::DomainKind::kTabletop;
-  env.boxes.push_back({"box", {0.3, 0.3, 0}, domain::kDefaultBoxSize, {}});
+  env.boxes.push_back({"box", {0.3, 0.3, 0}, domain::kDefaultBoxSize, {}, {}});
   for (std::size_t i = 0; i < tasks[0].props.size(); ++i) {
     env.blocks.push_back({tasks[0].props[i],
                           {0.05 * static_cast<double>(i % 4) - 0.1,
@@ -326,6 +327,7 @@ void BM_TabletopAll16(benchmark::State& state) {
                           "red",
                           "rack_1",
                           "box",
+                          {},
                           {}});
   }
   const auto kind =

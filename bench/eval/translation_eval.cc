@@ -222,12 +222,9 @@ json EvaluateTranslation(const std::vector<TranslationRow>& rows,
   json misses = json::array();
   for (const TranslationRow& row : rows) {
     ltl::FormulaFactory factory;
-    json props = json::array();
-    for (const json& p : row.props) {
-      props.push_back(p.is_string() ? p : p["id"]);
-    }
+    // The props as given: ids, or {id, names} objects to ground names by.
     json body = {{"text", row.utterance},
-                 {"props", props},
+                 {"props", row.props},
                  {"samples", options.samples},
                  {"seed", ++index}};
     const auto start = std::chrono::steady_clock::now();

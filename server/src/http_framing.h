@@ -64,4 +64,7 @@ HeadParse ParseRequestHead(std::string_view data, const HeadLimits& limits);
 // Case-insensitive ASCII comparison.
 bool EqualsIgnoreCase(std::string_view a, std::string_view b);
 
+// The reason phrase of an HTTP status (status lines and problem titles).
+std::string_view StatusText(int status);
+
 }  // namespace selp::server::internal

@@ -40,6 +40,7 @@ using internal::EqualsIgnoreCase;
 using internal::Lane;
 using internal::Reply;
 using internal::RequestHead;
+using internal::StatusText;
 using Json = nlohmann::json;
 
 constexpr std::string_view kProblemContentType = "application/problem+json";
@@ -50,47 +51,6 @@ constexpr std::size_t kTrimAboveBytes = std::size_t{256} << 20;
 
 std::string Dump(const Json& json) {
   return json.dump(-1, ' ', false, Json::error_handler_t::replace);
-}
-
-std::string_view ReasonPhrase(int status) {
-  switch (status) {
-    case 400:
-      return "Bad Request";
-    case 401:
-      return "Unauthorized";
-    case 403:
-      return "Forbidden";
-    case 404:
-      return "Not Found";
-    case 405:
-      return "Method Not Allowed";
-    case 408:
-      return "Request Timeout";
-    case 411:
-      return "Length Required";
-    case 413:
-      return "Payload Too Large";
-    case 414:
-      return "URI Too Long";
-    case 415:
-      return "Unsupported Media Type";
-    case 429:
-      return "Too Many Requests";
-    case 431:
-      return "Request Header Fields Too Large";
-    case 499:
-      return "Client Closed Request";
-    case 500:
-      return "Internal Server Error";
-    case 501:
-      return "Not Implemented";
-    case 503:
-      return "Service Unavailable";
-    case 504:
-      return "Gateway Timeout";
-    default:
-      return status < 500 ? "Client Error" : "Server Error";
-  }
 }
 
 // The google.rpc code of a problem the HTTP layer produces itself.
@@ -168,7 +128,7 @@ Reply ProblemReply(int status, std::string_view reason, std::string_view detail,
                    const std::string& request_id) {
   const Json body = {
       {"type", "about:blank"},
-      {"title", ReasonPhrase(status)},
+      {"title", StatusText(status)},
       {"status", status},
       {"detail", detail},
       {"instance", "urn:selp:request:" + request_id},

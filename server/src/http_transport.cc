@@ -142,51 +142,6 @@ struct Connection {
 
 enum class Io { kOk, kAgain, kEof, kError };
 
-std::string_view StatusText(int status) {
-  switch (status) {
-    case 100:
-      return "Continue";
-    case 200:
-      return "OK";
-    case 201:
-      return "Created";
-    case 204:
-      return "No Content";
-    case 400:
-      return "Bad Request";
-    case 401:
-      return "Unauthorized";
-    case 404:
-      return "Not Found";
-    case 405:
-      return "Method Not Allowed";
-    case 408:
-      return "Request Timeout";
-    case 411:
-      return "Length Required";
-    case 413:
-      return "Content Too Large";
-    case 414:
-      return "URI Too Long";
-    case 415:
-      return "Unsupported Media Type";
-    case 429:
-      return "Too Many Requests";
-    case 431:
-      return "Request Header Fields Too Large";
-    case 500:
-      return "Internal Server Error";
-    case 503:
-      return "Service Unavailable";
-    case 504:
-      return "Gateway Timeout";
-    default:
-      return status < 400   ? "OK"
-             : status < 500 ? "Client Error"
-                            : "Server Error";
-  }
-}
-
 std::string Serialize(const Reply& reply, bool head_only, bool close) {
   std::string out = "HTTP/1.1 " + std::to_string(reply.status) + " " +
                     std::string(StatusText(reply.status)) + "\r\n";

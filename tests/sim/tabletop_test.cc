@@ -10,12 +10,12 @@ namespace {
 domain::Environment SmallScene() {
   domain::Environment env;
   env.kind = domain::DomainKind::kTabletop;
-  env.boxes = {{"tray", {0.0, 0.5, 0.0}, domain::kDefaultBoxSize, {}},
-               {"cup", {0.0, -0.5, 0.0}, {0.06, 0.06, 0.10}, {}}};
-  env.blocks = {{"a", {0.5, 0.1, 0.12}, "red", "rack1", "tray", {}},
-                {"b", {0.5, -0.1, 0.12}, "blue", "rack1", "cup", {}},
-                {"c", {0.45, 0.2, 0.02}, "green", "", "cup", {}},
-                {"far", {1.5, 0.0, 0.12}, "yellow", "", "tray", {}}};
+  env.boxes = {{"tray", {0.0, 0.5, 0.0}, domain::kDefaultBoxSize, {}, {}},
+               {"cup", {0.0, -0.5, 0.0}, {0.06, 0.06, 0.10}, {}, {}}};
+  env.blocks = {{"a", {0.5, 0.1, 0.12}, "red", "rack1", "tray", {}, {}},
+                {"b", {0.5, -0.1, 0.12}, "blue", "rack1", "cup", {}, {}},
+                {"c", {0.45, 0.2, 0.02}, "green", "", "cup", {}, {}},
+                {"far", {1.5, 0.0, 0.12}, "yellow", "", "tray", {}, {}}};
   return env;
 }
 

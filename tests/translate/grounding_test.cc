@@ -20,6 +20,7 @@
 #include "selp/service/translate_service.h"
 #include "selp/translate/lifting.h"
 
+#include "support/equivalence.h"
 #include "support/test_data.h"
 
 namespace selp::translate {
@@ -46,15 +47,6 @@ std::vector<std::string> Mentions(std::string_view text,
 }
 
 using Strings = std::vector<std::string>;
-
-bool EquivalentLtlf(const std::string& a, const std::string& b) {
-  ltl::FormulaFactory factory;
-  auto fa = ltl::ParseFormula(factory, a);
-  auto fb = ltl::ParseFormula(factory, b);
-  if (!fa || !fb) return false;
-  auto eq = automata::CheckLtlfEquivalence(*fa, *fb);
-  return eq && eq->equivalent;
-}
 
 TEST(GroundingTest, ExtraWordsAroundAName) {
   auto landmarks = Props({"marlow_theatre", "harbour_cafe", "city_hall"});
@@ -247,7 +239,7 @@ TEST(GroundingServiceTest, PropsObjectsWithNamesAndGroundingsInCommandOrder) {
     EXPECT_LE(e["score"].get<double>(), 1.0);
   }
   EXPECT_EQ((*r)["lifted"]["text"], "go to a then b");
-  EXPECT_TRUE(translate::EquivalentLtlf(
+  EXPECT_TRUE(testing::EquivalentLtlf(
       (*r)["formula"], "F (marlow_theatre & F goldleaf_bakery)"));
 
   // A user-given name grounds a prop whose id says nothing.
@@ -256,7 +248,7 @@ TEST(GroundingServiceTest, PropsObjectsWithNamesAndGroundingsInCommandOrder) {
                      {"props", {{{"id", "x7"}, {"names", {"Harbour Cafe"}}}}}},
                     {});
   ASSERT_TRUE(named.has_value()) << named.error().ToString();
-  EXPECT_TRUE(translate::EquivalentLtlf((*named)["formula"], "F x7"));
+  EXPECT_TRUE(testing::EquivalentLtlf((*named)["formula"], "F x7"));
 }
 
 TEST(GroundingServiceTest, PropsEntriesAreStrict) {
@@ -394,7 +386,7 @@ TEST(GroundingAccuracyTest, Lang2LtlOsmDevAgainstTheWholeCity) {
               std::chrono::steady_clock::now() - start)
               .count();
     const bool good =
-        answer && EquivalentLtlf((*answer)["formula"], row["ltl"]);
+        answer && testing::EquivalentLtlf((*answer)["formula"], row["ltl"]);
     e2e += good;
     if (verbose && !ok) {
       std::cout << "GROUNDING MISS " << row["utterance"] << "\n  "

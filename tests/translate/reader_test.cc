@@ -14,17 +14,10 @@
 #include "selp/translate/embedded_translator.h"
 #include "selp/translate/translator_scorer.h"
 
+#include "support/equivalence.h"
+
 namespace selp::translate {
 namespace {
-
-bool Equivalent(const std::string& a, const std::string& b) {
-  ltl::FormulaFactory factory;
-  auto fa = ltl::ParseFormula(factory, a);
-  auto fb = ltl::ParseFormula(factory, b);
-  if (!fa || !fb) return false;
-  auto eq = automata::CheckLtlfEquivalence(*fa, *fb);
-  return eq && eq->equivalent;
-}
 
 // The best reading of `text` over `atoms`.
 std::string Top(std::string_view text, std::vector<std::string> atoms) {
@@ -39,7 +32,7 @@ bool InTop(std::string_view text, std::vector<std::string> atoms,
   auto r = TranslateLifted(text, atoms);
   if (!r) return false;
   for (std::size_t i = 0; i < std::min(k, r->size()); ++i) {
-    if (Equivalent((*r)[i].formula, want)) return true;
+    if (testing::EquivalentLtlf((*r)[i].formula, want)) return true;
   }
   return false;
 }
@@ -47,7 +40,7 @@ bool InTop(std::string_view text, std::vector<std::string> atoms,
 void ExpectReads(std::string_view text, std::vector<std::string> atoms,
                  const std::string& want) {
   const std::string got = Top(text, atoms);
-  EXPECT_TRUE(Equivalent(got, want))
+  EXPECT_TRUE(testing::EquivalentLtlf(got, want))
       << "'" << text << "' read as " << got << ", want " << want;
 }
 

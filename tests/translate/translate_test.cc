@@ -18,6 +18,7 @@
 #include "selp/translate/embedded_translator.h"
 #include "selp/translate/lifting.h"
 
+#include "support/equivalence.h"
 #include "support/test_data.h"
 
 namespace selp::translate {
@@ -93,68 +94,67 @@ std::string Top(std::string_view text, std::vector<std::string> ps) {
   return r->front().formula;
 }
 
-bool Equivalent(const std::string& a, const std::string& b) {
-  ltl::FormulaFactory factory;
-  auto fa = ltl::ParseFormula(factory, a);
-  auto fb = ltl::ParseFormula(factory, b);
-  if (!fa || !fb) return false;
-  auto eq = automata::CheckLtlfEquivalence(*fa, *fb);
-  return eq && eq->equivalent;
-}
-
 TEST(EmbeddedTranslatorTest, CommonConstraintPhrasings) {
   const std::vector<std::string> ab = {"a", "b"};
   const std::vector<std::string> abc = {"a", "b", "c"};
-  EXPECT_TRUE(Equivalent(Top("visit a then b", ab), "F (a & F b)"));
-  EXPECT_TRUE(Equivalent(Top("go to b after a", ab), "F (a & F b)"));
-  EXPECT_TRUE(Equivalent(Top("never go to a", {"a"}), "G !a"));
   EXPECT_TRUE(
-      Equivalent(Top("do not enter b until you have seen a", ab), "!b U a"));
-  EXPECT_TRUE(Equivalent(Top("whenever you visit a go to b later", ab),
-                         "G (a -> F b)"));
-  EXPECT_TRUE(Equivalent(Top("stay at a until b", ab), "a U b"));
-  EXPECT_TRUE(Equivalent(Top("visit a and b but always avoid c", abc),
-                         "F a & F b & G !c"));
-  EXPECT_TRUE(Equivalent(Top("go to a at most twice", {"a"}),
-                         "!F (a & (a U (!a & (!a U F (a & (a U (!a & (!a "
-                         "U F a))))))))"));
+      testing::EquivalentLtlf(Top("visit a then b", ab), "F (a & F b)"));
+  EXPECT_TRUE(
+      testing::EquivalentLtlf(Top("go to b after a", ab), "F (a & F b)"));
+  EXPECT_TRUE(testing::EquivalentLtlf(Top("never go to a", {"a"}), "G !a"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("do not enter b until you have seen a", ab), "!b U a"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("whenever you visit a go to b later", ab), "G (a -> F b)"));
+  EXPECT_TRUE(testing::EquivalentLtlf(Top("stay at a until b", ab), "a U b"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("visit a and b but always avoid c", abc), "F a & F b & G !c"));
+  EXPECT_TRUE(
+      testing::EquivalentLtlf(Top("go to a at most twice", {"a"}),
+                              "!F (a & (a U (!a & (!a U F (a & (a U (!a & (!a "
+                              "U F a))))))))"));
 }
 
 TEST(EmbeddedTranslatorTest, RobotMissionPhrasings) {
   const std::vector<std::string> ab = {"a", "b"};
   // "stay out of" avoids; it does not hold the drone at c.
-  EXPECT_TRUE(Equivalent(Top("stay out of b until you reach a", ab), "!b U a"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("stay out of b until you reach a", ab), "!b U a"));
   // A negated prompt reaction: the step after a is not b.
-  EXPECT_TRUE(
-      Equivalent(Top("do not fly to b right after a", ab), "G (a -> N !b)"));
-  EXPECT_TRUE(
-      Equivalent(Top("never go directly from a to b", ab), "G (a -> N !b)"));
+  EXPECT_TRUE(testing::EquivalentLtlf(Top("do not fly to b right after a", ab),
+                                      "G (a -> N !b)"));
+  EXPECT_TRUE(testing::EquivalentLtlf(Top("never go directly from a to b", ab),
+                                      "G (a -> N !b)"));
   // "later" without a trigger is a sequence, with one a reaction.
-  EXPECT_TRUE(Equivalent(Top("visit a and later b", ab), "F (a & F b)"));
-  EXPECT_TRUE(Equivalent(Top("if you fly to a you must visit b later on", ab),
-                         "G (a -> F b)"));
+  EXPECT_TRUE(
+      testing::EquivalentLtlf(Top("visit a and later b", ab), "F (a & F b)"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("if you fly to a you must visit b later on", ab), "G (a -> F b)"));
   // "put away" stores blocks; it avoids nothing.
-  EXPECT_TRUE(Equivalent(Top("put away a and b", ab), "F a & F b"));
-  EXPECT_TRUE(Equivalent(Top("first put away a then b", ab), "F (a & F b)"));
+  EXPECT_TRUE(
+      testing::EquivalentLtlf(Top("put away a and b", ab), "F a & F b"));
+  EXPECT_TRUE(testing::EquivalentLtlf(Top("first put away a then b", ab),
+                                      "F (a & F b)"));
 }
 
 TEST(EmbeddedTranslatorTest, ButClausesAndUnless) {
   const std::vector<std::string> ab = {"a", "b"};
   const std::vector<std::string> abc = {"a", "b", "c"};
   // "<mission> but <negated clause>": two clauses, conjoined.
-  EXPECT_TRUE(
-      Equivalent(Top("visit a and b but do not go to c until you visit a", abc),
-                 "F a & F b & (!c U a)"));
-  EXPECT_TRUE(Equivalent(Top("go to a but dont visit b right after c", abc),
-                         "F a & G (c -> N !b)"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("visit a and b but do not go to c until you visit a", abc),
+      "F a & F b & (!c U a)"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("go to a but dont visit b right after c", abc),
+      "F a & G (c -> N !b)"));
   // "but not until a" qualifies the order of one mission.
-  EXPECT_TRUE(Equivalent(Top("find b but not until you find a first", ab),
-                         "(!b U a) & F b"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("find b but not until you find a first", ab), "(!b U a) & F b"));
   // "not b unless a" is "not b until a".
-  EXPECT_TRUE(Equivalent(Top("do not go to b unless you have visited a", ab),
-                         "!b U a"));
-  EXPECT_TRUE(
-      Equivalent(Top("never enter b unless you have been to a", ab), "!b U a"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("do not go to b unless you have visited a", ab), "!b U a"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("never enter b unless you have been to a", ab), "!b U a"));
 }
 
 TEST(EmbeddedTranslatorTest, NoPatternIsAnErrorNotADefault) {
@@ -290,9 +290,10 @@ void RunAccuracy(const std::string& file, double floor) {
     ++t.n;
     ++total.n;
     const std::string truth = row["ltl"];
-    bool ok_voted = voted && translate::Equivalent((*voted)["formula"], truth);
-    bool ok_single =
-        single && translate::Equivalent((*single)["formula"], truth);
+    bool ok_voted =
+        voted && translate::testing::EquivalentLtlf((*voted)["formula"], truth);
+    bool ok_single = single && translate::testing::EquivalentLtlf(
+                                   (*single)["formula"], truth);
     t.voted += ok_voted;
     total.voted += ok_voted;
     t.single += ok_single;

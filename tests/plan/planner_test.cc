@@ -31,11 +31,14 @@ Environment RandomEnv(std::mt19937_64& rng, DomainKind kind, int n) {
                            0,
                            {coord(), coord(), 0.25 + 0.5 * (rng() % 3)},
                            domain::kDefaultRoomSize,
+                           {},
                            {}});
     }
   } else {
-    env.boxes.push_back({"box_a", {0.3, 0.3, 0}, domain::kDefaultBoxSize, {}});
-    env.boxes.push_back({"box_b", {-0.3, 0.3, 0}, domain::kDefaultBoxSize, {}});
+    env.boxes.push_back(
+        {"box_a", {0.3, 0.3, 0}, domain::kDefaultBoxSize, {}, {}});
+    env.boxes.push_back(
+        {"box_b", {-0.3, 0.3, 0}, domain::kDefaultBoxSize, {}, {}});
     for (int i = 0; i < n; ++i) {
       env.blocks.push_back(
           {"r" + std::to_string(i),
@@ -43,6 +46,7 @@ Environment RandomEnv(std::mt19937_64& rng, DomainKind kind, int n) {
            "red",
            "rack_1",
            i % 2 ? "box_a" : "box_b",
+           {},
            {}});
     }
   }
@@ -334,7 +338,7 @@ TEST(PlanCheckerTest, ViolationsCompletionsAndDomainRules) {
   Environment env;
   env.kind = DomainKind::kDrone;
   for (const char* id : {"a", "b", "c"}) {
-    env.rooms.push_back({id, 0, {0, 0, 0}, domain::kDefaultRoomSize, {}});
+    env.rooms.push_back({id, 0, {0, 0, 0}, domain::kDefaultRoomSize, {}, {}});
   }
   auto twice = CheckPlan(f, {"a", "a", "b"}, &env, {});
   ASSERT_TRUE(twice->violation.has_value());

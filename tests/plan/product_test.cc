@@ -29,6 +29,7 @@ Environment Rooms(int n) {
                          0,
                          {0.3 * (i % 8), 0.3 * (i / 8), 0.25 + 0.5 * (i % 3)},
                          domain::kDefaultRoomSize,
+                         {},
                          {}});
   }
   return env;
@@ -37,14 +38,17 @@ Environment Rooms(int n) {
 Environment Blocks(int n) {
   Environment env;
   env.kind = DomainKind::kTabletop;
-  env.boxes.push_back({"box_a", {0.3, 0.3, 0}, domain::kDefaultBoxSize, {}});
-  env.boxes.push_back({"box_b", {-0.3, 0.3, 0}, domain::kDefaultBoxSize, {}});
+  env.boxes.push_back(
+      {"box_a", {0.3, 0.3, 0}, domain::kDefaultBoxSize, {}, {}});
+  env.boxes.push_back(
+      {"box_b", {-0.3, 0.3, 0}, domain::kDefaultBoxSize, {}, {}});
   for (int i = 0; i < n; ++i) {
     env.blocks.push_back({"r" + std::to_string(i),
                           {0.05 * (i % 8) - 0.2, 0.2 + 0.05 * (i / 8), 0.12},
                           "red",
                           "rack_1",
                           i % 2 ? "box_a" : "box_b",
+                          {},
                           {}});
   }
   return env;

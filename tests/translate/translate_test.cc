@@ -291,9 +291,9 @@ void RunAccuracy(const std::string& file, double floor) {
     ++total.n;
     const std::string truth = row["ltl"];
     bool ok_voted =
-        voted && translate::testing::EquivalentLtlf((*voted)["formula"], truth);
-    bool ok_single = single && translate::testing::EquivalentLtlf(
-                                   (*single)["formula"], truth);
+        voted && testing::EquivalentLtlf((*voted)["formula"], truth);
+    bool ok_single =
+        single && testing::EquivalentLtlf((*single)["formula"], truth);
     t.voted += ok_voted;
     total.voted += ok_voted;
     t.single += ok_single;

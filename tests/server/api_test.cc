@@ -356,7 +356,7 @@ std::vector<BadInput> Catalogue() {
        R"j({"formula":"F(a & X[20] b)","alphabet":"full"})j", 400,
        "automata.budget_exceeded"},
       {"automaton bad format", "/automaton",
-       R"({"formula":"F a","format":"svg"})", 400, "request.invalid_field"},
+       R"({"formula":"F a","format":"png"})", 400, "request.invalid_field"},
       {"translate nonsense", "/translate",
        R"({"text":"the weather is lovely","props":["a"]})", 400,
        "translate.no_translation"},

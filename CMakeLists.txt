@@ -59,11 +59,10 @@ endif()
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(backends)
+add_subdirectory(service)
+add_subdirectory(eval)
 add_subdirectory(server)
 add_subdirectory(client)
-# The evaluation harness library (bench/eval) is part of the `selp` tool, so
-# it is built whether or not the benchmarks are.
-add_subdirectory(bench/eval)
 add_subdirectory(cli)
 
 if(SELP_BUILD_TESTS)

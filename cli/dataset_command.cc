@@ -4,7 +4,8 @@
 #include <iostream>
 #include <memory>
 
-#include "dataset.h"
+#include "selp/eval/dataset.h"
+
 #include "jsonl.h"
 
 namespace selp::cli {

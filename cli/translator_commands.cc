@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "translation_eval.h"
+#include "selp/eval/translation_eval.h"
 
 namespace selp::cli {
 namespace {

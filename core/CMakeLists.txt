@@ -129,16 +129,3 @@ add_library(selp::draw ALIAS selp_draw)
 target_link_libraries(selp_draw PUBLIC selp_automata
                       PRIVATE PkgConfig::GRAPHVIZ ${GRAPHVIZ_PLUGIN_DOT}
                               ${GRAPHVIZ_PLUGIN_CORE})
-
-# JSON request/response handling shared by the CLI and the daemon.
-add_library(selp_service STATIC
-  src/service/backend_registry.cc
-  src/service/ltl_service.cc
-  src/service/plan_service.cc
-  src/service/problem.cc
-  src/service/translate_service.cc
-)
-add_library(selp::service ALIAS selp_service)
-target_link_libraries(selp_service PUBLIC selp_voting selp_plan selp_translate
-                                   nlohmann_json::nlohmann_json
-                                   PRIVATE selp_draw)

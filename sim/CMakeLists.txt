@@ -10,7 +10,6 @@ add_library(selp_sim STATIC
   src/pid_controller.cc
   src/scenarios.cc
   src/simulate.cc
-  src/simulate_json.cc
   src/svg.cc
   src/tabletop.cc
 )

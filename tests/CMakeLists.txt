@@ -59,7 +59,7 @@ target_include_directories(selp_server_tests
 selp_add_test(selp_sim_tests
   SOURCES sim/cost_model_test.cc sim/drone_test.cc sim/kinematics_test.cc
           sim/simulate_test.cc sim/tabletop_test.cc
-  LIBS selp::sim)
+  LIBS selp::sim selp::service)
 
 selp_add_test(selp_plan_tests
   SOURCES plan/planner_test.cc plan/product_test.cc
@@ -108,7 +108,7 @@ selp_add_test(selp_llama_server_tests
   SOURCES backends/llama_server_test.cc
   LIBS selp::backends selp::service)
 
-# Datasets and the evaluation harness (bench/eval, selp dataset|eval).
+# Datasets and the evaluation harness (eval/, selp dataset|eval).
 add_subdirectory(eval)
 
 # The web console in a browser, and the Python client (console.*, clients.*).

@@ -1,4 +1,4 @@
-#include "dataset.h"
+#include "selp/eval/dataset.h"
 
 #include <cstdio>
 #include <istream>

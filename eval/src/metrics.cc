@@ -1,4 +1,4 @@
-#include "metrics.h"
+#include "selp/eval/metrics.h"
 
 #include <map>
 #include <set>

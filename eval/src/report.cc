@@ -1,4 +1,4 @@
-#include "report.h"
+#include "selp/eval/report.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "runner.h"
+#include "selp/eval/runner.h"
 
 #include <atomic>
 #include <chrono>

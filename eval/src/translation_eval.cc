@@ -1,4 +1,4 @@
-#include "translation_eval.h"
+#include "selp/eval/translation_eval.h"
 
 #include <chrono>
 #include <fstream>

@@ -1,4 +1,4 @@
-#include "selp/sim/simulate_json.h"
+#include "selp/service/simulate_service.h"
 
 #include <cmath>
 #include <optional>
@@ -7,7 +7,14 @@
 
 #include "selp/common/json_request.h"
 
-namespace selp::sim {
+namespace selp::service {
+
+using sim::LegResult;
+using sim::Simulate;
+using sim::SimulationOptions;
+using sim::SimulationResult;
+using sim::TrajectorySample;
+
 namespace {
 
 using nlohmann::json;
@@ -69,7 +76,7 @@ Result<json> SimulateJson(const json& body) {
   auto plan = reader.StringArray("plan", true);
   auto render = reader.String("render", false);
   auto trajectory = reader.Bool("trajectory");
-  auto budget = reader.Number("max_sim_time_s", 1e-3, kMaxSimTimeLimit);
+  auto budget = reader.Number("max_sim_time_s", 1e-3, sim::kMaxSimTimeLimit);
   if (render && *render != "svg") reader.Fail("render", "must be \"svg\"");
   auto finished = reader.Finish();
   std::optional<Result<domain::Environment>> env;
@@ -93,4 +100,4 @@ Result<json> SimulateJson(const json& body) {
   return SimulationResultToJson(*result, (*env)->kind);
 }
 
-}  // namespace selp::sim
+}  // namespace selp::service

@@ -25,7 +25,7 @@
 #include "selp/service/ltl_service.h"
 #include "selp/service/plan_service.h"
 #include "selp/service/translate_service.h"
-#include "selp/sim/simulate_json.h"
+#include "selp/service/simulate_service.h"
 
 #include "server/background_server.h"
 #include "support/test_data.h"
@@ -170,7 +170,7 @@ TEST_F(ClientTest, EveryTypedMethodAnswers) {
   const json simulate = {{"env", env}, {"plan", {"kitchen", "lab"}}};
   r = client.Simulate(simulate);
   ASSERT_TRUE(r.has_value()) << r.error().ToString();
-  EXPECT_EQ(*r, *sim::SimulateJson(simulate));
+  EXPECT_EQ(*r, *service::SimulateJson(simulate));
 
   const json equivalent = {{"a", "!b U a"}, {"b", "F a & (a R !b)"}};
   r = client.Equivalent(equivalent);

@@ -11,9 +11,13 @@
 #include <nlohmann/json.hpp>
 
 #include "selp/sim/scenarios.h"
-#include "selp/sim/simulate_json.h"
+#include "selp/service/simulate_service.h"
 
 namespace selp::sim {
+
+// The /simulate JSON layer is service/'s; its tests stay next to the
+// simulator's.
+using service::SimulateJson;
 namespace {
 
 using nlohmann::json;

@@ -13,7 +13,7 @@
 
 #include "selp/common/error.h"
 
-#include "runner.h"
+#include "selp/eval/runner.h"
 
 namespace selp::eval {
 

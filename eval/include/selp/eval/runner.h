@@ -20,7 +20,7 @@
 
 #include "selp/common/error.h"
 
-#include "dataset.h"
+#include "selp/eval/dataset.h"
 
 namespace selp::eval {
 

@@ -11,7 +11,7 @@
 #include "selp/common/error.h"
 #include "selp/sim/simulate.h"
 
-namespace selp::sim {
+namespace selp::service {
 
 /// Parses a /simulate body, runs the simulation and returns the response:
 /// `{success, failure_reason?, failure_detail?, failed_step?,
@@ -20,7 +20,7 @@ namespace selp::sim {
 [[nodiscard]] Result<nlohmann::json> SimulateJson(const nlohmann::json& body);
 
 /// The response body of a result.
-nlohmann::json SimulationResultToJson(const SimulationResult& result,
+nlohmann::json SimulationResultToJson(const sim::SimulationResult& result,
                                       domain::DomainKind kind);
 
-}  // namespace selp::sim
+}  // namespace selp::service

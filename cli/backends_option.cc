@@ -17,9 +17,9 @@ void AddBackendsFileOption(CLI::App* command, std::string& path) {
 
 std::optional<Handler> HandlerWithBackends(const std::string& url,
                                            const std::string& backends_file,
-                                           std::string_view path,
-                                           BackendsHandler local) {
+                                           std::string_view path) {
   if (!CheckServerUrl(url)) return std::nullopt;
+  if (!url.empty()) return LocalOrRemote(url, path);
   auto registry = std::make_shared<service::BackendRegistry>(
       service::BackendRegistry::WithEmbedded());
   if (!backends_file.empty()) {
@@ -32,11 +32,7 @@ std::optional<Handler> HandlerWithBackends(const std::string& url,
       registry->Add(name, std::move(backend));
     }
   }
-  return LocalOrRemote(
-      url, path,
-      [registry, local = std::move(local)](const nlohmann::json& body) {
-        return local(body, *registry);
-      });
+  return LocalOrRemote(url, path, LocalContext(std::move(registry)));
 }
 
 }  // namespace selp::cli

@@ -3,7 +3,6 @@
 // through llama.cpp or an OpenAI-compatible server needs no daemon.
 #pragma once
 
-#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -19,17 +18,12 @@ namespace selp::cli {
 /// Adds `--backends-file FILE` to `command`, storing the path in `path`.
 void AddBackendsFileOption(CLI::App* command, std::string& path);
 
-/// A local handler that uses model backends.
-using BackendsHandler = std::function<Result<nlohmann::json>(
-    const nlohmann::json&, const service::BackendRegistry&)>;
-
-/// `local` over the embedded backends plus those of `backends_file` (none
-/// when empty), or, with a server `url`, a handler that POSTs to `path`
-/// there (LocalOrRemote). Null after printing why when the URL or the file
-/// is bad.
+/// The table's route `path` in-process over the embedded backends plus
+/// those of `backends_file` (none when empty), or, with a server `url`, a
+/// handler that POSTs to `path` there (LocalOrRemote). Null after printing
+/// why when the URL or the file is bad.
 std::optional<Handler> HandlerWithBackends(const std::string& url,
                                            const std::string& backends_file,
-                                           std::string_view path,
-                                           BackendsHandler local);
+                                           std::string_view path);
 
 }  // namespace selp::cli

@@ -9,20 +9,16 @@
 #include <memory>
 #include <sstream>
 
-#include "selp/automata/dfa_cache.h"
 #include "selp/client/client.h"
 #include "selp/common/json_request.h"
-#include "selp/service/ltl_service.h"
-#include "selp/service/plan_service.h"
-#include "selp/service/translate_service.h"
-#include "selp/sim/simulate_json.h"
+#include "selp/eval/dataset.h"
+#include "selp/eval/metrics.h"
+#include "selp/eval/report.h"
+#include "selp/eval/runner.h"
+#include "selp/service/endpoints.h"
 
-#include "dataset.h"
 #include "jsonl.h"
-#include "metrics.h"
 #include "remote.h"
-#include "report.h"
-#include "runner.h"
 
 namespace selp::cli {
 namespace {
@@ -47,37 +43,17 @@ struct EvalFlags {
   bool allow_partial{false};         // merge
 };
 
-// The in-process services, shared by all workers (all thread-safe).
-struct LocalServices {
-  service::BackendRegistry backends = service::BackendRegistry::WithEmbedded();
-  automata::DfaCache cache{4096};
-  service::PlanLimits plan_limits;
-  service::TranslateLimits translate_limits;
-
-  LocalServices() {
-    plan_limits.ltl.cache = &cache;
-    translate_limits.ltl.cache = &cache;
-  }
-};
-
-eval::Endpoints MakeEndpoints(const std::string& url,
-                              const std::shared_ptr<LocalServices>& local) {
+// The endpoints of one worker: the table's routes over the in-process
+// context all workers share (thread-safe), or selpd at `url`.
+eval::Endpoints MakeEndpoints(
+    const std::string& url,
+    const std::shared_ptr<const service::EndpointContext>& local) {
   eval::Endpoints ep;
-  ep.translate = LocalOrRemote(url, "/translate", [local](const json& body) {
-    return service::TranslateJson(body, local->translate_limits);
-  });
-  ep.equivalent = LocalOrRemote(url, "/equivalent", [local](const json& body) {
-    return service::LtlEquivalent(body, local->plan_limits.ltl);
-  });
-  ep.plan = LocalOrRemote(url, "/plan", [local](const json& body) {
-    return service::PlanJson(body, local->backends, local->plan_limits);
-  });
-  ep.check = LocalOrRemote(url, "/check", [local](const json& body) {
-    return service::CheckJson(body, local->plan_limits);
-  });
-  ep.simulate = LocalOrRemote(url, "/simulate", [](const json& body) {
-    return sim::SimulateJson(body);
-  });
+  ep.translate = LocalOrRemote(url, "/translate", local);
+  ep.equivalent = LocalOrRemote(url, "/equivalent", local);
+  ep.plan = LocalOrRemote(url, "/plan", local);
+  ep.check = LocalOrRemote(url, "/check", local);
+  ep.simulate = LocalOrRemote(url, "/simulate", local);
   return ep;
 }
 
@@ -210,7 +186,8 @@ int RunEval(const EvalFlags& flags) {
       return 1;
     }
   }
-  auto local = std::make_shared<LocalServices>();
+  // In-process: one context (and so one automaton cache) for all workers.
+  const auto local = flags.server.empty() ? LocalContext() : nullptr;
   const std::string url = flags.server;
   eval::Progress progress;
   if (!flags.no_progress && isatty(STDERR_FILENO) != 0) {

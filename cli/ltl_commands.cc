@@ -85,13 +85,10 @@ void AddLtlCommands(CLI::App& app, int& exit_code) {
   equiv->add_option("--semantics", flags->semantics, "ltlf (default) | ltl");
   equiv->add_option("formulas", flags->args, "two formulas");
   AddServerOption(equiv, flags->server);
-  equiv->callback([flags, limits, &exit_code] {
+  equiv->callback([flags, &exit_code] {
     exit_code = Run(
         *flags,
-        LocalOrRemote(flags->server, "/equivalent",
-                      [limits](const json& b) {
-                        return service::LtlEquivalent(b, limits);
-                      }),
+        LocalOrRemote(flags->server, "/equivalent"),
         {{"semantics", flags->semantics}},
         [&]() -> std::optional<json> {
           if (flags->args.size() != 2) return std::nullopt;
@@ -114,16 +111,14 @@ void AddLtlCommands(CLI::App& app, int& exit_code) {
       ->allow_extra_args(false);  // the formula is not a proposition
   dfa->add_option("formula", flags->args, "the formula");
   AddServerOption(dfa, flags->server);
-  dfa->callback([flags, limits, &exit_code] {
+  dfa->callback([flags, &exit_code] {
     if (!CheckServerUrl(flags->server)) {
       exit_code = 2;
       return;
     }
     json defaults = {{"alphabet", flags->alphabet}, {"format", flags->format}};
     if (!flags->props.empty()) defaults["props"] = flags->props;
-    Handler handler = LocalOrRemote(
-        flags->server, "/automaton",
-        [limits](const json& b) { return service::LtlAutomaton(b, limits); });
+    Handler handler = LocalOrRemote(flags->server, "/automaton");
     if (!flags->jsonl && flags->format != "json" && flags->args.size() == 1) {
       // A single automaton in HOA or DOT is printed as the raw text.
       json body = defaults;
@@ -151,12 +146,10 @@ void AddLtlCommands(CLI::App& app, int& exit_code) {
   vote->add_option("--semantics", flags->semantics, "ltlf (default) | ltl");
   vote->add_option("candidates", flags->args, "candidate formulas");
   AddServerOption(vote, flags->server);
-  vote->callback([flags, limits, &exit_code] {
+  vote->callback([flags, &exit_code] {
     exit_code = Run(
         *flags,
-        LocalOrRemote(
-            flags->server, "/vote",
-            [limits](const json& b) { return service::LtlVote(b, limits); }),
+        LocalOrRemote(flags->server, "/vote"),
         {{"semantics", flags->semantics}},
         [&]() -> std::optional<json> {
           if (flags->args.empty()) return std::nullopt;

@@ -7,7 +7,6 @@
 
 #include "selp/common/json_request.h"
 #include "selp/plan/embedded_planner.h"
-#include "selp/service/plan_service.h"
 
 #include "backends_option.h"
 #include "jsonl.h"
@@ -62,12 +61,8 @@ void AddPlanCommands(CLI::App& app, int& exit_code) {
   AddServerOption(plan, flags->server);
   AddBackendsFileOption(plan, flags->backends_file);
   plan->callback([flags, &exit_code] {
-    service::PlanLimits limits;
-    auto handler = HandlerWithBackends(
-        flags->server, flags->backends_file, "/plan",
-        [limits](const json& body, const service::BackendRegistry& backends) {
-          return service::PlanJson(body, backends, limits);
-        });
+    auto handler =
+        HandlerWithBackends(flags->server, flags->backends_file, "/plan");
     exit_code =
         handler ? RunRequests(flags->jsonl, flags->request, *handler) : 2;
   });
@@ -83,12 +78,8 @@ void AddPlanCommands(CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
-    service::PlanLimits limits;
-    exit_code = RunRequests(
-        flags->jsonl, flags->request,
-        LocalOrRemote(flags->server, "/check", [limits](const json& body) {
-          return service::CheckJson(body, limits);
-        }));
+    exit_code = RunRequests(flags->jsonl, flags->request,
+                            LocalOrRemote(flags->server, "/check"));
   });
 
   auto* train = app.add_subcommand("train", "Train the embedded models");

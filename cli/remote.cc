@@ -1,5 +1,6 @@
 #include "remote.h"
 
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <utility>
@@ -16,9 +17,30 @@ void AddServerOption(CLI::App* command, std::string& url) {
       ->type_name("URL");
 }
 
+std::shared_ptr<const service::EndpointContext> LocalContext(
+    std::shared_ptr<const service::BackendRegistry> backends) {
+  if (backends == nullptr) {
+    backends = std::make_shared<const service::BackendRegistry>(
+        service::BackendRegistry::WithEmbedded());
+  }
+  return std::make_shared<const service::EndpointContext>(
+      service::EndpointOptions{}, std::move(backends));
+}
+
 Handler LocalOrRemote(const std::string& url, std::string_view path,
-                      Handler local) {
-  if (url.empty()) return local;
+                      std::shared_ptr<const service::EndpointContext> local) {
+  if (url.empty()) {
+    const service::Endpoint* endpoint = service::FindEndpoint("POST", path);
+    if (endpoint == nullptr) {
+      // A command naming a route the table lacks is a bug of the CLI.
+      std::cerr << "selp: internal error: no endpoint POST " << path << "\n";
+      std::abort();
+    }
+    if (local == nullptr) local = LocalContext();
+    return [local = std::move(local), endpoint](const nlohmann::json& body) {
+      return service::CallEndpoint(*local, *endpoint, body);
+    };
+  }
   auto client = std::make_shared<Client>(url);
   return [client, path = std::string(path)](const nlohmann::json& body) {
     return client->Post(path, body);

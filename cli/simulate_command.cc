@@ -7,7 +7,6 @@
 #include <string>
 
 #include "selp/common/json_request.h"
-#include "selp/sim/simulate_json.h"
 
 #include "jsonl.h"
 #include "remote.h"
@@ -50,10 +49,7 @@ void AddSimulateCommand(CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
-    Handler run = LocalOrRemote(flags->server, "/simulate",
-                                [](const json& body) -> Result<json> {
-                                  return sim::SimulateJson(body);
-                                });
+    Handler run = LocalOrRemote(flags->server, "/simulate");
     // Flags fill in the fields a body leaves out.
     Handler handler = [flags, run](const json& body) -> Result<json> {
       if (!body.is_object()) return run(body);

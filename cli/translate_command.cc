@@ -6,7 +6,6 @@
 #include <sstream>
 
 #include "selp/common/json_request.h"
-#include "selp/service/translate_service.h"
 
 #include "backends_option.h"
 #include "jsonl.h"
@@ -51,12 +50,8 @@ void AddTranslateCommand(CLI::App& app, int& exit_code) {
   AddServerOption(cmd, flags->server);
   AddBackendsFileOption(cmd, flags->backends_file);
   cmd->callback([flags, &exit_code] {
-    service::TranslateLimits limits;
-    auto maybe_handler = HandlerWithBackends(
-        flags->server, flags->backends_file, "/translate",
-        [limits](const json& body, const service::BackendRegistry& backends) {
-          return service::TranslateJson(body, limits, &backends);
-        });
+    auto maybe_handler =
+        HandlerWithBackends(flags->server, flags->backends_file, "/translate");
     if (!maybe_handler) {
       exit_code = 2;
       return;

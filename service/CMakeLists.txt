@@ -7,6 +7,7 @@
 
 add_library(selp_service STATIC
   src/backend_registry.cc
+  src/endpoints.cc
   src/ltl_service.cc
   src/plan_service.cc
   src/problem.cc

@@ -1,133 +1,72 @@
 #include "selp/server/api_routes.h"
 
-#include <functional>
+#include <string>
 #include <utility>
 
 #include <nlohmann/json.hpp>
 
 #include "selp/common/json_request.h"
-#include "selp/service/ltl_service.h"
-#include "selp/service/translate_service.h"
-#include "selp/sim/simulate_json.h"
 
 namespace selp::server {
 namespace {
 
 using nlohmann::json;
 
-// A service function: the request body and this request's deadline.
-using JsonHandler =
-    std::function<Result<json>(const json& body, const StopToken& stop)>;
-
-Handler JsonRoute(std::chrono::milliseconds deadline, JsonHandler handler) {
-  return [deadline, handler = std::move(handler)](
-             const HttpRequest& request) -> Result<HttpResponse> {
+// One table entry over HTTP; the context is shared by all routes.
+Handler TableRoute(std::shared_ptr<const service::EndpointContext> context,
+                   const service::Endpoint& endpoint, Metrics* metrics) {
+  return [context = std::move(context), &endpoint,
+          metrics](const HttpRequest& request) -> Result<HttpResponse> {
     // The deadline starts before parsing: a huge body counts against it.
     // The request's own token stops it early if the client goes away.
-    const StopToken stop =
-        request.stop.Tightened(StopToken::Clock::now() + deadline);
-    Result<json> body = ParseJsonBody(request.body, 64, stop);
-    if (!body) return Unexpected(body.error());
-    Result<json> answer = handler(*body, stop);
+    const StopToken stop = request.stop.Tightened(StopToken::Clock::now() +
+                                                  context->deadline());
+    json body;
+    if (endpoint.has_body()) {
+      Result<json> parsed = ParseJsonBody(request.body, 64, stop);
+      if (!parsed) return Unexpected(parsed.error());
+      body = std::move(*parsed);
+    }
+    Result<json> answer = endpoint.handler(*context, body, stop);
+    if (endpoint.model_calls != nullptr) {
+      // Model calls by backend, and backend failures by reason.
+      if (answer) {
+        metrics->Add("selp_backend_calls_total", "Model backend calls",
+                     {{"backend", answer->value("backend", "")}},
+                     endpoint.model_calls(*answer));
+      } else if (answer.error().reason.starts_with("backend.") &&
+                 answer.error().reason != "backend.unknown") {
+        metrics->Add("selp_backend_errors_total", "Model backend failures",
+                     {{"reason", answer.error().reason}});
+      }
+    }
     if (!answer) return Unexpected(answer.error());
     return JsonResponse(*answer);
   };
-}
-
-service::LtlLimits WithStop(service::LtlLimits limits, const StopToken& stop) {
-  limits.budget.stop = stop;
-  return limits;
 }
 
 }  // namespace
 
 void AddApiRoutes(HttpServer& server, const ApiOptions& options,
                   std::shared_ptr<const service::BackendRegistry> backends) {
-  // One automaton cache for all routes; the lambdas below keep it alive.
-  auto cache = std::make_shared<automata::DfaCache>(
-      options.automaton_cache_entries, options.automaton_cache_bytes);
+  auto context = std::make_shared<const service::EndpointContext>(
+      options, std::move(backends));
+  // One automaton cache for all routes; the callbacks keep it alive.
   server.metrics().AddCallback(
       "selp_automaton_cache_hits_total", "Automata served from the cache",
-      "counter", [cache] { return static_cast<double>(cache->hits()); });
+      "counter",
+      [context] { return static_cast<double>(context->cache().hits()); });
   server.metrics().AddCallback(
       "selp_automaton_cache_misses_total", "Automata built on a cache miss",
-      "counter", [cache] { return static_cast<double>(cache->misses()); });
+      "counter",
+      [context] { return static_cast<double>(context->cache().misses()); });
   server.metrics().AddCallback(
       "selp_automaton_cache_bytes", "Bytes held by cached automata", "gauge",
-      [cache] { return static_cast<double>(cache->bytes()); });
-  service::PlanLimits limits = options.limits;
-  limits.ltl.cache = cache.get();
-  const auto post = [&](const char* path, JsonHandler handler) {
-    server.Route("POST", path, JsonRoute(options.deadline, std::move(handler)));
-  };
-  Metrics* metrics = &server.metrics();
-  // Model calls by backend, and backend failures by reason.
-  const auto count_backend_calls = [metrics](const Result<json>& answer,
-                                             double calls) {
-    if (answer) {
-      metrics->Add("selp_backend_calls_total", "Model backend calls",
-                   {{"backend", answer->value("backend", "")}}, calls);
-    } else if (answer.error().reason.starts_with("backend.") &&
-               answer.error().reason != "backend.unknown") {
-      metrics->Add("selp_backend_errors_total", "Model backend failures",
-                   {{"reason", answer.error().reason}});
-    }
-  };
-  post("/plan", [limits, backends, count_backend_calls](const json& body,
-                                                        const StopToken& stop) {
-    service::PlanLimits bounded = limits;
-    bounded.ltl = WithStop(limits.ltl, stop);
-    Result<json> answer = service::PlanJson(body, *backends, bounded, stop);
-    count_backend_calls(
-        answer, answer ? (*answer)["decoding"].value("model_calls", 0.0) : 0);
-    return answer;
-  });
-  post("/check", [limits](const json& body, const StopToken& stop) {
-    service::PlanLimits bounded = limits;
-    bounded.ltl = WithStop(limits.ltl, stop);
-    return service::CheckJson(body, bounded);
-  });
-  post("/simulate", [](const json& body, const StopToken&) {
-    // Bounded by the body's max_sim_time_s (and its default), not the clock:
-    // a simulation is deterministic and its cost is known up front.
-    return sim::SimulateJson(body);
-  });
-  post("/equivalent", [limits](const json& body, const StopToken& stop) {
-    return service::LtlEquivalent(body, WithStop(limits.ltl, stop));
-  });
-  post("/automaton", [limits](const json& body, const StopToken& stop) {
-    return service::LtlAutomaton(body, WithStop(limits.ltl, stop));
-  });
-  post("/translate", [limits, backends, count_backend_calls](
-                         const json& body, const StopToken& stop) {
-    service::TranslateLimits bounded;
-    bounded.ltl = WithStop(limits.ltl, stop);
-    Result<json> answer = service::TranslateJson(body, bounded, &*backends);
-    count_backend_calls(answer, answer ? answer->value("model_calls", 0.0) : 0);
-    return answer;
-  });
-  post("/vote", [limits](const json& body, const StopToken& stop) {
-    return service::LtlVote(body, WithStop(limits.ltl, stop));
-  });
-  server.Route("GET", "/backends",
-               [backends](const HttpRequest&) -> Result<HttpResponse> {
-                 json list = json::array();
-                 for (const std::string& name : backends->names()) {
-                   const auto backend = backends->Find(name);
-                   const plan::Capabilities caps = (*backend)->capabilities();
-                   const plan::BackendInfo info = (*backend)->info();
-                   json entry = {{"name", name},
-                                 {"kind", info.kind},
-                                 {"score", caps.score},
-                                 {"choose", caps.choose},
-                                 {"sample", caps.sample}};
-                   for (const auto& [key, value] : info.details) {
-                     entry[key] = value;
-                   }
-                   list.push_back(std::move(entry));
-                 }
-                 return JsonResponse({{"backends", list}});
-               });
+      [context] { return static_cast<double>(context->cache().bytes()); });
+  for (const service::Endpoint& endpoint : service::EndpointTable()) {
+    server.Route(std::string(endpoint.method), std::string(endpoint.path),
+                 TableRoute(context, endpoint, &server.metrics()));
+  }
 }
 
 }  // namespace selp::server

@@ -1,4 +1,4 @@
-// The dataset generator and the evaluation harness (bench/eval): datasets
+// The dataset generator and the evaluation harness (eval/): datasets
 // are deterministic, satisfiable, /plan-ready and varied in their English;
 // the evaluator's metrics behave and shard reports merge exactly.
 #include <map>
@@ -9,15 +9,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "selp/service/ltl_service.h"
+#include "selp/eval/dataset.h"
+#include "selp/eval/metrics.h"
+#include "selp/eval/report.h"
+#include "selp/eval/runner.h"
+#include "selp/service/endpoints.h"
 #include "selp/service/plan_service.h"
-#include "selp/service/translate_service.h"
-#include "selp/sim/simulate_json.h"
-
-#include "dataset.h"
-#include "metrics.h"
-#include "report.h"
-#include "runner.h"
 
 namespace selp::eval {
 namespace {
@@ -45,24 +42,26 @@ std::vector<DatasetRow> Read(const std::vector<json>& rows) {
   return read ? *read : std::vector<DatasetRow>{};
 }
 
-// In-process endpoints, as `selp eval` without --server builds them.
+// In-process endpoints, as `selp eval` without --server builds them: the
+// endpoint table's routes over one shared context.
 Endpoints Local() {
-  static const service::BackendRegistry backends =
-      service::BackendRegistry::WithEmbedded();
+  static const service::EndpointContext context(
+      service::EndpointOptions{},
+      std::make_shared<const service::BackendRegistry>(
+          service::BackendRegistry::WithEmbedded()));
+  const auto route = [](std::string_view path) -> Endpoint {
+    const service::Endpoint* endpoint = service::FindEndpoint("POST", path);
+    EXPECT_NE(endpoint, nullptr) << path;
+    return [endpoint](const json& b) {
+      return service::CallEndpoint(context, *endpoint, b);
+    };
+  };
   Endpoints ep;
-  ep.translate = [](const json& b) {
-    return service::TranslateJson(b, service::TranslateLimits{});
-  };
-  ep.equivalent = [](const json& b) {
-    return service::LtlEquivalent(b, service::LtlLimits{});
-  };
-  ep.plan = [](const json& b) {
-    return service::PlanJson(b, backends, service::PlanLimits{});
-  };
-  ep.check = [](const json& b) {
-    return service::CheckJson(b, service::PlanLimits{});
-  };
-  ep.simulate = [](const json& b) { return sim::SimulateJson(b); };
+  ep.translate = route("/translate");
+  ep.equivalent = route("/equivalent");
+  ep.plan = route("/plan");
+  ep.check = route("/check");
+  ep.simulate = route("/simulate");
   return ep;
 }
 

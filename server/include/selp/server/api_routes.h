@@ -1,31 +1,23 @@
 /// @file
-/// selpd's API routes: the JSON endpoints of schemas/ over the service
-/// functions the CLI's --jsonl modes use, so both take and return the same
-/// bodies. Each request gets a deadline (504 when it passes) that long
-/// computations poll.
+/// selpd's API routes: every entry of the endpoint table
+/// (selp/service/endpoints.h) over HTTP, so selpd answers exactly what the
+/// CLI's in-process mode answers. Each request gets a deadline (504 when it
+/// passes) that long computations poll.
 #pragma once
 
-#include <chrono>
 #include <memory>
 
 #include "selp/server/http_server.h"
-#include "selp/service/plan_service.h"
+#include "selp/service/endpoints.h"
 
 namespace selp::server {
 
-struct ApiOptions {
-  service::PlanLimits limits{};
-  /// Wall-clock budget of one request's computation.
-  std::chrono::milliseconds deadline{std::chrono::seconds(30)};
-  /// Entries of the shared automaton cache (0: no cache).
-  std::size_t automaton_cache_entries{1024};
-  /// Bytes the cached automata may hold (least recently used evicted).
-  std::size_t automaton_cache_bytes{std::size_t{256} << 20};
-};
+/// The limits, deadline and automaton cache of the routes.
+using ApiOptions = service::EndpointOptions;
 
-/// Registers POST /translate, /plan, /check, /simulate, /equivalent,
-/// /automaton and /vote, and GET /backends, on `server`; the routes share
-/// `backends`.
+/// Registers every route of service::EndpointTable() (POST /translate,
+/// /plan, /check, /simulate, /equivalent, /automaton and /vote, and GET
+/// /backends) on `server`, over one context sharing `backends`.
 void AddApiRoutes(HttpServer& server, const ApiOptions& options,
                   std::shared_ptr<const service::BackendRegistry> backends);
 

@@ -10,6 +10,7 @@
 #include "selp/plan/plan_checker.h"
 #include "selp/plan/planner.h"
 #include "selp/service/translate_service.h"
+#include "selp/translate/lifting.h"
 
 namespace selp::service {
 namespace {
@@ -93,27 +94,37 @@ Error PointAt(Error error, const std::string& pointer) {
 }
 
 Result<TranslatedSpec> TranslateSpec(
-    const json& env_json, const std::optional<std::string>& task,
+    const domain::Environment& env, const std::optional<std::string>& task,
     const std::vector<std::string>& constraints, std::uint64_t seed,
     const std::string& backend, const BackendRegistry& backends,
     const PlanLimits& limits, const StopToken& stop) {
   TranslateLimits translate_limits;
   translate_limits.ltl = limits.ltl;
   translate_limits.ltl.budget.stop = stop;
+  const std::vector<translate::Landmark> landmarks =
+      translate::LandmarksFromEnvironment(env);
   int model_calls = 0;
+  // Each part through /translate's typed function (its defaults but seed
+  // and backend).
   auto translate_one = [&](const std::string& text,
                            const std::string& pointer) -> Result<json> {
-    json request = {{"text", text},
-                    {"env", env_json},
-                    {"seed", seed},
-                    {"backend", backend}};
-    auto answer = TranslateJson(request, translate_limits, &backends);
+    TranslateRequest request;
+    request.text = text;
+    request.landmarks = landmarks;
+    request.seed = seed;
+    request.backend = backend;
+    auto answer = Translate(request, translate_limits, &backends);
     if (!answer) return Unexpected(PointAt(answer.error(), pointer));
-    model_calls += answer->value("model_calls", 0);
+    model_calls += answer->model_calls;
+    json groundings = json::array();
+    for (const translate::Grounding& g : answer->groundings) {
+      groundings.push_back(
+          {{"text", g.text}, {"prop", g.prop}, {"score", g.score}});
+    }
     return json{{"text", text},
-                {"formula", (*answer)["formula"]},
-                {"confidence", (*answer)["confidence"]},
-                {"groundings", (*answer)["groundings"]}};
+                {"formula", answer->formula},
+                {"confidence", answer->confidence},
+                {"groundings", std::move(groundings)}};
   };
 
   TranslatedSpec spec;
@@ -204,10 +215,9 @@ Result<json> PlanJson(const json& body, const BackendRegistry& backends,
     } else if ((*backend)->capabilities().sample) {
       translator = chosen_backend;
     }
-    auto spec =
-        TranslateSpec(*env_json, task,
-                      constraints ? *constraints : std::vector<std::string>{},
-                      options.seed, translator, backends, limits, stop);
+    auto spec = TranslateSpec(
+        *env, task, constraints ? *constraints : std::vector<std::string>{},
+        options.seed, translator, backends, limits, stop);
     if (!spec && translation_backend) {
       // An unknown or unsuitable translation backend: point at the field.
       Error error = spec.error();

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <memory>
+#include <span>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "selp/common/json_request.h"
@@ -93,87 +97,69 @@ json GroundingsJson(const std::vector<translate::Grounding>& groundings) {
   return out;
 }
 
+// An error of one request field, in the shape ObjectReader gives it.
+Error FieldError(std::string_view key, std::string detail) {
+  ObjectReader reader(json::object());
+  reader.Fail(key, std::move(detail));
+  return reader.Finish().error();
+}
+
+// The model backend called `name` (null: the embedded translator), checked
+// where the request's name for it is known (the backend only knows its
+// kind, e.g. "embedded" for embedded_untrained).
+Result<std::shared_ptr<plan::ModelBackend>> TranslationBackend(
+    const std::string& name, const BackendRegistry* backends) {
+  if (name == "embedded") return std::shared_ptr<plan::ModelBackend>();
+  if (backends == nullptr) {
+    return MakeError(
+        ErrorCode::kInvalidArgument, "backend.unknown",
+        "unknown backend \"" + name + "\"; available: \"embedded\"",
+        {Violation{"/backend", "unknown backend", std::nullopt}});
+  }
+  auto found = backends->Find(name);
+  if (!found) return Unexpected(found.error());
+  if (!(*found)->capabilities().sample) {
+    return MakeError(
+        ErrorCode::kInvalidArgument, "backend.unsupported",
+        "backend '" + name + "' cannot sample text, so it cannot translate",
+        {Violation{"/backend", "cannot sample text", std::nullopt}});
+  }
+  return *found;
+}
+
 }  // namespace
 
-Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
-                           const BackendRegistry* backends) {
+Result<TranslateResult> Translate(const TranslateRequest& request,
+                                  const TranslateLimits& limits,
+                                  const BackendRegistry* backends) {
   const auto start = std::chrono::steady_clock::now();
-  ObjectReader reader(body);
-  auto text = reader.String("text", true);
-  const json* env_json = reader.Raw("env", false);
-  const json* props = reader.Raw("props", false);
-  auto backend = reader.String("backend", false);
-  auto samples = reader.Integer("samples", 1,
-                                static_cast<std::int64_t>(limits.max_samples));
-  auto paraphrases = reader.Integer("paraphrases", 1, kMaxParaphrases);
-  auto semantics_name = reader.String("semantics", false);
-  auto seed =
-      reader.Integer("seed", 0, std::numeric_limits<std::int64_t>::max());
-  auto temperature = reader.Number("temperature", 0, 100);
-  if (text && text->size() > limits.max_text_bytes) {
-    reader.Fail("text", "is longer than " +
-                            std::to_string(limits.max_text_bytes) + " bytes");
+  if (request.text.size() > limits.max_text_bytes) {
+    return Unexpected(FieldError(
+        "text",
+        "is longer than " + std::to_string(limits.max_text_bytes) + " bytes"));
   }
-  if (env_json != nullptr && props != nullptr) {
-    reader.Fail("props", "give either env or props, not both");
+  const std::size_t n_samples = request.samples;
+  const std::size_t n_paraphrases = request.paraphrases;
+  if (n_samples < 1 || n_paraphrases < 1 ||
+      n_samples * n_paraphrases > limits.max_samples) {
+    return Unexpected(
+        FieldError("samples", "samples x paraphrases must be at most " +
+                                  std::to_string(limits.max_samples)));
   }
-  if (env_json == nullptr && props == nullptr) {
-    reader.Fail("env", "env or props is required (the landmark vocabulary)");
-  }
-  const std::size_t n_samples =
-      static_cast<std::size_t>(samples.value_or(kDefaultSamples));
-  const std::size_t n_paraphrases =
-      static_cast<std::size_t>(paraphrases.value_or(1));
-  if (n_samples * n_paraphrases > limits.max_samples) {
-    reader.Fail("samples", "samples x paraphrases must be at most " +
-                               std::to_string(limits.max_samples));
-  }
-  if (auto ok = reader.Finish(); !ok) return Unexpected(ok.error());
   // The embedded translator, or a model backend that can sample text.
-  const std::string backend_name = backend.value_or("embedded");
-  std::shared_ptr<plan::ModelBackend> model;
-  if (backend_name != "embedded") {
-    if (backends == nullptr) {
-      return MakeError(
-          ErrorCode::kInvalidArgument, "backend.unknown",
-          "unknown backend \"" + backend_name + "\"; available: \"embedded\"",
-          {Violation{"/backend", "unknown backend", std::nullopt}});
-    }
-    auto found = backends->Find(backend_name);
-    if (!found) return Unexpected(found.error());
-    model = *found;
-    // Checked here, where the request's name for the backend is known (the
-    // backend only knows its kind, e.g. "embedded" for embedded_untrained).
-    if (!model->capabilities().sample) {
-      return MakeError(
-          ErrorCode::kInvalidArgument, "backend.unsupported",
-          "backend '" + backend_name +
-              "' cannot sample text, so it cannot translate",
-          {Violation{"/backend", "cannot sample text", std::nullopt}});
-    }
-  }
-  auto semantics_or = SemanticsFrom(semantics_name);
-  if (!semantics_or) return Unexpected(semantics_or.error());
-  const voting::Semantics semantics = *semantics_or;
+  const std::string& backend_name = request.backend;
+  auto model_or = TranslationBackend(backend_name, backends);
+  if (!model_or) return Unexpected(model_or.error());
+  const std::shared_ptr<plan::ModelBackend> model = std::move(*model_or);
+  const voting::Semantics semantics = request.semantics;
 
-  std::vector<translate::Landmark> landmarks;
-  if (env_json != nullptr) {
-    auto env = domain::ParseEnvironment(*env_json, "/env");
-    if (!env) return Unexpected(env.error());
-    landmarks = translate::LandmarksFromEnvironment(*env);
-  } else {
-    auto from_props = LandmarksFromProps(*props);
-    if (!from_props) return Unexpected(from_props.error());
-    landmarks = std::move(*from_props);
-  }
-
-  auto lifted_or = translate::LiftGrounded(*text, landmarks);
+  auto lifted_or = translate::LiftGrounded(request.text, request.landmarks);
   if (!lifted_or) return Unexpected(lifted_or.error());
   const translate::LiftedCommand& lifted = *lifted_or;
   std::vector<std::string> placeholders = lifted.placeholders();
 
-  const double temp = temperature.value_or(kDefaultTemperature);
-  const auto base_seed = static_cast<std::uint64_t>(seed.value_or(0));
+  const double temp = request.temperature;
+  const std::uint64_t base_seed = request.seed;
   ltl::FormulaFactory factory;
   std::vector<std::string> drawn;
   std::vector<std::string> texts{lifted.text};
@@ -275,61 +261,152 @@ Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
   auto ground = [&](const std::string& f) -> Result<std::string> {
     return GroundText(factory, f, mapping, limits.ltl.parse);
   };
-  json votes = json::array();
+  TranslateResult result;
   for (const voting::VoteGroup& g : vote->votes) {
-    json members = json::array();
+    TranslateVote grounded;
     for (const std::string& m : g.members) {
       auto gm = ground(m);
       if (!gm) return Unexpected(gm.error());
-      members.push_back(*gm);
+      grounded.members.push_back(std::move(*gm));
     }
     auto gf = ground(g.formula);
     if (!gf) return Unexpected(gf.error());
-    votes.push_back(
-        {{"formula", *gf}, {"count", g.count}, {"members", members}});
+    grounded.formula = std::move(*gf);
+    grounded.count = g.count;
+    result.votes.push_back(std::move(grounded));
   }
-  json candidates = json::array();
   for (const std::string& d : drawn) {
     auto gd = ground(d);  // model samples may not parse: kept as written
-    candidates.push_back(gd ? *gd : d);
+    result.candidates.push_back(gd ? *gd : d);
   }
-  json nbest_json = json::array();
   for (const translate::Candidate& c : nbest) {
     auto gc = ground(c.formula);
     if (!gc) return Unexpected(gc.error());
-    nbest_json.push_back(
-        {{"formula", *gc}, {"score", c.score}, {"pattern", c.pattern}});
+    result.nbest.push_back({std::move(*gc), c.score, c.pattern});
+  }
+  for (const voting::RejectedCandidate& r : rejected_samples) {
+    result.syntax_errors.push_back(
+        {r.index, r.candidate, r.error.reason, r.error.message});
+  }
+  result.formula = result.votes.front().formula;
+  result.lifted_text = lifted.text;
+  result.lifted_formula = ltl::ToString(vote->votes.front().representative);
+  result.mapping = mapping;
+  result.groundings = lifted.groundings;
+  result.confidence = vote->confidence;
+  result.paraphrases = std::move(texts);
+  result.explanation = std::move(explanation);
+  result.semantics = semantics;
+  result.backend = backend_name;
+  result.model_calls = model_calls;
+  result.timing_ms = std::chrono::duration<double, std::milli>(
+                         std::chrono::steady_clock::now() - start)
+                         .count();
+  return result;
+}
+
+json TranslateResultToJson(const TranslateResult& result) {
+  json votes = json::array();
+  for (const TranslateVote& v : result.votes) {
+    votes.push_back(
+        {{"formula", v.formula}, {"count", v.count}, {"members", v.members}});
+  }
+  json nbest = json::array();
+  for (const TranslateNbestEntry& c : result.nbest) {
+    nbest.push_back(
+        {{"formula", c.formula}, {"score", c.score}, {"pattern", c.pattern}});
   }
   json rejected = json::array();
-  for (const voting::RejectedCandidate& r : rejected_samples) {
+  for (const TranslateSyntaxError& r : result.syntax_errors) {
     rejected.push_back({{"index", r.index},
                         {"candidate", r.candidate},
-                        {"reason", r.error.reason},
-                        {"detail", r.error.message}});
+                        {"reason", r.reason},
+                        {"detail", r.detail}});
   }
-  json mapping_json = json::object();
-  for (const auto& [placeholder, id] : mapping) mapping_json[placeholder] = id;
-  const double ms = std::chrono::duration<double, std::milli>(
-                        std::chrono::steady_clock::now() - start)
-                        .count();
-  json answer{{"formula", votes.front()["formula"]},
+  json mapping = json::object();
+  for (const auto& [placeholder, id] : result.mapping)
+    mapping[placeholder] = id;
+  json answer{{"formula", result.formula},
               {"lifted",
-               {{"text", lifted.text},
-                {"formula", ltl::ToString(vote->votes.front().representative)},
-                {"mapping", std::move(mapping_json)}}},
-              {"groundings", GroundingsJson(lifted.groundings)},
+               {{"text", result.lifted_text},
+                {"formula", result.lifted_formula},
+                {"mapping", std::move(mapping)}}},
+              {"groundings", GroundingsJson(result.groundings)},
               {"votes", std::move(votes)},
-              {"confidence", vote->confidence},
-              {"candidates", std::move(candidates)},
-              {"nbest", std::move(nbest_json)},
-              {"paraphrases", std::move(texts)},
+              {"confidence", result.confidence},
+              {"candidates", result.candidates},
+              {"nbest", std::move(nbest)},
+              {"paraphrases", result.paraphrases},
               {"syntax_errors", std::move(rejected)},
-              {"semantics", SemanticsName(semantics)},
-              {"backend", backend_name},
-              {"model_calls", model_calls},
-              {"timing_ms", ms}};
-  if (!explanation.empty()) answer["explanation"] = std::move(explanation);
+              {"semantics", SemanticsName(result.semantics)},
+              {"backend", result.backend},
+              {"model_calls", result.model_calls},
+              {"timing_ms", result.timing_ms}};
+  if (!result.explanation.empty()) answer["explanation"] = result.explanation;
   return answer;
+}
+
+Result<json> TranslateJson(const json& body, const TranslateLimits& limits,
+                           const BackendRegistry* backends) {
+  const auto start = std::chrono::steady_clock::now();
+  ObjectReader reader(body);
+  auto text = reader.String("text", true);
+  const json* env_json = reader.Raw("env", false);
+  const json* props = reader.Raw("props", false);
+  auto backend = reader.String("backend", false);
+  auto samples = reader.Integer("samples", 1,
+                                static_cast<std::int64_t>(limits.max_samples));
+  auto paraphrases = reader.Integer("paraphrases", 1, kMaxParaphrases);
+  auto semantics_name = reader.String("semantics", false);
+  auto seed =
+      reader.Integer("seed", 0, std::numeric_limits<std::int64_t>::max());
+  auto temperature = reader.Number("temperature", 0, 100);
+  if (text && text->size() > limits.max_text_bytes) {
+    reader.Fail("text", "is longer than " +
+                            std::to_string(limits.max_text_bytes) + " bytes");
+  }
+  if (env_json != nullptr && props != nullptr) {
+    reader.Fail("props", "give either env or props, not both");
+  }
+  if (env_json == nullptr && props == nullptr) {
+    reader.Fail("env", "env or props is required (the landmark vocabulary)");
+  }
+  TranslateRequest request;
+  request.samples = static_cast<std::size_t>(samples.value_or(kDefaultSamples));
+  request.paraphrases = static_cast<std::size_t>(paraphrases.value_or(1));
+  if (request.samples * request.paraphrases > limits.max_samples) {
+    reader.Fail("samples", "samples x paraphrases must be at most " +
+                               std::to_string(limits.max_samples));
+  }
+  if (auto ok = reader.Finish(); !ok) return Unexpected(ok.error());
+  // Checked in the order of the fields' documentation: the backend, the
+  // semantics, then the vocabulary.
+  request.backend = backend.value_or("embedded");
+  if (auto model = TranslationBackend(request.backend, backends); !model) {
+    return Unexpected(model.error());
+  }
+  auto semantics = SemanticsFrom(semantics_name);
+  if (!semantics) return Unexpected(semantics.error());
+  request.semantics = *semantics;
+  if (env_json != nullptr) {
+    auto env = domain::ParseEnvironment(*env_json, "/env");
+    if (!env) return Unexpected(env.error());
+    request.landmarks = translate::LandmarksFromEnvironment(*env);
+  } else {
+    auto from_props = LandmarksFromProps(*props);
+    if (!from_props) return Unexpected(from_props.error());
+    request.landmarks = std::move(*from_props);
+  }
+  request.text = std::move(*text);
+  request.seed = static_cast<std::uint64_t>(seed.value_or(0));
+  request.temperature = temperature.value_or(kDefaultTemperature);
+  auto result = Translate(request, limits, backends);
+  if (!result) return Unexpected(result.error());
+  // The time reading the body (the environment) counts too.
+  result->timing_ms = std::chrono::duration<double, std::milli>(
+                          std::chrono::steady_clock::now() - start)
+                          .count();
+  return TranslateResultToJson(*result);
 }
 
 }  // namespace selp::service

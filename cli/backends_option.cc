@@ -19,7 +19,6 @@ std::optional<Handler> HandlerWithBackends(const std::string& url,
                                            const std::string& backends_file,
                                            std::string_view path) {
   if (!CheckServerUrl(url)) return std::nullopt;
-  if (!url.empty()) return LocalOrRemote(url, path);
   auto registry = std::make_shared<service::BackendRegistry>(
       service::BackendRegistry::WithEmbedded());
   if (!backends_file.empty()) {
@@ -32,6 +31,8 @@ std::optional<Handler> HandlerWithBackends(const std::string& url,
       registry->Add(name, std::move(backend));
     }
   }
+  // The file is read (and checked) even when the requests go to a server.
+  if (!url.empty()) return LocalOrRemote(url, path);
   return LocalOrRemote(url, path, LocalContext(std::move(registry)));
 }
 

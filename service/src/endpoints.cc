@@ -14,47 +14,47 @@ namespace {
 
 using nlohmann::json;
 
-Result<json> Plan(const EndpointContext& context, const json& body,
-                  const StopToken& stop) {
+Result<json> PlanRoute(const EndpointContext& context, const json& body,
+                       const StopToken& stop) {
   return PlanJson(body, context.backends(), context.Limits(stop), stop);
 }
 
-Result<json> Check(const EndpointContext& context, const json& body,
-                   const StopToken& stop) {
+Result<json> CheckRoute(const EndpointContext& context, const json& body,
+                        const StopToken& stop) {
   return CheckJson(body, context.Limits(stop));
 }
 
-Result<json> Simulate(const EndpointContext&, const json& body,
-                      const StopToken&) {
+Result<json> SimulateRoute(const EndpointContext&, const json& body,
+                           const StopToken&) {
   // Bounded by the body's max_sim_time_s (and its default), not the clock:
   // a simulation is deterministic and its cost is known up front.
   return SimulateJson(body);
 }
 
-Result<json> Equivalent(const EndpointContext& context, const json& body,
-                        const StopToken& stop) {
+Result<json> EquivalentRoute(const EndpointContext& context, const json& body,
+                             const StopToken& stop) {
   return LtlEquivalent(body, context.Limits(stop).ltl);
 }
 
-Result<json> Automaton(const EndpointContext& context, const json& body,
-                       const StopToken& stop) {
+Result<json> AutomatonRoute(const EndpointContext& context, const json& body,
+                            const StopToken& stop) {
   return LtlAutomaton(body, context.Limits(stop).ltl);
 }
 
-Result<json> Translate(const EndpointContext& context, const json& body,
-                       const StopToken& stop) {
+Result<json> TranslateRoute(const EndpointContext& context, const json& body,
+                            const StopToken& stop) {
   TranslateLimits limits;
   limits.ltl = context.Limits(stop).ltl;
   return TranslateJson(body, limits, &context.backends());
 }
 
-Result<json> Vote(const EndpointContext& context, const json& body,
-                  const StopToken& stop) {
+Result<json> VoteRoute(const EndpointContext& context, const json& body,
+                       const StopToken& stop) {
   return LtlVote(body, context.Limits(stop).ltl);
 }
 
-Result<json> Backends(const EndpointContext& context, const json&,
-                      const StopToken&) {
+Result<json> BackendsRoute(const EndpointContext& context, const json&,
+                           const StopToken&) {
   const BackendRegistry& backends = context.backends();
   json list = json::array();
   for (const std::string& name : backends.names()) {
@@ -81,14 +81,14 @@ double TranslateModelCalls(const json& answer) {
 }
 
 constexpr std::array kTable{
-    Endpoint{"POST", "/plan", &Plan, &PlanModelCalls},
-    Endpoint{"POST", "/check", &Check},
-    Endpoint{"POST", "/simulate", &Simulate},
-    Endpoint{"POST", "/equivalent", &Equivalent},
-    Endpoint{"POST", "/automaton", &Automaton},
-    Endpoint{"POST", "/translate", &Translate, &TranslateModelCalls},
-    Endpoint{"POST", "/vote", &Vote},
-    Endpoint{"GET", "/backends", &Backends},
+    Endpoint{"POST", "/plan", &PlanRoute, &PlanModelCalls},
+    Endpoint{"POST", "/check", &CheckRoute},
+    Endpoint{"POST", "/simulate", &SimulateRoute},
+    Endpoint{"POST", "/equivalent", &EquivalentRoute},
+    Endpoint{"POST", "/automaton", &AutomatonRoute},
+    Endpoint{"POST", "/translate", &TranslateRoute, &TranslateModelCalls},
+    Endpoint{"POST", "/vote", &VoteRoute},
+    Endpoint{"GET", "/backends", &BackendsRoute},
 };
 
 }  // namespace

@@ -3,6 +3,7 @@
 // answer, and a catalogue of bad inputs gets its documented status and
 // problem body while the server stays up.
 #include <fstream>
+#include <map>
 #include <memory>
 #include <string>
 #include <thread>
@@ -10,10 +11,13 @@
 
 #include <gtest/gtest.h>
 
+#include "selp/common/json_request.h"
 #include "selp/server/api_routes.h"
 #include "selp/server/http_server.h"
+#include "selp/service/endpoints.h"
 #include "selp/service/ltl_service.h"
 #include "selp/service/plan_service.h"
+#include "selp/service/problem.h"
 #include "selp/service/translate_service.h"
 
 #include "server/background_server.h"
@@ -47,18 +51,24 @@ class ApiTest : public ::testing::Test {
     options.http_threads = 2;
     options.max_body_bytes = std::size_t{1} << 20;
     server_ = std::make_unique<HttpServer>(options);
-    ApiOptions api;
-    api.limits.ltl.budget.max_states = 5000;
-    api.limits.ltl.parse.max_depth = 1000;
-    AddApiRoutes(*server_, api,
-                 std::make_shared<const service::BackendRegistry>(
-                     service::BackendRegistry::WithEmbedded()));
+    AddApiRoutes(*server_, Options(), Backends());
     serving_ = std::make_unique<testing::BackgroundServer>(*server_);
     ASSERT_TRUE(serving_->started());
     port_ = serving_->port();
   }
 
   void TearDown() override { serving_.reset(); }
+
+  static ApiOptions Options() {
+    ApiOptions api;
+    api.limits.ltl.budget.max_states = 5000;
+    api.limits.ltl.parse.max_depth = 1000;
+    return api;
+  }
+  static std::shared_ptr<const service::BackendRegistry> Backends() {
+    return std::make_shared<const service::BackendRegistry>(
+        service::BackendRegistry::WithEmbedded());
+  }
 
   WireResponse Post(const std::string& path, const std::string& body) {
     return Request(port_, WithBody("POST", path, body));
@@ -383,6 +393,83 @@ TEST_F(ApiTest, BadInputCatalogue) {
   // Still up and answering.
   EXPECT_EQ(Request(port_, Get("/healthz")).status, 200);
   EXPECT_EQ(Post("/plan", ExamplePlanRequest()).status, 200);
+}
+
+// The contract from the one endpoint table in both modes: selpd over HTTP,
+// and in-process as the CLI (and `selp eval`) run it (service::CallEndpoint
+// over a context with selpd's options, the body parsed as --jsonl parses a
+// line). Every route of the table needs a sample here.
+Json ExampleBody(const std::string& name) {
+  std::ifstream in(selp::testing::SourceDir() / "data/examples" / name);
+  Json body = Json::parse(in, nullptr, false);
+  EXPECT_TRUE(body.is_object()) << name;
+  return body;
+}
+
+std::map<std::string, Json> RouteSamples() {
+  return {{"POST /plan", ExampleBody("plan_drone.json")},
+          {"POST /check", ExampleBody("check_drone.json")},
+          {"POST /simulate", ExampleBody("simulate_drone.json")},
+          {"POST /equivalent", ExampleBody("equivalent_until.json")},
+          {"POST /automaton", ExampleBody("automaton_onehot.json")},
+          {"POST /translate", ExampleBody("translate_drone.json")},
+          {"POST /vote", ExampleBody("vote_candidates.json")},
+          {"GET /backends", Json()}};
+}
+
+// The in-process answer (or the problem as the CLI prints it) to `text`.
+Json InProcess(const service::EndpointContext& context,
+               const service::Endpoint& endpoint, const std::string& text) {
+  Result<Json> body = endpoint.has_body() ? ParseJsonBody(text) : Json();
+  Result<Json> answer = body ? service::CallEndpoint(context, endpoint, *body)
+                             : Result<Json>(Unexpected(body.error()));
+  if (!answer) return {{"error", service::ProblemJson(answer.error())}};
+  return *answer;
+}
+
+// What both modes must agree on in a problem (selpd adds its request id).
+Json ProblemContract(Json problem) {
+  problem.erase("request_id");
+  return problem;
+}
+
+TEST_F(ApiTest, EveryTableRouteAnswersTheSameInProcess) {
+  const service::EndpointContext context(Options(), Backends());
+  const std::map<std::string, Json> samples = RouteSamples();
+  ASSERT_EQ(samples.size(), service::EndpointTable().size());
+  for (const service::Endpoint& endpoint : service::EndpointTable()) {
+    const std::string route =
+        std::string(endpoint.method) + " " + std::string(endpoint.path);
+    SCOPED_TRACE(route);
+    ASSERT_TRUE(samples.contains(route)) << "no sample body for " << route;
+    const Json& body = samples.at(route);
+    const WireResponse r =
+        endpoint.has_body()
+            ? Request(port_, WithBody(std::string(endpoint.method),
+                                      std::string(endpoint.path), body.dump()))
+            : Request(port_, Get(std::string(endpoint.path)));
+    ASSERT_EQ(r.status, 200) << r.body;
+    EXPECT_EQ(service::FindEndpoint(endpoint.method, endpoint.path), &endpoint);
+    EXPECT_EQ(WithoutTiming(r.BodyJson()),
+              WithoutTiming(InProcess(context, endpoint, body.dump())));
+  }
+  EXPECT_EQ(service::FindEndpoint("POST", "/healthz"), nullptr);
+  EXPECT_EQ(service::FindEndpoint("GET", "/plan"), nullptr);
+}
+
+TEST_F(ApiTest, BadInputCatalogueInProcess) {
+  const service::EndpointContext context(Options(), Backends());
+  for (const BadInput& c : Catalogue()) {
+    SCOPED_TRACE(c.name);
+    const service::Endpoint* endpoint = service::FindEndpoint("POST", c.path);
+    ASSERT_NE(endpoint, nullptr);
+    const Json local = InProcess(context, *endpoint, c.body);
+    ASSERT_TRUE(local.contains("error")) << local.dump();
+    EXPECT_EQ(local["error"].value("status", 0), c.status);
+    EXPECT_EQ(local["error"].value("reason", ""), c.reason);
+    const WireResponse r = Post(c.path, c.body);
+    EXPECT_EQ(ProblemContract(local["error"]), ProblemContract(r.BodyJson()));
+  }
 }
 
 TEST_F(ApiTest, TranslateGroundsNamedLandmarks) {

@@ -87,8 +87,7 @@ void AddLtlCommands(CLI::App& app, int& exit_code) {
   AddServerOption(equiv, flags->server);
   equiv->callback([flags, &exit_code] {
     exit_code = Run(
-        *flags,
-        LocalOrRemote(flags->server, "/equivalent"),
+        *flags, LocalOrRemote(flags->server, "/equivalent"),
         {{"semantics", flags->semantics}},
         [&]() -> std::optional<json> {
           if (flags->args.size() != 2) return std::nullopt;
@@ -148,8 +147,7 @@ void AddLtlCommands(CLI::App& app, int& exit_code) {
   AddServerOption(vote, flags->server);
   vote->callback([flags, &exit_code] {
     exit_code = Run(
-        *flags,
-        LocalOrRemote(flags->server, "/vote"),
+        *flags, LocalOrRemote(flags->server, "/vote"),
         {{"semantics", flags->semantics}},
         [&]() -> std::optional<json> {
           if (flags->args.empty()) return std::nullopt;

@@ -19,8 +19,8 @@ Handler TableRoute(std::shared_ptr<const service::EndpointContext> context,
           metrics](const HttpRequest& request) -> Result<HttpResponse> {
     // The deadline starts before parsing: a huge body counts against it.
     // The request's own token stops it early if the client goes away.
-    const StopToken stop = request.stop.Tightened(StopToken::Clock::now() +
-                                                  context->deadline());
+    const StopToken stop =
+        request.stop.Tightened(StopToken::Clock::now() + context->deadline());
     json body;
     if (endpoint.has_body()) {
       Result<json> parsed = ParseJsonBody(request.body, 64, stop);

@@ -24,8 +24,8 @@
 #include "selp/server/http_server.h"
 #include "selp/service/ltl_service.h"
 #include "selp/service/plan_service.h"
-#include "selp/service/translate_service.h"
 #include "selp/service/simulate_service.h"
+#include "selp/service/translate_service.h"
 
 #include "server/background_server.h"
 #include "support/test_data.h"

@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "selp/sim/scenarios.h"
 #include "selp/service/simulate_service.h"
+#include "selp/sim/scenarios.h"
 
 namespace selp::sim {
 

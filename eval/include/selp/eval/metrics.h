@@ -12,7 +12,6 @@
 #include <nlohmann/json.hpp>
 
 #include "selp/common/error.h"
-
 #include "selp/eval/runner.h"
 
 namespace selp::eval {

@@ -19,7 +19,6 @@
 #include <nlohmann/json.hpp>
 
 #include "selp/common/error.h"
-
 #include "selp/eval/dataset.h"
 
 namespace selp::eval {

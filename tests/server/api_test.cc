@@ -427,9 +427,11 @@ Json InProcess(const service::EndpointContext& context,
   return *answer;
 }
 
-// What both modes must agree on in a problem (selpd adds its request id).
+// What both modes must agree on in a problem (selpd adds the request's id
+// and instance).
 Json ProblemContract(Json problem) {
   problem.erase("request_id");
+  problem.erase("instance");
   return problem;
 }
 

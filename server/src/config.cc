@@ -55,6 +55,11 @@ const std::vector<Field>& Fields() {
       {{"max_body_bytes", "SELP_MAX_BODY_BYTES", "--max-body-bytes", "BYTES",
         "largest accepted request body in bytes (larger: 413)"},
        SizeField{&ServerConfig::max_body_bytes, 1, std::uint64_t{1} << 40}},
+      {{"max_buffered_body_bytes", "SELP_MAX_BUFFERED_BODY_BYTES",
+        "--max-buffered-body-bytes", "BYTES",
+        "request bodies held at once in bytes (past it: 503)"},
+       SizeField{&ServerConfig::max_buffered_body_bytes, 1,
+                 std::uint64_t{1} << 40}},
       {{"read_timeout_s", "SELP_READ_TIMEOUT_S", "--read-timeout-s", "SECONDS",
         "seconds to wait for request data"},
        SecondsField{&ServerConfig::read_timeout_s, 3600}},
@@ -407,6 +412,7 @@ nlohmann::json ToJson(const ServerConfig& config) {
       {"port", config.port},
       {"http_threads", config.http_threads},
       {"max_body_bytes", config.max_body_bytes},
+      {"max_buffered_body_bytes", config.max_buffered_body_bytes},
       {"read_timeout_s", config.read_timeout_s},
       {"write_timeout_s", config.write_timeout_s},
       {"keep_alive_timeout_s", config.keep_alive_timeout_s},
@@ -467,6 +473,7 @@ Result<HttpServerOptions> ToHttpServerOptions(const ServerConfig& config) {
   options.port = config.port;
   options.http_threads = config.http_threads;
   options.max_body_bytes = static_cast<std::size_t>(config.max_body_bytes);
+  options.max_buffered_body_bytes = config.max_buffered_body_bytes;
   options.read_timeout = Millis(config.read_timeout_s);
   options.write_timeout = Millis(config.write_timeout_s);
   options.keep_alive_timeout = Millis(config.keep_alive_timeout_s);

@@ -25,6 +25,7 @@ struct ServerConfig {
   int port{8080};
   int http_threads{8};
   std::uint64_t max_body_bytes{std::uint64_t{16} << 20};
+  std::uint64_t max_buffered_body_bytes{std::uint64_t{256} << 20};
   double read_timeout_s{5.0};
   double write_timeout_s{5.0};
   double keep_alive_timeout_s{5.0};

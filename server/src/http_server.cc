@@ -220,6 +220,7 @@ class HttpServer::Impl {
     transport.listen_backlog = options_.listen_backlog;
     transport.max_connections = options_.max_connections;
     transport.max_body_bytes = options_.max_body_bytes;
+    transport.max_buffered_body_bytes = options_.max_buffered_body_bytes;
     transport.head_timeout = options_.head_timeout;
     transport.body_timeout = options_.body_timeout;
     transport.read_timeout = options_.read_timeout;

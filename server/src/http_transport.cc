@@ -138,6 +138,7 @@ struct Connection {
   Admission admission;
   Clock::time_point request_start;
   std::optional<StopSource> cancel;
+  std::uint64_t body_reserved{0};  // of the loop's body budget
 };
 
 enum class Io { kOk, kAgain, kEof, kError };
@@ -655,6 +656,7 @@ class Transport::Loop {
         Answer(c, std::move(*c.admission.answer), close);
         return true;
       }
+      if (!ReserveBody(c)) return true;
       if (c.head.expect_continue && c.in.size() < c.head.content_length) {
         c.out.append("HTTP/1.1 100 Continue\r\n\r\n");
       }
@@ -678,6 +680,31 @@ class Transport::Loop {
       Dispatch(c, std::move(body));
     }
     return true;
+  }
+
+  // Takes the body's bytes from the budget of bodies held at once, or
+  // answers `overloaded` and closes (the body stays unread).
+  bool ReserveBody(Connection& c) {
+    const std::uint64_t size = c.head.content_length;
+    if (size <= options_.max_buffered_body_bytes - buffered_body_bytes_) {
+      buffered_body_bytes_ += size;
+      c.body_reserved = size;
+      return true;
+    }
+    Reply reply = handlers_.problem(
+        503, "server.overloaded",
+        "request bodies held at once would pass the limit of " +
+            std::to_string(options_.max_buffered_body_bytes) +
+            " bytes; retry later",
+        &c.head, c.request_start);
+    reply.headers.emplace_back("Retry-After", "1");
+    Answer(c, std::move(reply), /*close=*/true);
+    return false;
+  }
+
+  void ReleaseBody(Connection& c) {
+    buffered_body_bytes_ -= c.body_reserved;
+    c.body_reserved = 0;
   }
 
   void Dispatch(Connection& c, std::string body) {
@@ -735,6 +762,7 @@ class Transport::Loop {
 
   // Queues `reply` as the answer to the current request.
   void Answer(Connection& c, Reply reply, bool close) {
+    ReleaseBody(c);
     c.close_after_write =
         close || reply.close || !c.keep_alive || c.peer_eof || draining_;
     c.out.append(
@@ -889,6 +917,8 @@ class Transport::Loop {
   void Close(std::uint64_t id) {
     const auto found = connections_.find(id);
     if (found == connections_.end()) return;
+    // A request still running was cancelled with its connection.
+    ReleaseBody(*found->second);
     CloseSocket(*found->second);
     connections_.erase(found);
   }
@@ -912,6 +942,7 @@ class Transport::Loop {
   std::unique_ptr<WorkerPool> light_;
   std::mutex completions_mutex_;
   std::deque<Completion> completions_;
+  std::uint64_t buffered_body_bytes_{0};  // I/O thread only
 };
 
 Transport::Transport(TransportOptions options, TransportHandlers handlers)

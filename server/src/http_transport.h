@@ -33,6 +33,10 @@ struct TransportOptions {
   std::size_t max_connections{4096};
   HeadLimits head_limits{};
   std::uint64_t max_body_bytes{std::uint64_t{16} << 20};
+  // The request bodies held at once, from their head until their answer
+  // (being received, queued or running); a body that would pass it gets the
+  // `overloaded` answer before it is read.
+  std::uint64_t max_buffered_body_bytes{std::uint64_t{256} << 20};
   // The whole request head (from its first byte), the whole body, and the
   // longest silence while either arrives.
   std::chrono::milliseconds head_timeout{std::chrono::seconds(10)};

@@ -61,6 +61,7 @@ class ServerTest : public ::testing::Test {
     options.port = 0;  // any free port
     options.http_threads = 2;
     options.max_body_bytes = kMaxBody;
+    Configure(options);
     server_ = std::make_unique<HttpServer>(options);
     server_->Route("POST", "/echo", [this](const HttpRequest& request) {
       ++echo_calls_;
@@ -102,6 +103,9 @@ class ServerTest : public ::testing::Test {
     }
     ASSERT_TRUE(server_->is_running()) << "server did not start in 10 s";
   }
+
+  // Lets a derived fixture change the options before the server is made.
+  virtual void Configure(HttpServerOptions& /*options*/) {}
 
   void TearDown() override {
     if (server_ == nullptr) return;
@@ -202,6 +206,69 @@ TEST_F(ServerTest, OversizedBodyIsProblem413) {
   const WireResponse at_limit =
       Request(port_, WithBody("POST", "/echo", std::string(kMaxBody, 'y')));
   EXPECT_EQ(at_limit.status, 200);
+}
+
+// Room for two maximal bodies at once.
+class BodyBudgetTest : public ServerTest {
+ protected:
+  void Configure(HttpServerOptions& options) override {
+    options.max_buffered_body_bytes = 2 * kMaxBody;
+  }
+};
+
+TEST_F(BodyBudgetTest, BodiesPastTheBudgetAre503BeforeTheyAreRead) {
+  const std::string head =
+      "POST /echo HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+      std::to_string(kMaxBody) + "\r\n\r\n";
+  const std::string half(kMaxBody / 2, 'a');
+  // Two slow clients hold the whole budget with half-sent bodies.
+  Connection first(port_);
+  Connection second(port_);
+  first.Send(head + half);
+  second.Send(head + half);
+  std::this_thread::sleep_for(200ms);  // both heads are framed
+
+  Connection third(port_);
+  third.Send(head);
+  const std::optional<WireResponse> refused = third.Read();
+  ASSERT_TRUE(refused.has_value()) << "no answer past the body budget";
+  ExpectProblem(*refused, 503, "server.overloaded");
+  EXPECT_EQ(refused->Header("retry-after"), "1");
+  EXPECT_THAT(refused->BodyJson().value("detail", ""),
+              HasSubstr(std::to_string(2 * kMaxBody)));
+  // A request without a body needs none of the budget.
+  EXPECT_EQ(Request(port_, Get("/healthz")).status, 200);
+
+  // A finished request gives its bytes back.
+  first.Send(half);
+  const std::optional<WireResponse> answered = first.Read();
+  ASSERT_TRUE(answered.has_value());
+  EXPECT_EQ(answered->status, 200);
+  EXPECT_EQ(answered->body, half + half);
+  EXPECT_EQ(
+      Request(port_, WithBody("POST", "/echo", std::string(kMaxBody, 'b')))
+          .status,
+      200);
+  EXPECT_EQ(echo_calls_.load(), 2);
+}
+
+TEST_F(BodyBudgetTest, AVanishedClientGivesItsBytesBack) {
+  const std::string head =
+      "POST /echo HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+      std::to_string(kMaxBody) + "\r\n\r\n";
+  for (int round = 0; round < 4; ++round) {
+    {
+      Connection a(port_);
+      Connection b(port_);
+      a.Send(head + "x");
+      b.Send(head + "x");
+      std::this_thread::sleep_for(100ms);
+    }  // both close with their bodies half-sent
+    std::this_thread::sleep_for(100ms);
+  }
+  const WireResponse after =
+      Request(port_, WithBody("POST", "/echo", std::string(kMaxBody, 'c')));
+  EXPECT_EQ(after.status, 200) << after.body;
 }
 
 TEST_F(ServerTest, ChunkedBodyIsProblem411) {
@@ -698,6 +765,7 @@ TEST_F(SelpdBinaryTest, DefaultsMatchTheDocumentedOnes) {
   EXPECT_EQ(config["host"], "127.0.0.1");
   EXPECT_EQ(config["port"], 8080);
   EXPECT_EQ(config["max_body_bytes"], 16 * 1024 * 1024);
+  EXPECT_EQ(config["max_buffered_body_bytes"], 256 * 1024 * 1024);
 }
 
 TEST_F(SelpdBinaryTest, FileThenEnvironmentThenFlags) {

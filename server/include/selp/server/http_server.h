@@ -42,6 +42,9 @@ struct HttpServerOptions {
   std::size_t max_connections{4096};
   /// Largest accepted request body; larger ones get 413.
   std::size_t max_body_bytes{std::size_t{16} << 20};
+  /// Request bodies held at once, from head to answer; a body that would
+  /// pass it gets 503 with Retry-After before it is read.
+  std::uint64_t max_buffered_body_bytes{std::uint64_t{256} << 20};
   /// The whole request head, from its first byte (408 past it).
   std::chrono::milliseconds head_timeout{std::chrono::seconds(10)};
   /// The whole request body (408 past it).

@@ -181,15 +181,10 @@ void BM_Vote200Candidates(benchmark::State& state) {
 }
 BENCHMARK(BM_Vote200Candidates)->Unit(benchmark::kMillisecond);
 
-void BM_SharedLtlfPairs(benchmark::State& state) {
-  const auto dir = testing::SharedDataDir();
-  if (!dir) {
-    state.SkipWithError("shared data not found (set SELP_SHARED_DATA)");
-    return;
-  }
+void BM_RecordedLtlfPairs(benchmark::State& state) {
   std::vector<std::pair<std::string, std::string>> pairs;
-  for (const auto& row :
-       testing::ReadJsonl(*dir / "ltl" / "ltlf_equiv_pairs.jsonl")) {
+  for (const auto& row : testing::ReadJsonl(testing::DataDir() / "ltl" /
+                                            "ltlf_equiv_pairs.jsonl")) {
     pairs.emplace_back(row["a"], row["b"]);
   }
   for (auto _ : state) {
@@ -205,7 +200,7 @@ void BM_SharedLtlfPairs(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(pairs.size() * state.iterations()),
                          benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_SharedLtlfPairs)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RecordedLtlfPairs)->Unit(benchmark::kMillisecond);
 
 // Infinite-trace (LTL) equivalence, one pair per iteration, cycling through
 // a pair file: the time per pair is directly comparable with Spot's
@@ -214,14 +209,9 @@ BENCHMARK(BM_SharedLtlfPairs)->Unit(benchmark::kMillisecond);
 void RunLtlPairs(benchmark::State& state, const std::string& file,
                  const char* a_key, const char* b_key,
                  bool (*keep)(const nlohmann::json&)) {
-  const auto dir = testing::SharedDataDir();
-  if (!dir) {
-    state.SkipWithError("shared data not found (set SELP_SHARED_DATA)");
-    return;
-  }
   ltl::FormulaFactory factory;
   std::vector<std::pair<ltl::Formula, ltl::Formula>> pairs;
-  for (const auto& row : testing::ReadJsonl(*dir / file)) {
+  for (const auto& row : testing::ReadJsonl(testing::DataDir() / file)) {
     if (!keep(row)) continue;
     auto a = ltl::ParseFormula(factory, row[a_key].get<std::string>());
     auto b = ltl::ParseFormula(factory, row[b_key].get<std::string>());

@@ -3,8 +3,8 @@ include(GoogleTest)
 
 # selp_add_test(<name> [PREFIX <p>] SOURCES <files...> LIBS <targets...>):
 # one GoogleTest binary, discovered by ctest (test names prefixed with <p>).
-# Tests run with the source tree's tests/ and the shared development data
-# reachable through environment variables.
+# Tests run with the source tree's tests/ (third-party samples in
+# tests/data); the optional full corpora come through SELP_SHARED_DATA.
 function(selp_add_test name)
   cmake_parse_arguments(ARG "" "PREFIX" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})

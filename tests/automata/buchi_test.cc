@@ -433,15 +433,14 @@ TEST_F(BuchiTest, DeepFormulasDoNotRecurse) {
   }
 }
 
-// --- Shared data: Spot's verdicts ------------------------------------------
+// --- Recorded data (tests/data): Spot's verdicts
+// ----------------------------------------
 
 class BuchiDataTest : public BuchiTest {
  protected:
   // Checks every `ltl` row of a pair file against its recorded verdict.
   void CheckPairFile(const std::string& name, std::size_t expected_rows) {
-    const auto dir = testing::SharedDataDir();
-    if (!dir) GTEST_SKIP() << "shared development data not found";
-    const auto rows = testing::ReadJsonl(*dir / "ltl" / name);
+    const auto rows = testing::ReadJsonl(testing::DataDir() / "ltl" / name);
     ASSERT_EQ(rows.size(), expected_rows);
     int checked = 0, agree = 0;
     for (const auto& row : rows) {
@@ -493,10 +492,8 @@ TEST_F(BuchiDataTest, SpotDerivedPairs) {
 //    `a & 1 = a`), which spot.are_equivalent cannot answer with false: the
 //    recorded verdict was not computed on these formulas.
 TEST_F(BuchiDataTest, Lang2LtlRecordedVerdicts) {
-  const auto dir = testing::SharedDataDir();
-  if (!dir) GTEST_SKIP() << "shared development data not found";
-  const auto rows =
-      testing::ReadJsonl(*dir / "nl2ltl" / "lang2ltl_lifted_verdicts.jsonl");
+  const auto rows = testing::ReadJsonl(testing::DataDir() / "nl2ltl" /
+                                       "lang2ltl_lifted_verdicts.jsonl");
   // Slow builds check every 8th row with a verdict.
   const int stride = testing::kSlowBuild ? 8 : 1;
   int rows_with_verdict = 0;

@@ -80,10 +80,9 @@ TEST_F(EquivalenceTest, KeysIgnorePropositionsTheLanguageDoesNotUse) {
   EXPECT_NE(*k1, *CanonicalKey(Parse("F b")));
 }
 
-TEST_F(EquivalenceTest, SharedLtlfPairs) {
-  const auto dir = testing::SharedDataDir();
-  if (!dir) GTEST_SKIP() << "shared development data not found";
-  const auto rows = testing::ReadJsonl(*dir / "ltl" / "ltlf_equiv_pairs.jsonl");
+TEST_F(EquivalenceTest, RecordedLtlfPairs) {
+  const auto rows =
+      testing::ReadJsonl(testing::DataDir() / "ltl" / "ltlf_equiv_pairs.jsonl");
   ASSERT_EQ(rows.size(), 374u);
   int agree = 0;
   for (const auto& row : rows) {

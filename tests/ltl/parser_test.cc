@@ -15,8 +15,8 @@
 namespace selp::ltl {
 namespace {
 
+using selp::testing::DataDir;
 using selp::testing::ReadJsonl;
-using selp::testing::SharedDataDir;
 
 // Parses `text`, failing the test (and returning null) on error.
 Formula MustParse(FormulaFactory& ff, std::string_view text,
@@ -458,7 +458,7 @@ TEST(LtlParserTest, PrefixNotation) {
   EXPECT_FALSE(ParseFormula(ff, "& a b", {Syntax::kInfix}).has_value());
 }
 
-// --- Spot's syntax data (shared/data/ltl). ---
+// --- Spot's syntax data (tests/data/ltl). ---
 
 // SERE / PSL input, which the parser rejects as unsupported.
 bool IsPsl(const std::string& text) {
@@ -496,18 +496,17 @@ const std::map<std::string, std::string>& ConventionExceptions() {
 
 std::vector<nlohmann::json> SyntaxRows() {
   std::vector<nlohmann::json> rows;
-  if (auto dir = SharedDataDir()) {
-    for (const char* file :
-         {"ltl/spot_syntax_cases.jsonl", "ltl/spot_syntax_probes.jsonl"}) {
-      for (auto& row : ReadJsonl(*dir / file)) rows.push_back(std::move(row));
-    }
+  for (const char* file :
+       {"ltl/spot_syntax_cases.jsonl", "ltl/spot_syntax_probes.jsonl"}) {
+    for (auto& row : ReadJsonl(DataDir() / file))
+      rows.push_back(std::move(row));
   }
   return rows;
 }
 
 TEST(LtlParserTest, SpotOkRowsParseLikeSpotPrints) {
   const auto rows = SyntaxRows();
-  if (rows.empty()) GTEST_SKIP() << "shared data not found";
+  ASSERT_FALSE(rows.empty()) << "tests/data/ltl is missing";
   FormulaFactory ff;
   int compared = 0, psl = 0, par_block = 0;
   std::set<std::string> exceptions_seen;
@@ -544,7 +543,7 @@ TEST(LtlParserTest, SpotOkRowsParseLikeSpotPrints) {
 
 TEST(LtlParserTest, SpotErrorRowsFail) {
   const auto rows = SyntaxRows();
-  if (rows.empty()) GTEST_SKIP() << "shared data not found";
+  ASSERT_FALSE(rows.empty()) << "tests/data/ltl is missing";
   // The reasons of the common cases.
   const std::map<std::string, std::string> reasons = {
       {"", "empty"},
@@ -603,7 +602,7 @@ TEST(LtlParserTest, SpotErrorRowsFail) {
   EXPECT_GE(checked_reasons, 35);
 }
 
-// --- Lang2LTL prefix notation (shared/data/nl2ltl). ---
+// --- Lang2LTL prefix notation (tests/data/nl2ltl). ---
 
 // Why a row's pred_orig (prefix) and pred (infix) disagree, if it is a
 // known artifact of the dataset's own prefix-to-infix conversion, "" if not.
@@ -629,9 +628,8 @@ std::string DatasetArtifact(FormulaFactory& ff, const nlohmann::json& row,
 }
 
 TEST(LtlParserTest, Lang2LtlPrefixMatchesInfix) {
-  auto dir = SharedDataDir();
-  if (!dir) GTEST_SKIP() << "shared data not found";
-  const auto rows = ReadJsonl(*dir / "nl2ltl/lang2ltl_lifted_verdicts.jsonl");
+  const auto rows =
+      ReadJsonl(DataDir() / "nl2ltl/lang2ltl_lifted_verdicts.jsonl");
   FormulaFactory ff;
   int checked = 0, equal = 0;
   std::map<std::string, int> artifacts;

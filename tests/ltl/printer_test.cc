@@ -16,8 +16,8 @@
 namespace selp::ltl {
 namespace {
 
+using selp::testing::DataDir;
 using selp::testing::ReadJsonl;
-using selp::testing::SharedDataDir;
 
 Formula MustParse(FormulaFactory& ff, std::string_view text) {
   auto r = ParseFormula(ff, text);
@@ -304,14 +304,12 @@ std::string Difference(const std::string& ours, const std::string& spot) {
 }
 
 TEST(LtlPrinterTest, DataRowsRoundTripAndMatchSpot) {
-  auto dir = SharedDataDir();
-  if (!dir) GTEST_SKIP() << "shared data not found";
   FormulaFactory ff;
   int rows = 0;
   std::map<std::string, int> differences, full_differences;
   for (const char* file :
        {"ltl/spot_syntax_cases.jsonl", "ltl/spot_syntax_probes.jsonl"}) {
-    for (const auto& row : ReadJsonl(*dir / file)) {
+    for (const auto& row : ReadJsonl(DataDir() / file)) {
       if (row["status"] != "ok") continue;
       auto parsed = ParseFormula(ff, row["input"].get<std::string>());
       if (!parsed) continue;  // SERE/PSL rows (see parser_test)

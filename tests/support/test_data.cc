@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 namespace selp::testing {
@@ -18,19 +19,19 @@ std::filesystem::path SourceDir() {
   return std::filesystem::current_path();
 }
 
+std::filesystem::path DataDir() { return SourceDir() / "tests" / "data"; }
+
 std::optional<std::filesystem::path> SharedDataDir() {
-  std::filesystem::path dir;
-  if (const char* env = std::getenv("SELP_SHARED_DATA")) {
-    dir = env;
-  } else {
-    dir = SourceDir() / ".." / "shared" / "data";
+  const char* env = std::getenv("SELP_SHARED_DATA");
+  if (env == nullptr || !std::filesystem::is_directory(env)) {
+    return std::nullopt;
   }
-  if (!std::filesystem::is_directory(dir)) return std::nullopt;
-  return dir;
+  return std::filesystem::path(env);
 }
 
 std::vector<nlohmann::json> ReadJsonl(const std::filesystem::path& path) {
   std::ifstream in(path);
+  if (!in) ADD_FAILURE() << "cannot read " << path;
   std::vector<nlohmann::json> rows;
   std::string line;
   while (std::getline(in, line)) {

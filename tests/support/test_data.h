@@ -14,9 +14,12 @@ namespace selp::testing {
 /// The project's source directory (SELP_SOURCE_DIR, set by ctest).
 std::filesystem::path SourceDir();
 
-/// The shared development data folder: $SELP_SHARED_DATA if set, else
-/// the `shared/data` folder next to the checkout. Empty optional when it does
-/// not exist, so data-driven tests can skip on machines without it.
+/// The third-party data shipped with the tests (tests/data, README there).
+std::filesystem::path DataDir();
+
+/// The larger optional development corpora: the folder $SELP_SHARED_DATA
+/// names, if it is set and exists. Tests that need them skip without it and
+/// say so.
 std::optional<std::filesystem::path> SharedDataDir();
 
 /// Reads every non-empty line of a JSONL file.

@@ -218,7 +218,8 @@ class BodyBudgetTest : public ServerTest {
 
 TEST_F(BodyBudgetTest, BodiesPastTheBudgetAre503BeforeTheyAreRead) {
   const std::string head =
-      "POST /echo HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+      "POST /echo HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+      "Content-Length: " +
       std::to_string(kMaxBody) + "\r\n\r\n";
   const std::string half(kMaxBody / 2, 'a');
   // Two slow clients hold the whole budget with half-sent bodies.
@@ -254,7 +255,8 @@ TEST_F(BodyBudgetTest, BodiesPastTheBudgetAre503BeforeTheyAreRead) {
 
 TEST_F(BodyBudgetTest, AVanishedClientGivesItsBytesBack) {
   const std::string head =
-      "POST /echo HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+      "POST /echo HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+      "Content-Length: " +
       std::to_string(kMaxBody) + "\r\n\r\n";
   for (int round = 0; round < 4; ++round) {
     {

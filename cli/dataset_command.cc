@@ -4,6 +4,8 @@
 #include <iostream>
 #include <memory>
 
+#include "selp/domain/domain.h"
+
 #include "dataset.h"
 #include "jsonl.h"
 
@@ -24,7 +26,7 @@ void AddDatasetCommand(CLI::App& app, int& exit_code) {
       "Generate a JSONL dataset: one /plan request plus ground truth per "
       "line (satisfiable tasks only)");
   generate->add_option("--domain", flags->domain, "drone or tabletop")
-      ->check(CLI::IsMember({"drone", "tabletop"}))
+      ->check(CLI::IsMember(domain::DomainNames()))
       ->default_val("drone");
   generate->add_option("--tasks", flags->options.tasks, "number of tasks")
       ->default_val(500);
@@ -49,9 +51,8 @@ void AddDatasetCommand(CLI::App& app, int& exit_code) {
   generate->add_option("--out", flags->out,
                        "write the JSONL here (default: stdout)");
   generate->callback([flags, &exit_code] {
-    flags->options.domain = flags->domain == "drone"
-                                ? domain::DomainKind::kDrone
-                                : domain::DomainKind::kTabletop;
+    flags->options.domain =
+        domain::DomainOf(domain::DomainKind(flags->domain)).kind();
     flags->options.split =
         flags->split == "train" ? plan::Split::kTrain : plan::Split::kTest;
     auto rows = eval::GenerateDataset(flags->options);

@@ -50,7 +50,11 @@ target_link_libraries(selp_automata PUBLIC selp_ltl PRIVATE nlohmann_json::nlohm
 
 add_library(selp_domain STATIC
   src/domain/cost_model.cc
+  src/domain/domain.cc
+  src/domain/drone.cc
   src/domain/environment.cc
+  src/domain/phrasing.cc
+  src/domain/tabletop.cc
 )
 add_library(selp::domain ALIAS selp_domain)
 target_link_libraries(selp_domain PUBLIC selp_common)
@@ -70,10 +74,10 @@ add_library(selp_plan STATIC
   src/plan/model_backend.cc
   src/plan/plan_checker.cc
   src/plan/planner.cc
+  src/plan/planners.cc
   src/plan/planning_problem.cc
   src/plan/product_automaton.cc
   src/plan/task_generator.cc
-  src/plan/task_phrasing.cc
   ${CMAKE_CURRENT_BINARY_DIR}/shipped_weights.cc
 )
 add_library(selp::plan ALIAS selp_plan)

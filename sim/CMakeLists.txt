@@ -8,6 +8,7 @@ add_library(selp_sim STATIC
   src/kinematics.cc
   src/ode_world.cc
   src/pid_controller.cc
+  src/runners.cc
   src/scenarios.cc
   src/simulate.cc
   src/simulate_json.cc

@@ -57,12 +57,19 @@ target_include_directories(selp_server_tests
   PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 
 selp_add_test(selp_sim_tests
-  SOURCES sim/cost_model_test.cc sim/drone_test.cc sim/kinematics_test.cc
+  SOURCES sim/drone_test.cc sim/kinematics_test.cc
           sim/simulate_test.cc sim/tabletop_test.cc
   LIBS selp::sim)
 
+# core/domain: the cost model (calibrated against the simulator) and a third
+# domain plugged in through the public interface.
+selp_add_test(selp_domain_tests
+  SOURCES domain/cost_model_test.cc domain/third_domain_test.cc
+  LIBS selp::plan selp::sim)
+
 selp_add_test(selp_plan_tests
   SOURCES plan/planner_test.cc plan/product_test.cc
+          plan/planner_registry_test.cc
   LIBS selp::plan)
 
 # The shipped planner weights are what `selp train planner` produces. Run in

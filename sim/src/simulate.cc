@@ -4,58 +4,16 @@
 #include <string>
 
 #include "selp/domain/cost_model.h"
-
-#include "runners.h"
+#include "selp/domain/domain.h"
+#include "selp/sim/runner.h"
 
 namespace selp::sim {
 namespace {
 
-constexpr double kMinStartHeight = 0.02;  // drone hull clears the ground
-
-Result<void> ValidateScene(const domain::Environment& env) {
+Result<void> ValidateScene(const SimRunner& runner,
+                           const domain::Environment& env) {
   std::vector<Violation> violations;
-  if (env.kind == domain::DomainKind::kDrone) {
-    if (env.rooms.empty()) violations.push_back({"/env/rooms", "no rooms", {}});
-    if (env.start[2] < kMinStartHeight) {
-      violations.push_back(
-          {"/env/start/2",
-           "the drone must start at least 0.02 m above floor 0 (z = 0)",
-           {}});
-    }
-  } else {
-    if (env.blocks.empty()) {
-      violations.push_back({"/env/blocks", "no blocks", {}});
-    }
-    for (std::size_t i = 0; i < env.blocks.size(); ++i) {
-      if (env.blocks[i].position[2] < domain::kDefaultBlockEdge / 2 - 1e-3) {
-        violations.push_back(
-            {"/env/blocks/" + std::to_string(i) + "/position/2",
-             "the block would be below the table (centre z < 0.02 m)",
-             {}});
-      }
-      if (env.FindBox(env.blocks[i].target) == nullptr) {
-        violations.push_back({"/env/blocks/" + std::to_string(i) + "/target",
-                              "unknown box '" + env.blocks[i].target + "'",
-                              {}});
-      }
-    }
-    for (std::size_t i = 0; i < env.boxes.size(); ++i) {
-      if (env.boxes[i].position[2] < 0) {
-        violations.push_back({"/env/boxes/" + std::to_string(i) + "/position/2",
-                              "the box floor would be below the table (z < 0)",
-                              {}});
-      }
-    }
-    for (std::size_t j = 0; j < 7; ++j) {
-      if (std::fabs(env.arm.joints[j]) > domain::motion::kIiwaLimit[j]) {
-        violations.push_back(
-            {"/env/arm/joints/" + std::to_string(j),
-             "outside the joint's limits of +-" +
-                 std::to_string(domain::motion::kIiwaLimit[j]) + " rad",
-             {}});
-      }
-    }
-  }
+  runner.ValidateScene(env, violations);
   if (violations.empty()) return {};
   std::string message;
   for (const Violation& v : violations) {
@@ -89,6 +47,9 @@ Result<SimulationResult> Simulate(const domain::Environment& env,
                                   const std::vector<std::string>& plan,
                                   const SimulationOptions& options) {
   if (auto ok = options.Validate(); !ok) return Unexpected(ok.error());
+  auto runner = SimRunnerFor(env.kind);
+  if (!runner) return Unexpected(runner.error());
+  const std::string noun(domain::DomainOf(env).action_noun());
   std::size_t length = plan.size();
   if (length > 0 && plan.back() == "DONE") --length;  // SELP's terminator
   if (length == 0) {
@@ -103,9 +64,7 @@ Result<SimulationResult> Simulate(const domain::Environment& env,
     if (index < 0) {
       unknown.push_back(
           {"/plan/" + std::to_string(i),
-           "'" + plan[i] + "' is not " +
-               (env.kind == domain::DomainKind::kDrone ? "a room" : "a block") +
-               " of the environment",
+           "'" + plan[i] + "' is not a " + noun + " of the environment",
            {}});
     }
     actions.push_back(index);
@@ -119,16 +78,14 @@ Result<SimulationResult> Simulate(const domain::Environment& env,
     return MakeError(ErrorCode::kInvalidArgument, "sim.unknown_action", message,
                      std::move(unknown));
   }
-  if (auto ok = ValidateScene(env); !ok) return Unexpected(ok.error());
+  if (auto ok = ValidateScene(**runner, env); !ok) {
+    return Unexpected(ok.error());
+  }
 
   const bool record = options.trajectory || options.render_svg;
   std::vector<TrajectorySample> samples;
   SimulationResult result =
-      env.kind == domain::DomainKind::kDrone
-          ? internal::RunDrone(env, actions, options,
-                               record ? &samples : nullptr)
-          : internal::RunTabletop(env, actions, options,
-                                  record ? &samples : nullptr);
+      (*runner)->Run(env, actions, options, record ? &samples : nullptr);
   result.control_hz = int(domain::motion::kControlHz);
   result.physics_hz = int(domain::motion::kPhysicsHz);
   if (options.trajectory) {

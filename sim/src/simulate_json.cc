@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "selp/common/json_request.h"
+#include "selp/sim/runner.h"
 
 namespace selp::sim {
 namespace {
@@ -24,6 +25,8 @@ json Vec(const domain::Vec3& v) {
 
 json SimulationResultToJson(const SimulationResult& result,
                             domain::DomainKind kind) {
+  // The domain's runner writes its own sample members.
+  const SimRunner* runner = FindSimRunner(kind.name());
   json out = json::object();
   out["success"] = result.success;
   if (!result.success) {
@@ -46,15 +49,7 @@ json SimulationResultToJson(const SimulationResult& result,
     json samples = json::array();
     for (const TrajectorySample& s : result.trajectory) {
       json sample = {{"t", Round6(s.t)}, {"position", Vec(s.position)}};
-      if (kind == domain::DomainKind::kDrone) {
-        sample["velocity"] = Vec(s.velocity);
-        sample["rpy"] = Vec(s.rpy);
-      } else {
-        json joints = json::array();
-        for (double q : s.joints) joints.push_back(Round6(q));
-        sample["joints"] = std::move(joints);
-        if (!s.holding.empty()) sample["holding"] = s.holding;
-      }
+      if (runner != nullptr) runner->SampleToJson(s, sample);
       samples.push_back(std::move(sample));
     }
     out["trajectory"] = std::move(samples);

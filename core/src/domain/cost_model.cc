@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "selp/common/check.h"
+#include "selp/domain/domain.h"
 
 namespace selp::domain {
 namespace motion {
@@ -169,83 +170,12 @@ double PhaseDuration(double path_length, double turn_angle) {
 
 }  // namespace motion
 
-namespace {
-
-using namespace motion;
-
-double DroneLegSteps(const Vec3& from, const Vec3& to) {
-  const double dx = to[0] - from[0], dy = to[1] - from[1], dz = to[2] - from[2];
-  const double length = std::sqrt(dx * dx + dy * dy + dz * dz);
-  const double t = TrapezoidDuration(length, kDroneMaxSpeed, kDroneMaxAccel);
-  return std::max(1.0, kControlHz * t + CostModel::kDroneLegOffset);
-}
-
-// Where a block goes: its target box's floor centre, resting on it.
-Vec3 PlaceCentre(const Environment& env, const Block& block) {
-  const Box* box = env.FindBox(block.target);
-  if (box == nullptr) return block.position;
-  return {box->position[0], box->position[1],
-          box->position[2] + kDefaultBlockEdge / 2};
-}
-
-struct ArmState {
-  Vec3 position;
-  Mat3 rotation;
-};
-
-double MoveSteps(const Environment& env, const ArmState& start,
-                 const Block& block, ArmState* end) {
-  const auto phases = MovePhases(env.arm.base, block.position,
-                                 PlaceCentre(env, block), kDefaultBlockEdge);
-  ArmState state = start;
-  double steps = 0;
-  for (const ArmPhase& phase : phases) {
-    if (phase.hold_steps > 0) {
-      steps += phase.hold_steps;
-      continue;
-    }
-    const Mat3 rotation = ToolDown(phase.yaw);
-    const double length =
-        phase.arc ? ArcLength(state.position, phase.target, env.arm.base)
-                  : Distance(state.position, phase.target);
-    const double angle = RotationAngle(state.rotation, rotation);
-    steps +=
-        kControlHz * PhaseDuration(length, angle) + CostModel::kArmPhaseOffset;
-    state = {phase.target, rotation};
-  }
-  if (end != nullptr) *end = state;
-  return steps;
-}
-
-}  // namespace
-
-CostModel::CostModel(const Environment& env) {
-  const bool drone = env.kind == DomainKind::kDrone;
-  num_actions_ = static_cast<int>(drone ? env.rooms.size() : env.blocks.size());
-  const std::size_t n = static_cast<std::size_t>(num_actions_);
-  cost_.assign((n + 1) * n, 0.0);
-  if (drone) {
-    for (std::size_t to = 0; to < n; ++to) {
-      cost_[to] = DroneLegSteps(env.start, env.rooms[to].position);
-      for (std::size_t from = 0; from < n; ++from) {
-        cost_[(from + 1) * n + to] =
-            DroneLegSteps(env.rooms[from].position, env.rooms[to].position);
-      }
-    }
-    return;
-  }
-  const ToolPose initial = IiwaToolPose(env.arm.base, env.arm.joints);
-  const ArmState start{initial.position, initial.rotation};
-  std::vector<ArmState> after(n);
-  for (std::size_t to = 0; to < n; ++to) {
-    cost_[to] = MoveSteps(env, start, env.blocks[to], &after[to]);
-  }
-  for (std::size_t from = 0; from < n; ++from) {
-    for (std::size_t to = 0; to < n; ++to) {
-      cost_[(from + 1) * n + to] =
-          MoveSteps(env, after[from], env.blocks[to], nullptr);
-    }
-  }
+CostModel::CostModel(const Environment& env)
+    : num_actions_(static_cast<int>(env.ActionIds().size())),
+      cost_(DomainOf(env).StepCosts(env)) {
+  SELP_THROW_UNLESS(cost_.size() == static_cast<std::size_t>(num_actions_ + 1) *
+                                        static_cast<std::size_t>(num_actions_),
+                    cost_.size(), num_actions_);
 }
 
 double CostModel::StepCost(int previous, int action) const {

@@ -12,209 +12,8 @@ namespace {
 
 constexpr int kDone = -1;
 
-tl::unexpected<Error> Unsatisfiable() {
-  return MakeError(ErrorCode::kInvalidArgument, "planning.unsatisfiable",
-                   "no plan in this environment satisfies the specification "
-                   "(given the domain's rules: no room twice in a row, each "
-                   "block moved at most once)",
-                   {Violation{"/formula", "unsatisfiable in this environment",
-                              std::nullopt}});
-}
-
-// Uniform double in [0, 1) from 53 random bits: the same on every platform.
-double Uniform(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
-
-// Picks an index of `logp` (restricted to `allowed`) at `temperature`.
-std::size_t Pick(const std::vector<double>& logp,
-                 const std::vector<bool>& allowed, double temperature,
-                 std::mt19937_64& rng) {
-  std::size_t best = logp.size();
-  for (std::size_t i = 0; i < logp.size(); ++i) {
-    if (allowed[i] && (best == logp.size() || logp[i] > logp[best])) best = i;
-  }
-  if (temperature <= 0 || best == logp.size()) return best;
-  // Exact renormalisation over the allowed set at the temperature.
-  std::vector<double> weight(logp.size(), 0.0);
-  double total = 0;
-  for (std::size_t i = 0; i < logp.size(); ++i) {
-    if (!allowed[i]) continue;
-    weight[i] = std::exp((logp[i] - logp[best]) / temperature);
-    total += weight[i];
-  }
-  double u = Uniform(rng) * total;
-  for (std::size_t i = 0; i < logp.size(); ++i) {
-    if (!allowed[i]) continue;
-    if (u < weight[i]) return i;
-    u -= weight[i];
-  }
-  return best;  // rounding at the end of the range
-}
-
-Result<std::vector<double>> CheckedScores(ModelBackend& model,
-                                          const PlanStepQuery& query,
-                                          const CallOptions& options) {
-  auto scores = model.ScorePlanStep(query, options);
-  if (!scores) return scores;
-  if (scores->size() != query.candidates.size()) {
-    return MakeError(ErrorCode::kInternal, "backend.bad_response",
-                     "model backend '" + model.name() + "' returned " +
-                         std::to_string(scores->size()) + " scores for " +
-                         std::to_string(query.candidates.size()) +
-                         " candidates");
-  }
-  for (double s : *scores) {
-    if (std::isnan(s) || s == std::numeric_limits<double>::infinity()) {
-      return MakeError(ErrorCode::kInternal, "backend.bad_response",
-                       "model backend '" + model.name() +
-                           "' returned an invalid log-probability");
-    }
-  }
-  return scores;
-}
-
-// Model-driven planners: selp, unconstrained, reprompt.
-Result<PlanOutcome> Decode(PlanningProblem& problem, ModelBackend& model,
-                           const StepCostFn& cost, const PlanOptions& options,
-                           const StopToken& stop) {
-  ProductAutomaton& automaton = problem.automaton();
-  const int max_steps = options.max_steps > 0 ? options.max_steps
-                                              : std::numeric_limits<int>::max();
-  // Drone plans may revisit rooms forever (tabletop plans end by
-  // themselves): `selp` completes a wandering plan by search, the other
-  // planners stop there.
-  const int wander_limit = problem.env().kind == domain::DomainKind::kDrone
-                               ? 2 * static_cast<int>(problem.num_actions()) + 4
-                               : std::numeric_limits<int>::max();
-  std::mt19937_64 rng(options.seed);
-  PlanOutcome out;
-  automata::State q = automaton.initial();
-  DomainState d = problem.InitialDomainState();
-  PlanStepQuery query;
-  query.problem = &problem;
-  query.cost = &cost;
-  CallOptions call;
-  call.temperature = options.temperature;
-  call.stop = stop;
-  while (true) {
-    if (stop.ShouldStop()) return Unexpected(stop.StopError("planning"));
-    if (static_cast<int>(out.plan.size()) >= max_steps) {
-      out.stop_reason = "max_steps";
-      return out;
-    }
-    if (static_cast<int>(out.plan.size()) >= wander_limit &&
-        options.planner != PlannerKind::kSelp) {
-      out.stop_reason = "max_steps";
-      return out;
-    }
-    if (static_cast<int>(out.plan.size()) >= wander_limit) {
-      auto rest = ShortestCompletion(problem, q, d, stop);
-      if (!rest) return Unexpected(rest.error());
-      for (int a : *rest) {
-        if (static_cast<int>(out.plan.size()) >= max_steps) break;
-        out.plan.push_back(a);
-      }
-      out.stop_reason =
-          static_cast<int>(out.plan.size()) >= max_steps && !rest->empty()
-              ? "max_steps"
-              : "completed_by_search";
-      return out;
-    }
-    query.candidates = problem.FeasibleActions(d);
-    if (!out.plan.empty()) query.candidates.push_back(kDone);
-    query.continuations.clear();
-    for (int c : query.candidates) {
-      query.continuations.push_back(c == kDone ? "DONE" : problem.actions()[c]);
-    }
-    query.plan = out.plan;
-    auto goals = problem.PendingGoals(out.plan);
-    if (!goals) return Unexpected(goals.error());
-    query.goals = std::move(*goals);
-    auto order = problem.PendingOrder(out.plan);
-    if (!order) return Unexpected(order.error());
-    query.order = std::move(*order);
-    query.prompt = RenderPlanPrompt(problem, out.plan);
-
-    // What the automaton allows: live successors, DONE when accepting.
-    std::vector<bool> allowed(query.candidates.size(), true);
-    if (options.planner != PlannerKind::kUnconstrained) {
-      for (std::size_t i = 0; i < query.candidates.size(); ++i) {
-        const int c = query.candidates[i];
-        if (c == kDone) {
-          allowed[i] = automaton.IsAccepting(q);
-        } else if (options.planner == PlannerKind::kSelp) {
-          auto live =
-              problem.LiveGivenDomain(automaton.Step(q, c), problem.Next(d, c));
-          if (!live) return Unexpected(live.error());
-          allowed[i] = *live;
-        } else {  // reprompt checks the constraints, not the future
-          auto live = problem.Live(automaton.Step(q, c));
-          if (!live) return Unexpected(live.error());
-          allowed[i] = *live;
-        }
-      }
-    }
-    const bool any =
-        std::find(allowed.begin(), allowed.end(), true) != allowed.end();
-    if (!any) {
-      out.stop_reason = "dead_end";
-      return out;
-    }
-    call.seed = rng();
-    auto scores = CheckedScores(model, query, call);
-    if (!scores) return Unexpected(scores.error());
-    ++out.model_calls;
-    ++out.steps;
-
-    std::size_t choice;
-    if (options.planner == PlannerKind::kSelp &&
-        options.mask_mode == MaskMode::kMask) {
-      out.masked +=
-          static_cast<int>(std::count(allowed.begin(), allowed.end(), false));
-      choice = Pick(*scores, allowed, options.temperature, rng);
-    } else if (options.planner == PlannerKind::kUnconstrained) {
-      choice = Pick(*scores, allowed, options.temperature, rng);
-    } else {
-      // Sample without the mask; a rejected proposal is banned and the
-      // model asked again (selp/resample: for free from the same scores;
-      // reprompt: a new call per try, at most reprompt_tries).
-      std::vector<bool> open(query.candidates.size(), true);
-      int tries = 0;
-      while (true) {
-        choice = Pick(*scores, open, options.temperature, rng);
-        if (allowed[choice]) break;
-        open[choice] = false;
-        ++out.masked;
-        if (options.planner == PlannerKind::kReprompt) {
-          if (++tries >= options.reprompt_tries) {
-            out.stop_reason = "reprompt_exhausted";
-            return out;
-          }
-          query.prompt = RenderPlanPrompt(problem, out.plan) +
-                         "\n(The proposal '" + query.continuations[choice] +
-                         "' violates the constraints; propose another.)";
-          scores = CheckedScores(model, query, call);
-          if (!scores) return Unexpected(scores.error());
-          ++out.model_calls;
-        }
-      }
-    }
-    const int action = query.candidates[choice];
-    DecodeStep& step = out.trace.emplace_back();
-    step.action = action;
-    step.candidates = static_cast<int>(query.candidates.size());
-    for (std::size_t i = 0; i < allowed.size(); ++i) {
-      if (!allowed[i]) step.masked.push_back(query.candidates[i]);
-    }
-    if (action == kDone) {
-      out.stop_reason = "done";
-      return out;
-    }
-    out.plan.push_back(action);
-    q = automaton.Step(q, action);
-    d = problem.Next(d, action);
-  }
+tl::unexpected<Error> Unsatisfiable(const PlanningProblem& problem) {
+  return tl::unexpected(UnsatisfiableError(problem));
 }
 
 // Shortest (fewest steps, `cost` empty) or cheapest plan over the product of
@@ -309,7 +108,7 @@ Result<PlanOutcome> Search(PlanningProblem& problem, automata::State start,
           // is cheaper than this node's.
           auto rest = problem.Completion(start, start_domain);
           if (!rest) return Unexpected(rest.error());
-          if (!*rest) return Unsatisfiable();
+          if (!*rest) return Unsatisfiable(problem);
           PlanOutcome out;
           out.plan = std::move(**rest);
           out.steps = static_cast<int>(out.plan.size()) + 1;
@@ -332,39 +131,198 @@ Result<PlanOutcome> Search(PlanningProblem& problem, automata::State start,
       }
     }
   }
-  return Unsatisfiable();
+  return Unsatisfiable(problem);
+}
+
+// Uniform double in [0, 1) from 53 random bits: the same on every platform.
+double Uniform(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 
 }  // namespace
 
-Result<PlannerKind> ParsePlannerKind(std::string_view name) {
-  if (name == "selp") return PlannerKind::kSelp;
-  if (name == "unconstrained") return PlannerKind::kUnconstrained;
-  if (name == "reprompt") return PlannerKind::kReprompt;
-  if (name == "bfs") return PlannerKind::kBfs;
-  if (name == "optimal") return PlannerKind::kOptimal;
-  return MakeError(ErrorCode::kInvalidArgument, "planning.unknown_planner",
-                   "unknown planner '" + std::string(name) +
-                       "' (expected selp, unconstrained, reprompt, bfs or "
-                       "optimal)",
-                   {Violation{"/planner", "unknown planner", std::nullopt}});
+Error UnsatisfiableError(const PlanningProblem& problem) {
+  return Error{ErrorCode::kInvalidArgument,
+               "no plan in this environment satisfies the specification "
+               "(given the domain's rules: " +
+                   std::string(problem.domain().rules_text()) + ")",
+               "planning.unsatisfiable",
+               {Violation{"/formula", "unsatisfiable in this environment",
+                          std::nullopt}}};
 }
 
-std::string_view PlannerName(PlannerKind kind) {
-  switch (kind) {
-    case PlannerKind::kSelp:
-      return "selp";
-    case PlannerKind::kUnconstrained:
-      return "unconstrained";
-    case PlannerKind::kReprompt:
-      return "reprompt";
-    case PlannerKind::kBfs:
-      return "bfs";
-    case PlannerKind::kOptimal:
-      return "optimal";
-  }
-  return "?";
+Result<PlanOutcome> SearchPlan(PlanningProblem& problem, automata::State start,
+                               DomainState start_domain, const StepCostFn* cost,
+                               std::size_t max_nodes, const StopToken& stop) {
+  return Search(problem, start, start_domain, cost, max_nodes, stop);
 }
+
+std::size_t ModelGuidedPlanner::Pick(const std::vector<double>& logp,
+                                     const std::vector<bool>& allowed,
+                                     double temperature, std::mt19937_64& rng) {
+  std::size_t best = logp.size();
+  for (std::size_t i = 0; i < logp.size(); ++i) {
+    if (allowed[i] && (best == logp.size() || logp[i] > logp[best])) best = i;
+  }
+  if (temperature <= 0 || best == logp.size()) return best;
+  // Exact renormalisation over the allowed set at the temperature.
+  std::vector<double> weight(logp.size(), 0.0);
+  double total = 0;
+  for (std::size_t i = 0; i < logp.size(); ++i) {
+    if (!allowed[i]) continue;
+    weight[i] = std::exp((logp[i] - logp[best]) / temperature);
+    total += weight[i];
+  }
+  double u = Uniform(rng) * total;
+  for (std::size_t i = 0; i < logp.size(); ++i) {
+    if (!allowed[i]) continue;
+    if (u < weight[i]) return i;
+    u -= weight[i];
+  }
+  return best;  // rounding at the end of the range
+}
+
+Result<std::vector<double>> ModelGuidedPlanner::Score(
+    ModelBackend& model, const PlanStepQuery& query,
+    const CallOptions& options) {
+  auto scores = model.ScorePlanStep(query, options);
+  if (!scores) return scores;
+  if (scores->size() != query.candidates.size()) {
+    return MakeError(ErrorCode::kInternal, "backend.bad_response",
+                     "model backend '" + model.name() + "' returned " +
+                         std::to_string(scores->size()) + " scores for " +
+                         std::to_string(query.candidates.size()) +
+                         " candidates");
+  }
+  for (double s : *scores) {
+    if (std::isnan(s) || s == std::numeric_limits<double>::infinity()) {
+      return MakeError(ErrorCode::kInternal, "backend.bad_response",
+                       "model backend '" + model.name() +
+                           "' returned an invalid log-probability");
+    }
+  }
+  return scores;
+}
+
+// The decode loop of the model-guided planners (selp, unconstrained,
+// reprompt and plug-ins): the strategy supplies the mask and the choice.
+Result<PlanOutcome> ModelGuidedPlanner::Plan(
+    const PlanRequestContext& context) const {
+  PlanningProblem& problem = context.problem;
+  ModelBackend& model = *context.model;
+  const PlanOptions& options = context.options;
+  const StopToken& stop = context.stop;
+  ProductAutomaton& automaton = problem.automaton();
+  const int max_steps = options.max_steps > 0 ? options.max_steps
+                                              : std::numeric_limits<int>::max();
+  // Plans that may revisit actions can wander forever; plans of domains
+  // that allow each action once end by themselves, before this limit.
+  const int wander_limit = 2 * static_cast<int>(problem.num_actions()) + 4;
+  std::mt19937_64 rng(options.seed);
+  PlanOutcome out;
+  automata::State q = automaton.initial();
+  DomainState d = problem.InitialDomainState();
+  PlanStepQuery query;
+  query.problem = &problem;
+  query.cost = &context.cost;
+  CallOptions call;
+  call.temperature = options.temperature;
+  call.stop = stop;
+  while (true) {
+    if (stop.ShouldStop()) return Unexpected(stop.StopError("planning"));
+    if (static_cast<int>(out.plan.size()) >= max_steps) {
+      out.stop_reason = "max_steps";
+      return out;
+    }
+    if (static_cast<int>(out.plan.size()) >= wander_limit &&
+        !completes_wandering()) {
+      out.stop_reason = "max_steps";
+      return out;
+    }
+    if (static_cast<int>(out.plan.size()) >= wander_limit) {
+      auto rest = ShortestCompletion(problem, q, d, stop);
+      if (!rest) return Unexpected(rest.error());
+      for (int a : *rest) {
+        if (static_cast<int>(out.plan.size()) >= max_steps) break;
+        out.plan.push_back(a);
+      }
+      out.stop_reason =
+          static_cast<int>(out.plan.size()) >= max_steps && !rest->empty()
+              ? "max_steps"
+              : "completed_by_search";
+      return out;
+    }
+    query.candidates = problem.FeasibleActions(d);
+    if (!out.plan.empty()) query.candidates.push_back(kDone);
+    query.continuations.clear();
+    for (int c : query.candidates) {
+      query.continuations.push_back(c == kDone ? "DONE" : problem.actions()[c]);
+    }
+    query.plan = out.plan;
+    auto goals = problem.PendingGoals(out.plan);
+    if (!goals) return Unexpected(goals.error());
+    query.goals = std::move(*goals);
+    auto order = problem.PendingOrder(out.plan);
+    if (!order) return Unexpected(order.error());
+    query.order = std::move(*order);
+    query.prompt = RenderPlanPrompt(problem, out.plan);
+
+    std::vector<bool> allowed(query.candidates.size(), true);
+    if (auto masked = Allow(problem, q, d, query.candidates, allowed);
+        !masked) {
+      return Unexpected(masked.error());
+    }
+    const bool any =
+        std::find(allowed.begin(), allowed.end(), true) != allowed.end();
+    if (!any) {
+      out.stop_reason = "dead_end";
+      return out;
+    }
+    call.seed = rng();
+    auto scores = Score(model, query, call);
+    if (!scores) return Unexpected(scores.error());
+    ++out.model_calls;
+    ++out.steps;
+
+    DecodeChoice step{context, query, call, *scores, allowed, rng, out};
+    auto chosen = Choose(step);
+    if (!chosen) return Unexpected(chosen.error());
+    if (!*chosen) return out;  // the strategy stopped (stop_reason set)
+    const std::size_t choice = **chosen;
+    const int action = query.candidates[choice];
+    DecodeStep& traced = out.trace.emplace_back();
+    traced.action = action;
+    traced.candidates = static_cast<int>(query.candidates.size());
+    for (std::size_t i = 0; i < allowed.size(); ++i) {
+      if (!allowed[i]) traced.masked.push_back(query.candidates[i]);
+    }
+    if (action == kDone) {
+      out.stop_reason = "done";
+      return out;
+    }
+    out.plan.push_back(action);
+    q = automaton.Step(q, action);
+    d = problem.Next(d, action);
+  }
+}
+
+Result<PlannerKind> ParsePlannerKind(std::string_view name) {
+  if (const Planner* planner = FindPlanner(name)) {
+    return PlannerKind(planner->name());
+  }
+  const std::vector<std::string> names = PlannerNames();
+  std::string expected;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    expected += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ");
+    expected += names[i];
+  }
+  return MakeError(
+      ErrorCode::kInvalidArgument, "planning.unknown_planner",
+      "unknown planner '" + std::string(name) + "' (expected " + expected + ")",
+      {Violation{"/planner", "unknown planner", std::nullopt}});
+}
+
+std::string_view PlannerName(PlannerKind kind) { return kind.name(); }
 
 std::string RenderPlanPrompt(const PlanningProblem& problem,
                              const std::vector<int>& plan) {
@@ -388,27 +346,22 @@ Result<PlanOutcome> RunPlanner(PlanningProblem& problem, ModelBackend* model,
                                const StepCostFn& cost,
                                const PlanOptions& options,
                                const StopToken& stop) {
+  const Planner* planner = FindPlanner(options.planner.name());
+  if (planner == nullptr) {
+    auto unknown = ParsePlannerKind(options.planner.name());
+    return Unexpected(unknown.error());
+  }
   const automata::State start = problem.automaton().initial();
   auto satisfiable =
       problem.LiveGivenDomain(start, problem.InitialDomainState());
   if (!satisfiable) return Unexpected(satisfiable.error());
-  if (!*satisfiable) return Unsatisfiable();
-  switch (options.planner) {
-    case PlannerKind::kBfs:
-      return Search(problem, start, problem.InitialDomainState(), nullptr,
-                    options.search_nodes, stop);
-    case PlannerKind::kOptimal:
-      return Search(problem, start, problem.InitialDomainState(), &cost,
-                    options.search_nodes, stop);
-    default:
-      break;
+  if (!*satisfiable) return Unsatisfiable(problem);
+  if (planner->needs_model() && model == nullptr) {
+    return MakeError(
+        ErrorCode::kFailedPrecondition, "planning.no_model",
+        "planner '" + std::string(planner->name()) + "' needs a model backend");
   }
-  if (model == nullptr) {
-    return MakeError(ErrorCode::kFailedPrecondition, "planning.no_model",
-                     "planner '" + std::string(PlannerName(options.planner)) +
-                         "' needs a model backend");
-  }
-  return Decode(problem, *model, cost, options, stop);
+  return planner->Plan(PlanRequestContext{problem, model, cost, options, stop});
 }
 
 }  // namespace selp::plan

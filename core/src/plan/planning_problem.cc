@@ -5,23 +5,20 @@
 #include "selp/automata/ltlf_to_dfa.h"
 
 namespace selp::plan {
-namespace {
-
-constexpr int kMaxTabletopBlocks = 56;  // the mask shares 64 bits with `last`
-constexpr int kLastShift = 56;
-constexpr DomainState kMaskBits = (DomainState{1} << kLastShift) - 1;
-
-}  // namespace
 
 Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Create(
     const domain::Environment& env, ltl::Formula formula,
     const automata::Budget& budget, automata::DfaCache* cache,
     Construction construction) {
-  const std::vector<std::string> actions = env.ActionIds();
-  if (env.kind == domain::DomainKind::kTabletop &&
-      actions.size() > kMaxTabletopBlocks) {
+  auto domain = domain::DomainNamed(env.kind.name());
+  if (!domain) return Unexpected(domain.error());
+  const std::vector<std::string> actions = (*domain)->ActionIds(env);
+  if (actions.size() > static_cast<std::size_t>((*domain)->max_actions())) {
     return MakeError(ErrorCode::kInvalidArgument, "planning.too_many_actions",
-                     "a tabletop environment may have at most 56 blocks");
+                     "a " + std::string((*domain)->name()) +
+                         " environment may have at most " +
+                         std::to_string((*domain)->max_actions()) + " " +
+                         std::string((*domain)->action_noun_plural()));
   }
   for (const std::string& p : ltl::Propositions(formula)) {
     if (std::find(actions.begin(), actions.end(), p) == actions.end()) {
@@ -29,8 +26,7 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Create(
           ErrorCode::kInvalidArgument, "planning.unknown_proposition",
           "the specification mentions '" + p +
               "', which is not an action of the environment (its " +
-              (env.kind == domain::DomainKind::kDrone ? "rooms" : "blocks") +
-              ")",
+              std::string((*domain)->action_noun_plural()) + ")",
           {Violation{"/formula", "unknown proposition '" + p + "'",
                      std::nullopt}});
     }
@@ -38,7 +34,7 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Create(
   auto alphabet = automata::Alphabet::OneHot(actions);
   if (!alphabet) return Unexpected(alphabet.error());
   std::unique_ptr<PlanningProblem> problem(
-      new PlanningProblem(env, formula, budget, cache));
+      new PlanningProblem(env, **domain, formula, budget, cache));
   if (auto built = problem->BuildConjuncts(*alphabet); !built) {
     return Unexpected(built.error());
   }
@@ -73,32 +69,26 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Create(
 }
 
 PlanningProblem::PlanningProblem(const domain::Environment& env,
+                                 const domain::Domain& domain,
                                  ltl::Formula formula, automata::Budget budget,
                                  automata::DfaCache* cache)
     : env_(env),
+      domain_(domain),
       formula_(formula),
-      actions_(env.ActionIds()),
+      actions_(domain.ActionIds(env)),
       budget_(std::move(budget)),
       cache_(cache) {}
 
 int PlanningProblem::LastAction(DomainState d) const {
-  if (env_.kind == domain::DomainKind::kDrone) return static_cast<int>(d) - 1;
-  return static_cast<int>(d >> kLastShift) - 1;
+  return domain_.LastAction(d);
 }
 
 bool PlanningProblem::Feasible(DomainState d, int action) const {
-  if (env_.kind == domain::DomainKind::kDrone) {
-    return action != LastAction(d);  // no room twice in a row
-  }
-  return ((d >> action) & 1) == 0;  // each block moves at most once
+  return domain_.Feasible(d, action);
 }
 
 DomainState PlanningProblem::Next(DomainState d, int action) const {
-  if (env_.kind == domain::DomainKind::kDrone) {
-    return static_cast<DomainState>(action + 1);
-  }
-  return ((d & kMaskBits) | (DomainState{1} << action)) |
-         (static_cast<DomainState>(action + 1) << kLastShift);
+  return domain_.Next(d, action);
 }
 
 std::vector<int> PlanningProblem::FeasibleActions(DomainState d) const {
@@ -260,7 +250,7 @@ std::pair<std::uint32_t*, bool> PlanningProblem::Memo::TryEmplace(
 
 PlanningProblem::Pair PlanningProblem::Key(automata::State q,
                                            DomainState d) const {
-  return {q, env_.kind == domain::DomainKind::kDrone ? d : (d & kMaskBits)};
+  return {q, domain_.FutureKey(d)};
 }
 
 Result<bool> PlanningProblem::LiveGivenDomain(automata::State q,

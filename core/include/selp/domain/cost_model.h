@@ -4,8 +4,8 @@
 /// can run in inner planning loops. The motion parameters below are the ones
 /// the simulator executes, so both sides describe the same motions; the
 /// residual constants are calibrated against the simulator (see
-/// sim/README.md, "Cost model"). Depends on domain/environment.h only; never
-/// on ODE or Eigen.
+/// sim/README.md, "Cost model"). Depends on domain/ only; never on ODE or
+/// Eigen.
 #pragma once
 
 #include <array>
@@ -120,11 +120,12 @@ double PhaseDuration(double path_length, double turn_angle);
 
 }  // namespace motion
 
-/// Estimated execution time of plans, in 48 Hz control steps (ET).
-/// Drone: per leg, the trapezoidal profile's time over the straight segment
-/// between the rooms plus a calibrated arrival offset. Tabletop: per move,
-/// the carrot time of the 8 phases' tool path plus the fixed holds and a
-/// calibrated settling time per moving phase.
+/// Estimated execution time of plans, in 48 Hz control steps (ET), as the
+/// environment's domain estimates it (Domain::StepCosts). Drone: per leg,
+/// the trapezoidal profile's time over the straight segment between the
+/// rooms plus a calibrated arrival offset. Tabletop: per move, the carrot
+/// time of the 8 phases' tool path plus the fixed holds and a calibrated
+/// settling time per moving phase.
 /// Thread safety: immutable after construction; const methods are safe from
 /// many threads.
 class CostModel {

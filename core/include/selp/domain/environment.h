@@ -1,9 +1,11 @@
 /// @file
-/// The two planning domains' environments (docs/environments.md): a drone
-/// visiting rooms of a building, and an arm moving blocks from racks into
-/// boxes. Parsed strictly from JSON, with every problem located by a JSON
-/// Pointer. Actions are entity ids, which are also the propositions of
-/// formulas. Depends on common/ only; sim/ builds its scenes from these types.
+/// Planning environments (docs/environments.md): the built-in domains' drone
+/// visiting rooms of a building and arm moving blocks from racks into boxes,
+/// and the entities of plug-in domains (selp/domain/domain.h). Parsed
+/// strictly from JSON, with every problem located by a JSON Pointer; the
+/// domain named by "domain" reads its own members. Actions are entity ids,
+/// which are also the propositions of formulas. Depends on common/ only;
+/// sim/ builds its scenes from these types.
 #pragma once
 
 #include <array>
@@ -20,9 +22,31 @@ namespace selp::domain {
 
 using Vec3 = std::array<double, 3>;
 
-enum class DomainKind { kDrone, kTabletop };
+/// Names a registered domain (selp/domain/domain.h): a small value that
+/// compares by name. The name must outlive the value: a literal, or the
+/// registry's (Domain::kind(), DomainNamed()).
+class DomainKind {
+ public:
+  constexpr DomainKind() = default;  // "drone"
+  constexpr explicit DomainKind(std::string_view name) : name_(name) {}
+  static const DomainKind kDrone;
+  static const DomainKind kTabletop;
 
-/// "drone" / "tabletop".
+  [[nodiscard]] constexpr std::string_view name() const { return name_; }
+  friend constexpr bool operator==(DomainKind a, DomainKind b) {
+    return a.name_ == b.name_;
+  }
+  friend constexpr bool operator!=(DomainKind a, DomainKind b) {
+    return !(a == b);
+  }
+
+ private:
+  std::string_view name_{"drone"};
+};
+inline constexpr DomainKind DomainKind::kDrone{"drone"};
+inline constexpr DomainKind DomainKind::kTabletop{"tabletop"};
+
+/// "drone" / "tabletop" / a plug-in's name.
 std::string_view DomainName(DomainKind kind);
 
 inline constexpr Vec3 kDefaultRoomSize{0.5, 0.5, 0.4};
@@ -65,6 +89,17 @@ struct Arm {
   std::array<double, 7> joints{0, 0.4, 0, -1.4, 0, 1.3, 0};
 };
 
+/// An entity of a plug-in domain (the built-in domains use the typed lists
+/// of Environment): what its domain's Parse reads and its ActionIds lists.
+struct Entity {
+  std::string id;
+  /// The domain's word for it ("cell", "shelf"); domains pick actions by it.
+  std::string type;
+  Vec3 position{};
+  std::vector<std::string> aliases;
+  std::vector<std::string> names;
+};
+
 /// Thread safety: a plain value; immutable use is safe from many threads.
 struct Environment {
   DomainKind kind{DomainKind::kDrone};
@@ -75,9 +110,12 @@ struct Environment {
   std::vector<Block> blocks;
   std::vector<Box> boxes;
   Arm arm;
+  // Plug-in domains.
+  std::vector<Entity> entities;
 
-  /// The action ids in declaration order: rooms (drone) or blocks
-  /// (tabletop). The planning alphabet is one-hot over these.
+  /// The action ids in declaration order, as the domain lists them: rooms
+  /// (drone), blocks (tabletop). The planning alphabet is one-hot over
+  /// these. @throws std::logic_error if `kind` is not registered.
   [[nodiscard]] std::vector<std::string> ActionIds() const;
   /// Index of `id` in ActionIds(), or -1.
   [[nodiscard]] int ActionIndex(std::string_view id) const;
@@ -89,9 +127,11 @@ bool IsValidId(std::string_view id);
 
 /// Parses an environment (docs/environments.md): `{"domain": "drone", "rooms":
 /// [...], "start"?}`, `{"domain": "tabletop", "blocks": [...], "boxes": [...],
-/// "arm"?}`, or SELP's `{"env_data": {floor: {room: [x, y, z] | null}}}`
-/// (rooms without coordinates are laid out around an atrium). `pointer` is
-/// where the environment sits in the request, for error locations.
+/// "arm"?}`, `{"domain": <a plug-in's name>, ...}` (its members read by the
+/// domain; an unregistered name is env.unknown_domain), or SELP's `{"env_data":
+/// {floor: {room: [x, y, z] | null}}}` (rooms without coordinates are laid out
+/// around an atrium). `pointer` is where the environment sits in the request,
+/// for error locations.
 [[nodiscard]] Result<Environment> ParseEnvironment(
     const nlohmann::json& value, const std::string& pointer = "/env");
 

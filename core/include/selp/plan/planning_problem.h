@@ -1,9 +1,10 @@
 /// @file
 /// A planning problem: an environment's actions as a one-hot alphabet, the
-/// domain's rules (drone: rooms may be revisited but not twice in a row;
-/// tabletop: each block moves at most once), the specification's automaton,
-/// and liveness *given the domain*: from automaton state q and domain
-/// state d, can some domain-feasible continuation still reach acceptance?
+/// domain's rules (domain::Domain; drone: rooms may be revisited but not twice
+/// in a row; tabletop: each block moves at most once), the specification's
+/// automaton, and liveness *given the domain*: from automaton state q and
+/// domain state d, can some domain-feasible continuation still reach
+/// acceptance?
 ///
 /// The automaton is a ProductAutomaton: either one component, the whole
 /// minimal DFA ("full"), or one minimal DFA per top-level conjunct stepped
@@ -24,15 +25,17 @@
 
 #include "selp/automata/dfa.h"
 #include "selp/automata/dfa_cache.h"
+#include "selp/domain/domain.h"
 #include "selp/domain/environment.h"
 #include "selp/ltl/formula.h"
 #include "selp/plan/product_automaton.h"
 
 namespace selp::plan {
 
-/// Drone: the last action + 1 (0 before the first step). Tabletop: the
-/// bit mask of blocks already moved, and the last block in the top byte.
-using DomainState = std::uint64_t;
+/// Packed by the environment's domain (domain::Domain): drone, the last
+/// action + 1 (0 before the first step); tabletop, the bit mask of blocks
+/// already moved, and the last block in the top byte.
+using DomainState = domain::DomainState;
 
 /// Estimated execution cost of `action` right after `previous` (-1 for the
 /// first step), in 48 Hz control steps.
@@ -58,6 +61,8 @@ class PlanningProblem {
       Construction construction = Construction::kAuto);
 
   [[nodiscard]] const domain::Environment& env() const { return env_; }
+  /// The environment's domain: its rules are the ones planned with.
+  [[nodiscard]] const domain::Domain& domain() const { return domain_; }
   /// The automaton planners step (states grow as they are visited).
   [[nodiscard]] ProductAutomaton& automaton() { return *automaton_; }
   [[nodiscard]] const ProductAutomaton& automaton() const {
@@ -115,15 +120,17 @@ class PlanningProblem {
   [[nodiscard]] std::size_t liveness_pairs() const { return live_.size(); }
 
  private:
-  PlanningProblem(const domain::Environment& env, ltl::Formula formula,
-                  automata::Budget budget, automata::DfaCache* cache);
+  PlanningProblem(const domain::Environment& env, const domain::Domain& domain,
+                  ltl::Formula formula, automata::Budget budget,
+                  automata::DfaCache* cache);
 
   using Pair = std::pair<automata::State, DomainState>;
   struct PairHash {
     std::size_t operator()(const Pair& p) const;
   };
-  /// The part of a domain state that constrains the future: the last room
-  /// (drone) or the set of moved blocks (tabletop).
+  /// The part of a domain state that constrains the future
+  /// (Domain::FutureKey): the last room (drone), the set of moved blocks
+  /// (tabletop).
   [[nodiscard]] Pair Key(automata::State q, DomainState d) const;
 
   // The depth-first search behind LiveGivenDomain, Live and Completion
@@ -132,6 +139,7 @@ class PlanningProblem {
                                     bool with_domain, std::vector<int>* path);
 
   const domain::Environment& env_;
+  const domain::Domain& domain_;
   ltl::Formula formula_;
   std::unique_ptr<ProductAutomaton> automaton_;
   Construction construction_{Construction::kFull};

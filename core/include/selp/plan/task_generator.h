@@ -1,9 +1,10 @@
 /// @file
-/// Seeded generator of DroneNav- and TabletopManip-like planning tasks:
-/// random layouts (a 3-4 storey atrium with 12 rooms; 16 blocks on 4 racks
-/// with 4 boxes, docs/simulation.md), a main task (visit / move a set of
-/// items), 1-5 constraints from the mission pattern families, and the
-/// ground-truth LTLf. Train and test layouts come from disjoint seeds.
+/// Seeded generator of planning tasks for any registered domain
+/// (selp/domain/domain.h) — DroneNav- and TabletopManip-like for the
+/// built-in ones: random layouts from the domain (a 3-4 storey atrium with
+/// 12 rooms; 16 blocks on 4 racks with 4 boxes, docs/simulation.md), a main
+/// task (visit / move a set of items), 1-5 constraints from the mission
+/// pattern families the domain lists, and the ground-truth LTLf. Train and test layouts come from disjoint seeds.
 /// The English renderings vary (several phrasings per pattern) and are drawn
 /// from a random stream of their own, so they never change a task's
 /// structure.
@@ -58,6 +59,7 @@ struct TaskOptions {
 GeneratedTask GenerateTask(const TaskOptions& options, int index);
 
 /// A random layout (layout number `layout` of `split`).
+/// @throws std::logic_error if `domain` is not registered.
 domain::Environment GenerateLayout(domain::DomainKind domain, Split split,
                                    std::uint64_t seed, int layout);
 

@@ -1,4 +1,5 @@
-// English renderings of generated tasks (task_generator.cc): several
+// English renderings of generated tasks (plan/task_generator.cc) for the
+// built-in domains (drone.cc, tabletop.cc): several
 // phrasings per pattern family, so that a dataset tests translation rather
 // than one template. The phrasing RNG is separate from the stream that draws
 // layouts, goals and formulas, so that changing a phrasing never changes a
@@ -10,13 +11,9 @@
 #include <string>
 #include <vector>
 
-namespace selp::plan::internal {
+#include "selp/domain/domain.h"
 
-/// The arguments of a constraint: `a`, `b` (goals) and `c` (usually a
-/// non-goal), as entity ids.
-struct ConstraintArgs {
-  std::string a, b, c;
-};
+namespace selp::domain::internal {
 
 /// Number of phrasings of `pattern` in the drone (true) or tabletop domain.
 int NumPhrasings(const std::string& pattern, bool drone);
@@ -30,4 +27,4 @@ std::string PhraseMainTask(const std::vector<std::string>& goals, bool drone,
                            int variant);
 int NumMainPhrasings(bool drone);
 
-}  // namespace selp::plan::internal
+}  // namespace selp::domain::internal

@@ -1,10 +1,10 @@
-#include "task_phrasing.h"
+#include "phrasing.h"
 
 #include <algorithm>
 #include <functional>
 #include <map>
 
-namespace selp::plan::internal {
+namespace selp::domain::internal {
 namespace {
 
 // "the server room" for id server_room.
@@ -206,4 +206,4 @@ std::string PhraseMainTask(const std::vector<std::string>& goals, bool drone,
   }
 }
 
-}  // namespace selp::plan::internal
+}  // namespace selp::domain::internal

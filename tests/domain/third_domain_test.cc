@@ -353,11 +353,19 @@ TEST(ThirdDomain, TheRulesAreTheDomains) {
   auto plan2 = plan::RunPlanner(*ok, nullptr, plan::MakeStepCost(env), options);
   ASSERT_TRUE(plan2.has_value()) << plan2.error().message;
   EXPECT_EQ(plan2->plan, (std::vector<int>{0, 0}));  // a twice in a row is fine
+  // The checker applies them too: three a's ask too much of the domain
+  // once two are taken, and a third pick breaks its rule.
   auto checked = plan::CheckPlan(thrice, {"a", "a", "a"}, &env, {});
   ASSERT_TRUE(checked.has_value());
   EXPECT_FALSE(checked->accepted);
   ASSERT_TRUE(checked->violation.has_value());
-  EXPECT_EQ(checked->violation->reason, "domain_rule");
+  EXPECT_EQ(checked->violation->reason, "domain");
+  auto broken = plan::CheckPlan(twice, {"a", "a", "a"}, &env, {});
+  ASSERT_TRUE(broken.has_value());
+  EXPECT_FALSE(broken->accepted);
+  ASSERT_TRUE(broken->violation.has_value());
+  EXPECT_EQ(broken->violation->reason, "domain_rule");
+  EXPECT_EQ(broken->violation->step, 2);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ struct LtlFlags {
   std::string semantics{"ltlf"};
   std::string alphabet{"full"};
   std::string format{"json"};
+  bool stats{false};
   std::vector<std::string> props;
   std::vector<std::string> args;
   std::string server;
@@ -102,12 +103,20 @@ void AddLtlCommands(CLI::App& app, int& exit_code) {
 
   auto* dfa = ltl->add_subcommand(
       "dfa",
-      "Minimal DFA: {formula, props?} -> {states, accepting, transitions}");
+      "Minimal DFA: {formula, props?} -> {states, accepting, transitions} "
+      "(--semantics ltl: the generalised Büchi automaton)");
   dfa->add_flag("--jsonl", flags->jsonl, "one JSON body per stdin line");
   dfa->add_option("--alphabet", flags->alphabet, "full (default) | onehot")
       ->check(CLI::IsMember({"full", "onehot"}));
-  dfa->add_option("--format", flags->format, "json (default) | hoa | dot | svg")
-      ->check(CLI::IsMember({"json", "hoa", "dot", "svg"}));
+  dfa->add_option("--format", flags->format,
+                  "json (default) | hoa | dot | svg | stats")
+      ->check(CLI::IsMember({"json", "hoa", "dot", "svg", "stats"}));
+  dfa->add_flag("--stats", flags->stats,
+                "sizes and build time only (same as --format stats)");
+  dfa->add_option("--semantics", flags->semantics,
+                  "ltlf (default: the minimal DFA) | ltl (infinite traces: "
+                  "the generalised Büchi automaton)")
+      ->check(CLI::IsMember({"ltlf", "ltl"}));
   dfa->add_option("--props", flags->props,
                   "the alphabet's propositions (default: the formula's)")
       ->delimiter(',')
@@ -119,18 +128,30 @@ void AddLtlCommands(CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
-    json defaults = {{"alphabet", flags->alphabet}, {"format", flags->format}};
+    if (flags->stats && flags->format != "json" && flags->format != "stats") {
+      std::cerr << "selp: --stats prints the sizes only; it does not go "
+                   "with --format "
+                << flags->format << "\n";
+      exit_code = 2;
+      return;
+    }
+    const std::string format = flags->stats ? "stats" : flags->format;
+    json defaults = {{"alphabet", flags->alphabet}, {"format", format}};
+    // Only when asked for, so that --jsonl lines and older servers see the
+    // bodies they always did.
+    if (flags->semantics != "ltlf") defaults["semantics"] = flags->semantics;
     if (!flags->props.empty()) defaults["props"] = flags->props;
     Handler handler = LocalOrRemote(
         flags->server, "/automaton",
         [limits](const json& b) { return service::LtlAutomaton(b, limits); });
-    if (!flags->jsonl && flags->format != "json" && flags->args.size() == 1) {
+    if (!flags->jsonl && format != "json" && format != "stats" &&
+        flags->args.size() == 1) {
       // A single automaton in HOA or DOT is printed as the raw text.
       json body = defaults;
       body["formula"] = flags->args[0];
       auto out = handler(body);
       if (out) {
-        std::cout << (*out)[flags->format].get<std::string>();
+        std::cout << (*out)[format].get<std::string>();
         exit_code = 0;
         return;
       }

@@ -405,6 +405,14 @@ def catalogue(examples):
     good("automaton onehot with props", "/automaton",
          {"formula": "a U b", "props": ["a", "b", "c"],
           "alphabet": "onehot"})
+    good("automaton stats", "/automaton",
+         {"formula": "F a & G !b", "format": "stats",
+          "alphabet": "onehot", "props": ["a", "b", "c"]})
+    for fmt in ["json", "hoa", "dot", "stats"]:
+        good("automaton ltl " + fmt, "/automaton",
+             {"formula": "G F a & F b", "format": fmt, "semantics": "ltl"})
+    good("automaton ltl with props", "/automaton",
+         {"formula": "G F a", "props": ["a", "b"], "semantics": "ltl"})
     good("automaton true", "/automaton", {"formula": "true"})
     good("automaton false", "/automaton", {"formula": "false"})
     good("translate", "/translate",
@@ -521,6 +529,15 @@ def catalogue(examples):
     bad("automaton bad format", "/automaton",
         {"formula": "F a", "format": "png"}, 400, "request.invalid_field",
         False)
+    bad("automaton ltl svg", "/automaton",
+        {"formula": "G F a", "format": "svg", "semantics": "ltl"}, 400,
+        "request.invalid_field", False)
+    bad("automaton ltl onehot", "/automaton",
+        {"formula": "G F a", "alphabet": "onehot", "semantics": "ltl"}, 400,
+        "request.invalid_field", False)
+    bad("automaton bad semantics", "/automaton",
+        {"formula": "F a", "semantics": "ctl"}, 400,
+        "voting.unknown_semantics", False)
     bad("automaton bad alphabet", "/automaton",
         {"formula": "F a", "alphabet": "binary"}, 400,
         "request.invalid_field", False)
@@ -704,13 +721,26 @@ def check_semantics(failures, name, path, body, answer):
         failures.check(("translation" in answer) == ("formula" not in body),
                        f"{name}: translation presence")
     if path == "/automaton":
+        fmt = body.get("format", "json")
+        failures.check(answer.get("semantics") ==
+                       body.get("semantics", "ltlf"),
+                       f"{name}: semantics {answer.get('semantics')}")
+        failures.check((fmt == "stats") == ("stats" in answer),
+                       f"{name}: format {fmt} but keys {sorted(answer)}")
+    if path == "/automaton" and "stats" not in answer:
         n = answer["states"]
+        ltl = answer["semantics"] == "ltl"
         failures.check(0 <= answer["initial"] < n and
-                       all(0 <= s < n for s in answer["accepting"]) and
+                       all(0 <= s < n for s in answer.get("accepting", [])) and
                        all(0 <= t["from"] < n and 0 <= t["to"] < n
                            for t in answer["transitions"]) and
-                       (answer["sink"] is None or 0 <= answer["sink"] < n),
+                       (ltl or answer["sink"] is None or
+                        0 <= answer["sink"] < n),
                        f"{name}: state numbers out of range")
+        failures.check(not ltl or all(
+            0 <= m < answer["acceptance_sets"]
+            for t in answer["transitions"] for m in t["marks"]),
+            f"{name}: marks out of range")
         fmt = body.get("format", "json")
         failures.check((fmt == "hoa") == ("hoa" in answer) and
                        (fmt == "dot") == ("dot" in answer) and

@@ -253,6 +253,56 @@ TEST_F(ApiTest, CheckSimulateEquivalentAutomatonAndVote) {
   EXPECT_EQ(r.BodyJson()["votes"][0]["count"], 2);
 }
 
+// format "stats" and semantics "ltl" on /automaton answer what the service
+// answers (build time aside).
+TEST_F(ApiTest, AutomatonStatsAndLtlSemantics) {
+  const Json stats_body = {
+      {"formula", "F a & F b"}, {"alphabet", "onehot"}, {"format", "stats"}};
+  WireResponse r = Post("/automaton", stats_body);
+  ASSERT_EQ(r.status, 200) << r.body;
+  Json stats = r.BodyJson();
+  EXPECT_FALSE(stats.contains("transitions")) << r.body;
+  EXPECT_EQ(stats["semantics"], "ltlf");
+  // Start, a seen, b seen, both: no sink; every state has both letters.
+  EXPECT_EQ(stats["stats"]["states"], 4);
+  EXPECT_EQ(stats["stats"]["transitions"], 8);
+  EXPECT_EQ(stats["stats"]["edges"], 7);
+  EXPECT_EQ(stats["stats"]["accepting"], 1);
+  EXPECT_EQ(stats["stats"]["letters"], 2);
+  EXPECT_GE(stats["stats"]["build_ms"].get<double>(), 0.0);
+  auto local = service::LtlAutomaton(stats_body, {});
+  ASSERT_TRUE(local.has_value());
+  stats["stats"].erase("build_ms");
+  (*local)["stats"].erase("build_ms");
+  EXPECT_EQ(stats, *local);
+
+  const Json ltl_body = {
+      {"formula", "G F a"}, {"semantics", "ltl"}, {"format", "hoa"}};
+  r = Post("/automaton", ltl_body);
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.BodyJson(), *service::LtlAutomaton(ltl_body, {}));
+  EXPECT_EQ(r.BodyJson()["semantics"], "ltl");
+  EXPECT_NE(r.BodyJson()["hoa"].get<std::string>().find("Acceptance: 1 Inf(0)"),
+            std::string::npos)
+      << r.body;
+  EXPECT_EQ(r.BodyJson()["acceptance_sets"], 1);
+  for (const auto& t : r.BodyJson()["transitions"]) {
+    EXPECT_TRUE(t.contains("marks")) << t;
+  }
+  r = Post("/automaton", Json{{"formula", "G F a & F b"},
+                              {"semantics", "ltl"},
+                              {"format", "stats"}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.BodyJson()["stats"]["acceptance_sets"], 2);
+  EXPECT_EQ(r.BodyJson()["stats"]["letters"], 4);
+
+  // The DFA answers name their semantics too; old fields are unchanged.
+  r = Post("/automaton", Json{{"formula", "F a"}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.BodyJson()["semantics"], "ltlf");
+  EXPECT_TRUE(r.BodyJson().contains("sink"));
+}
+
 TEST_F(ApiTest, BackendsAreListed) {
   const WireResponse r = Request(port_, Get("/backends"));
   ASSERT_EQ(r.status, 200) << r.body;
@@ -357,6 +407,15 @@ std::vector<BadInput> Catalogue() {
        "automata.budget_exceeded"},
       {"automaton bad format", "/automaton",
        R"({"formula":"F a","format":"png"})", 400, "request.invalid_field"},
+      {"automaton ltl svg", "/automaton",
+       R"({"formula":"G F a","semantics":"ltl","format":"svg"})", 400,
+       "request.invalid_field"},
+      {"automaton ltl onehot", "/automaton",
+       R"({"formula":"G F a","semantics":"ltl","alphabet":"onehot"})", 400,
+       "request.invalid_field"},
+      {"automaton bad semantics", "/automaton",
+       R"({"formula":"F a","semantics":"ctl"})", 400,
+       "voting.unknown_semantics"},
       {"translate nonsense", "/translate",
        R"({"text":"the weather is lovely","props":["a"]})", 400,
        "translate.no_translation"},

@@ -13,7 +13,7 @@ namespace {
 
 // A conjunction of literals: bit i of `care` says whether proposition i
 // occurs, bit i of `value` with which polarity.
-struct Cube {
+struct LetterCube {
   Letter care{0};
   Letter value{0};
 };
@@ -38,7 +38,8 @@ bool Disjoint(const std::vector<Letter>& a, const std::vector<Letter>& b) {
 // neither are don't-cares), by Shannon expansion over propositions
 // `bit`..n-1, skipping propositions that need not be tested.
 void Cover(std::size_t bit, std::size_t n, std::vector<Letter> on,
-           std::vector<Letter> off, Cube prefix, std::vector<Cube>& out) {
+           std::vector<Letter> off, LetterCube prefix,
+           std::vector<LetterCube>& out) {
   if (on.empty()) return;
   if (off.empty() || bit == n) {
     out.push_back(prefix);
@@ -58,7 +59,7 @@ void Cover(std::size_t bit, std::size_t n, std::vector<Letter> on,
     for (Letter l : off) {
       if (((l & mask) != 0) == (polarity == 1)) off_side.push_back(l);
     }
-    Cube cube = prefix;
+    LetterCube cube = prefix;
     cube.care |= mask;
     if (polarity == 1) cube.value |= mask;
     Cover(bit + 1, n, std::move(on_side), std::move(off_side), cube, out);
@@ -68,7 +69,7 @@ void Cover(std::size_t bit, std::size_t n, std::vector<Letter> on,
 // `literal(i, positive)` prints one literal; cubes are joined with `and`,
 // cubes with ` | `.
 template <class Literal>
-std::string PrintCover(const std::vector<Cube>& cubes, std::size_t n,
+std::string PrintCover(const std::vector<LetterCube>& cubes, std::size_t n,
                        const std::string& and_op, const std::string& true_text,
                        const std::string& false_text, Literal literal) {
   if (cubes.empty()) return false_text;
@@ -136,8 +137,9 @@ std::string Unbounded(Result<std::string> text) {
 // Label of a group of letters. `exact`: letters outside the alphabet must
 // not match (HOA readers see all of 2^AP); otherwise they are don't-cares,
 // which gives short labels such as `a | b` for one-hot alphabets.
-std::vector<Cube> Label(const Dfa& dfa, const std::vector<std::size_t>& group,
-                        bool exact) {
+std::vector<LetterCube> Label(const Dfa& dfa,
+                              const std::vector<std::size_t>& group,
+                              bool exact) {
   const Alphabet& alphabet = dfa.alphabet();
   std::vector<Letter> on, off;
   std::vector<bool> in_group(alphabet.size(), false);
@@ -150,14 +152,14 @@ std::vector<Cube> Label(const Dfa& dfa, const std::vector<std::size_t>& group,
     // HOA readers see all of 2^AP: write each letter as a full cube, so
     // that letters outside the alphabet match no edge.
     const Letter all = n >= 64 ? ~Letter{0} : (Letter{1} << n) - 1;
-    std::vector<Cube> cubes;
+    std::vector<LetterCube> cubes;
     for (Letter l : on) cubes.push_back({all, l});
     return cubes;
   }
   std::sort(on.begin(), on.end());
   std::sort(off.begin(), off.end());
-  std::vector<Cube> cubes;
-  Cover(0, n, on, off, Cube{}, cubes);
+  std::vector<LetterCube> cubes;
+  Cover(0, n, on, off, LetterCube{}, cubes);
   return cubes;
 }
 
@@ -176,12 +178,78 @@ std::string Quote(const std::string& s) {
   return out + "\"";
 }
 
-std::string NameLabel(const Dfa& dfa, const std::vector<Cube>& cubes) {
+std::string NameLabel(const Dfa& dfa, const std::vector<LetterCube>& cubes) {
   const auto& props = dfa.alphabet().props();
   return PrintCover(cubes, props.size(), " & ", "1", "0",
                     [&](std::size_t i, bool positive) {
                       return (positive ? "" : "!") + props[i];
                     });
+}
+
+// Over the one-hot alphabet (letter l is proposition l alone), the letters
+// of `group`, read under the one-hot constraint: `on` joined by `or_op`
+// (`a | b`), or, when shorter, the letters left out, negated and joined by
+// `and_op` (`!c & !d`); `all_text` for every letter. `name(i)` prints
+// proposition i.
+template <class Name>
+std::string OneHotLabel(const Dfa& dfa, const std::vector<std::size_t>& group,
+                        const std::string& or_op, const std::string& and_op,
+                        const std::string& all_text, Name name) {
+  const std::size_t k = dfa.num_letters();
+  if (group.size() == k) return all_text;
+  std::vector<bool> in_group(k, false);
+  for (std::size_t l : group) in_group[l] = true;
+  const bool positive = group.size() <= k - group.size();
+  std::string text;
+  for (std::size_t l = 0; l < k; ++l) {
+    if (in_group[l] != positive) continue;
+    if (!text.empty()) text += positive ? or_op : and_op;
+    text += (positive ? "" : "!") + name(l);
+  }
+  return text;
+}
+
+bool IsOneHot(const Dfa& dfa) {
+  return dfa.alphabet().kind() == AlphabetKind::kOneHot;
+}
+
+// The label JSON and DOT print: over the one-hot alphabet the letters
+// (`a | b`, `!c`), otherwise a cover with the letters outside the alphabet
+// as don't-cares.
+std::string TextLabel(const Dfa& dfa, const std::vector<std::size_t>& group) {
+  if (IsOneHot(dfa)) {
+    const auto& props = dfa.alphabet().props();
+    return OneHotLabel(dfa, group, " | ", " & ", "1",
+                       [&](std::size_t l) { return props[l]; });
+  }
+  return NameLabel(dfa, Label(dfa, group, false));
+}
+
+// `Alias: @onehot` for HOA: exactly one of the n propositions is true, one
+// full cube per proposition.
+std::string OneHotAlias(std::size_t n) {
+  std::string text = "Alias: @onehot";
+  if (n == 0) return text + " f";
+  for (std::size_t i = 0; i < n; ++i) {
+    text += i ? " | " : " ";
+    for (std::size_t j = 0; j < n; ++j) {
+      text +=
+          (j ? "&" : "") + std::string(i == j ? "" : "!") + std::to_string(j);
+    }
+  }
+  return text;
+}
+
+// A one-hot HOA label: the constraint, then the letters as positive (or
+// negated) atoms, exact over all of 2^AP.
+std::string OneHotHoaLabel(const Dfa& dfa,
+                           const std::vector<std::size_t>& group) {
+  std::string letters =
+      OneHotLabel(dfa, group, "|", "&", "",
+                  [](std::size_t l) { return std::to_string(l); });
+  if (letters.empty()) return "@onehot";
+  const bool several_or = letters.find('|') != std::string::npos;
+  return "@onehot&" + (several_or ? "(" + letters + ")" : letters);
 }
 
 }  // namespace
@@ -209,7 +277,9 @@ Result<std::string> ToHoa(const Dfa& dfa, const std::string& name,
   out << "Start: " << dfa.initial() << "\n";
   out << "AP: " << props.size();
   for (const std::string& p : props) out << " " << Quote(p);
-  out << "\nacc-name: Buchi\nAcceptance: 1 Inf(0)\n";
+  out << "\n";
+  if (IsOneHot(dfa)) out << OneHotAlias(props.size()) << "\n";
+  out << "acc-name: Buchi\nAcceptance: 1 Inf(0)\n";
   out << "properties: trans-labels explicit-labels state-acc deterministic";
   if (dfa.alphabet().kind() == AlphabetKind::kFull) out << " complete";
   out << "\n--BODY--\n";
@@ -221,6 +291,11 @@ Result<std::string> ToHoa(const Dfa& dfa, const std::string& name,
     for (; it != edges->end() && it->first.first == s; ++it) {
       if (auto ok = guard.Check(static_cast<std::size_t>(out.tellp())); !ok) {
         return Unexpected(ok.error());
+      }
+      if (IsOneHot(dfa)) {
+        out << "[" << OneHotHoaLabel(dfa, it->second) << "] "
+            << it->first.second << "\n";
+        continue;
       }
       const auto cubes = Label(dfa, it->second, /*exact=*/true);
       out << "["
@@ -256,8 +331,7 @@ Result<std::string> ToDot(const Dfa& dfa, const std::string& name,
       return Unexpected(ok.error());
     }
     out << "  " << edge.first << " -> " << edge.second
-        << " [label=" << Quote(NameLabel(dfa, Label(dfa, group, false)))
-        << "];\n";
+        << " [label=" << Quote(TextLabel(dfa, group)) << "];\n";
   }
   out << "}\n";
   return out.str();
@@ -292,10 +366,12 @@ Result<std::string> ToJson(const Dfa& dfa, const ExportLimits& limits) {
       if (auto ok = guard.Check(bytes); !ok) return Unexpected(ok.error());
       letters.push_back(std::move(names));
     }
-    bytes += 64;
+    std::string label = TextLabel(dfa, group);
+    bytes += 64 + label.size();
+    if (auto ok = guard.Check(bytes); !ok) return Unexpected(ok.error());
     transitions.push_back({{"from", edge.first},
                            {"to", edge.second},
-                           {"label", NameLabel(dfa, Label(dfa, group, false))},
+                           {"label", std::move(label)},
                            {"letters", std::move(letters)}});
   }
   j["transitions"] = std::move(transitions);
@@ -385,6 +461,209 @@ std::string ToPictureDot(const Dfa& dfa, const std::string& name) {
   }
   out << "}\n";
   return out.str();
+}
+
+namespace {
+
+// 2^bits when it is exact in a double (JSON numbers), else nothing.
+std::optional<std::uint64_t> PowerOfTwo(std::size_t bits) {
+  if (bits > 53) return std::nullopt;
+  return std::uint64_t{1} << bits;
+}
+
+int PopCount(std::uint64_t x) { return __builtin_popcountll(x); }
+
+std::string CubeText(const automata::Cube& cube,
+                     const std::vector<std::string>& props) {
+  std::string text;
+  for (std::size_t i = 0; i < props.size(); ++i) {
+    const bool pos = (cube.pos >> i) & 1, neg = (cube.neg >> i) & 1;
+    if (!pos && !neg) continue;
+    text +=
+        (text.empty() ? "" : " & ") + std::string(neg ? "!" : "") + props[i];
+  }
+  return text.empty() ? "1" : text;
+}
+
+std::string MarksText(const std::vector<std::uint32_t>& marks) {
+  std::string text;
+  for (std::uint32_t m : marks) {
+    text += (text.empty() ? "{" : ",") + std::to_string(m);
+  }
+  return text.empty() ? text : text + "}";
+}
+
+std::string AcceptanceText(std::size_t sets) {
+  if (sets == 0) return "t";
+  std::string text;
+  for (std::size_t i = 0; i < sets; ++i) {
+    text += (i ? "&" : "") + ("Inf(" + std::to_string(i) + ")");
+  }
+  return text;
+}
+
+}  // namespace
+
+AutomatonStats Stats(const Dfa& dfa) {
+  AutomatonStats stats;
+  stats.states = dfa.num_states();
+  stats.props = dfa.alphabet().props().size();
+  stats.letters = dfa.num_letters();
+  stats.transitions =
+      static_cast<std::uint64_t>(dfa.num_states()) * dfa.num_letters();
+  stats.acceptance_sets = 1;
+  std::vector<State> successors;
+  for (State s = 0; s < dfa.num_states(); ++s) {
+    if (dfa.IsAccepting(s)) ++stats.accepting;
+    successors.clear();
+    for (std::size_t l = 0; l < dfa.num_letters(); ++l) {
+      successors.push_back(dfa.Step(s, l));
+    }
+    std::sort(successors.begin(), successors.end());
+    stats.edges += static_cast<std::size_t>(
+        std::unique(successors.begin(), successors.end()) - successors.begin());
+  }
+  return stats;
+}
+
+AutomatonStats Stats(const BuchiAutomaton& automaton) {
+  AutomatonStats stats;
+  stats.states = automaton.num_states();
+  stats.props = automaton.props().size();
+  stats.letters = PowerOfTwo(stats.props);
+  stats.acceptance_sets = automaton.num_marks();
+  std::uint64_t transitions = 0;
+  bool exact = stats.letters.has_value();
+  for (State s = 0; s < automaton.num_states(); ++s) {
+    for (const BuchiAutomaton::Edge& e : automaton.edges(s)) {
+      ++stats.edges;
+      const auto free_props =
+          stats.props - static_cast<std::size_t>(PopCount(e.label.pos) +
+                                                 PopCount(e.label.neg));
+      const auto letters = PowerOfTwo(free_props);
+      if (!exact || !letters || transitions > (std::uint64_t{1} << 53)) {
+        exact = false;
+        continue;
+      }
+      transitions += *letters;
+    }
+  }
+  if (exact && transitions <= (std::uint64_t{1} << 53)) {
+    stats.transitions = transitions;
+  }
+  return stats;
+}
+
+Result<std::string> BuchiToHoa(const BuchiAutomaton& automaton,
+                               const std::string& name,
+                               const ExportLimits& limits) {
+  Guard guard(limits);
+  if (auto ok = guard.Check(0); !ok) return Unexpected(ok.error());
+  // The tableau is bounded by the construction's budget; the text is
+  // checked once written.
+  std::string text = BuchiToHoa(automaton, name);
+  if (auto ok = guard.Check(text.size()); !ok) return Unexpected(ok.error());
+  return text;
+}
+
+Result<std::string> BuchiToDot(const BuchiAutomaton& automaton,
+                               const std::string& name,
+                               const ExportLimits& limits) {
+  Guard guard(limits);
+  std::ostringstream out;
+  out << "digraph " << Quote(name.empty() ? "tgba" : name) << " {\n";
+  out << "  rankdir=LR;\n  node [shape=circle];\n";
+  out << "  init [shape=point, label=\"\"];\n";
+  for (State s = 0; s < automaton.num_states(); ++s) {
+    out << "  " << s << " [label=\"" << s
+        << "\", tooltip=" << Quote(automaton.state_name(s)) << "];\n";
+  }
+  out << "  init -> " << automaton.initial() << ";\n";
+  for (State s = 0; s < automaton.num_states(); ++s) {
+    for (const BuchiAutomaton::Edge& e : automaton.edges(s)) {
+      if (auto ok = guard.Check(static_cast<std::size_t>(out.tellp())); !ok) {
+        return Unexpected(ok.error());
+      }
+      std::string label = CubeText(e.label, automaton.props());
+      if (!e.marks.empty()) label += " " + MarksText(e.marks);
+      out << "  " << s << " -> " << e.dst << " [label=" << Quote(label)
+          << "];\n";
+    }
+  }
+  out << "}\n";
+  if (auto ok = guard.Check(static_cast<std::size_t>(out.tellp())); !ok) {
+    return Unexpected(ok.error());
+  }
+  return out.str();
+}
+
+Result<std::string> BuchiToJson(const BuchiAutomaton& automaton,
+                                const ExportLimits& limits) {
+  Guard guard(limits);
+  nlohmann::json j;
+  j["states"] = automaton.num_states();
+  j["initial"] = automaton.initial();
+  j["props"] = automaton.props();
+  j["alphabet"] = "full";
+  j["acceptance"] = AcceptanceText(automaton.num_marks());
+  j["acceptance_sets"] = automaton.num_marks();
+  std::size_t bytes = 128;
+  nlohmann::json obligations = nlohmann::json::array();
+  for (State s = 0; s < automaton.num_states(); ++s) {
+    bytes += automaton.state_name(s).size() + 4;
+    obligations.push_back(automaton.state_name(s));
+  }
+  j["obligations"] = std::move(obligations);
+  nlohmann::json transitions = nlohmann::json::array();
+  for (State s = 0; s < automaton.num_states(); ++s) {
+    for (const BuchiAutomaton::Edge& e : automaton.edges(s)) {
+      std::string label = CubeText(e.label, automaton.props());
+      bytes += 48 + label.size() + 4 * e.marks.size();
+      if (auto ok = guard.Check(bytes); !ok) return Unexpected(ok.error());
+      transitions.push_back({{"from", s},
+                             {"to", e.dst},
+                             {"label", std::move(label)},
+                             {"marks", e.marks}});
+    }
+  }
+  j["transitions"] = std::move(transitions);
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+Result<BuchiAutomaton> WithProps(const BuchiAutomaton& automaton,
+                                 const std::vector<std::string>& props) {
+  if (props.size() > kMaxPropositions) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "automata.too_many_propositions",
+                     "an alphabet holds at most 64 propositions, got " +
+                         std::to_string(props.size()));
+  }
+  // Bit i of the automaton's cubes moves to bit where[i].
+  std::vector<std::size_t> where;
+  for (const std::string& p : automaton.props()) {
+    auto it = std::find(props.begin(), props.end(), p);
+    SELP_THROW_UNLESS(it != props.end(),
+                      "WithProps: the new propositions include the old");
+    where.push_back(static_cast<std::size_t>(it - props.begin()));
+  }
+  auto move_bits = [&](std::uint64_t bits) {
+    std::uint64_t out = 0;
+    for (std::size_t i = 0; i < where.size(); ++i) {
+      if ((bits >> i) & 1) out |= std::uint64_t{1} << where[i];
+    }
+    return out;
+  };
+  std::vector<std::vector<BuchiAutomaton::Edge>> edges(automaton.num_states());
+  std::vector<std::string> names;
+  for (State s = 0; s < automaton.num_states(); ++s) {
+    names.push_back(automaton.state_name(s));
+    for (BuchiAutomaton::Edge e : automaton.edges(s)) {
+      e.label = {move_bits(e.label.pos), move_bits(e.label.neg)};
+      edges[s].push_back(std::move(e));
+    }
+  }
+  return BuchiAutomaton(props, automaton.num_marks(), std::move(edges),
+                        std::move(names));
 }
 
 }  // namespace selp::automata

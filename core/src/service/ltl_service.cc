@@ -1,6 +1,7 @@
 #include "selp/service/ltl_service.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include "selp/automata/buchi.h"
 #include "selp/automata/equivalence.h"
@@ -32,6 +33,68 @@ Result<ltl::Syntax> SyntaxFrom(const std::optional<std::string>& name) {
   return MakeError(ErrorCode::kInvalidArgument, "request.invalid_field",
                    "/syntax must be \"auto\", \"infix\" or \"prefix\"",
                    {Violation{"/syntax", "unknown syntax", std::nullopt}});
+}
+
+// `format: "stats"`: the sizes only (automata::AutomatonStats), and the
+// time taken to get the automaton (a cache hit is quick).
+json StatsJson(const automata::AutomatonStats& stats, double build_ms) {
+  auto optional = [](const std::optional<std::uint64_t>& n) {
+    return n ? json(*n) : json(nullptr);
+  };
+  return json{{"states", stats.states},
+              {"edges", stats.edges},
+              {"transitions", optional(stats.transitions)},
+              {"accepting", stats.accepting},
+              {"acceptance_sets", stats.acceptance_sets},
+              {"props", stats.props},
+              {"letters", optional(stats.letters)},
+              {"build_ms", build_ms}};
+}
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+// semantics "ltl": the generalised Büchi automaton of `f` over the sorted
+// `props`, in `format` (json, hoa, dot or stats).
+Result<json> BuchiAnswer(ltl::Formula f, std::vector<std::string> props,
+                         const std::string& format, const LtlLimits& limits) {
+  std::sort(props.begin(), props.end());
+  props.erase(std::unique(props.begin(), props.end()), props.end());
+  const auto start = std::chrono::steady_clock::now();
+  auto built = automata::LtlToBuchi(f, limits.budget);
+  if (!built) return Unexpected(built.error());
+  auto automaton = automata::WithProps(*built, props);
+  if (!automaton) return Unexpected(automaton.error().WithPointer("/props"));
+  const double build_ms = MsSince(start);
+  const std::string printed = ltl::ToString(f);
+  if (format == "stats") {
+    return json{{"formula", printed},
+                {"semantics", "ltl"},
+                {"props", automaton->props()},
+                {"alphabet", "full"},
+                {"stats", StatsJson(automata::Stats(*automaton), build_ms)}};
+  }
+  automata::ExportLimits export_limits{limits.max_response_bytes,
+                                       limits.budget.stop};
+  auto json_text = automata::BuchiToJson(*automaton, export_limits);
+  if (!json_text) return Unexpected(json_text.error());
+  export_limits.max_bytes -=
+      std::min(export_limits.max_bytes, json_text->size());
+  json out = json::parse(*json_text);
+  json_text->clear();
+  out["formula"] = printed;
+  out["semantics"] = "ltl";
+  if (format == "hoa" || format == "dot") {
+    auto graph = format == "hoa"
+                     ? automata::BuchiToHoa(*automaton, printed, export_limits)
+                     : automata::BuchiToDot(*automaton, printed, export_limits);
+    if (!graph) return Unexpected(graph.error());
+    out[format] = std::move(*graph);
+  }
+  return out;
 }
 
 json TraceJson(const automata::Trace& trace) {
@@ -109,14 +172,36 @@ Result<json> LtlAutomaton(const json& body, const LtlLimits& limits) {
   auto props = reader.StringArray("props", false);
   auto alphabet_name = reader.String("alphabet", false);
   auto format = reader.String("format", false);
+  auto semantics_name = reader.String("semantics", false);
   if (alphabet_name && *alphabet_name != "full" && *alphabet_name != "onehot") {
     reader.Fail("alphabet", "must be \"full\" or \"onehot\"");
   }
   if (format && *format != "json" && *format != "hoa" && *format != "dot" &&
-      *format != "svg") {
-    reader.Fail("format", "must be \"json\", \"hoa\", \"dot\" or \"svg\"");
+      *format != "svg" && *format != "stats") {
+    reader.Fail("format",
+                "must be \"json\", \"hoa\", \"dot\", \"svg\" or \"stats\"");
   }
   if (auto ok = reader.Finish(); !ok) return Unexpected(ok.error());
+  auto semantics = SemanticsFrom(semantics_name);
+  if (!semantics) return Unexpected(semantics.error());
+  const bool infinite = *semantics == voting::Semantics::kLtl;
+  if (infinite && alphabet_name && *alphabet_name == "onehot") {
+    return MakeError(ErrorCode::kInvalidArgument, "request.invalid_field",
+                     "semantics \"ltl\" builds a Büchi automaton over the "
+                     "full alphabet only (for one-hot words, conjoin the "
+                     "one-hot constraint to the formula)",
+                     {Violation{"/alphabet",
+                                "must be \"full\" with semantics "
+                                "\"ltl\"",
+                                std::nullopt}});
+  }
+  if (infinite && format && *format == "svg") {
+    return MakeError(
+        ErrorCode::kInvalidArgument, "request.invalid_field",
+        "format \"svg\" draws DFAs only; with semantics \"ltl\" "
+        "ask for \"json\", \"hoa\", \"dot\" or \"stats\"",
+        {Violation{"/format", "no svg with semantics \"ltl\"", std::nullopt}});
+  }
 
   ltl::FormulaFactory factory;
   auto f = ParseAt(factory, *text, "/formula", limits.parse);
@@ -133,12 +218,24 @@ Result<json> LtlAutomaton(const json& body, const LtlLimits& limits) {
                      std::nullopt}});
     }
   }
+  if (infinite) {
+    return BuchiAnswer(*f, std::move(alphabet_props), format.value_or("json"),
+                       limits);
+  }
   const bool onehot = alphabet_name && *alphabet_name == "onehot";
   auto alphabet = onehot ? automata::Alphabet::OneHot(alphabet_props)
                          : automata::Alphabet::Full(alphabet_props);
   if (!alphabet) return Unexpected(alphabet.error().WithPointer("/props"));
+  const auto start = std::chrono::steady_clock::now();
   auto dfa = automata::BuildDfa(limits.cache, *f, *alphabet, limits.budget);
   if (!dfa) return Unexpected(dfa.error());
+  if (format && *format == "stats") {
+    return json{{"formula", ltl::ToString(*f)},
+                {"semantics", "ltlf"},
+                {"props", (*dfa)->alphabet().props()},
+                {"alphabet", std::string((*dfa)->alphabet().kind_name())},
+                {"stats", StatsJson(automata::Stats(**dfa), MsSince(start))}};
+  }
   // The answer is bounded in bytes and by the deadline while it is written.
   automata::ExportLimits export_limits{limits.max_response_bytes,
                                        limits.budget.stop};
@@ -150,6 +247,7 @@ Result<json> LtlAutomaton(const json& body, const LtlLimits& limits) {
   json_text->clear();
   const std::string printed = ltl::ToString(*f);
   out["formula"] = printed;
+  out["semantics"] = "ltlf";
   if (format && (*format == "hoa" || *format == "dot")) {
     auto graph = *format == "hoa"
                      ? automata::ToHoa(**dfa, printed, export_limits)
@@ -161,11 +259,11 @@ Result<json> LtlAutomaton(const json& body, const LtlLimits& limits) {
     auto svg = draw::AutomatonSvg(**dfa, printed, limits.draw);
     if (!svg) return Unexpected(svg.error().WithPointer("/format"));
     if (svg->size() > export_limits.max_bytes) {
-      return MakeError(ErrorCode::kInvalidArgument,
-                       "automata.response_budget_exceeded",
-                       "the automaton's picture exceeds the response budget "
-                       "of " + std::to_string(limits.max_response_bytes) +
-                           " bytes");
+      return MakeError(
+          ErrorCode::kInvalidArgument, "automata.response_budget_exceeded",
+          "the automaton's picture exceeds the response budget "
+          "of " +
+              std::to_string(limits.max_response_bytes) + " bytes");
     }
     out["svg"] = std::move(*svg);
   }

@@ -53,10 +53,16 @@ std::string SemanticsName(voting::Semantics semantics);
                                                    const LtlLimits& limits);
 
 /// {formula, props?, alphabet?: "full"|"onehot",
-///  format?: "json"|"hoa"|"dot"|"svg"}
-/// -> {formula, states, initial, accepting, sink, props, alphabet,
-///     transitions, hoa? | dot? | svg?}; an automaton over limits.draw asked
-/// for as svg is automaton.too_large_to_draw.
+///  format?: "json"|"hoa"|"dot"|"svg"|"stats", semantics?: "ltlf"|"ltl"}
+/// -> {formula, semantics, states, initial, accepting, sink, props,
+///     alphabet, transitions, hoa? | dot? | svg?}; an automaton over
+/// limits.draw asked for as svg is automaton.too_large_to_draw. `stats`:
+/// {formula, semantics, props, alphabet, stats: {states, edges,
+/// transitions, accepting, acceptance_sets, props, letters, build_ms}}.
+/// semantics "ltl": the generalised Büchi automaton (full alphabet; no svg)
+/// {formula, semantics, states, initial, props, alphabet, acceptance,
+///  acceptance_sets, obligations, transitions: [{from, to, label, marks}],
+///  hoa? | dot?}.
 [[nodiscard]] Result<nlohmann::json> LtlAutomaton(const nlohmann::json& body,
                                                   const LtlLimits& limits);
 

@@ -129,6 +129,7 @@ compare equiv_once "$work/empty" ltl equiv 'F a' '!G !a'
 compare dfa_jsonl "$work/dfa.jsonl" ltl dfa --jsonl --alphabet onehot
 compare dfa_dot "$work/empty" ltl dfa --format dot 'F a & G !b'
 compare dfa_props "$work/empty" ltl dfa --props a,b,c 'F a & G !b'
+compare dfa_ltl_hoa "$work/empty" ltl dfa --semantics ltl --format hoa 'G F a'
 compare vote_jsonl "$work/vote.jsonl" ltl vote --jsonl
 compare vote_once "$work/empty" ltl vote 'F a & F b' 'F b & F a' 'F a'
 

@@ -194,7 +194,7 @@ TEST(GroundingTest, UnmatchedMentionIsAnErrorNotADroppedWord) {
   // The lenient Lift keeps them as words.
   LiftedCommand lenient =
       Lift("go to Zorblax Tower, then city hall", landmarks);
-  EXPECT_EQ(lenient.text, "go to zorblax tower then a");
+  EXPECT_EQ(lenient.text, "go to zorblax tower, then a");
 }
 
 TEST(GroundingTest, Deterministic) {
@@ -238,7 +238,7 @@ TEST(GroundingServiceTest, PropsObjectsWithNamesAndGroundingsInCommandOrder) {
     EXPECT_GE(e["score"].get<double>(), 0.0);
     EXPECT_LE(e["score"].get<double>(), 1.0);
   }
-  EXPECT_EQ((*r)["lifted"]["text"], "go to a then b");
+  EXPECT_EQ((*r)["lifted"]["text"], "go to a, then b");
   EXPECT_TRUE(testing::EquivalentLtlf(
       (*r)["formula"], "F (marlow_theatre & F goldleaf_bakery)"));
 

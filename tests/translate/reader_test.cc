@@ -110,20 +110,128 @@ TEST(ReaderTest, LongCommands) {
                     "F (a & (!d U (b & F c)))", 4));
 }
 
+// Property English: temporal adverbs, weak until, release, bounded next,
+// precedence, persistence, counting of states, "one of", negation scope.
+// Sentences written for these tests (not rows of tests/data/nl2ltl).
+TEST(ReaderTest, SpecificationOperators) {
+  ExpectReads("a remains true unless b", kAB, "a W b");
+  ExpectReads("c releases a", {"c", "a"}, "c R a");
+  ExpectReads("a must hold up to and including the point where b holds", kAB,
+              "b R a");
+  ExpectReads("whenever a occurs, b holds within three steps", kAB,
+              "G (a -> (X b | X X b | X X X b))");
+  ExpectReads("if a is true, then b is true two steps later", kAB,
+              "G (a -> X X b)");
+  ExpectReads("from some point on, b is always true", {"b"}, "F G b");
+  EXPECT_TRUE(InTop("b is true at most once", {"b"}, "!F (b & X F b)", 4));
+  ExpectReads("at least one of a, b or c holds at every step", kABC,
+              "G (a | b | c)");
+  ExpectReads("at most one of a, b and c is true at any time", kABC,
+              "G (!(a & b) & !(a & c) & !(b & c))");
+  ExpectReads("a is not always true", {"a"}, "F !a");
+  ExpectReads("b happens right after every a", kAB, "G (a -> X b)");
+  ExpectReads("if b occurs, then a has occurred before", kAB, "!b W a");
+  EXPECT_TRUE(InTop("b may occur only after a has occurred", kAB, "!b W a", 4));
+  ExpectReads("whenever a is true, b is true until c is true", kABC,
+              "G (a -> (b U c))");
+  ExpectReads("as soon as a holds, b holds from then on", kAB, "G (a -> G b)");
+  ExpectReads("a never holds and b always holds", kAB, "G !a & G b");
+  ExpectReads("whenever a, c must hold in the next state and b eventually",
+              kABC, "G (a -> (X c & F b))");
+  ExpectReads("in the following step a holds", {"a"}, "X a");
+  ExpectReads(
+      "whenever a holds, b holds next; and whenever b holds, c holds next",
+      kABC, "G (a -> X b) & G (b -> X c)");
+  // A bare adverb scopes the whole command. Known limit: here and below
+  // (InTop) the reader's reading is proposed but the shipped scorer ranks
+  // a grammar reading first.
+  EXPECT_TRUE(
+      InTop("at every step, if a holds then b holds", kAB, "G (a -> b)", 4));
+}
+
+TEST(ReaderTest, BuildingNavigation) {
+  ExpectReads("go to a and remain there", {"a"}, "F G a");
+  ExpectReads("without ever entering b, go to a and then c", kABC,
+              "F (a & F c) & G !b");
+  ExpectReads("first go to a, next fly to b", kAB, "F (a & F b)");
+  EXPECT_TRUE(InTop("take a to b", kAB, "F (a & F b)", 4));
+  ExpectReads("visit b, but only after a", kAB, "(!b U a) & F b");
+  EXPECT_TRUE(InTop("once you are in a, go to b", kAB, "F (a & F b)", 4));
+  ExpectReads("fly to a, then b, then c, then d, staying away from h",
+              {"a", "b", "c", "d", "h"}, "F (a & F (b & F (c & F d))) & G !h");
+}
+
 // Every reading of many generated sentences parses and names only the
 // sentence's atoms.
 TEST(ReaderTest, EveryFormulaParsesAndNamesOnlyKnownAtoms) {
   const std::vector<std::string> atoms = {"a", "b",       "c",    "d",
                                           "h", "request", "grant"};
-  const std::vector<std::string> words = {
-      "go",         "to",       "visit",     "then",     "and",     "after",
-      "before",     "until",    "unless",    "never",    "avoid",   "always",
-      "if",         "whenever", "once",      "you",      "reach",   "stay",
-      "at",         "keep",     "through",   "via",      "from",    "without",
-      "but",        "not",      "do",        "leave",    "holds",   "happens",
-      "next",       "right",    "twice",     "at most",  "exactly", "times",
-      "infinitely", "often",    "otherwise", ",",        "finally", "together",
-      "eventually", "each",     "is",        "followed", "by",      "while"};
+  const std::vector<std::string> words = {"go",
+                                          "to",
+                                          "visit",
+                                          "then",
+                                          "and",
+                                          "after",
+                                          "before",
+                                          "until",
+                                          "unless",
+                                          "never",
+                                          "avoid",
+                                          "always",
+                                          "if",
+                                          "whenever",
+                                          "once",
+                                          "you",
+                                          "reach",
+                                          "stay",
+                                          "at",
+                                          "keep",
+                                          "through",
+                                          "via",
+                                          "from",
+                                          "without",
+                                          "but",
+                                          "not",
+                                          "do",
+                                          "leave",
+                                          "holds",
+                                          "happens",
+                                          "next",
+                                          "right",
+                                          "twice",
+                                          "at most",
+                                          "exactly",
+                                          "times",
+                                          "infinitely",
+                                          "often",
+                                          "otherwise",
+                                          ",",
+                                          "finally",
+                                          "together",
+                                          "eventually",
+                                          "each",
+                                          "is",
+                                          "followed",
+                                          "by",
+                                          "while",
+                                          "releases",
+                                          "within",
+                                          "two",
+                                          "steps",
+                                          "later",
+                                          "one of",
+                                          "or",
+                                          "at most one",
+                                          "from some point on",
+                                          "forever",
+                                          "have",
+                                          "before",
+                                          "up to and including",
+                                          "stay there",
+                                          "first",
+                                          "take",
+                                          "at all times",
+                                          "in the next state"};
   std::mt19937 rng(7);
   int read = 0;
   for (int n = 0; n < 3000; ++n) {

@@ -45,7 +45,9 @@ TEST(LiftingTest, LongestFirstWithArticlesCasePluralsAndPunctuation) {
   auto landmarks = LandmarksFromEnvironment(DroneEnv());
   LiftedCommand lifted = Lift(
       "Go to the Big Red Room, then the red room; avoid the Labs!", landmarks);
-  EXPECT_EQ(lifted.text, "go to a then b avoid c");
+  // The punctuation between clauses stays (as commas): the reader
+  // splits clauses there.
+  EXPECT_EQ(lifted.text, "go to a, then b, avoid c");
   ASSERT_EQ(lifted.mapping.size(), 3u);
   EXPECT_EQ(lifted.mapping[0],
             (std::pair<std::string, std::string>{"a", "big_red_room"}));
@@ -57,7 +59,7 @@ TEST(LiftingTest, AliasesAndRepeatedMentionsShareAPlaceholder) {
   auto landmarks = LandmarksFromEnvironment(DroneEnv());
   LiftedCommand lifted = Lift(
       "visit the galley, then the lab, then the cooking area again", landmarks);
-  EXPECT_EQ(lifted.text, "visit a then b then a again");
+  EXPECT_EQ(lifted.text, "visit a, then b, then a again");
   ASSERT_EQ(lifted.mapping.size(), 2u);
   EXPECT_EQ(lifted.mapping[0].second, "kitchen");
 }
@@ -196,7 +198,7 @@ TEST(TranslateServiceTest, GroundedAnswerWithLiftedFormAndVotes) {
                           {"seed", 3}},
                          {});
   ASSERT_TRUE(r.has_value()) << r.error().ToString();
-  EXPECT_EQ((*r)["lifted"]["text"], "visit a then b");
+  EXPECT_EQ((*r)["lifted"]["text"], "visit a, then b");
   EXPECT_EQ((*r)["lifted"]["mapping"]["b"], "living_room");
   EXPECT_EQ((*r)["candidates"].size(), 20u);
   EXPECT_EQ((*r)["semantics"], "ltlf");
@@ -331,6 +333,56 @@ TEST(TranslateAccuracyTest, Lang2LtlLifted) {
 
 TEST(TranslateAccuracyTest, Lang2LtlCleanupGrounded) {
   RunAccuracy("lang2ltl_cleanup_grounded.jsonl", 90.0);  // measured 95.0
+}
+
+// The commands written for this project (tests/data/nl2ltl/*_selp_*.jsonl,
+// a dev half fixed against and a held-out half only measured): the voted
+// formula (20 samples) against the ground truth under LTLf. Floors sit
+// below the measured figures (docs/translate.md) to leave room for small
+// changes of the readers or the weights; they are not targets.
+double RunWrittenAccuracy(const std::string& file) {
+  const auto path = testing::SourceDir() / "tests" / "data" / "nl2ltl" / file;
+  const bool verbose = std::getenv("SELP_TRANSLATE_VERBOSE") != nullptr;
+  int n = 0;
+  int ok = 0;
+  int index = 0;
+  for (const json& row : testing::ReadJsonl(path)) {
+    json body = {{"text", row["utterance"]},
+                 {"props", row["props"]},
+                 {"samples", 20},
+                 {"seed", ++index}};
+    auto voted = TranslateJson(body, {});
+    const std::string truth = row["ltl"];
+    const bool good =
+        voted && testing::EquivalentLtlf((*voted)["formula"], truth);
+    ++n;
+    ok += good ? 1 : 0;
+    if (verbose && !good) {
+      std::cout << "MISS " << row["utterance"] << "\n  got "
+                << (voted ? (*voted)["formula"].get<std::string>()
+                          : voted.error().reason)
+                << "\n  want " << truth << "\n";
+    }
+  }
+  const double acc = n == 0 ? 0 : 100.0 * ok / n;
+  std::cout << file << ": " << ok << " / " << n << " voted right ("
+            << std::fixed << std::setprecision(1) << acc << " %)\n";
+  return acc;
+}
+
+TEST(TranslateAccuracyTest, WrittenSpecificationsDev) {
+  EXPECT_GE(RunWrittenAccuracy("spec_selp_dev.jsonl"), 75.0);  // measured 83.9
+}
+TEST(TranslateAccuracyTest, WrittenSpecificationsHeldOut) {
+  EXPECT_GE(RunWrittenAccuracy("spec_selp_heldout.jsonl"),
+            65.0);  // measured 74.2
+}
+TEST(TranslateAccuracyTest, WrittenDroneDev) {
+  EXPECT_GE(RunWrittenAccuracy("drone_selp_dev.jsonl"), 70.0);  // measured 77.4
+}
+TEST(TranslateAccuracyTest, WrittenDroneHeldOut) {
+  EXPECT_GE(RunWrittenAccuracy("drone_selp_heldout.jsonl"),
+            62.0);  // measured 71.0
 }
 
 }  // namespace

@@ -45,13 +45,24 @@ Result<LiftedCommand> LiftWith(std::string_view text,
   std::map<std::string, std::string> placeholder_of;
   std::vector<std::string> out;
   std::size_t next = 0;
+  // Punctuation between words stays as a comma on the word before it: the
+  // reader splits clauses there ("whenever a, b ..."; "go to a, then b").
+  auto push = [&](std::size_t k, std::string word) {
+    if (tokens[k].break_before && !out.empty() && out.back().back() != ',') {
+      out.back() += ',';
+    }
+    out.push_back(std::move(word));
+  };
   for (const Grounding& g : *groundings) {
-    for (; next < g.first; ++next) out.push_back(tokens[next].word);
+    for (; next < g.first; ++next) push(next, tokens[next].word);
     // An article right before the mention (not a placeholder "a").
     if (g.first > 0 && IsArticle(tokens[g.first - 1].word) &&
-        (lifted.groundings.empty() ||
-         lifted.groundings.back().end < g.first)) {
+        (lifted.groundings.empty() || lifted.groundings.back().end < g.first)) {
       out.pop_back();
+    }
+    if (tokens[g.first].break_before && !out.empty() &&
+        out.back().back() != ',') {
+      out.back() += ',';
     }
     auto it = placeholder_of.find(g.prop);
     if (it == placeholder_of.end()) {
@@ -63,7 +74,7 @@ Result<LiftedCommand> LiftWith(std::string_view text,
     next = g.end;
     lifted.groundings.push_back(g);
   }
-  for (; next < tokens.size(); ++next) out.push_back(tokens[next].word);
+  for (; next < tokens.size(); ++next) push(next, tokens[next].word);
   lifted.text = JoinWords(out);
   return lifted;
 }

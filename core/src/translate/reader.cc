@@ -30,7 +30,9 @@ enum class Conn {
   kOnlyAfter,
   kOtherwise,
   kWithout,
-  kResult,  // between a leading condition and what it conditions
+  kResult,      // between a leading condition and what it conditions
+  kRelease,     // "b releases a": b R a
+  kReleasedBy,  // "a holds up to and including b": b R a
 };
 
 bool IsPrefixable(Conn c) {
@@ -47,6 +49,7 @@ struct Item {
   Words atoms;            // distinct placeholders, by first appearance
   bool implicit{false};   // split at a verb, not at a connective word
   bool immediate{false};  // "right after"
+  bool persist{false};    // "... and stay there": the last place for good
 };
 
 const WordSet& NegationWords() {
@@ -124,6 +127,7 @@ class Splitter {
         continue;
       }
       if (ImplicitBreak()) Emit(Conn::kAnd, /*implicit=*/true);
+      NoteVerb(w_[i_]);
       AddWord(w_[i_]);
       ++i_;
     }
@@ -158,6 +162,19 @@ class Splitter {
     return false;
   }
 
+  // A verb or a modal that makes the atom before it a subject.
+  static bool IsPredicateWord(const std::string& w) {
+    static const WordSet kModal = {
+        "must",       "should", "will",    "shall",    "may",        "can",
+        "has",        "have",   "does",    "do",       "eventually", "always",
+        "never",      "stays",  "remains", "persists", "occurs",     "follows",
+        "infinitely", "often",  "also",    "too",      "keeps"};
+    return kModal.count(w) > 0 || StateWords().count(w) > 0;
+  }
+  bool SubjectVerbAt(std::size_t k) const {
+    return k < w_.size() && IsPredicateWord(w_[k]);
+  }
+
   // The connective starting at i_ (and consumes it), if any.
   std::optional<Conn> ConnectiveAt() {
     auto take = [&](std::size_t n, Conn c) {
@@ -171,6 +188,13 @@ class Splitter {
         "that",  "this",      "which",      "it",  "those",     "these",
         "doing", "finishing", "completing", "all", "everything"};
     if (w == ",") {
+      // A leading condition ends at its comma: "whenever a, b ...".
+      const bool list_goes_on =
+          IsAtom(i_ + 1) && (Word(i_ + 2) == "," || Word(i_ + 2) == "and" ||
+                             Word(i_ + 2) == "or");
+      if (in_condition_ && cur_has_atom_ && IsAtom(i_ + 1) && !list_goes_on) {
+        return take(1, Conn::kThen);
+      }
       // "a, b and c" is a list.
       if (IsAtom(i_ + 1) ||
           ((next == "and" || next == "or") && IsAtom(i_ + 2))) {
@@ -191,17 +215,56 @@ class Splitter {
         return take(3, Conn::kThen);
       }
       if (w == "and" && next == "also") return take(2, Conn::kAnd);
+      // "..., and whenever b holds, ...": a new rule.
+      if (w == "and" &&
+          (next == "if" || next == "whenever" || next == "when" ||
+           ((next == "every" || next == "each") && Word(i_ + 2) == "time"))) {
+        return take(1, Conn::kAnd);
+      }
+      // "a always holds and b eventually holds": a second subject.
+      if (w == "and" && cur_has_atom_ && cur_has_verb_ && IsAtom(i_ + 1) &&
+          SubjectVerbAt(i_ + 2)) {
+        return take(1, Conn::kAnd);
+      }
       if (w == "and" && cur_has_atom_ && OnsetWords().count(next) > 0 &&
           next != "you") {
         return take(1, Conn::kAnd);
       }
       return std::nullopt;
     }
+    // "b releases a".
+    if ((w == "releases" || w == "release") && cur_has_atom_ &&
+        AtomAhead(i_ + 1)) {
+      return take(1, Conn::kRelease);
+    }
+    // "a holds up to and including (the moment when) b": release.
+    if (w == "up" && next == "to" && Word(i_ + 2) == "and" &&
+        Word(i_ + 3) == "including") {
+      std::size_t n = 4;
+      static const WordSet kFiller = {"the",   "moment", "point", "time",
+                                      "step",  "when",   "that",  "where",
+                                      "state", "instant"};
+      while (i_ + n < w_.size() && kFiller.count(Word(i_ + n)) > 0) ++n;
+      return take(n, Conn::kReleasedBy);
+    }
+    // "next" opening a step ("first a, next go to b"), not "b next".
+    if (w == "next" && (i_ == 0 || prev == "," || prev == "and") &&
+        (OnsetWords().count(Word(i_ + 1)) > 0 ||
+         MotionWords().count(Word(i_ + 1)) > 0 || Word(i_ + 1) == ",")) {
+      return take(1, Conn::kThen);
+    }
+    // "from then on": an adverb.
+    if (w == "then" && (prev == "from" || prev == "since")) {
+      return std::nullopt;
+    }
     if (w == "then" || w == "finally" || w == "lastly" || w == "afterwards" ||
         w == "afterward" || w == "thereafter" || w == "subsequently") {
       return take(1, Conn::kThen);
     }
-    if (w == "followed" && next == "by") return take(2, Conn::kThen);
+    // "every a is followed by b" is one response, not a sequence.
+    if (w == "followed" && next == "by" && !cur_quantified_) {
+      return take(2, Conn::kThen);
+    }
     if (w == "after" && kAnaphora.count(next) > 0) return take(2, Conn::kThen);
     if (w == "once" && kAnaphora.count(next) > 0 && next != "all") {
       return take(2, Conn::kThen);  // "once that is done"
@@ -234,7 +297,11 @@ class Splitter {
       return take(2, Conn::kOnlyAfter);
     }
     // "b must hold right after": an adverb, not a connective.
-    const bool trailing = i_ + 1 >= w_.size() || next == ",";
+    // So is an "after" / "before" that ends its clause ("b holds right
+    // after and c ...") or is quantified ("b right after every a").
+    static const WordSet kClauseEnd = {",", "and",   "then", "but", "or",
+                                       ";", "every", "each", "any", "all"};
+    const bool trailing = i_ + 1 >= w_.size() || kClauseEnd.count(next) > 0;
     if (w == "after" && !trailing) {
       if (prev == "right" || prev == "immediately" || prev == "directly" ||
           prev == "just") {
@@ -287,7 +354,7 @@ class Splitter {
   // second subject does in a leading condition ("whenever a happens b
   // must hold").
   bool ImplicitBreak() const {
-    if (!cur_has_atom_ || cur_.words.empty()) return false;
+    if (!cur_has_atom_ || cur_.words.empty() || cur_quantified_) return false;
     const std::string& w = w_[i_];
     const std::string& prev = cur_.words.back();
     static const WordSet kGlue = {"and",  "or",     "nor",    "not",     "to",
@@ -314,11 +381,20 @@ class Splitter {
     cur_has_atom_ = true;
     cur_last_atom_ = true;
   }
+  void NoteVerb(const std::string& w) {
+    if (!cur_has_atom_ &&
+        (w == "every" || w == "each" || w == "any" || w == "all")) {
+      cur_quantified_ = true;
+    }
+    if (cur_has_atom_ && IsPredicateWord(w)) cur_has_verb_ = true;
+  }
   void FlushClause() {
     if (!cur_.words.empty()) items_.push_back(std::move(cur_));
     cur_ = Item{};
     cur_has_atom_ = false;
     cur_last_atom_ = false;
+    cur_has_verb_ = false;
+    cur_quantified_ = false;
   }
   void Emit(Conn c, bool implicit = false) {
     const bool prefix = cur_.words.empty();
@@ -353,6 +429,12 @@ class Splitter {
       if (it.conn != Conn::kNone && !out.empty() &&
           out.back().conn != Conn::kNone) {
         Conn& last = out.back().conn;
+        // "visit a, but only after b": the qualifier is infix.
+        if (it.conn == Conn::kOnlyAfter &&
+            (last == Conn::kThen || last == Conn::kAnd) && out.size() >= 2) {
+          last = Conn::kOnlyAfter;
+          continue;
+        }
         // ", then" / "then, " -> then; "and if" keeps both.
         if (!IsPrefixable(it.conn) && it.conn != Conn::kOtherwise) {
           if (it.conn == Conn::kThen || last == Conn::kAnd) {
@@ -366,7 +448,9 @@ class Splitter {
     }
     while (!out.empty() && out.back().conn != Conn::kNone) out.pop_back();
     while (!out.empty() && out.front().conn != Conn::kNone &&
-           !IsPrefixable(out.front().conn)) {
+           !IsPrefixable(out.front().conn) &&
+           !(out.front().conn == Conn::kWithout && out.size() > 1 &&
+             out[1].conn == Conn::kNone)) {
       out.erase(out.begin());
     }
     // A leading condition's clause is followed by what it conditions.
@@ -388,6 +472,8 @@ class Splitter {
   Item cur_;
   bool cur_has_atom_{false};
   bool cur_last_atom_{false};
+  bool cur_has_verb_{false};
+  bool cur_quantified_{false};
   bool in_condition_{false};
   bool cur_immediate_{false};
 };
@@ -405,6 +491,7 @@ enum class Kind {
   kRepeat,     // G F a
   kExclusive,  // G !(a & b)
   kFormula,    // a whole formula (counting, responses)
+  kPast,       // "a must have happened before": precedence in a condition
 };
 
 struct Meaning {
@@ -414,6 +501,8 @@ struct Meaning {
   std::string formula;  // kFormula
   double score{0};
   std::string pattern;
+  bool spec{false};     // property English (states, no motion)
+  bool persist{false};  // "... and stay there"
 };
 using Meanings = std::vector<Meaning>;
 
@@ -423,7 +512,8 @@ using Meanings = std::vector<Meaning>;
 // to b", "past a to b") the text order stands.
 Words RouteOrder(const Item& c, bool* route) {
   static const WordSet kRoute = {"through", "via",    "past", "passing",
-                                 "from",    "across", "thru", "first"};
+                                 "from",    "across", "thru", "first",
+                                 "take",    "taking"};
   static const WordSet kTo = {"to",    "into",  "toward", "towards",
                               "reach", "until", "then"};
   Words before, moved, after;
@@ -476,7 +566,158 @@ bool CountCue(const Item& c) {
   return false;
 }
 
+// A count word or digit: "two" -> 2 (0 when it is none).
+int CountWord(const std::string& w) {
+  static const std::map<std::string, int, std::less<>> kNumbers = {
+      {"one", 1},  {"two", 2},  {"three", 3}, {"four", 4},
+      {"five", 5}, {"six", 6},  {"seven", 7}, {"eight", 8},
+      {"nine", 9}, {"ten", 10}, {"single", 1}};
+  if (auto it = kNumbers.find(w); it != kNumbers.end()) return it->second;
+  if (!w.empty() && w.size() <= 2 &&
+      std::all_of(w.begin(), w.end(),
+                  [](char ch) { return ch >= '0' && ch <= '9'; })) {
+    return std::stoi(w);
+  }
+  return 0;
+}
+
+std::string NextN(const std::string& f, int n) {
+  std::string out = f;
+  for (int k = 0; k < n; ++k) out = X(out);
+  return out;
+}
+
+// "within the next two steps" -> X f | X X f; "two steps later", "after
+// two steps", "in two steps" -> X X f. Empty when the clause has no step
+// count.
+std::string BoundedSteps(const Item& c, const std::string& f) {
+  static const WordSet kUnit = {"step",    "steps",    "state", "states",
+                                "instant", "instants", "ticks", "tick",
+                                "moments", "cycles",   "cycle", "time"};
+  static const WordSet kLater = {"later", "afterwards", "afterward", "after",
+                                 "on",    "ahead",      "thereafter"};
+  for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
+    const int n = CountWord(c.words[i]);
+    if (n <= 0 || n > 8 || kUnit.count(c.words[i + 1]) == 0) continue;
+    if (c.words[i + 1] == "time") continue;  // "one time": counting
+    bool within = false;
+    for (std::size_t k = i; k-- > 0 && i - k <= 3;) {
+      within = within || c.words[k] == "within" || c.words[k] == "by";
+    }
+    if (within) {
+      std::vector<std::string> alts;
+      for (int k = 1; k <= n; ++k) alts.push_back(NextN(f, k));
+      return Or(alts);
+    }
+    const bool later =
+        i + 2 < c.words.size() && kLater.count(c.words[i + 2]) > 0;
+    const bool before =
+        i > 0 && (c.words[i - 1] == "after" || c.words[i - 1] == "in");
+    if (later || before) return NextN(f, n);
+  }
+  return "";
+}
+
+std::string Pairwise(const Words& atoms) {
+  std::vector<std::string> fs;
+  for (std::size_t i = 0; i < atoms.size(); ++i) {
+    for (std::size_t j = i + 1; j < atoms.size(); ++j) {
+      fs.push_back(Not(And({atoms[i], atoms[j]})));
+    }
+  }
+  return And(fs);
+}
+
+Meanings ReadClauseCore(const Item& c, bool forced_negative);
+
+// Readings of property English that the mission reading lacks: bounded
+// next, "from some point on ... forever", "not always", "one of",
+// "at most one of", "at most once" for a state. Empty when none applies.
+Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
+                        bool always, bool eventual, bool stay, bool state,
+                        const Words& order) {
+  const std::string all = Conj(order, false);
+  auto formula = [&](std::string f, std::string pattern, double score = 0) {
+    return Meaning{Kind::kFormula, order, false,
+                   std::move(f),   score, std::move(pattern)};
+  };
+  const bool one_of =
+      order.size() >= 2 &&
+      (HasAnyPhrase(c, {"one of", "either"}) || (HasAny(c, {"or"}) && !neg));
+  const bool at_most_one =
+      order.size() >= 2 &&
+      HasAnyPhrase(c, {"at most one", "no two", "only one of", "never two",
+                       "not two", "at most 1", "no more than one"});
+  if (at_most_one && !HasAnyPhrase(c, {"at most once"})) {
+    const std::string pw = Pairwise(order);
+    if (HasAnyPhrase(c, {"exactly one", "precisely one"})) {
+      return {formula(G(And({Or(order), pw})), "exactly_one")};
+    }
+    return {formula(G(pw), "at_most_one_of"),
+            formula(G(Not(all)), "mutual_exclusion", -1.5)};
+  }
+  if (HasAnyPhrase(c, {"exactly one of", "precisely one of"}) &&
+      order.size() >= 2) {
+    return {formula(G(And({Or(order), Pairwise(order)})), "exactly_one")};
+  }
+  if (forced_negative) return {};
+  const std::string step = BoundedSteps(c, one_of ? Or(order) : all);
+  if (!step.empty() && !neg) {
+    return {formula(step, "bounded_next"), formula(F(all), "visit", -2)};
+  }
+  // "a is not true at all times", "it is not the case that a always holds".
+  const bool plain_not =
+      HasAny(c, {"not", "isnt", "doesnt", "arent", "dont"}) &&
+      !HasAny(c, {"never", "avoid", "avoiding", "no"});
+  if (plain_not && (always || stay) && !eventual) {
+    return {formula(F(Not(all)), "not_always"),
+            formula(G(Not(all)), "avoid", -1.5)};
+  }
+  if (plain_not && eventual && !always) {
+    return {formula(G(Not(all)), "never")};
+  }
+  if (neg) return {};
+  // "from some point on a holds forever", "a eventually stays true".
+  const bool from_some_point = HasAnyPhrase(
+      c, {"from some point", "from a certain point", "from some time",
+          "after some point", "after a while", "from some moment"});
+  if ((eventual || from_some_point) && (always || stay)) {
+    return {formula(F(G(all)), "persistence"),
+            formula(And({F(all), G(all)}), "visit_stay", -2)};
+  }
+  if (one_of) {
+    const std::string d = Or(order);
+    if (always || stay) return {formula(G(d), "one_of_always")};
+    if (eventual || !state) return {formula(F(d), "one_of_eventually")};
+    return {formula(d, "one_of"), formula(F(d), "one_of_eventually", -1)};
+  }
+  // "a holds at most once": at most one step (a event's "happens at most
+  // once" keeps the datasets' reading: at most one visit).
+  const bool holding = HasAny(
+      c, {"holds", "hold", "true", "is", "are", "false", "high", "set", "on"});
+  if (holding && HasAnyPhrase(c, {"at most once", "no more than once",
+                                  "not more than once", "at most one time"})) {
+    return {formula(Not(F(And({all, X(F(all))}))), "at_most_once_state")};
+  }
+  return {};
+}
+
 Meanings ReadClause(const Item& c, bool forced_negative) {
+  Meanings ms = ReadClauseCore(c, forced_negative);
+  const bool motion = HasAny(c, MotionWords());
+  // Property English names states, not a robot's moves.
+  const bool spec =
+      !motion && !HasAny(c, {"you", "your", "robot", "drone", "we"}) &&
+      (HasAny(c, StateWords()) || HasAny(c, {"occur", "occurs", "happen",
+                                             "happens", "follow", "follows"}));
+  for (Meaning& m : ms) {
+    m.spec = spec;
+    m.persist = c.persist && m.kind == Kind::kVisit;
+  }
+  return ms;
+}
+
+Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   if (c.atoms.empty()) return {{Kind::kNone, {}, false, "", 0, "none"}};
   bool route = false;
   Words order = RouteOrder(c, &route);
@@ -487,27 +728,42 @@ Meanings ReadClause(const Item& c, bool forced_negative) {
   const bool state = HasAny(c, StateWords()) && !motion;
   const bool eventual =
       HasAny(c, {"eventually", "later", "future", "ultimately", "finally"}) ||
-      HasAnyPhrase(c, {"sooner or later", "at some point", "some time",
-                       "in the end", "at some time"});
-  const bool always = HasAny(c, {"always", "globally", "invariably",
-                                 "constantly", "forever", "permanently"}) ||
-                      HasAnyPhrase(c, {"at all times", "all the time",
-                                       "every step", "at every", "each step"});
+      HasAnyPhrase(
+          c, {"sooner or later", "at some point", "some time", "in the end",
+              "at some time", "some point", "some later", "at a later"});
+  const bool always =
+      HasAny(c, {"always", "globally", "invariably", "constantly", "forever",
+                 "permanently"}) ||
+      HasAnyPhrase(c, {"at all times", "all the time", "every step", "at every",
+                       "each step", "from then on", "from that moment",
+                       "from that point", "from now on", "from there on",
+                       "ever after", "every state", "any time"});
   const bool next =
       HasAny(c, {"next", "immediately", "instantly", "directly"}) ||
-      HasAnyPhrase(c, {"right after", "right away", "right afterwards",
-                       "the step after", "one step later"});
+      HasAnyPhrase(
+          c, {"right after", "right away", "right afterwards", "the step after",
+              "one step later", "following state", "following step",
+              "subsequent state", "subsequent step", "following instant"});
   const bool repeat =
-      HasAny(c, {"infinitely", "repeatedly", "patrol", "patrolling",
-                 "endlessly", "perpetually", "continuously", "continually",
-                 "regularly", "periodically", "recurrently", "cyclically"}) ||
+      HasAny(c, {"infinitely",  "repeatedly",   "patrol",       "patrolling",
+                 "endlessly",   "perpetually",  "continuously", "continually",
+                 "regularly",   "periodically", "recurrently",  "cyclically",
+                 "circling",    "circle",       "loop",         "looping",
+                 "alternating", "cycle",        "cycling",      "shuttle",
+                 "shuttling"}) ||
       HasAnyPhrase(
           c, {"again and again", "over and over", "keep visiting", "keep going",
               "keep returning", "keep coming", "always eventually",
               "never stop", "not stop", "dont stop", "without end"});
   const bool stay = HasAny(c, {"stay", "remain", "wait", "staying", "remaining",
-                               "stays", "remains", "keep", "keeps"}) &&
+                               "stays", "remains", "keep", "keeps", "persist",
+                               "persists", "persisting"}) &&
                     !repeat;
+  if (Meanings spec = ReadSpecClause(c, forced_negative, neg, always, eventual,
+                                     stay, state, order);
+      !spec.empty()) {
+    return spec;
+  }
   const bool leave = HasAny(
       c, {"leave", "leaving", "exit", "exiting", "depart", "abandon", "quit"});
   const bool together =
@@ -524,6 +780,22 @@ Meanings ReadClause(const Item& c, bool forced_negative) {
           {Kind::kFormula, c.atoms, false, r.formula, r.score, r.pattern});
     }
     if (!out.empty()) return out;
+  }
+  // "b right after every a": the quantified atom is the trigger.
+  if (c.atoms.size() == 2 && !neg) {
+    for (std::size_t i = 1; i < c.words.size(); ++i) {
+      if (c.atom[i] <= 0) continue;  // a later atom, quantified
+      const std::string& q = c.words[i - 1];
+      if (q != "each" && q != "every" && q != "any" && q != "all") continue;
+      const std::string& trig = c.atoms[static_cast<std::size_t>(c.atom[i])];
+      const std::string& resp = c.atoms[0];
+      if (next) {
+        return {{Kind::kFormula, c.atoms, false, G(Implies(trig, X(resp))), 0,
+                 "response_next"}};
+      }
+      return {{Kind::kFormula, c.atoms, false, G(Implies(trig, F(resp))), 0,
+               "response"}};
+    }
   }
   // "each a is followed by b", "every a is answered by b sooner or later".
   if (c.atoms.size() >= 2 && !neg && c.atom[0] < 0) {
@@ -558,11 +830,23 @@ Meanings ReadClause(const Item& c, bool forced_negative) {
       return {{Kind::kStay, order, false, "", 0, "stay"},
               {Kind::kAvoid, order, false, "", -2, "avoid"}};
     }
+    if (together && c.atoms.size() >= 3 && !HasAny(c, {"all"})) {
+      return {{Kind::kFormula, order, false, G(Pairwise(order)), 0,
+               "mutual_exclusion_pairwise"},
+              {Kind::kExclusive, order, false, "", -1, "mutual_exclusion"}};
+    }
     if (together && c.atoms.size() >= 2) {
       return {{Kind::kExclusive, order, false, "", 0, "mutual_exclusion"},
               {Kind::kAvoid, order, false, "", -1.5, "avoid"}};
     }
     return {{Kind::kAvoid, order, false, "", 0, "avoid"}};
+  }
+  // "a must have happened before": what a condition requires earlier.
+  if (HasAny(c, {"have", "has", "had"}) &&
+      HasAny(c, {"before", "earlier", "previously", "beforehand", "already",
+                 "prior"})) {
+    return {{Kind::kPast, order, false, "", 0, "precedence"},
+            {Kind::kState, order, false, "", -1.5, "state"}};
   }
   if (repeat || (always && motion && !stay)) {
     return {{Kind::kRepeat, order, false, "", 0, "patrolling"},
@@ -604,10 +888,20 @@ Meanings ReadClause(const Item& c, bool forced_negative) {
 // The tree and its missions.
 
 struct Node {
-  enum class Type { kLeaf, kSeq, kAnd, kUntil, kCond, kOnlyAfter, kWithout };
+  enum class Type {
+    kLeaf,
+    kSeq,
+    kAnd,
+    kUntil,
+    kCond,
+    kOnlyAfter,
+    kWithout,
+    kRelease  // kids: {released, releaser}: releaser R released
+  };
   Type type{Type::kAnd};
   Conn conn{Conn::kNone};
   bool immediate{false};  // "right after"
+  bool weak{false};       // kUntil: "unless", a precedence (W)
   int leaf{-1};           // index into the leaves' meanings
   std::vector<Node> kids;
 };
@@ -620,6 +914,7 @@ struct Step {
   std::string guard;
   bool immediate{false};
   std::vector<std::string> scoped;  // constraints from this step on
+  bool weak{false};                 // the guard may hold for good (W)
 };
 struct Mission {
   std::vector<Step> steps;
@@ -634,9 +929,9 @@ std::string ToFormula(const Mission& m) {
     inner.insert(inner.end(), s.scoped.begin(), s.scoped.end());
     if (!tail.empty()) inner.push_back(tail);
     const std::string in = And(inner);
-    tail = !s.guard.empty()         ? U(s.guard, in)
-           : (s.immediate && i > 0) ? X(in)
-                                    : F(in);
+    tail = !s.guard.empty() ? (s.weak ? W(s.guard, in) : U(s.guard, in))
+           : s.immediate    ? X(in)
+                            : F(in);
   }
   std::vector<std::string> parts;
   if (!tail.empty()) parts.push_back(tail);
@@ -654,6 +949,8 @@ class Composer {
     return Parse(0, items_.size());
   }
   int clauses() const { return static_cast<int>(leaves_.size()); }
+  // A bare "always" / "at every step" qualified the whole command.
+  void set_global(bool g) { global_ = g; }
   int dangling() const {
     return static_cast<int>(std::count_if(
         leaves_.begin(), leaves_.end(),
@@ -676,7 +973,8 @@ class Composer {
       pattern_.clear();
       next_point_ = 0;
       Mission m = MissionOf(root, false);
-      const std::string f = ToFormula(m);
+      std::string f = ToFormula(m);
+      if (global_ && !f.empty() && f.rfind("G ", 0) != 0) f = G(f);
       if (!f.empty()) out.push_back({f, score_, "reader:" + pattern_});
     };
     add();
@@ -704,6 +1002,20 @@ class Composer {
   Node Parse(std::size_t lo, std::size_t hi) {
     if (lo >= hi) return Node{};
     if (IsPrefixable(items_[lo].conn)) return ParseLeading(lo, hi);
+    // "without ever using b, go to a": b is avoided throughout.
+    if (items_[lo].conn == Conn::kWithout && lo + 1 < hi &&
+        items_[lo + 1].conn == Conn::kNone) {
+      Node n;
+      n.type = Node::Type::kAnd;
+      n.kids = {Leaf(lo + 1, true)};
+      std::size_t rest = lo + 2;
+      if (rest < hi && items_[rest].conn != Conn::kNone &&
+          !IsPrefixable(items_[rest].conn)) {
+        ++rest;
+      }
+      if (rest < hi) n.kids.push_back(Parse(rest, hi));
+      return n.kids.size() == 1 ? n.kids.front() : n;
+    }
     // The first leading condition takes the rest of the command.
     std::size_t end = hi;
     for (std::size_t k = lo + 1; k < hi; ++k) {
@@ -742,14 +1054,29 @@ class Composer {
     Node left = Leaf(lo, false);
     Node n;
     switch (c) {
+      case Conn::kRelease:
+        // "b releases a": the right clause holds until the left one.
+        n.type = Node::Type::kRelease;
+        n.kids = {Parse(lo + 2, hi), left};
+        return n;
+      case Conn::kReleasedBy:
+        n.type = Node::Type::kRelease;
+        n.kids = {left, Parse(lo + 2, hi)};
+        return n;
       case Conn::kUntil:
       case Conn::kUnless:
         n.type = Node::Type::kUntil;
+        // "a holds unless b" (a property) is W; a mission's "do not go to b
+        // unless you have visited a" keeps the datasets' U.
+        n.weak = c == Conn::kUnless &&
+                 leaves_[static_cast<std::size_t>(left.leaf)].front().spec;
         n.kids = {left, Parse(lo + 2, hi)};
         return n;
       case Conn::kBefore:
         if (left_negative) {
+          // "b never occurs before a" states a property: b need not occur.
           n.type = Node::Type::kUntil;
+          n.weak = leaves_[static_cast<std::size_t>(left.leaf)].front().spec;
           n.kids = {left, Parse(lo + 2, hi)};
         } else {
           n.type = Node::Type::kSeq;
@@ -795,6 +1122,18 @@ class Composer {
     if (lo + 2 >= hi || items_[lo + 2].conn != Conn::kResult) {
       return Leaf(lo + 1, false);  // a dangling condition
     }
+    // "whenever a, b; and whenever b, c": the next condition is a sibling.
+    for (std::size_t k = lo + 3; k + 1 < hi; ++k) {
+      const Conn j = items_[k].conn;
+      const Conn nxt = items_[k + 1].conn;
+      if ((j == Conn::kAnd || j == Conn::kThen) &&
+          (nxt == Conn::kIf || nxt == Conn::kWhenever || nxt == Conn::kWhen)) {
+        Node n;
+        n.type = Node::Type::kAnd;
+        n.kids = {ParseLeading(lo, k), Parse(k + 1, hi)};
+        return n;
+      }
+    }
     Node cond = Leaf(lo + 1, false);
     std::size_t otherwise = hi;
     for (std::size_t k = lo + 3; k < hi; ++k) {
@@ -818,6 +1157,7 @@ class Composer {
       case Conn::kUntil:
       case Conn::kUnless:
         n.type = Node::Type::kUntil;
+        n.weak = c == Conn::kUnless && IsSpecLeaf(result);
         n.kids = {result, cond};
         return n;
       case Conn::kOnlyAfter:
@@ -832,6 +1172,16 @@ class Composer {
         if (otherwise < hi) n.kids.push_back(Parse(otherwise + 1, hi));
         return n;
     }
+  }
+
+  bool IsSpecLeaf(const Node& n) const {
+    return n.type == Node::Type::kLeaf &&
+           leaves_[static_cast<std::size_t>(n.leaf)].front().spec;
+  }
+  bool IsPastLeaf(const Node& n) const {
+    return n.type == Node::Type::kLeaf &&
+           leaves_[static_cast<std::size_t>(n.leaf)].front().kind ==
+               Kind::kPast;
   }
 
   bool IsNegativeLeaf(const Node& n) const {
@@ -878,14 +1228,46 @@ class Composer {
         return SeqMission(n, under_cond);
       case Node::Type::kAnd: {
         Choose();
+        if (under_cond) {
+          // "whenever a, b holds right after and c eventually": each
+          // conjunct is its own response.
+          Mission out;
+          for (const Node& k : n.kids) {
+            state_leaf_ = false;
+            const std::string r = Response(MissionOf(k, under_cond));
+            if (!r.empty()) out.constraints.push_back(r);
+          }
+          state_leaf_ = false;
+          return out;
+        }
         std::vector<Mission> parts;
         for (const Node& k : n.kids) parts.push_back(MissionOf(k, under_cond));
         return Conjoin(parts);
+      }
+      case Node::Type::kRelease: {
+        Choose();
+        const std::string held = Trigger(n.kids[0], under_cond);
+        const std::string releaser = Trigger(n.kids[1], under_cond);
+        pattern_ += "release;";
+        Mission out;
+        if (!held.empty() && !releaser.empty()) {
+          out.constraints.push_back(R(releaser, held));
+        }
+        return out;
       }
       case Node::Type::kUntil:
         return UntilMission(n, under_cond);
       case Node::Type::kOnlyAfter: {
         Choose();
+        // "b can only occur after a" (a property): no b before a.
+        if (IsSpecLeaf(n.kids[0]) && n.kids[1].type == Node::Type::kLeaf) {
+          const std::string b = Trigger(n.kids[0], under_cond);
+          const std::string a = Trigger(n.kids[1], under_cond);
+          pattern_ += "precedence;";
+          Mission out;
+          out.constraints.push_back(W(Not(b), a));
+          return out;
+        }
         // "b only after a": !b until a, and b.
         Mission left = MissionOf(n.kids[0], under_cond);
         Mission right = MissionOf(n.kids[1], under_cond);
@@ -931,11 +1313,20 @@ class Composer {
       case Kind::kNone:
         break;
       case Kind::kVisit:
+      case Kind::kPast:
         if (m.ordered || m.atoms.size() == 1) {
           for (const std::string& a : m.atoms)
             out.steps.push_back({a, "", false, {}});
         } else {
           for (const std::string& a : m.atoms) out.constraints.push_back(F(a));
+        }
+        if (m.persist) {
+          // "... and stay there": the last place holds for good.
+          if (!out.steps.empty()) {
+            out.steps.back().event = G(out.steps.back().event);
+          } else if (!m.atoms.empty()) {
+            out.constraints.back() = F(G(m.atoms.back()));
+          }
         }
         break;
       case Kind::kState:
@@ -1039,9 +1430,10 @@ class Composer {
                            right.constraints.end());
       return m;
     }
-    pattern_ += "until;";
+    pattern_ += n.weak ? "weak_until;" : "until;";
     Mission m = right;
     m.steps.front().guard = guard;
+    m.steps.front().weak = n.weak;
     // The left clause's own constraints other than the guarded one stay.
     for (const std::string& c : left.constraints) {
       if (c != GlobalAvoidance(avoided) && c != G(Conj(held, false))) {
@@ -1096,7 +1488,16 @@ class Composer {
 
   Mission CondMission(const Node& n, bool under_cond) {
     const int o = Choose();
+    const bool spec_trigger = IsSpecLeaf(n.kids[0]);
     const std::string trigger = Trigger(n.kids[0], true);
+    if (IsPastLeaf(n.kids[1]) && n.kids.size() == 2) {
+      // "if b happens, a must have happened before": no b before a.
+      const std::string before = Trigger(n.kids[1], true);
+      pattern_ += "precedence;";
+      Mission out;
+      out.constraints.push_back(W(Not(trigger), before));
+      return out;
+    }
     state_leaf_ = false;
     Mission result = MissionOf(n.kids[1], true);
     std::string response = Response(result);
@@ -1107,7 +1508,7 @@ class Composer {
     }
     Mission out;
     if (response.empty()) return out;
-    if (n.conn == Conn::kAfter || n.conn == Conn::kOnce) {
+    if ((n.conn == Conn::kAfter || n.conn == Conn::kOnce) && !spec_trigger) {
       if (!result.steps.empty() && o == 0) {
         // "after a, go to b": a sequence.
         pattern_ += "after_sequence;";
@@ -1132,7 +1533,10 @@ class Composer {
     if (!otherwise.empty()) {
       rule = And({rule, Implies(Not(trigger), otherwise)});
     }
-    const bool standing = !under_cond && (n.conn == Conn::kWhenever || o == 0);
+    const bool standing =
+        !under_cond &&
+        (n.conn == Conn::kWhenever || o == 0 ||
+         (spec_trigger && n.conn != Conn::kIf && n.conn != Conn::kWhen));
     pattern_ += standing ? "reaction;" : "implication;";
     out.constraints.push_back(standing ? G(rule) : rule);
     return out;
@@ -1148,7 +1552,72 @@ class Composer {
   Words avoided_;
   Words held_;
   bool state_leaf_{false};
+  bool global_{false};
 };
+
+// Clauses that name no placeholder but qualify their neighbour: a bare
+// temporal adverb ("always, if a then b"; "..., at all times") makes the
+// whole command hold at every step (returned), "stay there" keeps the
+// previous clause's last place for good, and a relative clause (", which
+// must ...") belongs to the clause before it.
+bool AttachBareClauses(std::vector<Item>& items) {
+  static const WordSet kAdverb = {
+      "always",  "globally", "invariably", "at",   "all", "times", "every",
+      "each",    "step",     "moment",     "time", "any", "state", "point",
+      "forever", "instant",  "constantly", "in",   "and", "also"};
+  static const WordSet kAnaphora = {"there", "here", "put", "in", "place"};
+  static const WordSet kStay = {"stay",    "remain", "wait", "stays",
+                                "remains", "hover",  "keep"};
+  bool global = false;
+  std::vector<Item> out;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    Item& it = items[k];
+    const bool bare = it.conn == Conn::kNone && it.atoms.empty();
+    if (!bare) {
+      out.push_back(std::move(it));
+      continue;
+    }
+    const bool adverb = std::all_of(it.words.begin(), it.words.end(),
+                                    [](const std::string& w) {
+                                      return kAdverb.count(w) > 0;
+                                    }) &&
+                        HasAny(it, {"always", "globally", "invariably", "times",
+                                    "step", "constantly", "moment"});
+    const bool stay_there = HasAny(it, kStay) && HasAny(it, kAnaphora);
+    const bool relative = !it.words.empty() && (it.words.front() == "which" ||
+                                                it.words.front() == "who");
+    const bool after_clause = !out.empty() && out.back().conn != Conn::kNone &&
+                              out.size() >= 2 &&
+                              out[out.size() - 2].conn == Conn::kNone;
+    if (adverb) {
+      // Drop the adverb and the connective that joins it.
+      global = true;
+      if (after_clause) {
+        out.pop_back();
+      } else if (k + 1 < items.size() && items[k + 1].conn != Conn::kNone &&
+                 !IsPrefixable(items[k + 1].conn)) {
+        ++k;
+      }
+      continue;
+    }
+    if ((stay_there || relative) && after_clause) {
+      out.pop_back();
+      Item& prev = out.back();
+      if (stay_there) {
+        prev.persist = true;
+      } else {
+        for (const std::string& w : it.words) {
+          prev.words.push_back(w);
+          prev.atom.push_back(-1);
+        }
+      }
+      continue;
+    }
+    out.push_back(std::move(it));
+  }
+  items = std::move(out);
+  return global;
+}
 
 Words Tokenize(std::string_view text) {
   Words out;
@@ -1180,7 +1649,9 @@ Composition ReadClauses(std::string_view lifted_text,
                         std::span<const std::string> placeholders) {
   Composition out;
   std::vector<Item> items = Splitter(Tokenize(lifted_text), placeholders).Run();
+  const bool global = AttachBareClauses(items);
   Composer composer(std::move(items));
+  composer.set_global(global);
   std::optional<Node> root = composer.Parse();
   if (!root) return out;
   out.clauses = composer.clauses();

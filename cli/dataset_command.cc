@@ -71,7 +71,7 @@ void AddDatasetCommand(CLI::App& app, int& exit_code) {
       }
     }
     std::ostream& out = flags->out.empty() ? std::cout : file;
-    for (const nlohmann::json& row : *rows) out << Dump(row) << "\n";
+    for (const nlohmann::json& row : *rows) out << DumpJson(row) << "\n";
     out.flush();
     if (!out) {
       std::cerr << "selp: writing the dataset failed\n";

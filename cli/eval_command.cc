@@ -111,9 +111,9 @@ int Output(const json& report, bool json_output, bool as_array,
   }
   if (json_output) {
     const json& summaries = report["summaries"];
-    std::cout << Dump(as_array || summaries.size() != 1 ? summaries
-                                                        : summaries[0],
-                      2)
+    std::cout << DumpJson(as_array || summaries.size() != 1 ? summaries
+                                                            : summaries[0],
+                          2)
               << "\n";
   } else {
     std::cout << eval::MarkdownReport(report);

@@ -8,11 +8,6 @@
 
 namespace selp::cli {
 
-std::string Dump(const nlohmann::json& value, int indent) {
-  return value.dump(indent, ' ', false,
-                    nlohmann::json::error_handler_t::replace);
-}
-
 namespace {
 
 Result<nlohmann::json> Guarded(const Handler& handler,
@@ -36,10 +31,11 @@ int RunJsonl(std::istream& in, std::ostream& out, const Handler& handler) {
     auto body = ParseJsonBody(line);
     auto answer = body ? Guarded(handler, *body) : Unexpected(body.error());
     if (answer) {
-      out << Dump(*answer) << "\n";
+      out << DumpJson(*answer) << "\n";
     } else {
       status = 1;
-      out << Dump({{"error", service::ProblemJson(answer.error())}}) << "\n";
+      out << DumpJson({{"error", service::ProblemJson(answer.error())}})
+          << "\n";
     }
     out.flush();
   }
@@ -57,7 +53,7 @@ int RunOnce(const nlohmann::json& body, const Handler& handler) {
     }
     return 2;
   }
-  std::cout << Dump(*answer, 2) << "\n";
+  std::cout << DumpJson(*answer, 2) << "\n";
   return 0;
 }
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "selp/common/error.h"
+#include "selp/common/text.h"
 
 namespace selp::cli {
 
@@ -21,8 +22,5 @@ int RunJsonl(std::istream& in, std::ostream& out, const Handler& handler);
 /// Runs `handler` on `body` and pretty-prints the answer; on failure prints
 /// the problem to stderr and returns 2.
 int RunOnce(const nlohmann::json& body, const Handler& handler);
-
-/// Serialises without throwing on invalid UTF-8.
-std::string Dump(const nlohmann::json& value, int indent = -1);
 
 }  // namespace selp::cli

@@ -10,6 +10,8 @@
 #include <thread>
 #include <utility>
 
+#include "selp/common/text.h"
+
 namespace selp::backends::internal {
 namespace {
 
@@ -18,14 +20,6 @@ using std::chrono::milliseconds;
 
 constexpr milliseconds kPollSlice{20};
 constexpr std::size_t kMaxDetail = 300;
-
-std::string Lower(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) {
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  }
-  return out;
-}
 
 // Printable ASCII only, at most kMaxDetail characters: server text goes into
 // error messages and logs.
@@ -157,7 +151,7 @@ Result<std::unique_ptr<HttpTransport>> HttpTransport::Create(
   if (colon_slashes == std::string_view::npos) {
     return config_error("base_url must be http[s]://host[:port][/prefix]");
   }
-  const std::string scheme = Lower(url.substr(0, colon_slashes));
+  const std::string scheme = ToLowerAscii(url.substr(0, colon_slashes));
   if (scheme != "http" && scheme != "https") {
     return config_error("base_url must use http or https");
   }
@@ -213,8 +207,7 @@ HttpTransport::~HttpTransport() = default;
 Result<nlohmann::json> HttpTransport::PostJson(std::string_view path,
                                                const nlohmann::json& body,
                                                const StopToken& stop) {
-  const std::string text =
-      body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  const std::string text = DumpJson(body);
   return Call("POST", path, &text, stop, options_.max_retries);
 }
 

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "selp/common/text.h"
 #include "selp/common/xml.h"
 
 namespace selp::eval {
@@ -250,9 +251,7 @@ Result<void> WriteReportFiles(const std::string& dir, const json& report) {
   const json& summaries = report["summaries"];
   const fs::path base(dir);
   const bool ok =
-      WriteFile(
-          base / "report.json",
-          report.dump(2, ' ', false, json::error_handler_t::replace) + "\n") &&
+      WriteFile(base / "report.json", DumpJson(report, 2) + "\n") &&
       WriteFile(base / "report.md", MarkdownReport(report)) &&
       WriteFile(
           base / "sf_by_constraints.svg",

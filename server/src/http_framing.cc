@@ -4,6 +4,8 @@
 #include <cctype>
 #include <charconv>
 
+#include "selp/common/text.h"
+
 namespace selp::server::internal {
 namespace {
 
@@ -82,14 +84,6 @@ bool ListHas(std::string_view value, std::string_view token) {
 }
 
 }  // namespace
-
-bool EqualsIgnoreCase(std::string_view a, std::string_view b) {
-  return a.size() == b.size() &&
-         std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) ==
-                  std::tolower(static_cast<unsigned char>(y));
-         });
-}
 
 HeadParse ParseRequestHead(std::string_view data, const HeadLimits& limits) {
   std::size_t start = 0;

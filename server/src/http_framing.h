@@ -61,9 +61,6 @@ using HeadParse = std::variant<HeadIncomplete, RequestHead, HeadError>;
 // repeated Host in HTTP/1.1.
 HeadParse ParseRequestHead(std::string_view data, const HeadLimits& limits);
 
-// Case-insensitive ASCII comparison.
-bool EqualsIgnoreCase(std::string_view a, std::string_view b);
-
 // The reason phrase of an HTTP status (status lines and problem titles).
 std::string_view StatusText(int status);
 

@@ -22,6 +22,7 @@
 #include "selp/common/allocator.h"
 #include "selp/common/check.h"
 #include "selp/common/log.h"
+#include "selp/common/text.h"
 #include "selp/service/problem.h"
 
 #include "http_framing.h"
@@ -36,7 +37,6 @@ namespace {
 
 using internal::Admission;
 using internal::Clock;
-using internal::EqualsIgnoreCase;
 using internal::Lane;
 using internal::Reply;
 using internal::RequestHead;
@@ -48,10 +48,6 @@ constexpr std::string_view kRequestIdHeader = "X-Request-Id";
 constexpr std::size_t kMaxRequestIdLength = 128;
 // Freed heap memory selpd keeps for reuse before handing it back.
 constexpr std::size_t kTrimAboveBytes = std::size_t{256} << 20;
-
-std::string Dump(const Json& json) {
-  return json.dump(-1, ' ', false, Json::error_handler_t::replace);
-}
 
 // The google.rpc code of a problem the HTTP layer produces itself.
 std::string_view TransportCode(int status) {
@@ -137,7 +133,8 @@ Reply ProblemReply(int status, std::string_view reason, std::string_view detail,
       {"request_id", request_id},
       {"errors", Json::array()},
   };
-  Reply reply = MakeReply(status, kProblemContentType, Dump(body), request_id);
+  Reply reply =
+      MakeReply(status, kProblemContentType, DumpJson(body), request_id);
   if (status == 429 || status == 503)
     reply.headers.emplace_back("Retry-After", "1");
   return reply;
@@ -151,7 +148,8 @@ Reply ErrorReply(const Error& error, const std::string& request_id) {
   if (status == 500) {
     log()->error("request {}: {}", request_id, error.ToString());
   }
-  Reply reply = MakeReply(status, kProblemContentType, Dump(body), request_id);
+  Reply reply =
+      MakeReply(status, kProblemContentType, DumpJson(body), request_id);
   if (status == 429 || status == 503)
     reply.headers.emplace_back("Retry-After", "1");
   return reply;
@@ -180,9 +178,7 @@ bool IsJsonMediaType(std::string_view value) {
   while (!type.empty() && (type.back() == ' ' || type.back() == '\t')) {
     type.pop_back();
   }
-  std::transform(type.begin(), type.end(), type.begin(), [](unsigned char c) {
-    return static_cast<char>(std::tolower(c));
-  });
+  type = ToLowerAscii(type);
   return type == "application/json" ||
          (type.starts_with("application/") && type.ends_with("+json"));
 }
@@ -202,7 +198,7 @@ std::string_view HttpRequest::Header(std::string_view name) const {
 HttpResponse JsonResponse(const nlohmann::json& body, int status) {
   HttpResponse response;
   response.status = status;
-  response.body = Dump(body);
+  response.body = DumpJson(body);
   return response;
 }
 
@@ -448,7 +444,7 @@ class HttpServer::Impl {
           {"bytes", reply.body.size()},
           {"duration_ms", seconds * 1000.0},
       };
-      log()->info("{}", Dump(line));
+      log()->info("{}", DumpJson(line));
     } catch (...) {
       // Logging must never fail a request.
     }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "selp/common/check.h"
+#include "selp/common/text.h"
 
 namespace selp::automata {
 namespace {
@@ -375,7 +376,7 @@ Result<std::string> ToJson(const Dfa& dfa, const ExportLimits& limits) {
                            {"letters", std::move(letters)}});
   }
   j["transitions"] = std::move(transitions);
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return DumpJson(j);
 }
 
 namespace {
@@ -627,7 +628,7 @@ Result<std::string> BuchiToJson(const BuchiAutomaton& automaton,
     }
   }
   j["transitions"] = std::move(transitions);
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return DumpJson(j);
 }
 
 Result<BuchiAutomaton> WithProps(const BuchiAutomaton& automaton,

@@ -33,7 +33,7 @@ json Vec(const domain::Vec3& v) {
 json SimulationResultToJson(const SimulationResult& result,
                             domain::DomainKind kind) {
   // The domain's runner writes its own sample members.
-  const SimRunner* runner = FindSimRunner(kind.name());
+  const sim::SimRunner* runner = sim::FindSimRunner(kind.name());
   json out = json::object();
   out["success"] = result.success;
   if (!result.success) {

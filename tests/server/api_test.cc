@@ -2,6 +2,7 @@
 // exactly what the service functions (and so the CLI's --jsonl modes)
 // answer, and a catalogue of bad inputs gets its documented status and
 // problem body while the server stays up.
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -516,6 +517,39 @@ TEST_F(ApiTest, EveryTableRouteAnswersTheSameInProcess) {
   }
   EXPECT_EQ(service::FindEndpoint("POST", "/healthz"), nullptr);
   EXPECT_EQ(service::FindEndpoint("GET", "/plan"), nullptr);
+}
+
+// Every shipped example plan request gives a plan that the simulator flies
+// to the end: an example that fails in physics misleads every new user.
+TEST_F(ApiTest, ExamplePlansFlyInTheSimulator) {
+  const service::EndpointContext context(Options(), Backends());
+  const service::Endpoint* plan = service::FindEndpoint("POST", "/plan");
+  const service::Endpoint* simulate =
+      service::FindEndpoint("POST", "/simulate");
+  ASSERT_NE(plan, nullptr);
+  ASSERT_NE(simulate, nullptr);
+  int flown = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(
+           selp::testing::SourceDir() / "data/examples")) {
+    const std::string name = entry.path().filename().string();
+    if (!name.starts_with("plan_")) continue;
+    std::ifstream in(entry.path());
+    const Json body = Json::parse(in, nullptr, false);
+    ASSERT_TRUE(body.is_object()) << name;
+    if (!body.contains("env")) continue;  // props only: nothing to fly
+    const Result<Json> planned = service::CallEndpoint(context, *plan, body);
+    ASSERT_TRUE(planned.has_value())
+        << name << ": " << planned.error().ToString();
+    const Result<Json> flight = service::CallEndpoint(
+        context, *simulate,
+        {{"env", body["env"]}, {"plan", (*planned)["plan"]}});
+    ASSERT_TRUE(flight.has_value())
+        << name << ": " << flight.error().ToString();
+    EXPECT_TRUE((*flight)["success"].get<bool>())
+        << name << ": " << flight->value("failure_detail", "");
+    ++flown;
+  }
+  EXPECT_GE(flown, 3);
 }
 
 TEST_F(ApiTest, BadInputCatalogueInProcess) {

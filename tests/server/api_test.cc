@@ -297,7 +297,8 @@ TEST_F(ApiTest, AutomatonStatsAndLtlSemantics) {
             std::string::npos)
       << r.body;
   EXPECT_EQ(r.BodyJson()["acceptance_sets"], 1);
-  for (const auto& t : r.BodyJson()["transitions"]) {
+  const Json gba = r.BodyJson();  // the loop must not range over a temporary
+  for (const auto& t : gba["transitions"]) {
     EXPECT_TRUE(t.contains("marks")) << t;
   }
   r = Post("/automaton", Json{{"formula", "G F a & F b"},

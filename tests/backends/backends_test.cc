@@ -620,7 +620,9 @@ TEST_F(OpenAiTest, ApiKeyFromTheEnvironment) {
 
 TEST_F(OpenAiTest, FaultsHaveTheirReasons) {
   Start();
-  auto backend = Make([](OpenAiOptions& o) { o.http.read_timeout = 200ms; });
+  // The read timeout is well above a loaded (sanitizer) machine's answer
+  // time and well below the slow answer's sleep.
+  auto backend = Make([](OpenAiOptions& o) { o.http.read_timeout = 1s; });
   ASSERT_TRUE(backend);
   fake_.fault = Fault::kMalformed;
   auto result = backend->Score(kPrompt, kActions, {});
@@ -634,7 +636,7 @@ TEST_F(OpenAiTest, FaultsHaveTheirReasons) {
   ASSERT_FALSE(samples.has_value());
   EXPECT_EQ(samples.error().reason, kReasonBadResponse);
   fake_.fault = Fault::kSleep;
-  fake_.sleep = 600ms;
+  fake_.sleep = 3s;
   samples = backend->Sample("p", 1, {});
   ASSERT_FALSE(samples.has_value());
   EXPECT_EQ(samples.error().reason, kReasonTimeout);

@@ -21,6 +21,7 @@
 #include "selp/translate/lifting.h"
 
 #include "support/equivalence.h"
+#include "support/slow_build.h"
 #include "support/test_data.h"
 
 namespace selp::translate {
@@ -341,10 +342,11 @@ bool GroundedRight(const json& row, const std::vector<Landmark>& landmarks) {
   return got == want;
 }
 
-// Every `stride`-th row (SELP_GROUNDING_STRIDE, default 1).
+// Every `stride`-th row (SELP_GROUNDING_STRIDE; default 1, and 4 in slow
+// sanitizer builds, where the whole file takes about 7 minutes).
 std::size_t Stride() {
   const char* s = std::getenv("SELP_GROUNDING_STRIDE");
-  return s != nullptr ? std::max(1, std::atoi(s)) : 1;
+  return s != nullptr ? std::max(1, std::atoi(s)) : testing::kSlowBuild ? 4 : 1;
 }
 
 TEST(GroundingAccuracyTest, Lang2LtlOsmDevAgainstTheWholeCity) {

@@ -26,23 +26,20 @@ Words LowerWords(std::string_view text) {
   Words out;
   std::string cur;
   for (char ch : text) {
-    if (ch >= 'A' && ch <= 'Z')
-      ch = static_cast<char>(ch - 'A' + 'a');
+    if (ch >= 'A' && ch <= 'Z') ch = static_cast<char>(ch - 'A' + 'a');
     if ((ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_') {
       cur += ch;
     } else if (ch != '\'') {
-      if (!cur.empty())
-        out.push_back(std::move(cur));
+      if (!cur.empty()) out.push_back(std::move(cur));
       cur.clear();
     }
   }
-  if (!cur.empty())
-    out.push_back(std::move(cur));
+  if (!cur.empty()) out.push_back(std::move(cur));
   return out;
 }
 
 // Cue classes of the command's words (a word may give several).
-std::vector<std::string> Cues(const Words &words) {
+std::vector<std::string> Cues(const Words& words) {
   static const std::vector<std::pair<std::string, std::set<std::string>>>
       kCues = {
           {"then",
@@ -74,9 +71,9 @@ std::vector<std::string> Cues(const Words &words) {
           {"state", {"holds", "true", "happens", "occurs", "is", "are"}},
       };
   std::vector<std::string> out;
-  for (const auto &[name, ws] : kCues) {
+  for (const auto& [name, ws] : kCues) {
     if (std::any_of(words.begin(), words.end(),
-                    [&](const std::string &w) { return ws.count(w) > 0; })) {
+                    [&](const std::string& w) { return ws.count(w) > 0; })) {
       out.push_back(name);
     }
   }
@@ -94,66 +91,58 @@ std::vector<std::string> Ops(ltl::Formula f) {
   std::set<std::string> out;
   ltl::ForEachNode(f, [&](ltl::Formula n) {
     switch (n.op()) {
-    case ltl::Op::kFinally:
-      if (Contains(n.child(0), ltl::Op::kFinally))
-        out.insert("F_nested");
-      if (n.child(0).op() == ltl::Op::kAnd)
-        out.insert("F_and");
-      break;
-    case ltl::Op::kGlobally: {
-      const ltl::Op c = n.child(0).op();
-      if (c == ltl::Op::kNot)
-        out.insert("G_not");
-      if (c == ltl::Op::kFinally)
-        out.insert("G_F");
-      if (c == ltl::Op::kImplies || c == ltl::Op::kOr)
-        out.insert("G_imp");
-      if (c == ltl::Op::kAtom || c == ltl::Op::kAnd)
-        out.insert("G_state");
-      if (c == ltl::Op::kNot && n.child(0).child(0).op() == ltl::Op::kAnd) {
-        out.insert("G_not_and");
+      case ltl::Op::kFinally:
+        if (Contains(n.child(0), ltl::Op::kFinally)) out.insert("F_nested");
+        if (n.child(0).op() == ltl::Op::kAnd) out.insert("F_and");
+        break;
+      case ltl::Op::kGlobally: {
+        const ltl::Op c = n.child(0).op();
+        if (c == ltl::Op::kNot) out.insert("G_not");
+        if (c == ltl::Op::kFinally) out.insert("G_F");
+        if (c == ltl::Op::kImplies || c == ltl::Op::kOr) out.insert("G_imp");
+        if (c == ltl::Op::kAtom || c == ltl::Op::kAnd) out.insert("G_state");
+        if (c == ltl::Op::kNot && n.child(0).child(0).op() == ltl::Op::kAnd) {
+          out.insert("G_not_and");
+        }
+        break;
       }
-      break;
-    }
-    case ltl::Op::kUntil:
-      out.insert(n.child(0).op() == ltl::Op::kNot ? "U_neg" : "U");
-      break;
-    case ltl::Op::kNext:
-    case ltl::Op::kWeakNext:
-      out.insert("X");
-      break;
-    case ltl::Op::kStrongRelease:
-    case ltl::Op::kRelease:
-      out.insert("M");
-      break;
-    case ltl::Op::kWeakUntil:
-      out.insert("W");
-      break;
-    case ltl::Op::kImplies:
-      out.insert("imp");
-      break;
-    case ltl::Op::kEquiv:
-      out.insert("iff");
-      break;
-    case ltl::Op::kOr:
-      out.insert("or");
-      break;
-    default:
-      break;
+      case ltl::Op::kUntil:
+        out.insert(n.child(0).op() == ltl::Op::kNot ? "U_neg" : "U");
+        break;
+      case ltl::Op::kNext:
+      case ltl::Op::kWeakNext:
+        out.insert("X");
+        break;
+      case ltl::Op::kStrongRelease:
+      case ltl::Op::kRelease:
+        out.insert("M");
+        break;
+      case ltl::Op::kWeakUntil:
+        out.insert("W");
+        break;
+      case ltl::Op::kImplies:
+        out.insert("imp");
+        break;
+      case ltl::Op::kEquiv:
+        out.insert("iff");
+        break;
+      case ltl::Op::kOr:
+        out.insert("or");
+        break;
+      default:
+        break;
     }
   });
-  if (f.op() == ltl::Op::kImplies)
-    out.insert("imp_top");
-  if (f.op() == ltl::Op::kNot)
-    out.insert("not_top");
+  if (f.op() == ltl::Op::kImplies) out.insert("imp_top");
+  if (f.op() == ltl::Op::kNot) out.insert("not_top");
   return {out.begin(), out.end()};
 }
 
 // Atoms in order of first appearance in the printed formula.
-Words AtomOrder(const std::string &printed,
+Words AtomOrder(const std::string& printed,
                 std::span<const std::string> placeholders) {
   Words out;
-  for (const std::string &w : LowerWords(printed)) {
+  for (const std::string& w : LowerWords(printed)) {
     if (std::find(placeholders.begin(), placeholders.end(), w) !=
             placeholders.end() &&
         std::find(out.begin(), out.end(), w) == out.end()) {
@@ -177,11 +166,11 @@ struct Pooled {
   Source reader;
 };
 
-} // namespace
+}  // namespace
 
-double TranslatorWeights::Score(const Features &f) const {
+double TranslatorWeights::Score(const Features& f) const {
   double s = 0;
-  for (const auto &[name, value] : f) {
+  for (const auto& [name, value] : f) {
     if (auto it = weights.find(name); it != weights.end()) {
       s += it->second * value;
     }
@@ -200,13 +189,12 @@ TranslatorWeights TranslatorWeights::Untrained() {
 }
 
 Result<TranslatorWeights> ParseTranslatorWeights(std::string_view text) {
-  auto bad = [](const std::string &why) {
+  auto bad = [](const std::string& why) {
     return MakeError(ErrorCode::kInvalidArgument, "translator.bad_weights",
                      "translator weights: " + why);
   };
   nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object())
-    return bad("not a JSON object");
+  if (j.is_discarded() || !j.is_object()) return bad("not a JSON object");
   if (!j.contains("features") || !j["features"].is_array() ||
       !j.contains("weights") || !j["weights"].is_array() ||
       j["features"].size() != j["weights"].size()) {
@@ -224,24 +212,23 @@ Result<TranslatorWeights> ParseTranslatorWeights(std::string_view text) {
   return w;
 }
 
-std::string TranslatorWeightsToJson(const TranslatorWeights &w) {
+std::string TranslatorWeightsToJson(const TranslatorWeights& w) {
   nlohmann::ordered_json j;
   j["description"] = w.description;
   j["features"] = nlohmann::json::array();
   j["weights"] = nlohmann::json::array();
-  for (const auto &[name, value] : w.weights) {
+  for (const auto& [name, value] : w.weights) {
     j["features"].push_back(name);
     j["weights"].push_back(value);
   }
   return j.dump(1) + "\n";
 }
 
-Result<std::vector<PooledCandidate>>
-PoolCandidates(std::string_view lifted_text,
-               std::span<const std::string> placeholders) {
+Result<std::vector<PooledCandidate>> PoolCandidates(
+    std::string_view lifted_text, std::span<const std::string> placeholders) {
   const Words words = LowerWords(lifted_text);
   Words named;
-  for (const std::string &w : words) {
+  for (const std::string& w : words) {
     if (std::find(placeholders.begin(), placeholders.end(), w) !=
             placeholders.end() &&
         std::find(named.begin(), named.end(), w) == named.end()) {
@@ -255,23 +242,21 @@ PoolCandidates(std::string_view lifted_text,
   }
   ltl::FormulaFactory factory;
   std::vector<Pooled> pool;
-  auto add = [&](const Readings &readings, bool from_grammar) {
+  auto add = [&](const Readings& readings, bool from_grammar) {
     int rank = 0;
-    for (const Reading &r : readings) {
+    for (const Reading& r : readings) {
       auto parsed = ltl::ParseFormula(factory, r.formula);
-      if (!parsed)
-        continue; // never: both readers print Spot syntax
+      if (!parsed) continue;  // never: both readers print Spot syntax
       std::string text = ltl::ToString(*parsed);
-      auto it = std::find_if(pool.begin(), pool.end(), [&](const Pooled &p) {
+      auto it = std::find_if(pool.begin(), pool.end(), [&](const Pooled& p) {
         return p.formula == text;
       });
       if (it == pool.end()) {
         pool.push_back({text, *parsed, {}, {}});
         it = pool.end() - 1;
       }
-      Source &s = from_grammar ? it->grammar : it->reader;
-      if (!s.present)
-        s = {true, r.score, rank, r.pattern};
+      Source& s = from_grammar ? it->grammar : it->reader;
+      if (!s.present) s = {true, r.score, rank, r.pattern};
       ++rank;
     }
   };
@@ -286,7 +271,7 @@ PoolCandidates(std::string_view lifted_text,
   }
   const std::vector<std::string> cues = Cues(words);
   std::vector<PooledCandidate> out;
-  for (const Pooled &p : pool) {
+  for (const Pooled& p : pool) {
     Features f;
     const std::string src = p.grammar.present && p.reader.present ? "both"
                             : p.grammar.present                   ? "grammar"
@@ -294,64 +279,53 @@ PoolCandidates(std::string_view lifted_text,
     f.emplace_back("src:" + src, 1);
     if (p.grammar.present) {
       f.emplace_back("grammar_score", p.grammar.score);
-      if (p.grammar.rank == 0)
-        f.emplace_back("grammar_top", 1);
+      if (p.grammar.rank == 0) f.emplace_back("grammar_top", 1);
       // "ordered_visit+global_avoidance": each part is a pattern.
       std::string pat = p.grammar.pattern;
       for (std::size_t from = 0; from <= pat.size();) {
         std::size_t to = pat.find('+', from);
-        if (to == std::string::npos)
-          to = pat.size();
+        if (to == std::string::npos) to = pat.size();
         f.emplace_back("pattern:" + pat.substr(from, to - from), 1);
         from = to + 1;
       }
     }
     if (p.reader.present) {
       f.emplace_back("reader_score", p.reader.score);
-      if (p.reader.rank == 0)
-        f.emplace_back("reader_top", 1);
+      if (p.reader.rank == 0) f.emplace_back("reader_top", 1);
       f.emplace_back("reader_dangling", comp.dangling);
       f.emplace_back("reader_clauses", std::min(comp.clauses, 6));
-      if (comp.clauses >= 3)
-        f.emplace_back("reader_long", 1);
+      if (comp.clauses >= 3) f.emplace_back("reader_long", 1);
       // The reader's constructions ("bounded_next", "weak_until",
       // "precedence", …): how far to trust each is learned.
       std::set<std::string> parts;
-      const std::string &pat = p.reader.pattern;
+      const std::string& pat = p.reader.pattern;
       for (std::size_t from = pat.find(':') + 1; from < pat.size();) {
         std::size_t to = pat.find(';', from);
-        if (to == std::string::npos)
-          to = pat.size();
-        if (to > from)
-          parts.insert(pat.substr(from, to - from));
+        if (to == std::string::npos) to = pat.size();
+        if (to > from) parts.insert(pat.substr(from, to - from));
         from = to + 1;
       }
-      for (const std::string &part : parts) {
+      for (const std::string& part : parts) {
         f.emplace_back("rpat:" + part, 1);
       }
     }
     const std::vector<std::string> ops = Ops(p.parsed);
-    for (const std::string &o : ops)
-      f.emplace_back("op:" + o, 1);
+    for (const std::string& o : ops) f.emplace_back("op:" + o, 1);
     const bool grammar_top = p.grammar.present && p.grammar.rank == 0;
     const bool reader_top = p.reader.present && p.reader.rank == 0;
     if (reader_top && comp.clauses >= 2) {
       f.emplace_back("reader_top*multi_clause", 1);
     }
     if (comp.clauses >= 3 && comp.dangling == 0) {
-      if (reader_top)
-        f.emplace_back("reader_top*long", 1);
-      if (grammar_top)
-        f.emplace_back("grammar_top*long", 1);
+      if (reader_top) f.emplace_back("reader_top*long", 1);
+      if (grammar_top) f.emplace_back("grammar_top*long", 1);
     }
-    for (const std::string &c : cues) {
+    for (const std::string& c : cues) {
       f.emplace_back("cue:" + c + "*src:" + src, 1);
       // Which reader to trust depends on the cues.
-      if (grammar_top)
-        f.emplace_back("cue:" + c + "*grammar_top", 1);
-      if (reader_top)
-        f.emplace_back("cue:" + c + "*reader_top", 1);
-      for (const std::string &o : ops) {
+      if (grammar_top) f.emplace_back("cue:" + c + "*grammar_top", 1);
+      if (reader_top) f.emplace_back("cue:" + c + "*reader_top", 1);
+      for (const std::string& o : ops) {
         f.emplace_back("cue:" + c + "*op:" + o, 1);
       }
     }
@@ -359,8 +333,7 @@ PoolCandidates(std::string_view lifted_text,
         p.parsed.op() == ltl::Op::kAnd ? p.parsed.num_children() : 1;
     const int diff = static_cast<int>(conjuncts) - std::max(comp.clauses, 1);
     f.emplace_back("conjuncts_minus_clauses", std::clamp(diff, -3, 3));
-    if (diff == 0)
-      f.emplace_back("conjuncts_eq_clauses", 1);
+    if (diff == 0) f.emplace_back("conjuncts_eq_clauses", 1);
     const Words order = AtomOrder(p.formula, named);
     f.emplace_back("atoms_missing",
                    static_cast<double>(named.size() - order.size()));
@@ -381,24 +354,23 @@ PoolCandidates(std::string_view lifted_text,
   return out;
 }
 
-Result<TranslatorTrainingReport>
-TrainTranslatorScorer(std::span<const TranslatorExample> examples,
-                      const TranslatorTrainingOptions &options) {
+Result<TranslatorTrainingReport> TrainTranslatorScorer(
+    std::span<const TranslatorExample> examples,
+    const TranslatorTrainingOptions& options) {
   // Feature index over the training pools.
   std::unordered_map<std::string, int> index;
   std::vector<std::string> names;
   struct Row {
-    std::vector<std::vector<std::pair<int, double>>> x; // per candidate
+    std::vector<std::vector<std::pair<int, double>>> x;  // per candidate
     std::vector<bool> correct;
   };
   std::vector<Row> rows;
   TranslatorTrainingReport report;
   const TranslatorWeights untrained = TranslatorWeights::Untrained();
-  for (const TranslatorExample &ex : examples) {
+  for (const TranslatorExample& ex : examples) {
     ++report.examples;
     auto pool = PoolCandidates(ex.lifted_text, ex.placeholders);
-    if (!pool)
-      continue;
+    if (!pool) continue;
     ltl::FormulaFactory factory;
     auto truth = ltl::ParseFormula(factory, ex.truth);
     if (!truth) {
@@ -410,7 +382,7 @@ TrainTranslatorScorer(std::span<const TranslatorExample> examples,
     std::size_t best = 0;
     double best_score = -1e300;
     for (std::size_t i = 0; i < pool->size(); ++i) {
-      const PooledCandidate &c = (*pool)[i];
+      const PooledCandidate& c = (*pool)[i];
       auto f = ltl::ParseFormula(factory, c.formula);
       bool ok = false;
       if (f) {
@@ -425,17 +397,15 @@ TrainTranslatorScorer(std::span<const TranslatorExample> examples,
         best = i;
       }
       std::vector<std::pair<int, double>> x;
-      for (const auto &[name, value] : c.features) {
+      for (const auto& [name, value] : c.features) {
         auto [it, inserted] =
             index.emplace(name, static_cast<int>(names.size()));
-        if (inserted)
-          names.push_back(name);
+        if (inserted) names.push_back(name);
         x.emplace_back(it->second, value);
       }
       row.x.push_back(std::move(x));
     }
-    if (!any)
-      continue;
+    if (!any) continue;
     ++report.reachable;
     report.top1_untrained += row.correct[best] ? 1 : 0;
     rows.push_back(std::move(row));
@@ -444,9 +414,8 @@ TrainTranslatorScorer(std::span<const TranslatorExample> examples,
   // log sum_{correct} p - log sum_{all} p, one example at a time.
   Eigen::VectorXd w =
       Eigen::VectorXd::Zero(static_cast<Eigen::Index>(names.size()));
-  for (const auto &[name, value] : untrained.weights) {
-    if (auto it = index.find(name); it != index.end())
-      w[it->second] = value;
+  for (const auto& [name, value] : untrained.weights) {
+    if (auto it = index.find(name); it != index.end()) w[it->second] = value;
   }
   std::vector<std::size_t> order(rows.size());
   std::iota(order.begin(), order.end(), 0);
@@ -463,21 +432,19 @@ TrainTranslatorScorer(std::span<const TranslatorExample> examples,
       std::swap(order[k - 1], order[next() % k]);
     }
     for (std::size_t r : order) {
-      const Row &row = rows[r];
+      const Row& row = rows[r];
       const std::size_t n = row.x.size();
       Eigen::VectorXd s(static_cast<Eigen::Index>(n));
       for (std::size_t i = 0; i < n; ++i) {
         double v = 0;
-        for (const auto &[j, x] : row.x[i])
-          v += w[j] * x;
+        for (const auto& [j, x] : row.x[i]) v += w[j] * x;
         s[static_cast<Eigen::Index>(i)] = v;
       }
       const double m = s.maxCoeff();
       Eigen::VectorXd p = (s.array() - m).exp();
       Eigen::VectorXd q = p;
       for (std::size_t i = 0; i < n; ++i) {
-        if (!row.correct[i])
-          q[static_cast<Eigen::Index>(i)] = 0;
+        if (!row.correct[i]) q[static_cast<Eigen::Index>(i)] = 0;
       }
       p /= p.sum();
       q /= q.sum();
@@ -486,14 +453,12 @@ TrainTranslatorScorer(std::span<const TranslatorExample> examples,
       for (std::size_t i = 0; i < n; ++i) {
         const double c =
             q[static_cast<Eigen::Index>(i)] - p[static_cast<Eigen::Index>(i)];
-        if (c == 0)
-          continue;
-        for (const auto &[j, x] : row.x[i])
-          g[j] += c * x;
+        if (c == 0) continue;
+        for (const auto& [j, x] : row.x[i]) g[j] += c * x;
       }
       std::vector<std::pair<int, double>> sorted(g.begin(), g.end());
       std::sort(sorted.begin(), sorted.end());
-      for (const auto &[j, gj] : sorted) {
+      for (const auto& [j, gj] : sorted) {
         const double step = gj - options.l2 * w[j];
         grad_sq[j] += step * step;
         w[j] += options.learning_rate * step / std::sqrt(grad_sq[j]);
@@ -511,13 +476,12 @@ TrainTranslatorScorer(std::span<const TranslatorExample> examples,
       report.weights.weights.erase(names[j]);
     }
   }
-  for (const Row &row : rows) {
+  for (const Row& row : rows) {
     std::size_t best = 0;
     double best_score = -1e300;
     for (std::size_t i = 0; i < row.x.size(); ++i) {
       double v = 0;
-      for (const auto &[j, x] : row.x[i])
-        v += w[j] * x;
+      for (const auto& [j, x] : row.x[i]) v += w[j] * x;
       if (v > best_score) {
         best_score = v;
         best = i;
@@ -528,4 +492,4 @@ TrainTranslatorScorer(std::span<const TranslatorExample> examples,
   return report;
 }
 
-} // namespace selp::translate
+}  // namespace selp::translate

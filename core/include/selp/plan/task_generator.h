@@ -4,10 +4,10 @@
 /// built-in ones: random layouts from the domain (a 3-4 storey atrium with
 /// 12 rooms; 16 blocks on 4 racks with 4 boxes, docs/simulation.md), a main
 /// task (visit / move a set of items), 1-5 constraints from the mission
-/// pattern families the domain lists, and the ground-truth LTLf. Train and test layouts come from disjoint seeds.
-/// The English renderings vary (several phrasings per pattern) and are drawn
-/// from a random stream of their own, so they never change a task's
-/// structure.
+/// pattern families the domain lists, and the ground-truth LTLf. Train and test
+/// layouts come from disjoint seeds. The English renderings vary (several
+/// phrasings per pattern) and are drawn from a random stream of their own, so
+/// they never change a task's structure.
 #pragma once
 
 #include <cstdint>

@@ -15,6 +15,25 @@ bool DoneAllowed(PlanningProblem& problem, automata::State q) {
   return problem.automaton().IsAccepting(q);
 }
 
+// The mask: DONE in accepting states only, an action when `live` says the
+// specification stays satisfiable after it.
+template <typename Live>
+Result<void> AllowLive(PlanningProblem& problem, automata::State q,
+                       const std::vector<int>& candidates,
+                       std::vector<bool>& allowed, Live live) {
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const int c = candidates[i];
+    if (c == kDone) {
+      allowed[i] = DoneAllowed(problem, q);
+      continue;
+    }
+    Result<bool> ok = live(problem.automaton().Step(q, c), c);
+    if (!ok) return Unexpected(ok.error());
+    allowed[i] = *ok;
+  }
+  return {};
+}
+
 // Sample without the mask; a rejected proposal is banned and the model
 // asked again (selp/resample: for free from the same scores; reprompt: a
 // new call per try, at most PlanOptions::reprompt_tries).
@@ -57,19 +76,10 @@ class SelpPlanner final : public ModelGuidedPlanner {
   Result<void> Allow(PlanningProblem& problem, automata::State q, DomainState d,
                      const std::vector<int>& candidates,
                      std::vector<bool>& allowed) const override {
-    ProductAutomaton& automaton = problem.automaton();
-    for (std::size_t i = 0; i < candidates.size(); ++i) {
-      const int c = candidates[i];
-      if (c == kDone) {
-        allowed[i] = DoneAllowed(problem, q);
-        continue;
-      }
-      auto live =
-          problem.LiveGivenDomain(automaton.Step(q, c), problem.Next(d, c));
-      if (!live) return Unexpected(live.error());
-      allowed[i] = *live;
-    }
-    return {};
+    return AllowLive(problem, q, candidates, allowed,
+                     [&](automata::State next, int c) {
+                       return problem.LiveGivenDomain(next, problem.Next(d, c));
+                     });
   }
   Result<std::optional<std::size_t>> Choose(DecodeChoice& step) const override {
     if (step.context.options.mask_mode != MaskMode::kMask) {
@@ -111,18 +121,9 @@ class RepromptPlanner final : public ModelGuidedPlanner {
   Result<void> Allow(PlanningProblem& problem, automata::State q, DomainState,
                      const std::vector<int>& candidates,
                      std::vector<bool>& allowed) const override {
-    ProductAutomaton& automaton = problem.automaton();
-    for (std::size_t i = 0; i < candidates.size(); ++i) {
-      const int c = candidates[i];
-      if (c == kDone) {
-        allowed[i] = DoneAllowed(problem, q);
-        continue;
-      }
-      auto live = problem.Live(automaton.Step(q, c));
-      if (!live) return Unexpected(live.error());
-      allowed[i] = *live;
-    }
-    return {};
+    return AllowLive(
+        problem, q, candidates, allowed,
+        [&](automata::State next, int) { return problem.Live(next); });
   }
   Result<std::optional<std::size_t>> Choose(DecodeChoice& step) const override {
     return BanAndResample(step, true);

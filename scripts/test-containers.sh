@@ -105,11 +105,12 @@ if ! podman image exists "$base_image"; then
   [[ "$base_image" == localhost/* ]] ||
     die "base image $base_image is missing and only a localhost/ one is made here"
   command -v debootstrap >/dev/null || die "needs debootstrap to make $base_image"
-  # The host's own Debian mirror (DEBIAN_MIRROR overrides it).
+  # The host's own Debian mirror (DEBIAN_MIRROR overrides it). Debian 12
+  # may have no sources.list at all (deb822 only): a missing file is no error.
   mirror="${DEBIAN_MIRROR:-$(
     { grep -h '^URIs:' /etc/apt/sources.list.d/*.sources 2>/dev/null | awk '{print $2}'
-      grep -h '^deb ' /etc/apt/sources.list 2>/dev/null | awk '{print $2}'; } |
-      grep -v security | head -n 1)}"
+      grep -h '^deb ' /etc/apt/sources.list 2>/dev/null | awk '{print $2}'
+      true; } | grep -v security | head -n 1)}"
   [[ -n "$mirror" ]] || die "no Debian mirror in the apt sources: set DEBIAN_MIRROR"
   say "making $base_image with debootstrap from $mirror (once; podman keeps it)"
   debootstrap --variant=minbase bookworm "$work/rootfs" "$mirror" \

@@ -3,6 +3,7 @@
 // environments (64 rooms, 32 blocks) planned safe and complete.
 #include <cmath>
 #include <random>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -169,6 +170,64 @@ TEST(ProductTest, MasksEqualTheFullDfaOnRandomConjunctions) {
       parts.push_back(testing::RandomFormula(factory, rng, fo));
     }
     CompareConstructions(env, factory.And(parts), iter);
+  }
+}
+
+// Breadth-first reachability of acceptance over (automaton state, domain
+// state), with no memo: the oracle for the liveness search.
+bool ReachesAcceptance(PlanningProblem& p, automata::State q, DomainState d) {
+  std::set<std::pair<automata::State, DomainState>> seen{{q, d}};
+  std::vector<std::pair<automata::State, DomainState>> frontier{{q, d}};
+  while (!frontier.empty()) {
+    const auto [s, x] = frontier.back();
+    frontier.pop_back();
+    if (p.automaton().IsAccepting(s)) return true;
+    for (int a : p.FeasibleActions(x)) {
+      const std::pair next{p.automaton().Step(s, a), p.Next(x, a)};
+      if (seen.insert(next).second) frontier.push_back(next);
+    }
+  }
+  return false;
+}
+
+// The memoised search settles every pair it meets (Tarjan's components):
+// queried in random order from random reachable pairs, each answer equals
+// the oracle's, on both constructions and both domains.
+TEST(ProductTest, LivenessGivenTheDomainEqualsReachability) {
+  std::mt19937_64 rng(2121);
+  for (int iter = 0; iter < 80; ++iter) {
+    const DomainKind kind =
+        iter % 2 ? DomainKind::kTabletop : DomainKind::kDrone;
+    const Environment env = kind == DomainKind::kDrone ? Rooms(4) : Blocks(5);
+    ltl::FormulaFactory factory;
+    testing::RandomFormulaOptions fo;
+    fo.atoms = env.ActionIds();
+    fo.max_size = 7;
+    std::vector<ltl::Formula> parts;
+    for (int k = 0; k < 2 + iter % 3; ++k) {
+      parts.push_back(testing::RandomFormula(factory, rng, fo));
+    }
+    const ltl::Formula f = factory.And(parts);
+    for (Construction c : {Construction::kFull, Construction::kOnTheFly}) {
+      auto problem = PlanningProblem::Create(env, f, {}, nullptr, c);
+      ASSERT_TRUE(problem) << ltl::ToString(f);
+      PlanningProblem& p = **problem;
+      for (int walk = 0; walk < 12; ++walk) {
+        automata::State q = p.automaton().initial();
+        DomainState d = p.InitialDomainState();
+        for (int step = 0; step < 6; ++step) {
+          auto live = p.LiveGivenDomain(q, d);
+          ASSERT_TRUE(live);
+          ASSERT_EQ(*live, ReachesAcceptance(p, q, d))
+              << ltl::ToString(f) << " walk " << walk << " step " << step;
+          const std::vector<int> next = p.FeasibleActions(d);
+          if (next.empty()) break;
+          const int a = next[rng() % next.size()];
+          q = p.automaton().Step(q, a);
+          d = p.Next(d, a);
+        }
+      }
+    }
   }
 }
 

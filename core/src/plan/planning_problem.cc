@@ -227,8 +227,8 @@ std::size_t PlanningProblem::PairHash::operator()(const Pair& p) const {
   return h * 0xbf58476d1ce4e5b9ULL;
 }
 
-std::pair<std::uint32_t*, bool> PlanningProblem::Memo::TryEmplace(
-    const Pair& k, std::uint32_t value) {
+std::pair<PlanningProblem::Stamp*, bool> PlanningProblem::Memo::TryEmplace(
+    const Pair& k, Stamp value) {
   if (2 * (size_ + 1) > slots_.size()) {  // grow, re-place every pair
     std::vector<Slot> old(2 * slots_.size());
     old.swap(slots_);
@@ -280,32 +280,38 @@ Result<bool> PlanningProblem::Search(automata::State q, DomainState d,
   };
   if (p.IsAccepting(q)) return true;
   if (!p.MaybeLive(q)) return false;
-  const std::uint32_t search = ++searches_;
-  auto [start, added] = memo.TryEmplace(key(q, d), search);
-  if (!added && *start <= kLive) {
-    if (*start == kDead || path == nullptr) return *start == kLive;
+  const Stamp first = stamps_ + 1;  // stamps from `first` on: met here
+  auto [start, added] = memo.TryEmplace(key(q, d), first);
+  if (!added) {
+    if (*start == kDead) return false;
+    if (*start == kLive && path == nullptr) return true;
+    *start = first;  // (a completion goes on to acceptance)
   }
-  *start = search;
+  stamps_ = first;
 
   // Depth first, the most promising letter first (least total distance of
   // the components to acceptance): usually straight down to an accepting
-  // state. The search is complete: exhausting it proves every pair it met
-  // dead; finding acceptance proves the pairs on the stack live.
+  // state. Tarjan's strongly connected components settle every pair met:
+  // a component finished without reaching acceptance is dead; on reaching
+  // it, every pair still open reaches the pair being expanded, so is live.
+  // No pair is expanded by two searches (completions aside).
   struct Frame {
     automata::State q;
     DomainState d;
     std::vector<int> scores;  // per letter; -1: dead or tried
     int letter;               // the letter being tried
+    Stamp stamp, low;         // discovery stamp, least stamp it reaches open
   };
   std::vector<Frame> stack(1);  // frames above `depth` keep their storage
   std::size_t depth = 1;
   stack[0].q = q;
   stack[0].d = d;
+  stack[0].stamp = stack[0].low = first;
   p.LetterScores(q, stack[0].scores);
-  std::vector<Pair> met{key(q, d)};
+  std::vector<Pair> open{key(q, d)};  // met, their component not finished
   StopPoller poller(budget_.stop, 256);
   while (depth > 0) {
-    if (met.size() > budget_.max_states ||
+    if (stamps_ - first >= budget_.max_states ||
         p.num_states() > budget_.max_states) {
       return MakeError(ErrorCode::kInvalidArgument, "planning.budget_exceeded",
                        "deciding whether the specification can still be "
@@ -318,8 +324,19 @@ Result<bool> PlanningProblem::Search(automata::State q, DomainState d,
     for (int l = 0; l < static_cast<int>(f.scores.size()); ++l) {
       if (f.scores[l] >= 0 && (a < 0 || f.scores[l] < f.scores[a])) a = l;
     }
-    if (a < 0) {
-      --depth;
+    if (a < 0) {  // expanded: a finished component's root settles it dead
+      if (f.low == f.stamp) {
+        const Pair root = key(f.q, f.d);
+        Pair k;
+        do {
+          k = open.back();
+          open.pop_back();
+          *memo.TryEmplace(k, kDead).first = kDead;
+        } while (k != root);
+      }
+      if (--depth > 0) {
+        stack[depth - 1].low = std::min(stack[depth - 1].low, f.low);
+      }
       continue;
     }
     f.scores[a] = -1;
@@ -328,22 +345,25 @@ Result<bool> PlanningProblem::Search(automata::State q, DomainState d,
     const automata::State t = p.Step(f.q, a);
     if (!p.MaybeLive(t)) continue;
     const DomainState y = with_domain ? Next(f.d, a) : 0;
+    const Pair k = key(t, y);
     bool live = p.IsAccepting(t);
     if (!live) {
-      auto [value, inserted] = memo.TryEmplace(key(t, y), search);
+      auto [value, inserted] = memo.TryEmplace(k, stamps_ + 1);
       if (!inserted) {
-        if (*value == kDead || *value == search) continue;
+        if (*value == kDead) continue;
+        if (*value >= first) {  // open in this search
+          f.low = std::min(f.low, *value);
+          continue;
+        }
         if (*value == kLive && path == nullptr) {
-          live = true;  // (a completion goes on to acceptance)
+          live = true;
         } else {
-          *value = search;  // unsettled by an earlier search: new here
+          *value = stamps_ + 1;  // unsettled earlier, or live: new here
         }
       }
     }
     if (live) {
-      for (std::size_t i = 0; i < depth; ++i) {
-        *memo.TryEmplace(key(stack[i].q, stack[i].d), kLive).first = kLive;
-      }
+      for (const Pair& o : open) *memo.TryEmplace(o, kLive).first = kLive;
       if (path != nullptr) {
         path->clear();
         for (std::size_t i = 0; i < depth; ++i) {
@@ -352,15 +372,15 @@ Result<bool> PlanningProblem::Search(automata::State q, DomainState d,
       }
       return true;
     }
-    met.push_back(key(t, y));
+    open.push_back(k);
     if (depth == stack.size()) stack.emplace_back();
     Frame& g = stack[depth++];
     g.q = t;
     g.d = y;
+    g.stamp = g.low = ++stamps_;
     p.LetterScores(t, g.scores);
   }
-  for (const Pair& k : met) *memo.TryEmplace(k, kDead).first = kDead;
-  return false;
+  return false;  // the root's component finished: every pair met is dead
 }
 
 }  // namespace selp::plan

@@ -158,28 +158,30 @@ class PlanningProblem {
   std::vector<std::string> actions_;
   automata::Budget budget_;
   automata::DfaCache* cache_;
-  // Liveness memo: kLive, kDead, or the number of the search that met the
-  // pair without settling it (unknown to later searches). Open addressing:
-  // the searches look a pair up at every step.
-  static constexpr std::uint32_t kDead = 0, kLive = 1;
+  // Liveness memo: kLive, kDead, or the discovery stamp (> 1) of a pair a
+  // search has met and not settled yet: above the search's first stamp it is
+  // on that search's open stack, below it was left by an interrupted search
+  // (a budget or a stop) and is new to later ones. Open addressing: the
+  // searches look a pair up at every step.
+  using Stamp = std::uint64_t;
+  static constexpr Stamp kDead = 0, kLive = 1;
   class Memo {
    public:
     /// The value of `k`, inserted as `value` if absent; second: inserted.
-    std::pair<std::uint32_t*, bool> TryEmplace(const Pair& k,
-                                               std::uint32_t value);
+    std::pair<Stamp*, bool> TryEmplace(const Pair& k, Stamp value);
     [[nodiscard]] std::size_t size() const { return size_; }
 
    private:
     struct Slot {
       Pair key;
-      std::uint32_t value;
+      Stamp value;
       bool used{false};
     };
     std::vector<Slot> slots_ = std::vector<Slot>(1024);
     std::size_t size_{0};
   };
   Memo live_, live_free_;
-  std::uint32_t searches_{kLive};
+  Stamp stamps_{kLive};
 };
 
 }  // namespace selp::plan

@@ -30,6 +30,13 @@ class GoalTours {
             const std::vector<std::pair<int, int>>& order)
       : cost_(cost), goals_(std::move(goals)) {
     const std::size_t n = goals_.size();
+    // between_[i * n + j]: the step from goal i to goal j.
+    between_.resize(n * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        between_[i * n + j] = cost_(goals_[i], goals_[j]);
+      }
+    }
     if (n == 0 || n > kExactTourGoals) return;
     // before_[k]: the goals that must be visited before goal k.
     before_.assign(n, 0);
@@ -43,12 +50,6 @@ class GoalTours {
     }
     // rest_[mask * n + j]: cheapest path from goal j through every goal in
     // `mask` (j not in mask).
-    between_.resize(n * n);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = 0; j < n; ++j) {
-        between_[i * n + j] = cost_(goals_[i], goals_[j]);
-      }
-    }
     rest_.assign((std::size_t{1} << n) * n, 0.0);
     for (std::size_t mask = 1; mask < (std::size_t{1} << n); ++mask) {
       for (std::size_t j = 0; j < n; ++j) {
@@ -70,11 +71,11 @@ class GoalTours {
   double From(int from, int skip) const {
     const std::size_t n = goals_.size();
     std::size_t mask = 0;
-    std::vector<int> todo;
+    std::vector<std::size_t> todo;  // goal indices
     for (std::size_t k = 0; k < n; ++k) {
       if (goals_[k] == skip) continue;
       mask |= std::size_t{1} << k;
-      todo.push_back(goals_[k]);
+      todo.push_back(k);
     }
     if (todo.empty()) return 0;
     if (rest_.empty()) return Greedy(from, std::move(todo));
@@ -88,16 +89,28 @@ class GoalTours {
   }
 
  private:
-  double Greedy(int from, std::vector<int> todo) const {
+  // Nearest neighbour from the pose after `from` through the goals `todo`
+  // (indices into goals_, ties to the first); the first leg from `from`,
+  // then between goals.
+  double Greedy(int from, std::vector<std::size_t> todo) const {
+    const std::size_t n = goals_.size();
+    std::vector<double> leg(todo.size());
+    for (std::size_t i = 0; i < todo.size(); ++i) {
+      leg[i] = cost_(from, goals_[todo[i]]);
+    }
     double total = 0;
     while (!todo.empty()) {
       std::size_t best = 0;
       for (std::size_t i = 1; i < todo.size(); ++i) {
-        if (cost_(from, todo[i]) < cost_(from, todo[best])) best = i;
+        if (leg[i] < leg[best]) best = i;
       }
-      total += cost_(from, todo[best]);
-      from = todo[best];
+      total += leg[best];
+      const std::size_t at = todo[best];
       todo.erase(todo.begin() + static_cast<std::ptrdiff_t>(best));
+      leg.erase(leg.begin() + static_cast<std::ptrdiff_t>(best));
+      for (std::size_t i = 0; i < todo.size(); ++i) {
+        leg[i] = between_[at * n + todo[i]];
+      }
     }
     return total;
   }

@@ -95,7 +95,8 @@ void ProductAutomaton::LetterScores(automata::State s,
   // not mention a letter all move as on their default letter.
   long base = 0;
   int dead_base = 0;
-  std::vector<int> default_distance(components_.size(), 0);
+  std::vector<int>& default_distance = default_distance_;
+  default_distance.assign(components_.size(), 0);
   for (std::size_t i = 0; i < components_.size(); ++i) {
     if (default_letter_[i] < 0) continue;
     const automata::Dfa& c = *components_[i];

@@ -90,8 +90,9 @@ class ProductAutomaton {
   std::vector<std::uint64_t> hashes_;  // per state, of its tuple
   // Open addressing over state numbers (kNone: empty), load at most 1/2.
   std::vector<automata::State> slots_;
-  std::vector<automata::State> scratch_;     // a tuple
-  std::vector<automata::State> successors_;  // num_states x letters, flat
+  std::vector<automata::State> scratch_;       // a tuple
+  mutable std::vector<int> default_distance_;  // LetterScores' per component
+  std::vector<automata::State> successors_;    // num_states x letters, flat
   std::size_t transitions_{0};
 };
 

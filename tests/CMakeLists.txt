@@ -65,7 +65,7 @@ selp_add_test(selp_sim_tests
 # domain plugged in through the public interface.
 selp_add_test(selp_domain_tests
   SOURCES domain/cost_model_test.cc domain/third_domain_test.cc
-  LIBS selp::plan selp::sim)
+  LIBS selp::plan selp::sim selp::translate)
 
 selp_add_test(selp_plan_tests
   SOURCES plan/planner_test.cc plan/product_test.cc

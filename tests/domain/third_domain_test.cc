@@ -18,6 +18,8 @@
 #include "selp/plan/planner.h"
 #include "selp/plan/planning_problem.h"
 #include "selp/plan/task_generator.h"
+#include "selp/translate/grounding.h"
+#include "selp/translate/lifting.h"
 
 namespace selp {
 namespace {
@@ -61,6 +63,7 @@ class WarehouseDomain final : public domain::Domain {
               reader.ReadVec3(r.Raw("position", true), p + "/position")) {
         cell.position = *pos;
       }
+      if (auto names = r.StringArray("names", false)) cell.names = *names;
       reader.Absorb(r.Finish());
       env.entities.push_back(std::move(cell));
     }
@@ -69,6 +72,7 @@ class WarehouseDomain final : public domain::Domain {
     json cells = json::array();
     for (const domain::Entity& e : env.entities) {
       cells.push_back({{"id", e.id}, {"position", e.position}});
+      if (!e.names.empty()) cells.back()["names"] = e.names;
     }
     out["dock"] = env.start;
     out["cells"] = std::move(cells);
@@ -248,6 +252,26 @@ TEST(ThirdDomain, ParsesAndWritesItsEnvironments) {
   ASSERT_FALSE(duplicate.has_value());
   EXPECT_EQ(duplicate.error().reason, "env.invalid");
   EXPECT_EQ(duplicate.error().violations.at(0).pointer, "/env/cells/1/id");
+}
+
+// A plug-in's entities are landmarks like rooms and blocks: commands that
+// name them the way people do are grounded to their ids.
+TEST(ThirdDomain, ItsEntitiesAreGroundedByTheirNames) {
+  Warehouse();
+  auto env = domain::ParseEnvironment(
+      {{"domain", "warehouse"},
+       {"cells",
+        {{{"id", "a"}, {"position", {0, 0, 0}}, {"names", {"Loading Bay"}}},
+         {{"id", "b"}, {"position", {1, 0, 0}}, {"names", {"Cold Store"}}}}}});
+  ASSERT_TRUE(env.has_value()) << env.error().message;
+  const auto landmarks = translate::LandmarksFromEnvironment(*env);
+  const std::string text = "go to the cold store, then to the loading bay";
+  const auto tokens = translate::Tokenize(text);
+  auto found = translate::GroundMentions(text, tokens, landmarks);
+  ASSERT_TRUE(found.has_value()) << found.error().message;
+  ASSERT_EQ(found->size(), 2u);
+  EXPECT_EQ((*found)[0].prop, "b");
+  EXPECT_EQ((*found)[1].prop, "a");
 }
 
 TEST(ThirdDomain, UnknownDomainsAreErrorsNotDefaults) {

@@ -152,6 +152,7 @@ std::vector<Landmark> LandmarksFromEnvironment(const domain::Environment& env) {
     }
   }
   for (const domain::Box& b : env.boxes) add(b.id, b.aliases, b.names);
+  for (const domain::Entity& e : env.entities) add(e.id, e.aliases, e.names);
   return out;
 }
 

@@ -24,8 +24,9 @@ namespace selp::translate {
 Landmark MakeLandmark(const std::string& id,
                       std::span<const std::string> names = {});
 
-/// The landmarks of `env`: each id, its aliases and names, and for tabletop
-/// blocks "<colour> block" when that colour is unique.
+/// The landmarks of `env` (rooms, blocks, boxes and plug-in domains'
+/// entities): each id, its aliases and names, and for tabletop blocks
+/// "<colour> block" when that colour is unique.
 std::vector<Landmark> LandmarksFromEnvironment(const domain::Environment& env);
 
 /// Landmarks from bare proposition ids (the request's `props`).

@@ -209,6 +209,10 @@ class TabletopDomain final : public Domain {
            (static_cast<DomainState>(action + 1) << kLastShift);
   }
   DomainState FutureKey(DomainState d) const override { return d & kMaskBits; }
+  // A moved block never moves again.
+  std::uint64_t RemainingActions(DomainState d) const override {
+    return ~(d & kMaskBits);
+  }
 
   std::vector<double> StepCosts(const Environment& env) const override {
     const std::size_t n = env.blocks.size();

@@ -253,6 +253,11 @@ PlanningProblem::Pair PlanningProblem::Key(automata::State q,
   return {q, domain_.FutureKey(d)};
 }
 
+bool PlanningProblem::MayFinish(automata::State q, DomainState d) {
+  return automaton_->MaybeLive(q) &&
+         automaton_->CanFinishWith(q, domain_.RemainingActions(d));
+}
+
 Result<bool> PlanningProblem::LiveGivenDomain(automata::State q,
                                               DomainState d) {
   return Search(q, d, true, nullptr);
@@ -279,7 +284,7 @@ Result<bool> PlanningProblem::Search(automata::State q, DomainState d,
     return with_domain ? Key(s, x) : Pair{s, 0};
   };
   if (p.IsAccepting(q)) return true;
-  if (!p.MaybeLive(q)) return false;
+  if (!p.MaybeLive(q) || (with_domain && !MayFinish(q, d))) return false;
   const Stamp first = stamps_ + 1;  // stamps from `first` on: met here
   auto [start, added] = memo.TryEmplace(key(q, d), first);
   if (!added) {
@@ -345,6 +350,7 @@ Result<bool> PlanningProblem::Search(automata::State q, DomainState d,
     const automata::State t = p.Step(f.q, a);
     if (!p.MaybeLive(t)) continue;
     const DomainState y = with_domain ? Next(f.d, a) : 0;
+    if (with_domain && !MayFinish(t, y)) continue;
     const Pair k = key(t, y);
     bool live = p.IsAccepting(t);
     if (!live) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <queue>
 
 namespace selp::plan {
 namespace {
@@ -23,8 +24,15 @@ ProductAutomaton::ProductAutomaton(std::vector<Component> components,
         first_other == named.end()
             ? -1
             : static_cast<int>(first_other - named.begin()));
+    Restriction& r = restrictions_.emplace_back();
     for (std::size_t a = 0; a < num_letters_; ++a) {
-      if (named[a]) mentioned_by_[a].push_back(static_cast<std::uint32_t>(i));
+      if (named[a]) {
+        mentioned_by_[a].push_back(static_cast<std::uint32_t>(i));
+        r.letters.push_back(static_cast<int>(a));
+        if (a < 64) r.letter_bits |= std::uint64_t{1} << a;
+      } else if (a >= 64) {
+        r.others_from_64 = true;
+      }
     }
   }
   slots_.assign(64, kNone);
@@ -130,6 +138,59 @@ void ProductAutomaton::LetterScores(automata::State s,
     }
     if (dead == 0) scores[a] = static_cast<int>(score);
   }
+}
+
+bool ProductAutomaton::CanFinishWith(automata::State s,
+                                     std::uint64_t available) {
+  if (available == ~std::uint64_t{0}) return true;
+  const std::uint64_t letters_below_64 =
+      num_letters_ >= 64 ? ~std::uint64_t{0}
+                         : (std::uint64_t{1} << num_letters_) - 1;
+  for (std::size_t i = 0; i < components_.size(); ++i) {
+    Restriction& r = restrictions_[i];
+    if (r.letters.size() > kMaxRestrictedLetters) continue;
+    std::uint64_t which = 0;  // bit j: r.letters[j] is available
+    for (std::size_t j = 0; j < r.letters.size(); ++j) {
+      const int a = r.letters[j];
+      if (a >= 64 || (available >> a & 1)) which |= std::uint64_t{1} << j;
+    }
+    const bool others = default_letter_[i] >= 0 &&
+                        (r.others_from_64 ||
+                         (available & letters_below_64 & ~r.letter_bits) != 0);
+    const automata::State start = ComponentState(s, i);
+    auto [it, added] = r.finishes.try_emplace(
+        std::uint64_t{start} << 32 | which << 1 | (others ? 1 : 0), false);
+    bool& answer = it->second;
+    if (added) {
+      // Breadth first over the component on the available letters.
+      const automata::Dfa& c = *components_[i];
+      std::vector<bool> seen(c.num_states(), false);
+      std::queue<automata::State> frontier;
+      seen[start] = true;
+      frontier.push(start);
+      while (!frontier.empty() && !answer) {
+        const automata::State x = frontier.front();
+        frontier.pop();
+        if (c.IsAccepting(x)) {
+          answer = true;
+          break;
+        }
+        auto visit = [&](int letter) {
+          const automata::State y = c.Step(x, letter);
+          if (!seen[y]) {
+            seen[y] = true;
+            frontier.push(y);
+          }
+        };
+        for (std::size_t j = 0; j < r.letters.size(); ++j) {
+          if (which >> j & 1) visit(r.letters[j]);
+        }
+        if (others) visit(default_letter_[i]);
+      }
+    }
+    if (!answer) return false;
+  }
+  return true;
 }
 
 }  // namespace selp::plan

@@ -108,6 +108,13 @@ class Domain {
   /// The part of `d` that constrains the future (liveness is memoised on
   /// it): states with equal keys have the same feasible continuations.
   [[nodiscard]] virtual DomainState FutureKey(DomainState d) const = 0;
+  /// The actions that may still occur after `d`, as bits over actions
+  /// 0..63 (actions from 64 on count as possible): a superset is always
+  /// correct; the liveness search drops pairs whose specification cannot be
+  /// met with these actions alone. Default: all (nothing is ruled out).
+  [[nodiscard]] virtual std::uint64_t RemainingActions(DomainState) const {
+    return ~std::uint64_t{0};
+  }
 
   // ---- Execution-time model (domain/cost_model.h) ---------------------
   /// The (actions + 1) x actions matrix of estimated 48 Hz control steps,

@@ -89,6 +89,10 @@ class PlanningProblem {
   /// Feasible actions in `d`, in action order.
   [[nodiscard]] std::vector<int> FeasibleActions(DomainState d) const;
 
+  /// False when (q, d) is dead by what is exact without a search: a dead
+  /// component, or one that needs an action the domain rules out after `d`
+  /// (Domain::RemainingActions). True says nothing.
+  [[nodiscard]] bool MayFinish(automata::State q, DomainState d);
   /// Can an accepting state be reached from (q, d) by feasible actions
   /// (accepting q itself counts)? Memoised; bounded by the budget given at
   /// creation (planning.budget_exceeded).

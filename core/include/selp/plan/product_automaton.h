@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "selp/automata/dfa.h"
@@ -70,6 +71,15 @@ class ProductAutomaton {
   /// letter.
   void LetterScores(automata::State s, std::vector<int>& scores) const;
 
+  /// Whether every component can still reach acceptance on the letters in
+  /// `available` alone (bit a: letter a may occur; letters from 64 on always
+  /// may), each as often as it likes: false proves `s` dead for plans drawn
+  /// from those letters. Memoised per component and (state, which of its
+  /// letters are available); components that tell more than
+  /// kMaxRestrictedLetters letters apart are not checked.
+  [[nodiscard]] bool CanFinishWith(automata::State s, std::uint64_t available);
+  static constexpr std::size_t kMaxRestrictedLetters = 31;
+
  private:
   struct Info {
     bool accepting;
@@ -93,6 +103,16 @@ class ProductAutomaton {
   std::vector<automata::State> scratch_;       // a tuple
   mutable std::vector<int> default_distance_;  // LetterScores' per component
   std::vector<automata::State> successors_;    // num_states x letters, flat
+  // CanFinishWith: per component, its mentioned letters (all when it
+  // mentions every letter) and its answers, keyed by state, which of them
+  // and whether another letter are available.
+  struct Restriction {
+    std::vector<int> letters;
+    std::uint64_t letter_bits{0};  // of `letters` below 64
+    bool others_from_64{false};    // an unmentioned letter >= 64 exists
+    std::unordered_map<std::uint64_t, bool> finishes;
+  };
+  std::vector<Restriction> restrictions_;
   std::size_t transitions_{0};
 };
 

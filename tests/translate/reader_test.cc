@@ -102,10 +102,10 @@ TEST(ReaderTest, LongCommands) {
   ExpectReads("once you reach a, go to b, then c", kABC, "F (a & F (b & F c))");
   ExpectReads("go to a then b then c but never d", kABCD,
               "F (a & F (b & F c)) & G !d");
+  ExpectReads("before going to c, visit a and then b", kABC,
+              "F (a & F (b & F c))");
   // Known limit: here the scorer still ranks the grammar's readings
   // first; the reader's reading is among the first four.
-  EXPECT_TRUE(InTop("before going to c, visit a and then b", kABC,
-                    "F (a & F (b & F c))", 4));
   EXPECT_TRUE(InTop("visit a, avoid d until you reach b, then go to c", kABCD,
                     "F (a & (!d U (b & F c)))", 4));
 }
@@ -156,9 +156,57 @@ TEST(ReaderTest, BuildingNavigation) {
   ExpectReads("first go to a, next fly to b", kAB, "F (a & F b)");
   EXPECT_TRUE(InTop("take a to b", kAB, "F (a & F b)", 4));
   ExpectReads("visit b, but only after a", kAB, "(!b U a) & F b");
-  EXPECT_TRUE(InTop("once you are in a, go to b", kAB, "F (a & F b)", 4));
+  ExpectReads("once you are in a, go to b", kAB, "F (a & F b)");
   ExpectReads("fly to a, then b, then c, then d, staying away from h",
               {"a", "b", "c", "d", "h"}, "F (a & F (b & F (c & F d))) & G !h");
+}
+
+// The four classes the previous scorer got wrong, several phrasings per
+// meaning (sentences written for these tests, not training rows).
+TEST(ReaderTest, LongMissionsEndingInAReturnAreSequences) {
+  // A return as the last step is a step, not the strictly ordered pattern.
+  ExpectReads("fly to a, then b, then c, and then come back to d", kABCD,
+              "F (a & F (b & F (c & F d)))");
+  ExpectReads("go to a, then b, and afterwards return to c", kABC,
+              "F (a & F (b & F c))");
+  ExpectReads("climb to a, enter b, visit c and after that go back to d", kABCD,
+              "F (a & F (b & F (c & F d)))");
+  // A forbidden return still asks for the strict order.
+  EXPECT_FALSE(testing::EquivalentLtlf(
+      Top("visit a then b and never return to a", kAB), "F (a & F b)"));
+}
+
+TEST(ReaderTest, FrontedBeforeIsASequence) {
+  // "before b, <mission>": the mission comes first; b is not forbidden
+  // earlier (the drone corpora's reading of "a before going to b").
+  ExpectReads("before heading to c, go to a", {"a", "c"}, "F (a & F c)");
+  ExpectReads("before you enter b, fly over a", kAB, "F (a & F b)");
+  ExpectReads("prior to reaching c, visit a and then b", kABC,
+              "F (a & F (b & F c))");
+  ExpectReads("go to a before going to b", kAB, "F (a & F b)");
+  // Negated, it is the precedence.
+  ExpectReads("do not enter b before going to a", kAB, "!b U a");
+}
+
+TEST(ReaderTest, OnceYouAreThereIsASequence) {
+  ExpectReads("once you are on a, go to b", kAB, "F (a & F b)");
+  ExpectReads("once you are inside a, head over to b", kAB, "F (a & F b)");
+  ExpectReads("once the drone gets to a, fly to b", kAB, "F (a & F b)");
+  ExpectReads("after you are in a, proceed to b and then c", kABC,
+              "F (a & F (b & F c))");
+  // An obligation stays the datasets' standing rule.
+  ExpectReads("once you go to a you must go to b", kAB, "G (a -> F b)");
+}
+
+TEST(ReaderTest, BoundedResponsesAndNestedConditions) {
+  ExpectReads("whenever a, b within the next two steps", kAB,
+              "G (a -> (X b | X X b))");
+  ExpectReads("every time a is true, b is true within three steps", kAB,
+              "G (a -> (X b | X X b | X X X b))");
+  ExpectReads("whenever a holds, if b holds then c holds in the next step",
+              kABC, "G (a -> (b -> X c))");
+  ExpectReads("if a is true, then if b is true, c is true as well", kABC,
+              "G (a -> (b -> c))");
 }
 
 // Every reading of many generated sentences parses and names only the

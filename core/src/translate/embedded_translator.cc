@@ -483,7 +483,15 @@ Words TemporalOrder(const Command& c) {
              (c.prop[k] >= 0 || kConnectors.count(c.words[k]) > 0)) {
         ++k;
       }
-      left = list_forward(k);
+      // The whole rest of the command comes first ("before c, visit a and
+      // then b": a and b before c).
+      for (; k < c.words.size(); ++k) {
+        if (c.prop[k] >= 0 &&
+            std::find(right.begin(), right.end(), c.prop[k]) == right.end() &&
+            std::find(left.begin(), left.end(), c.prop[k]) == left.end()) {
+          left.push_back(c.prop[k]);
+        }
+      }
       if (left.empty()) continue;
     }
     bool negated = false;
@@ -535,14 +543,29 @@ Words TemporalOrder(const Command& c) {
   return order;
 }
 
+// A return ("return to", "go back", "come back") asks for strict order
+// only when it is forbidden ("never return to a previous location"); a
+// mission's last step "and after that return to d" is a plain step.
+bool HasForbiddenReturn(const Command& c) {
+  static const std::set<std::string, std::less<>> kReturn = {
+      "return", "returning", "returned", "returns", "back"};
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    if (kReturn.count(c.words[i]) == 0) continue;
+    for (std::size_t k = i; k-- > 0 && i - k <= 3;) {
+      if (IsNegationWord(c.words[k])) return true;
+    }
+  }
+  return false;
+}
+
 bool HasStrictCue(const Command& c) {
-  if (c.HasAny({"revisit", "revisiting", "revisits", "return", "returning",
-                "returned", "repetition", "repetitions", "repeat", "repeating",
-                "twice", "again"})) {
+  if (c.HasAny({"revisit", "revisiting", "revisits", "repetition",
+                "repetitions", "repeat", "repeating", "twice", "again"})) {
     return true;
   }
-  if (c.HasAnyPhrase({"go back", "come back", "going back", "exactly once",
-                      "only once", "just once", "single time", "once only"})) {
+  if (HasForbiddenReturn(c)) return true;
+  if (c.HasAnyPhrase({"exactly once", "only once", "just once", "single time",
+                      "once only"})) {
     return true;
   }
   if (c.HasPhrase("one time") &&
@@ -597,17 +620,23 @@ bool HasAnyOrderCue(const Command& c) {
          c.HasAny({"arbitrary", "arbitrarily", "randomly", "whichever"});
 }
 
+// "go to a before going to b" is a plain sequence; a negated or
+// obliged "before" ("do not reach b before going to a", "you must visit a
+// before going to b") orders the two.
+bool OrderingBefore(const Command& c) {
+  return c.HasAny({"before", "prior"}) &&
+         (Negated(c) || c.HasAny({"must", "only", "have", "has", "need",
+                                  "needs", "required", "should"}));
+}
+
 bool HasOrderedCue(const Command& c) {
-  return c.HasAny({"until",    "till",    "unless",   "prior",
-                   "only",     "never",   "not",      "cannot",
-                   "cant",     "dont",    "avoid",    "avoiding",
-                   "without",  "latter",  "former",   "specific",
-                   "away",     "bypass",  "strict",   "strictly",
-                   "proceed",  "precede", "precedes", "predecessor",
-                   "successor"}) ||
-         c.HasAnyPhrase({"stay away", "keep away", "before visiting",
-                         "before going", "before reaching"}) ||
-         (c.Has("before") && Negated(c));
+  return c.HasAny({"until",   "till",     "unless",      "only",
+                   "never",   "not",      "cannot",      "cant",
+                   "dont",    "avoid",    "avoiding",    "without",
+                   "latter",  "former",   "specific",    "away",
+                   "bypass",  "strict",   "strictly",    "proceed",
+                   "precede", "precedes", "predecessor", "successor"}) ||
+         c.HasAnyPhrase({"stay away", "keep away"}) || OrderingBefore(c);
 }
 
 bool HasSequenceCue(const Command& c) {
@@ -761,9 +790,14 @@ std::optional<Readings> ParseTwo(const Command& c) {
   const std::string& p0 = c.props[0];
   const std::string& p1 = c.props[1];
   auto other = [&](int i) { return c.props[1 - i]; };
-  // Wait: stay at h until g.
+  // Wait: stay at h until g. A hold without a bound ("go to g but remain
+  // on h", "without leaving h") holds throughout instead.
+  const bool bounded_hold =
+      c.HasAny({"until", "till", "til", "util", "unless", "before", "once",
+                "after", "otherwise", "releases", "release"}) ||
+      c.HasPhrase("as long as");
   if (int held = -1;
-      HasHoldVerb(c, &held) &&
+      bounded_hold && HasHoldVerb(c, &held) &&
       (!IsPatrolling(c) || c.HasAny({"until", "till", "unless", "before"}))) {
     const std::string& h = c.props[held];
     const std::string g = other(held);
@@ -773,6 +807,18 @@ std::optional<Readings> ParseTwo(const Command& c) {
       (c.HasAny({"finally", "first"}) ||
        (c.Has("then") && !c.HasPhrase("only then"))) &&
       !c.HasAny({"whenever", "if", "every", "each", "response"});
+  // "go to g but remain on h", "go to g without ever leaving h": h holds
+  // throughout the way to g.
+  const bool leave_verb =
+      c.HasAny({"leave", "leaving", "exit", "exiting", "depart"});
+  if (int held = -1; !bounded_hold && !then_cue && HasHoldVerb(c, &held) &&
+                     !IsPatrolling(c) && !HasStrictCue(c) &&
+                     (!leave_verb || Negated(c))) {
+    const std::string& h = c.props[held];
+    const std::string g = other(held);
+    return Readings{{And({F(g), G(h)}), 0, "stay_within"},
+                    {U(h, g), -2.5, "wait"}};
+  }
   if (HasStrictCue(c) || then_cue) return std::nullopt;
   int trigger = TriggerProp(c);
   bool negated = Negated(c);
@@ -780,6 +826,26 @@ std::optional<Readings> ParseTwo(const Command& c) {
     int t = trigger >= 0 ? trigger : 0;
     return Readings{
         {G(Implies(c.props[t], X(G(Not(other(t)))))), 0, "future_avoidance"}};
+  }
+  // "b within the next two steps": a bounded response, not "the next".
+  for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
+    const std::optional<int> n = NumberWord(c.words[i]);
+    static const std::set<std::string, std::less<>> kUnit = {
+        "steps", "states", "instants", "ticks", "moments", "cycles"};
+    if (!n || *n < 2 || *n > 8 || kUnit.count(c.words[i + 1]) == 0 ||
+        !c.Has("within")) {
+      continue;
+    }
+    const int t = trigger >= 0 ? trigger : 0;
+    std::vector<std::string> alts;
+    std::string step = other(t);
+    for (int k = 0; k < *n; ++k) {
+      step = X(step);
+      alts.push_back(step);
+    }
+    return Readings{
+        {G(Implies(c.props[t], internal::Or(alts))), 0, "bounded_reaction"},
+        {G(Implies(c.props[t], X(other(t)))), -2.5, "prompt_reaction"}};
   }
   bool prompt =
       c.HasAny({"immediately", "right", "directly", "straight", "instantly",
@@ -827,8 +893,17 @@ std::optional<Readings> ParseTwo(const Command& c) {
                 "thereafter", "onwards", "onward"}) ||
       c.HasAnyPhrase({"any more", "after that", "from then", "ever again",
                       "no longer", "for all time", "from that"});
+  const bool event = c.HasAny(
+      {"see",       "sees",      "seeing",  "seen",     "observe",  "observes",
+       "observed",  "observing", "occur",   "occurs",   "occurred", "occured",
+       "occurring", "happen",    "happens", "happened", "arrive",   "arrives",
+       "appears",   "detected",  "spotted"});
+  // "go to a before going to b" is a sequence; a negated or observed
+  // "before" ("do not reach b before a", "see b before going to a")
+  // orders.
   bool until_cue =
-      c.HasAny({"until", "till", "unless", "prior", "before", "til", "util"}) ||
+      c.HasAny({"until", "till", "unless", "til", "util"}) ||
+      (OrderingBefore(c) || (c.HasAny({"prior", "before"}) && event)) ||
       c.HasAnyPhrase({"without visiting", "without going", "without reaching",
                       "without first", "without having"}) ||
       (c.Has("only") && c.HasAny({"after", "then", "if", "once"}));
@@ -853,12 +928,6 @@ std::optional<Readings> ParseTwo(const Command& c) {
     int enabler = order[0] == c.props[0] ? 0 : 1;
     const std::string& e = c.props[enabler];
     const std::string f = other(enabler);
-    bool event =
-        c.HasAny({"see",      "sees",     "seeing",    "seen",    "observe",
-                  "observes", "observed", "observing", "occur",   "occurs",
-                  "occurred", "occured",  "occurring", "happen",  "happens",
-                  "happened", "arrive",   "arrives",   "appears", "detected",
-                  "spotted"});
     bool permission = c.HasAny({"can", "cannot", "cant", "allowed", "may",
                                 "permitted", "avoid", "able"});
     bool sequence = c.HasAny({"then", "finally"}) ||
@@ -1033,7 +1102,8 @@ std::optional<Readings> ParseCommand(const Command& c, bool allow_split) {
                 "since",    "leave",       "exit",      "stay",       "remain",
                 "only",     "immediately", "right",     "next",       "locks",
                 "prevents", "otherwise",   "latter",    "former",     "through",
-                "revisit",  "return",      "returning", "again"});
+                "revisit",  "return",      "returning", "again",      "leaving",
+                "exiting",  "outside"});
   if (allow_split && !relation && c.props.size() >= 2 && Negated(c)) {
     std::vector<bool> neg_only = NegatedOnly(c);
     std::size_t n_neg = static_cast<std::size_t>(

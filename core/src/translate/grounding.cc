@@ -97,6 +97,17 @@ std::string NumberValue(const std::string& w) {
   if (auto it = kNumbers.find(w); it != kNumbers.end()) {
     return std::to_string(it->second);
   }
+  // "2nd" with its digit spelled out: "twond", "onest", "threerd".
+  for (std::string_view suffix : {"st", "nd", "rd", "th"}) {
+    if (w.size() <= suffix.size() ||
+        w.compare(w.size() - suffix.size(), suffix.size(), suffix) != 0) {
+      continue;
+    }
+    auto it = kNumbers.find(w.substr(0, w.size() - suffix.size()));
+    if (it != kNumbers.end() && it->second <= 10) {
+      return std::to_string(it->second);
+    }
+  }
   std::size_t digits = 0;
   while (digits < w.size() &&
          std::isdigit(static_cast<unsigned char>(w[digits])) != 0) {

@@ -79,7 +79,7 @@ const WordSet& MotionWords() {
       "entering", "arrive",   "arriving",   "get",     "drive",     "fly",
       "walk",     "find",     "come",       "pass",    "passing",   "touch",
       "touching", "approach", "return",     "proceed", "way",       "stop",
-      "explore"};
+      "explore",  "continue", "continuing"};
   return k;
 }
 const WordSet& StateWords() {
@@ -325,8 +325,12 @@ class Splitter {
       return take(w == "if" ? 1 : 2, Conn::kIf);
     }
     if (w == "whenever" || w == "anytime") return take(1, Conn::kWhenever);
+    // "every time a ..." is a condition; "in every time step" an adverb.
+    static const WordSet kTimeUnit = {"step",    "steps",    "point", "points",
+                                      "instant", "instants", "unit"};
     if ((w == "every" || w == "each" || w == "any") &&
-        (next == "time" || next == "moment")) {
+        (next == "time" || next == "moment") &&
+        kTimeUnit.count(Word(i_ + 2)) == 0) {
       return take(2, Conn::kWhenever);
     }
     if (w == "when") return take(1, Conn::kWhen);
@@ -687,6 +691,10 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   }
   if (one_of) {
     const std::string d = Or(order);
+    // "either a or b holds infinitely often": G F (a | b) is G F a | G F b.
+    if (HasAny(c, {"infinitely", "repeatedly"})) {
+      return {formula(G(F(d)), "one_of_repeated")};
+    }
     if (always || stay) return {formula(G(d), "one_of_always")};
     if (eventual || !state) return {formula(F(d), "one_of_eventually")};
     return {formula(d, "one_of"), formula(F(d), "one_of_eventually", -1)};
@@ -734,10 +742,12 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   const bool always =
       HasAny(c, {"always", "globally", "invariably", "constantly", "forever",
                  "permanently"}) ||
-      HasAnyPhrase(c, {"at all times", "all the time", "every step", "at every",
-                       "each step", "from then on", "from that moment",
-                       "from that point", "from now on", "from there on",
-                       "ever after", "every state", "any time"});
+      HasAnyPhrase(
+          c, {"at all times", "all the time", "every step", "at every",
+              "each step", "from then on", "from that moment",
+              "from that point", "from now on", "from there on", "ever after",
+              "every state", "any time", "every time step", "each time step",
+              "every time point", "all time steps"});
   const bool next =
       HasAny(c, {"next", "immediately", "instantly", "directly"}) ||
       HasAnyPhrase(
@@ -759,6 +769,17 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
                                "stays", "remains", "keep", "keeps", "persist",
                                "persists", "persisting"}) &&
                     !repeat;
+  // A permission ("then you may stay at a or go to b", "you can now head
+  // to b") obliges nothing; the obligation reading is the alternative.
+  const bool permission =
+      !neg && !HasAny(c, {"only", "must", "have", "need", "should"}) &&
+      (HasAny(c, {"may", "can", "could", "allowed", "permitted"}) ||
+       HasAnyPhrase(c, {"free to", "feel free"})) &&
+      (motion || stay);
+  if (permission) {
+    return {{Kind::kNone, order, false, "", 0, "permission"},
+            {Kind::kVisit, order, false, "", -2, "visit"}};
+  }
   if (Meanings spec = ReadSpecClause(c, forced_negative, neg, always, eventual,
                                      stay, state, order);
       !spec.empty()) {
@@ -826,7 +847,9 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
     if (stop && !forced_negative) {
       return {{Kind::kRepeat, order, false, "", 0, "patrolling"}};
     }
-    if (leave && !forced_negative) {
+    // "do not leave a", and "without leaving a" (a forced negation):
+    // stay in a.
+    if (leave) {
       return {{Kind::kStay, order, false, "", 0, "stay"},
               {Kind::kAvoid, order, false, "", -2, "avoid"}};
     }
@@ -952,9 +975,11 @@ class Composer {
   // A bare "always" / "at every step" qualified the whole command.
   void set_global(bool g) { global_ = g; }
   int dangling() const {
-    return static_cast<int>(std::count_if(
-        leaves_.begin(), leaves_.end(),
-        [](const Meanings& m) { return m.front().kind == Kind::kNone; }));
+    return static_cast<int>(
+        std::count_if(leaves_.begin(), leaves_.end(), [](const Meanings& m) {
+          return m.front().kind == Kind::kNone &&
+                 m.front().pattern != "permission";
+        }));
   }
 
   // Alternative readings: every choice at its first option, then each
@@ -1285,7 +1310,7 @@ class Composer {
         const int o = Choose();
         Mission goal = MissionOf(n.kids[0], under_cond);
         Mission avoid = MissionOf(n.kids[1], under_cond);
-        if (o == 0 && !goal.steps.empty()) {
+        if (o == 0 && !goal.steps.empty() && !avoided_.empty()) {
           // "go to a without touching b": b is avoided on the way to a.
           pattern_ += "restricted_avoidance;";
           goal.steps.front().guard = Conj(avoided_, true);

@@ -80,6 +80,85 @@ std::vector<std::string> Cues(const Words& words) {
   return out;
 }
 
+bool IsCountWord(const std::string& w) {
+  static const std::set<std::string> kCount = {"one",  "two", "three", "four",
+                                               "five", "six", "seven", "eight"};
+  return kCount.count(w) > 0 || (w.size() == 1 && w[0] >= '1' && w[0] <= '9');
+}
+
+// Cues of the command's structure that the word classes miss: a comma
+// (clauses in order), a step count ("within the next two steps"), two
+// conditions (nested or parallel rules) and an imperative after a
+// "once" / "after" clause ("once you are on a, go to b": a sequence, where
+// "once you go to a you must go to b" is a rule).
+std::vector<std::string> StructureCues(std::string_view lifted_text,
+                                       const Words& words) {
+  std::vector<std::string> out;
+  if (lifted_text.find(',') != std::string_view::npos) out.push_back("comma");
+  static const std::set<std::string> kUnit = {"step",   "steps",    "state",
+                                              "states", "instants", "ticks"};
+  static const std::set<std::string> kCond = {"if", "whenever", "when"};
+  int conditions = 0;
+  bool steps = false;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    conditions += kCond.count(words[i]) > 0 ? 1 : 0;
+    steps = steps || (i + 1 < words.size() && IsCountWord(words[i]) &&
+                      kUnit.count(words[i + 1]) > 0);
+  }
+  if (steps) out.push_back("steps");
+  // "a before b" orders when negated or obliged ("never b before a",
+  // "you must visit a before b"); plain, it is a sequence.
+  static const std::set<std::string> kOrdering = {
+      "never",   "not",  "no",   "dont", "cannot", "cant", "avoid",
+      "without", "must", "only", "have", "has",    "need", "required"};
+  const auto has = [&](const std::set<std::string>& ws) {
+    return std::any_of(words.begin(), words.end(),
+                       [&](const std::string& w) { return ws.count(w) > 0; });
+  };
+  if (has({"before", "prior"}) && !has(kOrdering)) {
+    out.push_back("plain_before");
+  }
+  if (conditions >= 2) out.push_back("two_conditions");
+  static const std::set<std::string> kModal = {
+      "must",    "have", "has",    "need",  "needs", "should", "required",
+      "allowed", "can",  "cannot", "never", "not",   "dont"};
+  static const std::set<std::string> kImperative = {
+      "go",    "visit",  "fly",     "head",   "move",  "navigate", "proceed",
+      "reach", "travel", "walk",    "drive",  "enter", "return",   "continue",
+      "find",  "make",   "descend", "ascend", "climb", "take",     "come"};
+  const bool obligation =
+      std::any_of(words.begin(), words.end(),
+                  [&](const std::string& w) { return kModal.count(w) > 0; });
+  const std::size_t comma = lifted_text.find(',');
+  if (!obligation && comma != std::string_view::npos && !words.empty() &&
+      (words.front() == "once" || words.front() == "after")) {
+    const Words rest = LowerWords(lifted_text.substr(comma + 1));
+    std::size_t k = 0;
+    while (k < rest.size() && (rest[k] == "then" || rest[k] == "please" ||
+                               rest[k] == "you" || rest[k] == "now")) {
+      ++k;
+    }
+    if (k < rest.size() && kImperative.count(rest[k]) > 0) {
+      out.push_back("leading_imperative");
+    }
+  }
+  return out;
+}
+
+// The cue classes with "before" split: the corpora's "before" is negated
+// or obliged and orders ("never b before a"); a plain "before" is a
+// sequence and must not inherit those weights.
+std::vector<std::string> CommandCues(std::string_view lifted_text,
+                                     const Words& words) {
+  std::vector<std::string> out = Cues(words);
+  const std::vector<std::string> structure = StructureCues(lifted_text, words);
+  const bool plain_before = std::find(structure.begin(), structure.end(),
+                                      "plain_before") != structure.end();
+  if (plain_before) std::erase(out, std::string("before"));
+  out.insert(out.end(), structure.begin(), structure.end());
+  return out;
+}
+
 bool Contains(ltl::Formula f, ltl::Op op) {
   bool found = false;
   ltl::ForEachNode(f, [&](ltl::Formula n) { found = found || n.op() == op; });
@@ -269,7 +348,7 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
                      "the command matches no known mission pattern",
                      {Violation{"/text", "no pattern matched", std::nullopt}});
   }
-  const std::vector<std::string> cues = Cues(words);
+  const std::vector<std::string> cues = CommandCues(lifted_text, words);
   std::vector<PooledCandidate> out;
   for (const Pooled& p : pool) {
     Features f;
@@ -285,7 +364,11 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
       for (std::size_t from = 0; from <= pat.size();) {
         std::size_t to = pat.find('+', from);
         if (to == std::string::npos) to = pat.size();
-        f.emplace_back("pattern:" + pat.substr(from, to - from), 1);
+        const std::string name = "pattern:" + pat.substr(from, to - from);
+        f.emplace_back(name, 1);
+        // A Lang2LTL pattern over a long command of ordered clauses is
+        // often a misreading ("..., and after that return to d").
+        if (comp.clauses >= 3) f.emplace_back(name + "*long", 1);
         from = to + 1;
       }
     }

@@ -683,6 +683,8 @@ std::vector<bool> ImmediateSteps(const Command& c, const Words& order) {
   return out;
 }
 
+std::vector<bool> NegatedOnly(const Command& c);
+
 Readings ParseSequence(const Command& c) {
   Words order = TemporalOrder(c);
   if (std::vector<bool> immediate = ImmediateSteps(c, order);
@@ -704,6 +706,16 @@ Readings ParseSequence(const Command& c) {
   if (HasStrictCue(c)) {
     return {{strict, 0, "strictly_ordered_visit"},
             {ordered, -2, "ordered_visit"}};
+  }
+  // "go to a but do not go through b first": b is only forbidden before
+  // a, never a goal.
+  if (HasOrderedCue(c) && order.size() == 2 && Negated(c)) {
+    const std::size_t later = static_cast<std::size_t>(
+        std::find(c.props.begin(), c.props.end(), order[1]) - c.props.begin());
+    if (NegatedOnly(c)[later]) {
+      return {{U(Not(order[1]), order[0]), 0, "past_avoidance"},
+              {ordered, -2, "ordered_visit"}};
+    }
   }
   if (HasOrderedCue(c)) {
     return {{ordered, 0, "ordered_visit"},
@@ -946,7 +958,12 @@ std::optional<Readings> ParseTwo(const Command& c) {
                   {Ordered({e, f}), -2, "ordered_visit"}};
     Readings ordered{{Ordered({e, f}), 0, "ordered_visit"},
                      {U(Not(f), e), -2, "past_avoidance"}};
-    if ((event || permission || negated) && !sequence) return past;
+    // "…, then you can proceed to f": a permission sets no goal.
+    const bool obliged = c.HasAny({"must", "have", "has", "need", "should"});
+    if ((event || permission || negated) &&
+        (!sequence || (permission && !obliged))) {
+      return past;
+    }
     if (HasStrictCue(c)) {
       return Readings{{StrictlyOrdered({e, f}), 0, "strictly_ordered_visit"},
                       {Ordered({e, f}), -2, "ordered_visit"}};

@@ -198,6 +198,17 @@ TEST(ReaderTest, OnceYouAreThereIsASequence) {
   ExpectReads("once you go to a you must go to b", kAB, "G (a -> F b)");
 }
 
+// A hold without a bound holds throughout; a landmark named only as
+// forbidden before the goal is no goal.
+TEST(ReaderTest, UnboundedHoldsAndForbiddenFirsts) {
+  ExpectReads("go to a but remain on b", kAB, "F a & G b");
+  ExpectReads("go to a and never leave b", kAB, "F a & G b");
+  ExpectReads("reach a without ever exiting b", kAB, "F a & G b");
+  ExpectReads("stay at b until you reach a", kAB, "b U a");
+  ExpectReads("head to a, but do not pass through b first", kAB, "!b U a");
+  ExpectReads("go to a but do not enter b first", kAB, "!b U a");
+}
+
 TEST(ReaderTest, BoundedResponsesAndNestedConditions) {
   ExpectReads("whenever a, b within the next two steps", kAB,
               "G (a -> (X b | X X b))");

@@ -1121,7 +1121,16 @@ std::optional<Readings> ParseCommand(const Command& c, bool allow_split) {
                 "prevents", "otherwise",   "latter",    "former",     "through",
                 "revisit",  "return",      "returning", "again",      "leaving",
                 "exiting",  "outside"});
-  if (allow_split && !relation && c.props.size() >= 2 && Negated(c)) {
+  // "do not enter b first" forbids b before the goal: no split.
+  bool forbidden_first = false;
+  for (std::size_t k = 0; k < c.words.size(); ++k) {
+    if (c.words[k] != "first") continue;
+    for (std::size_t j = k; j-- > 0 && k - j <= 5;) {
+      forbidden_first = forbidden_first || IsNegationWord(c.words[j]);
+    }
+  }
+  if (allow_split && !relation && !forbidden_first && c.props.size() >= 2 &&
+      Negated(c)) {
     std::vector<bool> neg_only = NegatedOnly(c);
     std::size_t n_neg = static_cast<std::size_t>(
         std::count(neg_only.begin(), neg_only.end(), true));

@@ -330,6 +330,73 @@ TEST_F(LtlfToDfaTest, DeadlineIsEnforced) {
   EXPECT_LT(elapsed, std::chrono::seconds(5));
 }
 
+// A formula (or conjunct) over fewer propositions than the alphabet is
+// translated over the letters as its propositions see them and read back
+// over the whole alphabet: the same minimal, canonical DFA.
+TEST_F(LtlfToDfaTest, AlphabetsWiderThanTheFormula) {
+  std::mt19937_64 rng(31);
+  testing::RandomFormulaOptions options;
+  options.atoms = {"a", "c"};
+  options.max_size = 16;
+  const std::vector<std::string> props = {"a", "b", "c", "d"};
+  const auto full = Alphabet::Full(props).value();
+  const auto onehot = Alphabet::OneHot(props).value();
+  for (int i = 0; i < 200; ++i) {
+    Formula f = testing::RandomFormula(factory_, rng, options);
+    auto narrow = LtlfToDfa(f, Alphabet::Full(options.atoms).value());
+    ASSERT_TRUE(narrow.has_value());
+    for (const Alphabet* alphabet : {&full, &onehot}) {
+      auto dfa = LtlfToDfa(f, *alphabet);
+      ASSERT_TRUE(dfa.has_value()) << ltl::ToString(f);
+      ASSERT_TRUE(StatesDistinguishable(*dfa)) << ltl::ToString(f);
+      auto again = Minimize(*dfa);
+      ASSERT_TRUE(again.has_value());
+      EXPECT_EQ(again->table(), dfa->table()) << ltl::ToString(f);
+      if (alphabet == &full) {
+        EXPECT_EQ(dfa->num_states(), narrow->num_states()) << ltl::ToString(f);
+      }
+      for (int t = 0; t < 20; ++t) {
+        ltl::NamedTrace trace;
+        std::vector<std::size_t> word;
+        for (std::size_t n = 1 + rng() % 7; n > 0; --n) {
+          word.push_back(rng() % alphabet->size());
+          trace.push_back(alphabet->Names(alphabet->letters()[word.back()]));
+        }
+        ASSERT_EQ(dfa->Accepts(word), ltl::HoldsLtlf(f, trace))
+            << ltl::ToString(f);
+      }
+    }
+  }
+}
+
+// Issue 15's attack: eight independent conjuncts over a full alphabet of 16
+// propositions. Each conjunct's DFA is small, but their product has about
+// 9^8 states; its size is known from the parts, so the budget refuses it
+// before any product table is filled.
+TEST_F(LtlfToDfaTest, IndependentProductOverBudgetIsRefusedFromItsParts) {
+  std::string text;
+  std::vector<std::string> props;
+  for (int i = 0; i < 8; ++i) {
+    const std::string p = "p" + std::to_string(i), q = "q" + std::to_string(i);
+    text += (i ? " & F(" : "F(") + p + " & X(X(X(" + q + "))))";
+    props.push_back(p);
+    props.push_back(q);
+  }
+  Formula f = Parse(text);
+  auto dfa = LtlfToDfa(f, Alphabet::Full(props).value());
+  ASSERT_FALSE(dfa.has_value());
+  EXPECT_EQ(dfa.error().reason, "automata.budget_exceeded");
+  // Two of the conjuncts fit, and their product is exactly the count.
+  auto two = LtlfToDfa(Parse("F(p0 & X(X(X(q0)))) & F(p1 & X(X(X(q1))))"),
+                       Alphabet::Full(props).value());
+  ASSERT_TRUE(two.has_value()) << two.error().ToString();
+  auto one = LtlfToDfa(Parse("F(p0 & X(X(X(q0))))"),
+                       Alphabet::Full({"p0", "q0"}).value());
+  ASSERT_TRUE(one.has_value());
+  // No dead state (F can always still be met): every pair is a state.
+  EXPECT_EQ(two->num_states(), one->num_states() * one->num_states());
+}
+
 TEST_F(LtlfToDfaTest, MissingPropositionsAreFalse) {
   Formula f = Parse("F a | G b");
   auto dfa = LtlfToDfa(f, Alphabet::OneHot({"a", "c"}).value());

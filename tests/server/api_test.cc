@@ -338,6 +338,16 @@ std::vector<BadInput> Catalogue() {
   auto plan = [&](const std::string& extra) {
     return R"({"env":)" + env + "," + extra + "}";
   };
+  Json conjuncts = {
+      {"formula", ""}, {"props", Json::array()}, {"alphabet", "full"}};
+  for (int i = 0; i < 8; ++i) {
+    const std::string p = "p" + std::to_string(i), q = "q" + std::to_string(i);
+    std::string& formula = conjuncts["formula"].get_ref<std::string&>();
+    formula += (i ? " & F(" : "F(") + p + " & X(X(X(" + q + "))))";
+    conjuncts["props"].push_back(p);
+    conjuncts["props"].push_back(q);
+  }
+  const std::string independent_conjuncts = conjuncts.dump();
   return {
       {"malformed json", "/plan", R"({"env": )", 400, "request.malformed_json"},
       {"not an object", "/plan", "[1, 2]", 400, "request.invalid_field"},
@@ -417,6 +427,10 @@ std::vector<BadInput> Catalogue() {
       {"automaton over budget", "/automaton",
        R"j({"formula":"F(a & X[20] b)","alphabet":"full"})j", 400,
        "automata.budget_exceeded"},
+      // Issue 15: the product of eight small conjuncts over 2^16 letters is
+      // refused from the conjuncts' sizes (before, a 504 at the deadline).
+      {"automaton of independent conjuncts over budget", "/automaton",
+       independent_conjuncts, 400, "automata.budget_exceeded"},
       {"automaton bad format", "/automaton",
        R"({"formula":"F a","format":"png"})", 400, "request.invalid_field"},
       {"automaton ltl svg", "/automaton",

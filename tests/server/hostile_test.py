@@ -421,15 +421,18 @@ def huge_number(port):
 
 
 def state_budget(port):
-    """A full alphabet over many props is refused before allocating."""
+    """A full alphabet over many props is refused before allocating: a 400
+    budget_exceeded decided from the conjuncts' sizes, not a 504 at the
+    deadline (4 s here)."""
     formula = " & ".join(f"F(p{i} & X(X(X(q{i}))))" for i in range(8))
     props = [f"p{i}" for i in range(8)] + [f"q{i}" for i in range(8)]
+    start = time.monotonic()
     status, _, answer = exchange(port, post("/automaton", {
         "formula": formula, "props": props, "alphabet": "full"}), 60)
+    took = time.monotonic() - start
     reason = json.loads(answer).get("reason", "")
-    ok = status in (400, 413, 504) and "budget" in reason or \
-        reason.endswith("deadline_exceeded")
-    return ok, f"{status} {reason}"
+    ok = status == 400 and reason == "automata.budget_exceeded"
+    return ok, f"{status} {reason} after {took:.1f} s"
 
 
 def response_budget(port):

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <optional>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "selp/common/check.h"
 
@@ -114,6 +115,10 @@ std::size_t Dfa::num_transitions() const {
 }
 
 namespace internal {
+
+DfaTable CanonicalTable(DfaTable dfa) {
+  return Canonical(dfa.letters, dfa.initial, dfa.accepting, dfa.delta);
+}
 
 Result<DfaTable> MinimizeTable(DfaTable dfa, const Budget& budget) {
   const std::size_t k = dfa.letters;
@@ -259,6 +264,126 @@ std::optional<State> SinkState(const DfaTable& dfa, bool accepting) {
   return std::nullopt;
 }
 
+// The letters as `dfa` sees them: letters whose columns (successors of
+// every state) agree share a class, numbered by first letter. Returns the
+// class of each letter and the first letter of each class. Columns are
+// told apart by a hash and then compared in full: a collision gives
+// nothing.
+std::optional<std::pair<std::vector<std::uint32_t>, std::vector<std::size_t>>>
+LetterClasses(const DfaTable& dfa) {
+  const std::size_t k = dfa.letters;
+  std::vector<std::uint64_t> hash(k, 0xcbf29ce484222325ULL);
+  for (State s = 0; s < dfa.num_states(); ++s) {
+    const State* row = &dfa.delta[s * k];
+    for (std::size_t l = 0; l < k; ++l) {
+      hash[l] = (hash[l] ^ row[l]) * 0x100000001b3ULL;
+    }
+  }
+  std::unordered_map<std::uint64_t, std::uint32_t> class_of_hash;
+  std::vector<std::uint32_t> letter_class(k);
+  std::vector<std::size_t> first;
+  std::vector<std::size_t> rep_of(k);
+  for (std::size_t l = 0; l < k; ++l) {
+    auto [it, fresh] = class_of_hash.try_emplace(
+        hash[l], static_cast<std::uint32_t>(first.size()));
+    if (fresh) first.push_back(l);
+    letter_class[l] = it->second;
+    rep_of[l] = first[it->second];
+  }
+  // Row by row, as the table is laid out.
+  for (State s = 0; s < dfa.num_states(); ++s) {
+    const State* row = &dfa.delta[s * k];
+    for (std::size_t l = 0; l < k; ++l) {
+      if (row[l] != row[rep_of[l]]) return std::nullopt;
+    }
+  }
+  return std::pair{std::move(letter_class), std::move(first)};
+}
+
+// The number of states PackedProduct reaches (tuples decided by a
+// component merged into one), counted without building its table, or
+// nothing when that is not cheap. It is when every combination of the
+// parts' letter classes is some letter (as over a full alphabet of
+// propositions split among the parts): a tuple's successors are then all
+// combinations of its components' successors, so a state of the product
+// costs the product of its components' distinct successors (4^8 for 8
+// parts over two propositions each) instead of every letter (2^16). The
+// count stops just past `limit`.
+std::optional<std::size_t> CountProductStates(
+    const std::vector<DfaTable>& parts, const std::vector<int>& shift,
+    const std::vector<State>& decisive, std::uint64_t start, bool start_decided,
+    std::size_t limit, StopPoller& poller) {
+  const std::size_t m = parts.size(), k = parts.front().letters;
+  // Successors of each state of each part, distinct.
+  std::vector<std::vector<std::vector<State>>> successors(m);
+  std::unordered_set<std::uint64_t> combinations;
+  std::vector<std::uint64_t> combination(k, 0);
+  std::size_t expected = 1;
+  int bits = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    auto classes = LetterClasses(parts[i]);
+    if (!classes) return std::nullopt;
+    const auto& [letter_class, representative] = *classes;
+    expected *= representative.size();
+    if (expected > k) return std::nullopt;
+    const int class_bits = BitsFor(representative.size() + 1);
+    for (std::size_t l = 0; l < k; ++l) {
+      combination[l] |= std::uint64_t{letter_class[l]} << bits;
+    }
+    bits += class_bits;
+    if (bits > 64) return std::nullopt;
+    successors[i].resize(parts[i].num_states());
+    for (State s = 0; s < parts[i].num_states(); ++s) {
+      auto& next = successors[i][s];
+      for (std::size_t l : representative) next.push_back(parts[i].Step(s, l));
+      std::sort(next.begin(), next.end());
+      next.erase(std::unique(next.begin(), next.end()), next.end());
+    }
+  }
+  combinations.insert(combination.begin(), combination.end());
+  if (combinations.size() != expected) return std::nullopt;  // not a product
+
+  std::unordered_set<std::uint64_t> seen;
+  std::vector<std::uint64_t> queue;
+  bool decided_seen = start_decided;
+  if (!start_decided) {
+    seen.insert(start);
+    queue.push_back(start);
+  }
+  auto count = [&] { return seen.size() + (decided_seen ? 1 : 0); };
+  std::vector<const std::vector<State>*> options(m);
+  std::vector<std::size_t> pick(m);
+  for (std::size_t q = 0; q < queue.size() && count() <= limit; ++q) {
+    if (poller.Tick()) return std::nullopt;  // the caller reports the stop
+    for (std::size_t i = 0; i < m; ++i) {
+      const State s =
+          (queue[q] >> shift[i]) &
+          ((std::uint64_t{1} << BitsFor(parts[i].num_states())) - 1);
+      options[i] = &successors[i][s];
+      pick[i] = 0;
+    }
+    // Every combination of the components' successors (an odometer).
+    while (count() <= limit) {
+      std::uint64_t next = 0;
+      bool is_decided = false;
+      for (std::size_t i = 0; i < m; ++i) {
+        const State t = (*options[i])[pick[i]];
+        is_decided = is_decided || t == decisive[i];
+        next |= std::uint64_t{t} << shift[i];
+      }
+      if (is_decided) {
+        decided_seen = true;
+      } else if (seen.insert(next).second) {
+        queue.push_back(next);
+      }
+      std::size_t i = 0;
+      while (i < m && ++pick[i] == options[i]->size()) pick[i++] = 0;
+      if (i == m) break;
+    }
+  }
+  return count();
+}
+
 // The product of parts whose state numbers pack into one 64-bit key.
 Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
                                bool conjunction, bool minimize,
@@ -279,6 +404,30 @@ Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
   std::vector<State> decisive(m, kNone);
   for (std::size_t i = 0; i < m; ++i) {
     decisive[i] = SinkState(parts[i], !conjunction).value_or(kNone);
+  }
+
+  std::uint64_t start = 0;
+  bool start_decided = false;
+  for (std::size_t i = 0; i < m; ++i) {
+    start |= std::uint64_t{parts[i].initial} << shift[i];
+    start_decided = start_decided || parts[i].initial == decisive[i];
+  }
+  StopPoller poller(budget.stop, 64);
+  const std::size_t state_limit = budget.StateLimit(k);
+  {
+    // Over budget for sure if every tuple were reached? Then count the
+    // tuples that are, cheaply where possible, before a table row of k
+    // letters is filled: the same verdict as building it, without
+    // allocating up to the budget first.
+    std::size_t tuples = 1;
+    for (const DfaTable& p : parts) {
+      tuples = tuples > state_limit ? tuples : tuples * p.num_states();
+    }
+    if (tuples > state_limit) {
+      const std::optional<std::size_t> reached = CountProductStates(
+          parts, shift, decisive, start, start_decided, state_limit, poller);
+      if (reached && *reached > state_limit) return OverBudget(budget, k);
+    }
   }
 
   // Key -> state: a direct table when the packed keys are short, else
@@ -340,16 +489,8 @@ Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
     return *slot;
   };
 
-  std::uint64_t start = 0;
-  bool start_decided = false;
-  for (std::size_t i = 0; i < m; ++i) {
-    start |= std::uint64_t{parts[i].initial} << shift[i];
-    start_decided = start_decided || parts[i].initial == decisive[i];
-  }
   intern(start, start_decided);
-  StopPoller poller(budget.stop, 64);
   std::vector<const State*> rows(m);
-  const std::size_t state_limit = budget.StateLimit(k);
   for (State t = 0; t < keys.size(); ++t) {
     if (keys.size() > state_limit) return OverBudget(budget, k);
     if (poller.Tick()) return Unexpected(budget.stop.StopError("automata"));
@@ -373,6 +514,84 @@ Result<DfaTable> PackedProduct(const std::vector<DfaTable>& parts,
   return MinimizeTable(std::move(out), budget);
 }
 
+// `result`, with a budget error restated for `budget` over `letters` letters
+// (a construction over fewer letters was bounded by the same states).
+Result<DfaTable> WithBudgetOf(Result<DfaTable> result, const Budget& budget,
+                              std::size_t letters) {
+  if (!result && result.error().reason == "automata.budget_exceeded") {
+    return OverBudget(budget, letters);
+  }
+  return result;
+}
+
+// PackedProduct over the letters as the parts together see them (the
+// combinations of their LetterClasses that occur), read back over every
+// letter: a product of two conjuncts over two propositions each steps 16
+// letters, not the 2^16 of a full alphabet over 16 propositions, and so
+// does its minimisation.
+Result<DfaTable> ClassProduct(const std::vector<DfaTable>& parts,
+                              bool conjunction, bool minimize,
+                              const Budget& budget) {
+  const std::size_t k = parts.front().letters;
+  std::vector<std::uint64_t> key(k, 0);
+  int bits = 0;
+  for (const DfaTable& part : parts) {
+    auto classes = LetterClasses(part);
+    const int class_bits = classes ? BitsFor(classes->second.size() + 1) : 65;
+    if (bits + class_bits > 64) {
+      return PackedProduct(parts, conjunction, minimize, budget);
+    }
+    for (std::size_t l = 0; l < k; ++l) {
+      key[l] |= std::uint64_t{classes->first[l]} << bits;
+    }
+    bits += class_bits;
+  }
+  std::unordered_map<std::uint64_t, std::uint32_t> joint;
+  std::vector<std::uint32_t> joint_of(k);
+  std::vector<std::size_t> representative;
+  for (std::size_t l = 0; l < k; ++l) {
+    auto [it, fresh] = joint.try_emplace(
+        key[l], static_cast<std::uint32_t>(representative.size()));
+    if (fresh) representative.push_back(l);
+    joint_of[l] = it->second;
+  }
+  const std::size_t r = representative.size();
+  if (2 * r > k) return PackedProduct(parts, conjunction, minimize, budget);
+  std::vector<DfaTable> narrow_parts;
+  for (const DfaTable& part : parts) {
+    DfaTable narrow{r, part.initial, part.accepting, {}, false};
+    narrow.delta.reserve(part.num_states() * r);
+    for (State s = 0; s < part.num_states(); ++s) {
+      for (std::size_t l : representative) {
+        narrow.delta.push_back(part.Step(s, l));
+      }
+    }
+    narrow_parts.push_back(std::move(narrow));
+  }
+  // The table read back has k letters a row: bound its states by them.
+  Budget narrow_budget = budget;
+  narrow_budget.max_states = budget.StateLimit(k);
+  auto product = WithBudgetOf(
+      PackedProduct(narrow_parts, conjunction, minimize, narrow_budget), budget,
+      k);
+  if (!product) return product;
+  DfaTable lifted;
+  lifted.letters = k;
+  lifted.initial = product->initial;
+  lifted.accepting = std::move(product->accepting);
+  lifted.delta.resize(lifted.accepting.size() * k);
+  for (std::size_t s = 0; s < lifted.accepting.size(); ++s) {
+    for (std::size_t l = 0; l < k; ++l) {
+      lifted.delta[s * k + l] = product->delta[s * r + joint_of[l]];
+    }
+  }
+  // Classes are numbered by their first letter, so breadth-first over all
+  // letters meets the states in the order it does over the classes.
+  lifted.canonical = product->canonical;
+  if (lifted.canonical) return lifted;
+  return Canonical(k, lifted.initial, lifted.accepting, lifted.delta);
+}
+
 }  // namespace
 
 constexpr std::size_t kMaxComponents = 4;
@@ -386,6 +605,33 @@ bool IgnoresForeignLetters(const DfaTable& dfa,
     }
   }
   return true;
+}
+
+std::optional<std::size_t> IndependentProductStates(
+    const std::vector<DfaTable>& parts, const std::vector<Letter>& props,
+    const std::vector<Letter>& letters) {
+  SELP_THROW_UNLESS(parts.size() == props.size(), parts.size(), props.size());
+  Letter all = 0;
+  for (Letter p : props) all |= p;
+  std::size_t live_tuples = 1;
+  bool any_dead = false;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    // Every projection onto props[i] must occur without the others' props.
+    std::unordered_set<Letter> seen, alone;
+    for (Letter l : letters) {
+      seen.insert(l & props[i]);
+      if ((l & all & ~props[i]) == 0) alone.insert(l & props[i]);
+    }
+    if (alone.size() != seen.size()) return std::nullopt;
+    const bool dead = SinkState(parts[i], false).has_value();
+    any_dead = any_dead || dead;
+    const std::size_t live = parts[i].num_states() - (dead ? 1 : 0);
+    if (live == 0) return std::size_t{1};  // the empty language
+    // Saturates: beyond any budget is all that matters.
+    constexpr std::size_t kCap = std::size_t{1} << 48;
+    live_tuples = live_tuples > kCap / live ? kCap : live_tuples * live;
+  }
+  return live_tuples + (any_dead ? 1 : 0);
 }
 
 bool ProductStaysMinimal(const DfaTable& other, Letter props,
@@ -479,14 +725,14 @@ Result<DfaTable> ProductTable(std::vector<DfaTable> parts, bool conjunction,
     for (const DfaTable& p : parts) bits += BitsFor(p.num_states());
     if (bits <= 64 && parts.size() <= kMaxComponents) break;
     auto merged =
-        PackedProduct({parts[0], parts[1]}, conjunction, !independent, budget);
+        ClassProduct({parts[0], parts[1]}, conjunction, !independent, budget);
     if (!merged) return merged;
     parts.erase(parts.begin(), parts.begin() + 2);
     parts.insert(std::upper_bound(parts.begin(), parts.end(), *merged, by_size),
                  std::move(*merged));
   }
   if (parts.size() == 1) return std::move(parts.front());
-  return PackedProduct(parts, conjunction, !independent, budget);
+  return ClassProduct(parts, conjunction, !independent, budget);
 }
 
 }  // namespace internal

@@ -2,6 +2,7 @@
 // that intermediate automata skip the bookkeeping of a public Dfa.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "selp/automata/dfa.h"
@@ -22,6 +23,9 @@ struct DfaTable {
     return delta[s * letters + l];
   }
 };
+
+/// The reachable part of `dfa`, numbered canonically (initial state 0).
+[[nodiscard]] DfaTable CanonicalTable(DfaTable dfa);
 
 /// Minimal equivalent table, canonically numbered, initial state 0.
 [[nodiscard]] Result<DfaTable> MinimizeTable(DfaTable dfa,
@@ -46,6 +50,19 @@ struct DfaTable {
 [[nodiscard]] bool IgnoresForeignLetters(const DfaTable& dfa,
                                          const std::vector<Letter>& letters,
                                          Letter props);
+
+/// The number of states of the minimal intersection of `parts` (minimal
+/// DFAs over pairwise disjoint proposition sets `props`, each ignoring
+/// foreign letters), or nothing when this argument does not give it. If
+/// every projection of a letter onto one part's propositions also occurs as
+/// a letter holding no other part's propositions (true of full and one-hot
+/// alphabets), one part moves while the others stay, so every tuple of
+/// states is reachable; the tuples with a dead component merge into one
+/// state, and the product is minimal (IgnoresForeignLetters). Cheap: no
+/// tuple is built.
+[[nodiscard]] std::optional<std::size_t> IndependentProductStates(
+    const std::vector<DfaTable>& parts, const std::vector<Letter>& props,
+    const std::vector<Letter>& letters);
 
 /// For the intersection of `ignoring` (minimal DFAs over pairwise disjoint
 /// proposition sets whose union is `ignoring_props`, each ignoring foreign

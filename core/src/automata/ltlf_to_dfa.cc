@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <deque>
 #include <numeric>
+#include <optional>
 #include <span>
 #include <unordered_map>
 
@@ -18,6 +19,7 @@ using internal::BddManager;
 using internal::BddRef;
 using internal::DfaTable;
 using internal::IgnoresForeignLetters;
+using internal::IndependentProductStates;
 using internal::kBddFalse;
 using internal::kBddTrue;
 using internal::MinimizeTable;
@@ -373,13 +375,104 @@ Result<DfaTable> TranslateDirect(std::span<const Formula> operands,
   return MinimizeTable(std::move(table), budget);
 }
 
+Result<DfaTable> Translate(Formula f, const Alphabet& alphabet,
+                           const Budget& budget);
+
+// The letters of an alphabet as a formula over fewer propositions sees
+// them: each letter projected onto the formula's propositions.
+struct Projection {
+  Alphabet alphabet;            // the distinct projections, first seen first
+  std::vector<std::size_t> of;  // letter index -> index of its projection
+};
+
+// The projection of `alphabet` onto the propositions of `f`, or nothing when
+// it would not merge letters. Letters with the same projection act alike on
+// every automaton of `f`, so the minimal DFA over the projection, read
+// through `of`, is the minimal DFA over `alphabet`: a construction over 2^16
+// letters for a conjunct over two propositions steps 4 letters instead.
+std::optional<Projection> ProjectOnto(Formula f, const Alphabet& alphabet) {
+  std::vector<bool> used(alphabet.props().size(), false);
+  for (const std::string& p : ltl::Propositions(f)) {
+    const int bit = alphabet.PropIndex(p);
+    if (bit >= 0) used[bit] = true;
+  }
+  // Distinct letters stay distinct when no proposition is dropped.
+  if (std::find(used.begin(), used.end(), false) == used.end()) {
+    return std::nullopt;
+  }
+  std::vector<std::string> props;
+  std::vector<int> new_bit(used.size(), -1);
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    if (!used[i]) continue;
+    new_bit[i] = static_cast<int>(props.size());
+    props.push_back(alphabet.props()[i]);
+  }
+  Projection projection;
+  std::vector<Letter> letters;
+  std::unordered_map<Letter, std::size_t> index;
+  projection.of.reserve(alphabet.size());
+  for (Letter l : alphabet.letters()) {
+    Letter projected = 0;
+    for (std::size_t i = 0; i < used.size(); ++i) {
+      if (used[i] && ((l >> i) & 1) != 0) projected |= Letter{1} << new_bit[i];
+    }
+    auto [it, fresh] = index.try_emplace(projected, letters.size());
+    if (fresh) letters.push_back(projected);
+    projection.of.push_back(it->second);
+  }
+  if (letters.size() == alphabet.size()) return std::nullopt;
+  auto projected = Alphabet::Explicit(std::move(props), std::move(letters));
+  SELP_THROW_UNLESS(projected, projected.error().ToString());
+  projection.alphabet = std::move(*projected);
+  return projection;
+}
+
+// Translates `f` over its projection of `alphabet` and reads the minimal
+// DFA back over `alphabet`.
+Result<DfaTable> TranslateProjected(Formula f, const Alphabet& alphabet,
+                                    const Projection& projection,
+                                    const Budget& budget) {
+  // The lifted table has this alphabet's rows: bound the states by them.
+  Budget narrow = budget;
+  narrow.max_states = budget.StateLimit(alphabet.size());
+  auto small = Translate(f, projection.alphabet, narrow);
+  if (!small && small.error().reason == "automata.budget_exceeded") {
+    return Unexpected(BudgetError(budget, alphabet.size()));
+  }
+  if (!small) return small;
+  if (budget.stop.ShouldStop()) {
+    return Unexpected(budget.stop.StopError("automata"));
+  }
+  const std::size_t k = alphabet.size(), small_k = small->letters;
+  DfaTable lifted;
+  lifted.letters = k;
+  lifted.initial = small->initial;
+  lifted.accepting = std::move(small->accepting);
+  lifted.delta.resize(lifted.accepting.size() * k);
+  for (std::size_t s = 0; s < lifted.accepting.size(); ++s) {
+    for (std::size_t l = 0; l < k; ++l) {
+      lifted.delta[s * k + l] = small->delta[s * small_k + projection.of[l]];
+    }
+  }
+  // Projections are numbered by their first letter, so breadth-first over
+  // all letters meets the states in the order it does over the projection.
+  lifted.canonical = small->canonical;
+  if (lifted.canonical) return lifted;
+  return internal::CanonicalTable(std::move(lifted));
+}
+
 // Translates conjunctions and disjunctions operand by operand (the Boolean
 // operands together) and combines the minimal DFAs by products: far cheaper
 // than progressing the whole formula when the operands are independent, as
 // planning constraints usually are. Operands that share propositions are
 // combined (and minimised) first, so the final product has few components.
+// Each operand is translated over the letters as its propositions see them
+// (ProjectOnto).
 Result<DfaTable> Translate(Formula f, const Alphabet& alphabet,
                            const Budget& budget) {
+  if (auto projection = ProjectOnto(f, alphabet)) {
+    return TranslateProjected(f, alphabet, *projection, budget);
+  }
   const bool conjunction = f.op() == Op::kAnd;
   if ((!conjunction && f.op() != Op::kOr) || f.is_boolean()) {
     return TranslateDirect(std::span(&f, 1), true, alphabet, budget);
@@ -417,6 +510,7 @@ Result<DfaTable> Translate(Formula f, const Alphabet& alphabet,
   // (IgnoresForeignLetters); the others are combined (and minimised) first,
   // and ProductStaysMinimal says whether the product with them still is.
   std::vector<DfaTable> parts, reactive;
+  std::vector<Letter> parts_props;
   Letter ignoring_props = 0, reactive_props = 0;
   for (std::size_t i = 0; i < groups.size(); ++i) {
     if (groups[i].empty()) continue;
@@ -426,12 +520,22 @@ Result<DfaTable> Translate(Formula f, const Alphabet& alphabet,
     if (IgnoresForeignLetters(*part, alphabet.letters(), cluster_props[i])) {
       ignoring_props |= cluster_props[i];
       parts.push_back(std::move(*part));
+      parts_props.push_back(cluster_props[i]);
     } else {
       reactive_props |= cluster_props[i];
       reactive.push_back(std::move(*part));
     }
   }
   bool independent = conjunction;
+  if (independent && reactive.empty() && boolean.empty()) {
+    // The size of the product is known before it is built: refuse it now,
+    // not after filling the table up to the budget.
+    const std::optional<std::size_t> states =
+        IndependentProductStates(parts, parts_props, alphabet.letters());
+    if (states && *states > budget.StateLimit(alphabet.size())) {
+      return Unexpected(BudgetError(budget, alphabet.size()));
+    }
+  }
   if (!reactive.empty()) {
     auto other = ProductTable(std::move(reactive), conjunction,
                               /*independent=*/false, budget);

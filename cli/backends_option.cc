@@ -15,10 +15,10 @@ void AddBackendsFileOption(CLI::App* command, std::string& path) {
                       "file selpd reads with --backends-file)");
 }
 
-std::optional<Handler> HandlerWithBackends(const std::string& url,
+std::optional<Handler> HandlerWithBackends(const ServerFlags& server,
                                            const std::string& backends_file,
                                            std::string_view path) {
-  if (!CheckServerUrl(url)) return std::nullopt;
+  if (!CheckServerUrl(server.url)) return std::nullopt;
   auto registry = std::make_shared<service::BackendRegistry>(
       service::BackendRegistry::WithEmbedded());
   if (!backends_file.empty()) {
@@ -32,8 +32,8 @@ std::optional<Handler> HandlerWithBackends(const std::string& url,
     }
   }
   // The file is read (and checked) even when the requests go to a server.
-  if (!url.empty()) return LocalOrRemote(url, path);
-  return LocalOrRemote(url, path, LocalContext(std::move(registry)));
+  if (!server.url.empty()) return LocalOrRemote(server, path);
+  return LocalOrRemote(server, path, LocalContext(server, std::move(registry)));
 }
 
 }  // namespace selp::cli

@@ -12,6 +12,7 @@
 #include "selp/service/backend_registry.h"
 
 #include "jsonl.h"
+#include "remote.h"
 
 namespace selp::cli {
 
@@ -19,10 +20,10 @@ namespace selp::cli {
 void AddBackendsFileOption(CLI::App* command, std::string& path);
 
 /// The table's route `path` in-process over the embedded backends plus
-/// those of `backends_file` (none when empty), or, with a server `url`, a
-/// handler that POSTs to `path` there (LocalOrRemote). Null after printing
-/// why when the URL or the file is bad.
-std::optional<Handler> HandlerWithBackends(const std::string& url,
+/// those of `backends_file` (none when empty), or, with a server URL in
+/// `server`, a handler that POSTs to `path` there (LocalOrRemote). Null
+/// after printing why when the URL or the file is bad.
+std::optional<Handler> HandlerWithBackends(const ServerFlags& server,
                                            const std::string& backends_file,
                                            std::string_view path);
 

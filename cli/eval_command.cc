@@ -30,7 +30,7 @@ struct EvalFlags {
   std::string planner;
   std::vector<std::string> compare;
   std::string backend;
-  std::string server;
+  ServerFlags server;
   int concurrency{1};
   std::string from{"text"};
   bool json_output{false};
@@ -44,16 +44,16 @@ struct EvalFlags {
 };
 
 // The endpoints of one worker: the table's routes over the in-process
-// context all workers share (thread-safe), or selpd at `url`.
+// context all workers share (thread-safe), or selpd at `server.url`.
 eval::Endpoints MakeEndpoints(
-    const std::string& url,
+    const ServerFlags& server,
     const std::shared_ptr<const service::EndpointContext>& local) {
   eval::Endpoints ep;
-  ep.translate = LocalOrRemote(url, "/translate", local);
-  ep.equivalent = LocalOrRemote(url, "/equivalent", local);
-  ep.plan = LocalOrRemote(url, "/plan", local);
-  ep.check = LocalOrRemote(url, "/check", local);
-  ep.simulate = LocalOrRemote(url, "/simulate", local);
+  ep.translate = LocalOrRemote(server, "/translate", local);
+  ep.equivalent = LocalOrRemote(server, "/equivalent", local);
+  ep.plan = LocalOrRemote(server, "/plan", local);
+  ep.check = LocalOrRemote(server, "/check", local);
+  ep.simulate = LocalOrRemote(server, "/simulate", local);
   return ep;
 }
 
@@ -130,7 +130,7 @@ int RunEval(const EvalFlags& flags) {
     std::cerr << "selp: eval: give --planner or --compare, not both\n";
     return 2;
   }
-  if (!CheckServerUrl(flags.server)) return 2;
+  if (!CheckServerUrl(flags.server.url)) return 2;
   eval::RunOptions options;
   options.source =
       flags.from == "text" ? eval::Source::kText : eval::Source::kFormula;
@@ -173,28 +173,29 @@ int RunEval(const EvalFlags& flags) {
     return 2;
   }
 
-  if (!flags.server.empty()) {
+  if (!flags.server.url.empty()) {
     // Fail fast, and clearly, when nothing answers at the URL.
     ClientOptions probe;
     probe.connect_timeout = std::chrono::seconds(5);
     probe.read_timeout = std::chrono::seconds(10);
     probe.max_retries = 0;
-    auto health = Client(flags.server, probe).Healthz();
+    auto health = Client(flags.server.url, probe).Healthz();
     if (!health) {
-      std::cerr << "selp: eval: selpd at " << flags.server
+      std::cerr << "selp: eval: selpd at " << flags.server.url
                 << " is not reachable: " << health.error().message << "\n";
       return 1;
     }
   }
   // In-process: one context (and so one automaton cache) for all workers.
-  const auto local = flags.server.empty() ? LocalContext() : nullptr;
-  const std::string url = flags.server;
+  const auto local =
+      flags.server.url.empty() ? LocalContext(flags.server) : nullptr;
+  const ServerFlags& server = flags.server;
   eval::Progress progress;
   if (!flags.no_progress && isatty(STDERR_FILENO) != 0) {
     progress = ProgressBar();
   }
   auto tasks = eval::RunEvaluation(
-      *rows, options, [&] { return MakeEndpoints(url, local); }, progress);
+      *rows, options, [&] { return MakeEndpoints(server, local); }, progress);
   if (!tasks) {
     std::cerr << "\nselp: eval: " << tasks.error().ToString() << "\n";
     return tasks.error().reason.rfind("eval.", 0) == 0 ? 2 : 1;

@@ -22,7 +22,7 @@ struct LtlFlags {
   bool stats{false};
   std::vector<std::string> props;
   std::vector<std::string> args;
-  std::string server;
+  ServerFlags server;
 };
 
 // In --jsonl mode, flags fill in the fields a line leaves out.
@@ -41,7 +41,7 @@ Handler WithDefaults(Handler handler, json defaults) {
 int Run(const LtlFlags& flags, Handler handler, json defaults,
         const std::function<std::optional<json>()>& body_from_args,
         const std::string& usage) {
-  if (!CheckServerUrl(flags.server)) return 2;
+  if (!CheckServerUrl(flags.server.url)) return 2;
   handler = WithDefaults(std::move(handler), std::move(defaults));
   if (flags.jsonl) return RunJsonl(std::cin, std::cout, handler);
   std::optional<json> body = body_from_args();
@@ -120,7 +120,7 @@ void AddLtlCommands(CLI::App& app, int& exit_code) {
   dfa->add_option("formula", flags->args, "the formula");
   AddServerOption(dfa, flags->server);
   dfa->callback([flags, &exit_code] {
-    if (!CheckServerUrl(flags->server)) {
+    if (!CheckServerUrl(flags->server.url)) {
       exit_code = 2;
       return;
     }

@@ -48,7 +48,7 @@ void AddPlanCommands(CLI::App& app, int& exit_code) {
     std::uint64_t seed{1};
     int tasks{200};
     std::string out;
-    std::string server;
+    ServerFlags server;
     std::string backends_file;
   };
   auto flags = std::make_shared<Flags>();
@@ -74,7 +74,7 @@ void AddPlanCommands(CLI::App& app, int& exit_code) {
                     "file with one request body ('-' = stdin)");
   AddServerOption(check, flags->server);
   check->callback([flags, &exit_code] {
-    if (!CheckServerUrl(flags->server)) {
+    if (!CheckServerUrl(flags->server.url)) {
       exit_code = 2;
       return;
     }

@@ -1,5 +1,6 @@
 #include "remote.h"
 
+#include <chrono>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -9,26 +10,56 @@
 
 namespace selp::cli {
 
-void AddServerOption(CLI::App* command, std::string& url) {
+double ServerFlags::DefaultRequestDeadlineSeconds() {
+  return std::chrono::duration<double>(service::EndpointOptions{}.deadline)
+      .count();
+}
+
+void AddServerOption(CLI::App* command, ServerFlags& flags) {
+  CLI::Option* server =
+      command
+          ->add_option("--server", flags.url,
+                       "send the requests to selpd at this URL (e.g. "
+                       "http://127.0.0.1:8080) instead of running in-process")
+          ->type_name("URL");
+  // selpd's --request-deadline-s, with its range; a server applies its own.
   command
-      ->add_option("--server", url,
-                   "send the requests to selpd at this URL (e.g. "
-                   "http://127.0.0.1:8080) instead of running in-process")
-      ->type_name("URL");
+      ->add_option("--request-deadline-s", flags.request_deadline_s,
+                   "wall-clock budget of one in-process request, in (0, "
+                   "3600] seconds (selpd's setting of the same name)")
+      ->type_name("S")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double seconds = 0;
+            if (!CLI::detail::lexical_cast(text, seconds) || !(seconds > 0) ||
+                seconds > 3600) {
+              return "must be a number of seconds in (0, 3600], got " + text;
+            }
+            return {};
+          },
+          "(0, 3600]"))
+      ->excludes(server);
 }
 
 std::shared_ptr<const service::EndpointContext> LocalContext(
+    const ServerFlags& flags,
     std::shared_ptr<const service::BackendRegistry> backends) {
   if (backends == nullptr) {
     backends = std::make_shared<const service::BackendRegistry>(
         service::BackendRegistry::WithEmbedded());
   }
-  return std::make_shared<const service::EndpointContext>(
-      service::EndpointOptions{}, std::move(backends));
+  service::EndpointOptions options;
+  // Rounded up to whole milliseconds, as selpd does.
+  options.deadline = std::chrono::ceil<std::chrono::milliseconds>(
+      std::chrono::duration<double>(flags.request_deadline_s));
+  return std::make_shared<const service::EndpointContext>(options,
+                                                          std::move(backends));
 }
 
-Handler LocalOrRemote(const std::string& url, std::string_view path,
+Handler LocalOrRemote(const ServerFlags& flags, std::string_view path,
                       std::shared_ptr<const service::EndpointContext> local) {
+  const std::string& url = flags.url;
   if (url.empty()) {
     const service::Endpoint* endpoint = service::FindEndpoint("POST", path);
     if (endpoint == nullptr) {
@@ -36,7 +67,7 @@ Handler LocalOrRemote(const std::string& url, std::string_view path,
       std::cerr << "selp: internal error: no endpoint POST " << path << "\n";
       std::abort();
     }
-    if (local == nullptr) local = LocalContext();
+    if (local == nullptr) local = LocalContext(flags);
     return [local = std::move(local), endpoint](const nlohmann::json& body) {
       return service::CallEndpoint(*local, *endpoint, body);
     };

@@ -18,19 +18,32 @@
 
 namespace selp::cli {
 
-/// Adds `--server URL` to `command`, storing the URL in `url`.
-void AddServerOption(CLI::App* command, std::string& url);
+/// Where a command's requests run: selpd at `url`, or in-process (`url`
+/// empty) with each request bounded by `request_deadline_s`, the setting of
+/// the same name that selpd applies to its own requests.
+struct ServerFlags {
+  std::string url;
+  double request_deadline_s{DefaultRequestDeadlineSeconds()};
+
+  [[nodiscard]] static double DefaultRequestDeadlineSeconds();
+};
+
+/// Adds `--server URL` and `--request-deadline-s S` (in-process only, so
+/// the two exclude each other) to `command`.
+void AddServerOption(CLI::App* command, ServerFlags& flags);
 
 /// The in-process context: the endpoint defaults selpd also starts from,
-/// over `backends` (the embedded ones when null).
+/// with the deadline of `flags`, over `backends` (the embedded ones when
+/// null).
 std::shared_ptr<const service::EndpointContext> LocalContext(
+    const ServerFlags& flags,
     std::shared_ptr<const service::BackendRegistry> backends = nullptr);
 
-/// The table's POST route `path`, in-process over `local` (LocalContext()
-/// when null) when `url` is empty, else a handler that POSTs each body to
-/// `path` on the server at `url`.
+/// The table's POST route `path`, in-process over `local` (LocalContext(
+/// flags) when null) when `flags.url` is empty, else a handler that POSTs
+/// each body to `path` on the server at `flags.url`.
 Handler LocalOrRemote(
-    const std::string& url, std::string_view path,
+    const ServerFlags& flags, std::string_view path,
     std::shared_ptr<const service::EndpointContext> local = nullptr);
 
 /// False, after printing why, if `url` is set but not a usable base URL.

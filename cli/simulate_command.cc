@@ -22,7 +22,7 @@ struct SimulateFlags {
   std::string render;
   double max_sim_time_s{0};
   std::string file;
-  std::string server;
+  ServerFlags server;
 };
 
 }  // namespace
@@ -45,7 +45,7 @@ void AddSimulateCommand(CLI::App& app, int& exit_code) {
                        "a file holding one /simulate body ('-' = stdin)");
   AddServerOption(simulate, flags->server);
   simulate->callback([flags, &exit_code] {
-    if (!CheckServerUrl(flags->server)) {
+    if (!CheckServerUrl(flags->server.url)) {
       exit_code = 2;
       return;
     }

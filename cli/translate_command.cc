@@ -24,7 +24,7 @@ void AddTranslateCommand(CLI::App& app, int& exit_code) {
     int samples{0};
     std::int64_t seed{-1};
     double temperature{-1};
-    std::string server;
+    ServerFlags server;
     std::string backends_file;
     std::string backend;
   };

@@ -161,6 +161,37 @@ grep -q '"G(!office)"\|"G!office"\|"Flab & G!office"' \
 grep -q '"states": 3' "$work/dfa_props.local.out" ||
   fail "dfa_props: expected 3 states over props a, b, c"
 
+# --request-deadline-s bounds in-process requests as selpd's setting of the
+# same name bounds its own: a 65537-state automaton (a few hundred ms) fails
+# at a 1 ms deadline and builds at 60 s. With --server it is refused: the
+# server applies its own.
+slow='F(a & X[16] b)'
+timeout 60 "$selp" ltl dfa --stats --request-deadline-s 0.001 "$slow" \
+  >/dev/null 2>"$work/deadline_short.err"
+status=$?
+((status == 2)) || fail "--request-deadline-s 0.001: exit $status, expected 2"
+grep -q 'automata.deadline_exceeded' "$work/deadline_short.err" ||
+  fail "--request-deadline-s 0.001: no deadline_exceeded error"
+timeout 60 "$selp" ltl dfa --stats --request-deadline-s 60 "$slow" \
+  >"$work/deadline_long.out" 2>&1 ||
+  fail "--request-deadline-s 60: the automaton did not build"
+grep -q '"states": 65537' "$work/deadline_long.out" ||
+  fail "--request-deadline-s 60: expected 65537 states"
+for bad in 0 -1 3601 soon; do
+  if timeout 30 "$selp" check --request-deadline-s "$bad" "$work/empty" \
+    >/dev/null 2>"$work/deadline_bad.err"; then
+    fail "--request-deadline-s $bad was accepted"
+  fi
+  grep -q 'request-deadline-s' "$work/deadline_bad.err" ||
+    fail "--request-deadline-s $bad: the message does not name the flag"
+done
+if timeout 30 "$selp" ltl vote --request-deadline-s 5 --server "$SELPD_URL" \
+  'F a' >/dev/null 2>"$work/deadline_remote.err"; then
+  fail "--request-deadline-s with --server was accepted"
+fi
+grep -q 'excludes' "$work/deadline_remote.err" ||
+  fail "--request-deadline-s with --server: no 'excludes' message"
+
 # A bad --backends-file is a clear error before anything runs.
 echo '{"x": {"kind": "nope", "base_url": "http://127.0.0.1:1"}}' \
   >"$work/bad_backends.json"

@@ -59,7 +59,12 @@ target_include_directories(selp_server_tests
 selp_add_test(selp_sim_tests
   SOURCES sim/drone_test.cc sim/kinematics_test.cc
           sim/simulate_test.cc sim/tabletop_test.cc
-  LIBS selp::sim selp::service)
+  LIBS selp::sim)
+
+# service/: the endpoints' JSON handlers.
+selp_add_test(selp_service_tests
+  SOURCES service/simulate_service_test.cc
+  LIBS selp::service selp::sim)
 
 # core/domain: the cost model (calibrated against the simulator) and a third
 # domain plugged in through the public interface.

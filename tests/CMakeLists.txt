@@ -125,6 +125,25 @@ add_subdirectory(eval)
 
 # The web console in a browser, and the Python client (console.*, clients.*).
 add_subdirectory(console)
+# tests/fuzz/regressions/<kind>/: inputs that once failed a fuzz target and
+# hard cases written by hand, each run once through its target in the
+# ordinary build (tests/fuzz/replay_main.cc stands in for libFuzzer, which
+# tests/fuzz/run_fuzzers.sh uses; it seeds its corpus with them too).
+function(selp_add_fuzz_replay kind fuzzer)
+  cmake_parse_arguments(ARG "" "" "LIBS;INCLUDES" ${ARGN})
+  add_executable(${fuzzer}_replay fuzz/replay_main.cc fuzz/${fuzzer}.cc)
+  target_link_libraries(${fuzzer}_replay PRIVATE selp_options ${ARG_LIBS})
+  target_include_directories(${fuzzer}_replay PRIVATE ${ARG_INCLUDES})
+  add_test(NAME fuzz.replay.${kind}
+    COMMAND ${fuzzer}_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${kind})
+  set_tests_properties(fuzz.replay.${kind} PROPERTIES TIMEOUT 120)
+endfunction()
+selp_add_fuzz_replay(json json_request_fuzzer
+  LIBS selp::common nlohmann_json::nlohmann_json)
+selp_add_fuzz_replay(ltl ltl_parser_fuzzer LIBS selp::ltl)
+selp_add_fuzz_replay(http http_head_fuzzer
+  LIBS selp::server_lib INCLUDES ${PROJECT_SOURCE_DIR}/server/src)
+
 # Hostile clients against a real selpd (slow clients, framing, budgets,
 # overload, shutdown): tests/server/hostile_test.py, about a minute.
 add_test(NAME server.hostile

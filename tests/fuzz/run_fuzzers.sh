@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang under ASan + UBSan and runs each
-# for a bounded time on a seed corpus made from data/examples and the
-# schemas' examples (plus tests/fuzz/regressions/, inputs that once failed).
+# Builds the libFuzzer targets with clang under ASan + UBSan, replays
+# tests/fuzz/regressions/ (inputs that once failed, and hard cases) through
+# them and runs each for a bounded time on a seed corpus made from
+# data/examples and the schemas' examples (and the small regressions).
 # Exits non-zero if any target finds a crash, a leak or a timeout; the
 # failing input is kept in the work directory and printed.
 #
@@ -59,9 +60,13 @@ for i, formula in enumerate(sorted(formulas)):
     with open(f"{work}/ltl/{i}", "w") as out:
         out.write(formula)
 PY
+# Regressions up to 4 KiB seed the corpus too; the larger ones (inputs past
+# the decoders' depth limits) would slow every mutation down, so they are
+# only replayed, below.
 for dir in json ltl http; do
   if [[ -d "$root/tests/fuzz/regressions/$dir" ]]; then
-    cp "$root/tests/fuzz/regressions/$dir"/* "$work/$dir/" 2>/dev/null || true
+    find "$root/tests/fuzz/regressions/$dir" -maxdepth 1 -type f -size -4097c \
+      -exec cp {} "$work/$dir/" \;
   fi
 done
 
@@ -70,6 +75,17 @@ for target in json:json_request_fuzzer ltl:ltl_parser_fuzzer \
               http:http_head_fuzzer; do
   corpus="${target%%:*}"
   binary="$build/bin/${target#*:}"
+  # Every regression once, under the sanitizers (files, not a corpus, make
+  # libFuzzer run each input and stop).
+  regressions=("$root/tests/fuzz/regressions/$corpus"/*)
+  if [[ -f "${regressions[0]}" ]] &&
+    ! (cd "$work" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1 \
+      "$binary" "${regressions[@]}" >"$work/$corpus.replay.log" 2>&1); then
+    status=1
+    echo "=== ${target#*:}: a regression input fails again"
+    tail -40 "$work/$corpus.replay.log"
+    continue
+  fi
   echo "=== fuzzing ${target#*:} for ${seconds} s ($(ls "$work/$corpus" | wc -l) seeds)"
   mkdir -p "$work/found-$corpus"
   if ! (cd "$work/found-$corpus" &&

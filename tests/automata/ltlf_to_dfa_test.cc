@@ -397,6 +397,27 @@ TEST_F(LtlfToDfaTest, IndependentProductOverBudgetIsRefusedFromItsParts) {
   EXPECT_EQ(two->num_states(), one->num_states() * one->num_states());
 }
 
+// The count before a product refuses only what building it would: X^3 a
+// and X^3 b move in step, so few of their state pairs are reachable, and a
+// budget below the pairs but above the reachable ones still builds it.
+TEST_F(LtlfToDfaTest, ProductCountedBeforeItIsBuiltStillBuildsWhatFits) {
+  Formula f = Parse("X(X(X(a))) & X(X(X(b)))");
+  const auto alphabet = Alphabet::Full({"a", "b"}).value();
+  auto unbounded = LtlfToDfa(f, alphabet);
+  auto one = LtlfToDfa(Parse("X(X(X(a)))"), alphabet);
+  ASSERT_TRUE(unbounded.has_value() && one.has_value());
+  Budget budget;
+  budget.max_states = unbounded->num_states() + 1;
+  ASSERT_GT(one->num_states() * one->num_states(), budget.max_states);
+  auto bounded = LtlfToDfa(f, alphabet, budget);
+  ASSERT_TRUE(bounded.has_value()) << bounded.error().ToString();
+  EXPECT_EQ(bounded->table(), unbounded->table());
+  budget.max_states = 2;
+  auto refused = LtlfToDfa(f, alphabet, budget);
+  ASSERT_FALSE(refused.has_value());
+  EXPECT_EQ(refused.error().reason, "automata.budget_exceeded");
+}
+
 TEST_F(LtlfToDfaTest, MissingPropositionsAreFalse) {
   Formula f = Parse("F a | G b");
   auto dfa = LtlfToDfa(f, Alphabet::OneHot({"a", "c"}).value());

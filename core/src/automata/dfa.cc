@@ -314,6 +314,7 @@ std::optional<std::size_t> CountProductStates(
     const std::vector<State>& decisive, std::uint64_t start, bool start_decided,
     std::size_t limit, StopPoller& poller) {
   const std::size_t m = parts.size(), k = parts.front().letters;
+  if (k == 0) return std::nullopt;  // no successors to combine
   // Successors of each state of each part, distinct.
   std::vector<std::vector<std::vector<State>>> successors(m);
   std::unordered_set<std::uint64_t> combinations;

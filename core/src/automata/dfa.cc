@@ -120,6 +120,23 @@ DfaTable CanonicalTable(DfaTable dfa) {
   return Canonical(dfa.letters, dfa.initial, dfa.accepting, dfa.delta);
 }
 
+DfaTable ExpandLetters(DfaTable narrow,
+                       const std::vector<std::size_t>& class_of) {
+  const std::size_t k = class_of.size();
+  DfaTable wide;
+  wide.letters = k;
+  wide.initial = narrow.initial;
+  wide.accepting = std::move(narrow.accepting);
+  wide.delta.resize(wide.accepting.size() * k);
+  for (std::size_t s = 0; s < wide.accepting.size(); ++s) {
+    for (std::size_t l = 0; l < k; ++l) {
+      wide.delta[s * k + l] = narrow.Step(static_cast<State>(s), class_of[l]);
+    }
+  }
+  wide.canonical = narrow.canonical;
+  return wide.canonical ? wide : CanonicalTable(std::move(wide));
+}
+
 Result<DfaTable> MinimizeTable(DfaTable dfa, const Budget& budget) {
   const std::size_t k = dfa.letters;
   if (dfa.num_states() == 0) return dfa;
@@ -547,12 +564,11 @@ Result<DfaTable> ClassProduct(const std::vector<DfaTable>& parts,
     }
     bits += class_bits;
   }
-  std::unordered_map<std::uint64_t, std::uint32_t> joint;
-  std::vector<std::uint32_t> joint_of(k);
+  std::unordered_map<std::uint64_t, std::size_t> joint;
+  std::vector<std::size_t> joint_of(k);
   std::vector<std::size_t> representative;
   for (std::size_t l = 0; l < k; ++l) {
-    auto [it, fresh] = joint.try_emplace(
-        key[l], static_cast<std::uint32_t>(representative.size()));
+    auto [it, fresh] = joint.try_emplace(key[l], representative.size());
     if (fresh) representative.push_back(l);
     joint_of[l] = it->second;
   }
@@ -576,21 +592,7 @@ Result<DfaTable> ClassProduct(const std::vector<DfaTable>& parts,
       PackedProduct(narrow_parts, conjunction, minimize, narrow_budget), budget,
       k);
   if (!product) return product;
-  DfaTable lifted;
-  lifted.letters = k;
-  lifted.initial = product->initial;
-  lifted.accepting = std::move(product->accepting);
-  lifted.delta.resize(lifted.accepting.size() * k);
-  for (std::size_t s = 0; s < lifted.accepting.size(); ++s) {
-    for (std::size_t l = 0; l < k; ++l) {
-      lifted.delta[s * k + l] = product->delta[s * r + joint_of[l]];
-    }
-  }
-  // Classes are numbered by their first letter, so breadth-first over all
-  // letters meets the states in the order it does over the classes.
-  lifted.canonical = product->canonical;
-  if (lifted.canonical) return lifted;
-  return Canonical(k, lifted.initial, lifted.accepting, lifted.delta);
+  return ExpandLetters(std::move(*product), joint_of);
 }
 
 }  // namespace

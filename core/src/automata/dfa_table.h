@@ -27,6 +27,13 @@ struct DfaTable {
 /// The reachable part of `dfa`, numbered canonically (initial state 0).
 [[nodiscard]] DfaTable CanonicalTable(DfaTable dfa);
 
+/// `narrow` (over letter classes) read over class_of.size() letters, letter
+/// l moving as class class_of[l]. With classes numbered by their first
+/// letter, breadth-first over all letters meets the states in the order it
+/// does over the classes, so a canonical `narrow` stays canonical.
+[[nodiscard]] DfaTable ExpandLetters(DfaTable narrow,
+                                     const std::vector<std::size_t>& class_of);
+
 /// Minimal equivalent table, canonically numbered, initial state 0.
 [[nodiscard]] Result<DfaTable> MinimizeTable(DfaTable dfa,
                                              const Budget& budget);

@@ -443,22 +443,7 @@ Result<DfaTable> TranslateProjected(Formula f, const Alphabet& alphabet,
   if (budget.stop.ShouldStop()) {
     return Unexpected(budget.stop.StopError("automata"));
   }
-  const std::size_t k = alphabet.size(), small_k = small->letters;
-  DfaTable lifted;
-  lifted.letters = k;
-  lifted.initial = small->initial;
-  lifted.accepting = std::move(small->accepting);
-  lifted.delta.resize(lifted.accepting.size() * k);
-  for (std::size_t s = 0; s < lifted.accepting.size(); ++s) {
-    for (std::size_t l = 0; l < k; ++l) {
-      lifted.delta[s * k + l] = small->delta[s * small_k + projection.of[l]];
-    }
-  }
-  // Projections are numbered by their first letter, so breadth-first over
-  // all letters meets the states in the order it does over the projection.
-  lifted.canonical = small->canonical;
-  if (lifted.canonical) return lifted;
-  return internal::CanonicalTable(std::move(lifted));
+  return internal::ExpandLetters(std::move(*small), projection.of);
 }
 
 // Translates conjunctions and disjunctions operand by operand (the Boolean

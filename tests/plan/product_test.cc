@@ -155,6 +155,20 @@ void CompareConstructions(const Environment& env, ltl::Formula f, int seed) {
   }
 }
 
+// A conjunction of `parts` random formulas over the environment's actions.
+ltl::Formula RandomConjunction(ltl::FormulaFactory& factory,
+                               std::mt19937_64& rng, const Environment& env,
+                               int parts) {
+  testing::RandomFormulaOptions options;
+  options.atoms = env.ActionIds();
+  options.max_size = 7;
+  std::vector<ltl::Formula> conjuncts;
+  for (int k = 0; k < parts; ++k) {
+    conjuncts.push_back(testing::RandomFormula(factory, rng, options));
+  }
+  return factory.And(conjuncts);
+}
+
 TEST(ProductTest, MasksEqualTheFullDfaOnRandomConjunctions) {
   std::mt19937_64 rng(1818);
   for (int iter = 0; iter < 120; ++iter) {
@@ -162,14 +176,8 @@ TEST(ProductTest, MasksEqualTheFullDfaOnRandomConjunctions) {
         iter % 2 ? DomainKind::kTabletop : DomainKind::kDrone;
     const Environment env = kind == DomainKind::kDrone ? Rooms(4) : Blocks(4);
     ltl::FormulaFactory factory;
-    testing::RandomFormulaOptions fo;
-    fo.atoms = env.ActionIds();
-    fo.max_size = 7;
-    std::vector<ltl::Formula> parts;
-    for (int k = 0; k < 2 + iter % 3; ++k) {
-      parts.push_back(testing::RandomFormula(factory, rng, fo));
-    }
-    CompareConstructions(env, factory.And(parts), iter);
+    CompareConstructions(
+        env, RandomConjunction(factory, rng, env, 2 + iter % 3), iter);
   }
 }
 
@@ -200,14 +208,7 @@ TEST(ProductTest, LivenessGivenTheDomainEqualsReachability) {
         iter % 2 ? DomainKind::kTabletop : DomainKind::kDrone;
     const Environment env = kind == DomainKind::kDrone ? Rooms(4) : Blocks(5);
     ltl::FormulaFactory factory;
-    testing::RandomFormulaOptions fo;
-    fo.atoms = env.ActionIds();
-    fo.max_size = 7;
-    std::vector<ltl::Formula> parts;
-    for (int k = 0; k < 2 + iter % 3; ++k) {
-      parts.push_back(testing::RandomFormula(factory, rng, fo));
-    }
-    const ltl::Formula f = factory.And(parts);
+    const ltl::Formula f = RandomConjunction(factory, rng, env, 2 + iter % 3);
     for (Construction c : {Construction::kFull, Construction::kOnTheFly}) {
       auto problem = PlanningProblem::Create(env, f, {}, nullptr, c);
       ASSERT_TRUE(problem) << ltl::ToString(f);

@@ -284,7 +284,7 @@ Result<bool> PlanningProblem::Search(automata::State q, DomainState d,
     return with_domain ? Key(s, x) : Pair{s, 0};
   };
   if (p.IsAccepting(q)) return true;
-  if (!p.MaybeLive(q) || (with_domain && !MayFinish(q, d))) return false;
+  if (with_domain ? !MayFinish(q, d) : !p.MaybeLive(q)) return false;
   const Stamp first = stamps_ + 1;  // stamps from `first` on: met here
   auto [start, added] = memo.TryEmplace(key(q, d), first);
   if (!added) {

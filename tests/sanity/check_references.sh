@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The repository stands alone: no file cites a document that is not in it.
 # Run by ctest as sanity.check_references. Fails on
-#   1. a mention of the design, style or reference sheets the project was
-#      started from (they are not part of the repository), or of a path
-#      into the shared folder beside the checkout;
+#   1. a mention of a document by its capitalised name ("NAME.md",
+#      "NAME §3") that is no file of the repository, or of a path into the
+#      folder of outside material beside the checkout;
 #   2. a relative markdown link `[text](target)` in a *.md file whose target
 #      does not exist (fragments are not checked, fenced code is skipped).
 # `.ci/run` is exempt: it alone may point optional suites at that folder.
@@ -35,15 +35,27 @@ for f in "${files[@]}"; do
   [[ "$f" == .ci/run || "$f" == "$self" ]] || scan+=("$f")
 done
 
-# 1: citations of outside documents (this script names them, so it is
-# skipped above).
-# The folder's name is put together so that this file does not name it.
-outside='shared'
-cited="\\.\\./$outside/|$outside/reference|DESIGN §|DESIGN\\.md|STYLE\\.md|SIM\\.md|LTL\\.md|ORACLES\\.md|LLM_BACKENDS\\.md"
+# 1: citations of documents the repository does not have. The outside
+# folder's name is put together so that this file does not name it.
+outside='sha''red'
+declare -A have
+for f in "${files[@]}"; do
+  [[ "$f" == *.md ]] && have["$(basename "$f")"]=1
+done
 if ((${#scan[@]} > 0)); then
+  while IFS=: read -r file line text; do
+    while IFS= read -r name; do
+      name="${name% §}"
+      [[ "$name" == *.md ]] || name="$name.md"
+      [[ -n "${have[$name]:-}" ]] ||
+        fail "$file:$line: cites $name, which is not in the repository"
+    done < <(grep -oE '\b[A-Z][A-Z0-9_]*(\.md\b| §)' <<<"$text")
+  done < <(printf '%s\0' "${scan[@]}" |
+    xargs -0 grep -nIE -- '\b[A-Z][A-Z0-9_]*(\.md\b| §)' 2>/dev/null)
   while IFS= read -r hit; do
-    fail "$hit: cites a document outside the repository"
-  done < <(printf '%s\0' "${scan[@]}" | xargs -0 grep -nIE -- "$cited" 2>/dev/null)
+    fail "$hit: a path into the folder beside the checkout"
+  done < <(printf '%s\0' "${scan[@]}" |
+    xargs -0 grep -nIE -- "\\.\\./$outside/" 2>/dev/null)
 fi
 
 # 2: relative links in markdown files.

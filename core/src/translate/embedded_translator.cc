@@ -543,19 +543,25 @@ Words TemporalOrder(const Command& c) {
   return order;
 }
 
-// A return ("return to", "go back", "come back") asks for strict order
-// only when it is forbidden ("never return to a previous location"); a
-// mission's last step "and after that return to d" is a plain step.
-bool HasForbiddenReturn(const Command& c) {
-  static const std::set<std::string, std::less<>> kReturn = {
-      "return", "returning", "returned", "returns", "back"};
+// Is one of `words` negated by one of the `window` words before it?
+bool NegatedWord(const Command& c,
+                 const std::set<std::string, std::less<>>& words,
+                 std::size_t window) {
   for (std::size_t i = 0; i < c.words.size(); ++i) {
-    if (kReturn.count(c.words[i]) == 0) continue;
-    for (std::size_t k = i; k-- > 0 && i - k <= 3;) {
+    if (words.count(c.words[i]) == 0) continue;
+    for (std::size_t k = i; k-- > 0 && i - k <= window;) {
       if (IsNegationWord(c.words[k])) return true;
     }
   }
   return false;
+}
+
+// A return ("return to", "go back", "come back") asks for strict order
+// only when it is forbidden ("never return to a previous location"); a
+// mission's last step "and after that return to d" is a plain step.
+bool HasForbiddenReturn(const Command& c) {
+  return NegatedWord(c, {"return", "returning", "returned", "returns", "back"},
+                     3);
 }
 
 bool HasStrictCue(const Command& c) {
@@ -849,14 +855,9 @@ std::optional<Readings> ParseTwo(const Command& c) {
       continue;
     }
     const int t = trigger >= 0 ? trigger : 0;
-    std::vector<std::string> alts;
-    std::string step = other(t);
-    for (int k = 0; k < *n; ++k) {
-      step = X(step);
-      alts.push_back(step);
-    }
     return Readings{
-        {G(Implies(c.props[t], internal::Or(alts))), 0, "bounded_reaction"},
+        {G(Implies(c.props[t], internal::WithinSteps(other(t), *n))), 0,
+         "bounded_reaction"},
         {G(Implies(c.props[t], X(other(t)))), -2.5, "prompt_reaction"}};
   }
   bool prompt =
@@ -1122,13 +1123,7 @@ std::optional<Readings> ParseCommand(const Command& c, bool allow_split) {
                 "revisit",  "return",      "returning", "again",      "leaving",
                 "exiting",  "outside"});
   // "do not enter b first" forbids b before the goal: no split.
-  bool forbidden_first = false;
-  for (std::size_t k = 0; k < c.words.size(); ++k) {
-    if (c.words[k] != "first") continue;
-    for (std::size_t j = k; j-- > 0 && k - j <= 5;) {
-      forbidden_first = forbidden_first || IsNegationWord(c.words[j]);
-    }
-  }
+  const bool forbidden_first = NegatedWord(c, {"first"}, 5);
   if (allow_split && !relation && !forbidden_first && c.props.size() >= 2 &&
       Negated(c)) {
     std::vector<bool> neg_only = NegatedOnly(c);

@@ -49,6 +49,18 @@ inline std::string And(const std::vector<std::string>& fs) {
 inline std::string Or(const std::vector<std::string>& fs) {
   return Join(fs, "|");
 }
+/// f after exactly n steps: X ... X f.
+inline std::string NextN(const std::string& f, int n) {
+  std::string out = f;
+  for (int k = 0; k < n; ++k) out = X(out);
+  return out;
+}
+/// f within the next n steps: X f | X X f | ... (n >= 1).
+inline std::string WithinSteps(const std::string& f, int n) {
+  std::vector<std::string> alts;
+  for (int k = 1; k <= n; ++k) alts.push_back(NextN(f, k));
+  return Or(alts);
+}
 
 inline std::string Visit(const Words& ps) {
   std::vector<std::string> fs;

@@ -585,12 +585,6 @@ int CountWord(const std::string& w) {
   return 0;
 }
 
-std::string NextN(const std::string& f, int n) {
-  std::string out = f;
-  for (int k = 0; k < n; ++k) out = X(out);
-  return out;
-}
-
 // "within the next two steps" -> X f | X X f; "two steps later", "after
 // two steps", "in two steps" -> X X f. Empty when the clause has no step
 // count.
@@ -608,11 +602,7 @@ std::string BoundedSteps(const Item& c, const std::string& f) {
     for (std::size_t k = i; k-- > 0 && i - k <= 3;) {
       within = within || c.words[k] == "within" || c.words[k] == "by";
     }
-    if (within) {
-      std::vector<std::string> alts;
-      for (int k = 1; k <= n; ++k) alts.push_back(NextN(f, k));
-      return Or(alts);
-    }
+    if (within) return WithinSteps(f, n);
     const bool later =
         i + 2 < c.words.size() && kLater.count(c.words[i + 2]) > 0;
     const bool before =

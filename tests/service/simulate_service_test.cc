@@ -14,18 +14,15 @@
 
 #include "selp/sim/scenarios.h"
 
+#include "support/violations.h"
+
 namespace selp::service {
 namespace {
 
 using nlohmann::json;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-
-std::vector<std::string> Pointers(const Error& e) {
-  std::vector<std::string> out;
-  for (const Violation& v : e.violations) out.push_back(v.pointer);
-  return out;
-}
+using testing::Pointers;
 
 json DroneBody() {
   const domain::Environment env = sim::GenerateAtriumBuilding(3, 3);

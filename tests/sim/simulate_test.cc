@@ -7,17 +7,14 @@
 
 #include "selp/sim/scenarios.h"
 
+#include "support/violations.h"
+
 namespace selp::sim {
 namespace {
 
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-
-std::vector<std::string> Pointers(const Error& e) {
-  std::vector<std::string> out;
-  for (const Violation& v : e.violations) out.push_back(v.pointer);
-  return out;
-}
+using testing::Pointers;
 
 TEST(SimulateTest, EmptyPlanIsAnError) {
   const domain::Environment env = GenerateAtriumBuilding(1, 3);

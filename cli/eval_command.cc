@@ -189,13 +189,13 @@ int RunEval(const EvalFlags& flags) {
   // In-process: one context (and so one automaton cache) for all workers.
   const auto local =
       flags.server.url.empty() ? LocalContext(flags.server) : nullptr;
-  const ServerFlags& server = flags.server;
   eval::Progress progress;
   if (!flags.no_progress && isatty(STDERR_FILENO) != 0) {
     progress = ProgressBar();
   }
   auto tasks = eval::RunEvaluation(
-      *rows, options, [&] { return MakeEndpoints(server, local); }, progress);
+      *rows, options, [&] { return MakeEndpoints(flags.server, local); },
+      progress);
   if (!tasks) {
     std::cerr << "\nselp: eval: " << tasks.error().ToString() << "\n";
     return tasks.error().reason.rfind("eval.", 0) == 0 ? 2 : 1;

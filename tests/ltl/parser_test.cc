@@ -363,6 +363,28 @@ TEST(LtlParserTest, LengthLimit) {
   EXPECT_EQ(ErrorOf(ff, "a & b", small).reason, "ltl.parse.too_long");
 }
 
+// Nested bounded operators share subformulas: 26 bytes that would print to
+// gigabytes are refused before anyone prints them.
+TEST(LtlParserTest, PrintedLengthLimit) {
+  FormulaFactory ff;
+  const Error e = ErrorOf(ff, "G[:580] G[:580] G[:580] a");
+  EXPECT_EQ(e.reason, "ltl.parse.too_long");
+  EXPECT_NE(e.message.find("prints to more than"), std::string::npos)
+      << e.message;
+  const Formula ok = MustParse(ff, "G[:580] a");
+  ParseOptions tight;
+  tight.max_printed_length = ToString(ok).size();
+  EXPECT_TRUE(ParseFormula(ff, "G[:580] a", tight).has_value());
+  tight.max_printed_length -= 1;
+  EXPECT_EQ(ErrorOf(ff, "G[:580] a", tight).reason, "ltl.parse.too_long");
+  // The prefix syntax is held to the same limit.
+  tight.syntax = Syntax::kPrefix;
+  tight.max_printed_length = 4;
+  EXPECT_FALSE(ParseFormula(ff, "& a b", tight).has_value());
+  tight.max_printed_length = 5;
+  EXPECT_TRUE(ParseFormula(ff, "& a b", tight).has_value());
+}
+
 TEST(LtlParserTest, LongFlatFormulaIsFast) {
   FormulaFactory ff;
   std::string text;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -366,6 +367,20 @@ TEST(LtlPrinterTest, DeepFormulas) {
   auto back = ParseFormula(ff, ToString(g), options);
   ASSERT_TRUE(back.has_value()) << back.error().ToString();
   EXPECT_EQ(*back, g);
+}
+
+TEST(PrinterTest, ToStringWithinStopsEarly) {
+  FormulaFactory ff;
+  const Formula a = ff.Atom("a");
+  EXPECT_EQ(ToStringWithin(ff.And(a, ff.Next(a)), 7), "a & Xa");
+  EXPECT_EQ(ToStringWithin(ff.And(a, ff.Next(a)), 6), "a & Xa");
+  EXPECT_EQ(ToStringWithin(ff.And(a, ff.Next(a)), 5), std::nullopt);
+  // A tree of 2^60 leaves in a formula of about 120 nodes: refused, not
+  // printed.
+  Formula f = a;
+  for (int i = 0; i < 60; ++i) f = ff.Until(f, ff.Next(f));
+  EXPECT_EQ(ToStringWithin(f, 1u << 20), std::nullopt);
+  EXPECT_EQ(ToStringWithin(f, 1u << 20, PrintStyle::kLbt), std::nullopt);
 }
 
 }  // namespace

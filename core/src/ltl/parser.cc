@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "selp/common/check.h"
+#include "selp/ltl/printer.h"
 
 namespace selp::ltl {
 namespace {
@@ -1020,17 +1021,23 @@ Result<Formula> ParsePrefix(FormulaFactory& factory, std::string_view text,
   return stack.Pop();
 }
 
-}  // namespace
-
-Result<Formula> ParseFormula(FormulaFactory& factory, std::string_view text,
+// No caller may be handed a formula whose text is exponentially long: nested
+// bounded operators (`G[:500] G[:500] G[:500] a`) share subformulas and
+// print to gigabytes.
+Result<Formula> PrintsWithin(Result<Formula> parsed, std::string_view text,
                              const ParseOptions& options) {
-  if (text.size() > options.max_length) {
-    return Fail("too_long",
-                "input of " + std::to_string(text.size()) +
-                    " bytes exceeds the limit of " +
-                    std::to_string(options.max_length),
-                options.max_length, text.size());
+  if (!parsed || ToStringWithin(*parsed, options.max_printed_length)) {
+    return parsed;
   }
+  return Fail("too_long",
+              "the formula, its bounded operators expanded, prints to more "
+              "than the limit of " +
+                  std::to_string(options.max_printed_length) + " bytes",
+              0, text.size());
+}
+
+Result<Formula> ParseText(FormulaFactory& factory, std::string_view text,
+                          const ParseOptions& options) {
   switch (options.syntax) {
     case Syntax::kInfix:
       return InfixParser(factory, text, options).Parse();
@@ -1044,6 +1051,20 @@ Result<Formula> ParseFormula(FormulaFactory& factory, std::string_view text,
   if (infix || infix.error().reason == "ltl.parse.too_deep") return infix;
   if (auto prefix = ParsePrefix(factory, text, options)) return prefix;
   return infix;
+}
+
+}  // namespace
+
+Result<Formula> ParseFormula(FormulaFactory& factory, std::string_view text,
+                             const ParseOptions& options) {
+  if (text.size() > options.max_length) {
+    return Fail("too_long",
+                "input of " + std::to_string(text.size()) +
+                    " bytes exceeds the limit of " +
+                    std::to_string(options.max_length),
+                options.max_length, text.size());
+  }
+  return PrintsWithin(ParseText(factory, text, options), text, options);
 }
 
 }  // namespace selp::ltl

@@ -1,6 +1,8 @@
 #include "selp/ltl/printer.h"
 
 #include <algorithm>
+#include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -47,11 +49,15 @@ struct Piece {
 // the call stack. Each node pushes its pieces in reverse order.
 class Printer {
  public:
-  explicit Printer(PrintStyle style) : style_(style) {}
+  // Printing stops once the text is longer than `max_bytes`: a formula with
+  // shared subformulas can print to text exponentially longer than itself.
+  Printer(PrintStyle style, std::size_t max_bytes)
+      : style_(style), max_bytes_(max_bytes) {}
 
-  std::string Print(Formula f) {
+  std::optional<std::string> Print(Formula f) {
     todo_.push_back({f, {}, false});
     while (!todo_.empty()) {
+      if (out_.size() > max_bytes_) return std::nullopt;
       const Piece p = todo_.back();
       todo_.pop_back();
       if (p.f.is_null()) {
@@ -314,6 +320,7 @@ class Printer {
   }
 
   PrintStyle style_;
+  std::size_t max_bytes_;
   std::string out_;
   std::vector<Piece> todo_;
   std::vector<Piece> seq_;
@@ -348,7 +355,14 @@ bool IsBareAtom(std::string_view name) {
 }
 
 std::string ToString(Formula f, PrintStyle style) {
-  return Printer(style).Print(f);
+  return *Printer(style, std::numeric_limits<std::size_t>::max()).Print(f);
+}
+
+std::optional<std::string> ToStringWithin(Formula f, std::size_t max_bytes,
+                                          PrintStyle style) {
+  auto text = Printer(style, max_bytes).Print(f);
+  if (text && text->size() > max_bytes) return std::nullopt;
+  return text;
 }
 
 }  // namespace selp::ltl

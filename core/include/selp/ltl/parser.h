@@ -26,6 +26,10 @@ struct ParseOptions {
   Syntax syntax{Syntax::kAuto};
   /// Longest accepted input, in bytes.
   std::size_t max_length{1u << 20};
+  /// Longest accepted formula as printed (ToString), in bytes: bounded
+  /// operators expand to much more than they say (`G[:500] G[:500] a`), and
+  /// with the default limits every accepted formula's text re-parses.
+  std::size_t max_printed_length{1u << 20};
   /// Deepest accepted formula (height of the syntax tree after parsing).
   /// The text itself may not nest deeper either: at most max_depth pending
   /// operators and max_depth open parentheses at any point.

@@ -8,6 +8,8 @@
 /// styles exist for cross-checking with external tools (spin, lbt).
 #pragma once
 
+#include <cstddef>
+#include <optional>
 #include <string>
 
 #include "selp/ltl/formula.h"
@@ -24,6 +26,12 @@ enum class PrintStyle {
 /// Prints `f`. `N` (weak next) prints as `N`; in kSpin style it becomes
 /// `X` (spin has no weak next; only meaningful for infinite traces).
 std::string ToString(Formula f, PrintStyle style = PrintStyle::kSpot);
+
+/// ToString(f, style) if it is at most `max_bytes` long, else nullopt, found
+/// without printing much past `max_bytes` (shared subformulas can make the
+/// text exponentially longer than the formula's node count).
+std::optional<std::string> ToStringWithin(Formula f, std::size_t max_bytes,
+                                          PrintStyle style = PrintStyle::kSpot);
 
 /// Whether `name` can be printed without quotes and re-parse as that atom.
 bool IsBareAtom(std::string_view name);

@@ -149,6 +149,37 @@ TEST(ReaderTest, SpecificationOperators) {
       InTop("at every step, if a holds then b holds", kAB, "G (a -> b)", 4));
 }
 
+// Connectives between whole properties: "or" between clauses, an
+// implication whose condition is itself temporal (not re-globalised),
+// equality of two propositions, a clause that starts at the next step, and
+// "never again". Sentences written for this test.
+TEST(ReaderTest, PropertiesJoinedAsWholes) {
+  ExpectReads("either b holds at every step or a holds right after", kAB,
+              "G b | X a");
+  ExpectReads("a holds until b holds, or a holds forever", kAB,
+              "(a U b) | G a");
+  ExpectReads("go to a or go to b", kAB, "F a | F b");
+  // A list is still one clause.
+  ExpectReads("eventually a or b holds", kAB, "F (a | b)");
+  ExpectReads(
+      "if b is true infinitely often, then a is true infinitely "
+      "often as well",
+      kAB, "G F b -> G F a");
+  ExpectReads("if a always holds, then b eventually holds", kAB, "G a -> F b");
+  // A present-tense condition stays a standing rule.
+  ExpectReads("if a holds then b holds", kAB, "G (a -> b)");
+  ExpectReads("whenever c holds, a and b are the same", kABC,
+              "G (c -> (a <-> b))");
+  ExpectReads("a is always equal to b", kAB, "G (a <-> b)");
+  ExpectReads("whenever a occurs, b holds from the next step on", kAB,
+              "G (a -> X G b)");
+  ExpectReads("whenever a occurs, b eventually holds from the next step on",
+              kAB, "G (a -> X F b)");
+  ExpectReads("once b has happened, a never happens again", kAB,
+              "G (b -> X G !a)");
+  ExpectReads("b and a are never true at the same time", kAB, "G !(a & b)");
+}
+
 TEST(ReaderTest, BuildingNavigation) {
   ExpectReads("go to a and remain there", {"a"}, "F G a");
   ExpectReads("without ever entering b, go to a and then c", kABC,

@@ -371,18 +371,27 @@ double RunWrittenAccuracy(const std::string& file) {
 }
 
 TEST(TranslateAccuracyTest, WrittenSpecificationsDev) {
-  EXPECT_GE(RunWrittenAccuracy("spec_selp_dev.jsonl"), 75.0);  // measured 83.9
+  EXPECT_GE(RunWrittenAccuracy("spec_selp_dev.jsonl"), 85.0);  // measured 93.5
 }
 TEST(TranslateAccuracyTest, WrittenSpecificationsHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("spec_selp_heldout.jsonl"),
-            65.0);  // measured 74.2
+            70.0);  // measured 77.4
 }
 TEST(TranslateAccuracyTest, WrittenDroneDev) {
-  EXPECT_GE(RunWrittenAccuracy("drone_selp_dev.jsonl"), 70.0);  // measured 77.4
+  EXPECT_GE(RunWrittenAccuracy("drone_selp_dev.jsonl"), 80.0);  // measured 90.3
 }
 TEST(TranslateAccuracyTest, WrittenDroneHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("drone_selp_heldout.jsonl"),
-            62.0);  // measured 71.0
+            72.0);  // measured 80.6
+}
+// nl2spec's expert specifications (MIT, tests/data/nl2ltl/README.md).
+TEST(TranslateAccuracyTest, ExpertSpecificationsDev) {
+  EXPECT_GE(RunWrittenAccuracy("nl2spec_expert_dev.jsonl"),
+            55.0);  // measured 66.7
+}
+TEST(TranslateAccuracyTest, ExpertSpecificationsHeldOut) {
+  EXPECT_GE(RunWrittenAccuracy("nl2spec_expert_heldout.jsonl"),
+            15.0);  // measured 22.2
 }
 
 }  // namespace

@@ -317,6 +317,28 @@ std::optional<Readings> ParseRestricted(const Command& c) {
 // ---------------------------------------------------------------------------
 // Patrolling.
 
+// "continue" that repeats ("continue visiting a"), not one that moves on
+// to a place ("then continue to b", "continue on towards b").
+bool ContinueRepeats(const Command& c) {
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    const std::string& w = c.words[i];
+    if (w != "continue" && w != "continuing" && w != "continues") continue;
+    std::size_t k = i + 1;
+    while (k < c.words.size() &&
+           (c.words[k] == "on" || c.words[k] == "onward" ||
+            c.words[k] == "onwards" || c.words[k] == "straight")) {
+      ++k;
+    }
+    const bool to_place = k + 1 < c.words.size() &&
+                          (c.words[k] == "to" || c.words[k] == "towards" ||
+                           c.words[k] == "toward" || c.words[k] == "into" ||
+                           c.words[k] == "onto") &&
+                          c.prop[k + 1] >= 0;
+    if (!to_place) return true;
+  }
+  return false;
+}
+
 bool IsPatrolling(const Command& c) {
   // "keep going until you reach a" ends at a.
   if (c.HasAny({"until", "till"}) &&
@@ -330,14 +352,14 @@ bool IsPatrolling(const Command& c) {
                                "end", "limit", "limits", "stops"})) {
     return false;
   }
-  if (c.HasAny({"infinitely",   "infinite",     "forever",      "endlessly",
-                "indefinitely", "continuously", "continually",  "repeatedly",
-                "perpetually",  "constantly",   "patrol",       "patrolling",
-                "eternally",    "nonstop",      "incessantly",  "unlimited",
-                "ceaselessly",  "endless",      "endlessy",     "continue",
-                "continuing",   "continues",    "cycle",        "cyclically",
-                "frequent",     "recurrently",  "periodically", "infinity",
-                "cease",        "ceasing",      "unending"})) {
+  if (c.HasAny({"infinitely",   "infinite",     "forever",     "endlessly",
+                "indefinitely", "continuously", "continually", "repeatedly",
+                "perpetually",  "constantly",   "patrol",      "patrolling",
+                "eternally",    "nonstop",      "incessantly", "unlimited",
+                "ceaselessly",  "endless",      "endlessy",    "cycle",
+                "cyclically",   "frequent",     "recurrently", "periodically",
+                "infinity",     "cease",        "ceasing",     "unending"}) ||
+      ContinueRepeats(c)) {
     return true;
   }
   if (c.HasAnyPhrase({"over and over", "again and again", "without end",
@@ -450,6 +472,41 @@ Words TemporalOrder(const Command& c) {
           edge(r, l);
         } else {
           edge(l, r);
+        }
+      }
+      continue;
+    }
+    // "go to b, but first a", "go to b but visit a first": a before
+    // everything named earlier.
+    if ((w == "first" || w == "firstly" || w == "beforehand") && i > 0 &&
+        c.words[i - 1] != "by") {
+      std::vector<int> marked;
+      std::size_t marked_at = i;
+      static const std::set<std::string, std::less<>> kOpen = {"but", "and",
+                                                               "then", ","};
+      if (c.prop[i - 1] >= 0) {
+        marked = list_back(i - 1, &marked_at);
+      } else if (kOpen.count(c.words[i - 1]) > 0) {
+        marked = list_forward(i + 1);
+      }
+      // "go to a but do not enter b first" forbids b, it orders nothing.
+      for (std::size_t k = marked_at; k < i && !marked.empty(); ++k) {
+        if (IsNegationWord(c.words[k])) marked.clear();
+      }
+      if (!marked.empty() && c.prop[i - 1] >= 0) {
+        std::size_t prev_at = 0;
+        const std::size_t from =
+            c.PropBefore(marked_at, &prev_at) >= 0 ? prev_at : 0;
+        for (std::size_t k = from; k < marked_at; ++k) {
+          if (IsNegationWord(c.words[k])) marked.clear();
+        }
+      }
+      for (int m : marked) {
+        for (std::size_t k = 0; k < marked_at; ++k) {
+          if (c.prop[k] >= 0 && std::find(marked.begin(), marked.end(),
+                                          c.prop[k]) == marked.end()) {
+            edge(m, c.prop[k]);
+          }
         }
       }
       continue;

@@ -18,6 +18,7 @@ using WordSet = std::set<std::string, std::less<>>;
 enum class Conn {
   kNone,  // a clause, not a connective
   kAnd,
+  kOr,  // "either a holds infinitely often or b holds next"
   kThen,
   kBefore,
   kAfter,
@@ -90,7 +91,8 @@ const WordSet& StateWords() {
       "raised",   "set",      "on",           "high",     "active",  "enabled",
       "sent",     "received", "acknowledged", "served",   "false",   "off",
       "low",      "valid",    "ready",        "done",     "busy",    "open",
-      "closed"};
+      "closed",   "happened", "occurred",     "held",     "was",     "were",
+      "became"};
   return k;
 }
 
@@ -132,7 +134,7 @@ class Splitter {
       ++i_;
     }
     FlushClause();
-    return Tidy(std::move(items_));
+    return FirstThingsFirst(Tidy(std::move(items_)));
   }
 
  private:
@@ -162,6 +164,18 @@ class Splitter {
     return false;
   }
 
+  // "a holds until b holds or always a holds": an "or" at k after a clause
+  // with its own predicate (or before a verb) starts a clause; "a or b
+  // holds" is a list.
+  bool OrClauseAt(std::size_t k) const {
+    const std::string& next = Word(k + 1);
+    const bool complete =
+        (cur_has_atom_ &&
+         (cur_has_verb_ || (OnsetWords().count(next) > 0 && next != "you"))) ||
+        (cur_.words.empty() && prev_complete_);  // "..., then or ..."
+    return complete && AtomAhead(k + 1);
+  }
+
   // A verb or a modal that makes the atom before it a subject.
   static bool IsPredicateWord(const std::string& w) {
     static const WordSet kModal = {
@@ -187,6 +201,9 @@ class Splitter {
     static const WordSet kAnaphora = {
         "that",  "this",      "which",      "it",  "those",     "these",
         "doing", "finishing", "completing", "all", "everything"};
+    if (w == "," && next == "or" && OrClauseAt(i_ + 1)) {
+      return take(2, Conn::kOr);
+    }
     if (w == ",") {
       // A leading condition ends at its comma: "whenever a, b ...".
       const bool list_goes_on =
@@ -215,6 +232,9 @@ class Splitter {
         return take(3, Conn::kThen);
       }
       if (w == "and" && next == "also") return take(2, Conn::kAnd);
+      // "a holds until b holds or always a holds": a clause with its own
+      // predicate (or verb) after a complete one; "a or b holds" is a list.
+      if (w == "or" && OrClauseAt(i_)) return take(1, Conn::kOr);
       // "..., and whenever b holds, ...": a new rule.
       if (w == "and" &&
           (next == "if" || next == "whenever" || next == "when" ||
@@ -361,11 +381,12 @@ class Splitter {
     if (!cur_has_atom_ || cur_.words.empty() || cur_quantified_) return false;
     const std::string& w = w_[i_];
     const std::string& prev = cur_.words.back();
-    static const WordSet kGlue = {"and",  "or",     "nor",    "not",     "to",
-                                  "do",   "dont",   "must",   "should",  "will",
-                                  "can",  "please", "never",  "always",  "you",
-                                  "also", "then",   "either", "neither", "of",
-                                  "from", "at",     "in",     "the"};
+    static const WordSet kGlue = {
+        "and",  "or",     "nor",  "not",    "to",      "do",    "dont",
+        "must", "should", "will", "can",    "please",  "never", "always",
+        "you",  "also",   "then", "either", "neither", "of",    "from",
+        "at",   "in",     "the",  "is",     "are",     "be",    "was",
+        "were", "has",    "have", "had"};
     if (kGlue.count(prev) > 0) return false;
     if (OnsetWords().count(w) > 0 && AtomAhead(i_ + 1)) return true;
     return in_condition_ && IsAtom(i_) && !cur_last_atom_;
@@ -393,7 +414,10 @@ class Splitter {
     if (cur_has_atom_ && IsPredicateWord(w)) cur_has_verb_ = true;
   }
   void FlushClause() {
-    if (!cur_.words.empty()) items_.push_back(std::move(cur_));
+    if (!cur_.words.empty()) {
+      prev_complete_ = cur_has_atom_ && cur_has_verb_;
+      items_.push_back(std::move(cur_));
+    }
     cur_ = Item{};
     cur_has_atom_ = false;
     cur_last_atom_ = false;
@@ -441,7 +465,8 @@ class Splitter {
         }
         // ", then" / "then, " -> then; "and if" keeps both.
         if (!IsPrefixable(it.conn) && it.conn != Conn::kOtherwise) {
-          if (it.conn == Conn::kThen || last == Conn::kAnd) {
+          if (it.conn == Conn::kThen || it.conn == Conn::kOr ||
+              last == Conn::kAnd) {
             if (!IsPrefixable(last)) last = it.conn;
           }
           continue;
@@ -469,6 +494,35 @@ class Splitter {
     return out;
   }
 
+  // "head to b, but first go to a", "go to b, but visit a first": the
+  // step marked first comes before the clause it follows.
+  static std::vector<Item> FirstThingsFirst(std::vector<Item> items) {
+    static const WordSet kFirst = {"first", "beforehand", "firstly"};
+    for (std::size_t k = 1; k + 1 < items.size(); ++k) {
+      Item& before = items[k - 1];
+      Item& conn = items[k];
+      Item& marked = items[k + 1];
+      if ((conn.conn != Conn::kAnd && conn.conn != Conn::kThen) ||
+          before.conn != Conn::kNone || marked.conn != Conn::kNone ||
+          marked.atoms.empty() || before.atoms.empty()) {
+        continue;
+      }
+      const bool leads =
+          marked.words.front() == "first" ||
+          (marked.words.size() > 1 && kFirst.count(marked.words.back()) > 0);
+      // "go to a but do not enter b first" forbids b, it orders nothing.
+      if (!leads || kFirst.count(before.words.front()) > 0 ||
+          HasAny(marked, NegationWords())) {
+        continue;
+      }
+      if (k + 2 < items.size()) continue;  // only a command's last clause
+      std::swap(before, marked);
+      conn.conn = Conn::kThen;
+      conn.implicit = false;
+    }
+    return items;
+  }
+
   Words w_;
   Words ph_;
   std::size_t i_{0};
@@ -480,6 +534,7 @@ class Splitter {
   bool cur_quantified_{false};
   bool in_condition_{false};
   bool cur_immediate_{false};
+  bool prev_complete_{false};  // the last clause had a subject and predicate
 };
 
 // ---------------------------------------------------------------------------
@@ -507,6 +562,7 @@ struct Meaning {
   std::string pattern;
   bool spec{false};     // property English (states, no motion)
   bool persist{false};  // "... and stay there"
+  int delay{0};         // "from the next step on": holds that many steps on
 };
 using Meanings = std::vector<Meaning>;
 
@@ -635,9 +691,14 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     return Meaning{Kind::kFormula, order, false,
                    std::move(f),   score, std::move(pattern)};
   };
+  bool listed_or = false;  // "sooner or later" lists nothing
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    listed_or = listed_or ||
+                (c.words[i] == "or" && (i == 0 || c.words[i - 1] != "sooner"));
+  }
   const bool one_of =
       order.size() >= 2 &&
-      (HasAnyPhrase(c, {"one of", "either"}) || (HasAny(c, {"or"}) && !neg));
+      (HasAnyPhrase(c, {"one of", "either"}) || (listed_or && !neg));
   const bool at_most_one =
       order.size() >= 2 &&
       HasAnyPhrase(c, {"at most one", "no two", "only one of", "never two",
@@ -655,6 +716,24 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     return {formula(G(And({Or(order), Pairwise(order)})), "exactly_one")};
   }
   if (forced_negative) return {};
+  // "a and b are the same", "a is the same as b", "a equals b".
+  const bool same =
+      order.size() == 2 &&
+      (HasAnyPhrase(c, {"the same", "same as", "equivalent to",
+                        "are equivalent", "same value", "same truth"}) ||
+       HasAny(c, {"equals", "equal", "iff"})) &&
+      !HasAnyPhrase(c,
+                    {"same time", "same moment", "same step", "same instant"});
+  if (same) {
+    std::string f = Iff(order[0], order[1]);
+    if (neg) f = Not(f);
+    if (always || stay) {
+      f = G(f);
+    } else if (eventual) {
+      f = F(f);
+    }
+    return {formula(f, "equivalence")};
+  }
   const std::string step = BoundedSteps(c, one_of ? Or(order) : all);
   if (!step.empty() && !neg) {
     return {formula(step, "bounded_next"), formula(F(all), "visit", -2)};
@@ -700,7 +779,42 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   return {};
 }
 
+// `c` without the first of `phrases` it contains, if any.
+std::optional<Item> WithoutPhrase(const Item& c,
+                                  std::initializer_list<std::string_view> ps) {
+  for (std::string_view phrase : ps) {
+    std::istringstream in{std::string(phrase)};
+    Words p;
+    for (std::string w; in >> w;) p.push_back(w);
+    for (std::size_t i = 0; i + p.size() <= c.words.size(); ++i) {
+      if (!std::equal(p.begin(), p.end(), c.words.begin() + i)) continue;
+      Item out = c;
+      const auto from = static_cast<std::ptrdiff_t>(i);
+      const auto to = static_cast<std::ptrdiff_t>(i + p.size());
+      out.words.erase(out.words.begin() + from, out.words.begin() + to);
+      out.atom.erase(out.atom.begin() + from, out.atom.begin() + to);
+      return out;
+    }
+  }
+  return std::nullopt;
+}
+
 Meanings ReadClause(const Item& c, bool forced_negative) {
+  // "b holds eventually from the next step on": the rest of the clause,
+  // one step later; a state "from ... on" holds from then on.
+  if (auto later = WithoutPhrase(
+          c, {"from the next step on", "from the next step onwards",
+              "from the next step onward", "from the next state on",
+              "from the next time step on", "starting from the next step",
+              "starting with the next step", "from the following step on"})) {
+    Meanings ms = ReadClause(*later, forced_negative);
+    for (Meaning& m : ms) {
+      if (m.kind == Kind::kState) m.kind = Kind::kStay;
+      ++m.delay;
+      m.pattern = "delayed_" + m.pattern;
+    }
+    return ms;
+  }
   Meanings ms = ReadClauseCore(c, forced_negative);
   const bool motion = HasAny(c, MotionWords());
   // Property English names states, not a robot's moves.
@@ -708,9 +822,13 @@ Meanings ReadClause(const Item& c, bool forced_negative) {
       !motion && !HasAny(c, {"you", "your", "robot", "drone", "we"}) &&
       (HasAny(c, StateWords()) || HasAny(c, {"occur", "occurs", "happen",
                                              "happens", "follow", "follows"}));
+  // "b won't happen again": a property's avoidance from the next step on.
+  const bool again = HasAny(c, {"again", "anymore", "thereafter"}) ||
+                     HasAnyPhrase(c, {"any more", "any longer"});
   for (Meaning& m : ms) {
     m.spec = spec;
     m.persist = c.persist && m.kind == Kind::kVisit;
+    if (spec && again && m.kind == Kind::kAvoid) m.delay = 1;
   }
   return ms;
 }
@@ -774,6 +892,35 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
                                      stay, state, order);
       !spec.empty()) {
     return spec;
+  }
+  // "go to a by only stepping in b", "only through b", "from b only": b
+  // holds throughout, the rest are goals.
+  if (!neg) {
+    static const WordSet kWithin = {"in",     "through", "within", "on",
+                                    "inside", "via",     "along",  "from"};
+    Words held, goals;
+    for (std::size_t i = 0; i < c.words.size(); ++i) {
+      if (c.atom[i] < 0) continue;
+      bool only = i + 1 < c.words.size() && c.words[i + 1] == "only" && i > 0 &&
+                  kWithin.count(c.words[i - 1]) > 0;
+      for (std::size_t k = i; k-- > 0 && i - k <= 4 && c.atom[k] < 0;) {
+        only = only || (c.words[k] == "only" && k + 1 < i &&
+                        kWithin.count(c.words[i - 1]) > 0);
+      }
+      Words& dst = only ? held : goals;
+      if (std::find(dst.begin(), dst.end(), c.words[i]) == dst.end()) {
+        dst.push_back(c.words[i]);
+      }
+    }
+    if (!held.empty() && goals.empty()) {
+      return {{Kind::kStay, held, false, "", 0, "stay_within"},
+              {Kind::kVisit, order, false, "", -1.5, "visit"}};
+    }
+    if (!held.empty()) {
+      return {{Kind::kFormula, order, false,
+               And({Visit(goals), G(Conj(held, false))}), 0, "stay_within"},
+              {Kind::kVisit, order, true, "", -1.5, "route"}};
+    }
   }
   const bool leave = HasAny(
       c, {"leave", "leaving", "exit", "exiting", "depart", "abandon", "quit"});
@@ -905,6 +1052,7 @@ struct Node {
     kLeaf,
     kSeq,
     kAnd,
+    kOr,
     kUntil,
     kCond,
     kOnlyAfter,
@@ -970,6 +1118,17 @@ class Composer {
           return m.front().kind == Kind::kNone &&
                  m.front().pattern != "permission";
         }));
+  }
+
+  // Every clause that names something reads as property English.
+  bool spec() const {
+    bool any = false;
+    for (const Meanings& m : leaves_) {
+      if (m.front().kind == Kind::kNone) continue;
+      if (!m.front().spec) return false;
+      any = true;
+    }
+    return any;
   }
 
   // Alternative readings: every choice at its first option, then each
@@ -1039,7 +1198,8 @@ class Composer {
         break;
       }
     }
-    for (Conn split : {Conn::kAnd, Conn::kThen}) {
+    // "or" between clauses binds loosest, then "and", then sequence.
+    for (Conn split : {Conn::kOr, Conn::kAnd, Conn::kThen}) {
       std::vector<std::size_t> at;
       for (std::size_t k = lo; k < end; ++k) {
         if (items_[k].conn == split) at.push_back(k);
@@ -1048,7 +1208,9 @@ class Composer {
       // splits ("go to a and if ...").
       if (at.empty() || (end < hi && at.back() != end - 1)) continue;
       Node n;
-      n.type = split == Conn::kAnd ? Node::Type::kAnd : Node::Type::kSeq;
+      n.type = split == Conn::kOr    ? Node::Type::kOr
+               : split == Conn::kAnd ? Node::Type::kAnd
+                                     : Node::Type::kSeq;
       std::size_t from = lo;
       for (std::size_t k : at) {
         n.kids.push_back(Parse(from, k));
@@ -1259,6 +1421,23 @@ class Composer {
         for (const Node& k : n.kids) parts.push_back(MissionOf(k, under_cond));
         return Conjoin(parts);
       }
+      case Node::Type::kOr: {
+        // Each alternative is a whole formula (a response under a
+        // condition).
+        Choose();
+        std::vector<std::string> alternatives;
+        for (const Node& k : n.kids) {
+          state_leaf_ = false;
+          Mission m = MissionOf(k, under_cond);
+          const std::string f = under_cond ? Response(m) : ToFormula(m);
+          if (!f.empty()) alternatives.push_back(f);
+        }
+        state_leaf_ = false;
+        pattern_ += "disjunction;";
+        Mission out;
+        if (!alternatives.empty()) out.constraints.push_back(Or(alternatives));
+        return out;
+      }
       case Node::Type::kRelease: {
         Choose();
         const std::string held = Trigger(n.kids[0], under_cond);
@@ -1370,6 +1549,11 @@ class Composer {
         out.constraints.push_back(m.formula);
         break;
     }
+    if (m.delay > 0) {
+      const std::string f = ToFormula(out);
+      out = Mission{};
+      if (!f.empty()) out.constraints.push_back(NextN(f, m.delay));
+    }
     return out;
   }
 
@@ -1458,8 +1642,10 @@ class Composer {
     return m;
   }
 
-  // The present-tense reading of a condition: "you visit a" -> a.
-  std::string Trigger(const Node& n, bool under_cond) {
+  // The present-tense reading of a condition: "you visit a" -> a. A
+  // property keeps its temporal meaning: "if a holds infinitely often" is
+  // G F a, "if a always holds" G a, "if a eventually holds" F a.
+  std::string Trigger(const Node& n, bool under_cond, bool temporal = true) {
     if (n.type == Node::Type::kLeaf) {
       const int o = choice_[next_point_++];
       const Meaning& m = leaves_[n.leaf][static_cast<std::size_t>(o)];
@@ -1467,9 +1653,22 @@ class Composer {
       pattern_ += "trigger;";
       if (m.kind == Kind::kAvoid) return Conj(m.atoms, true);
       if (m.kind == Kind::kFormula) return m.formula;
+      if (temporal && m.spec) {
+        if (m.kind == Kind::kRepeat) return Patrolling(m.atoms);
+        if (m.kind == Kind::kStay) return G(Conj(m.atoms, false));
+        if (m.kind == Kind::kVisit) return F(Conj(m.atoms, false));
+      }
       return Conj(m.atoms, false);
     }
     return ToFormula(MissionOf(n, under_cond));
+  }
+
+  // Whether a formula of formula_text.h has a temporal operator.
+  static bool Temporal(const std::string& f) {
+    for (std::string_view op : {"F (", "G (", "X (", " U ", " W ", " R "}) {
+      if (f.find(op) != std::string::npos) return true;
+    }
+    return false;
   }
 
   // The response: "go to b" -> F b, "b holds" -> b, "b next" -> X b.
@@ -1504,9 +1703,16 @@ class Composer {
   Mission CondMission(const Node& n, bool under_cond) {
     const int o = Choose();
     const bool spec_trigger = IsSpecLeaf(n.kids[0]);
-    const std::string trigger = Trigger(n.kids[0], true);
-    if (IsPastLeaf(n.kids[1]) && n.kids.size() == 2) {
-      // "if b happens, a must have happened before": no b before a.
+    // "if b happens (at some point), a must have happened before" orders
+    // the steps: the trigger is b at its step.
+    const bool precedence = IsPastLeaf(n.kids[1]) && n.kids.size() == 2;
+    const std::string trigger = Trigger(n.kids[0], true, !precedence);
+    // "if a holds infinitely often, then b does too" relates two
+    // properties of the whole trace: one implication, not a standing rule
+    // (which is the alternative).
+    const bool temporal_trigger = Temporal(trigger);
+    if (precedence) {
+      // No b before a.
       const std::string before = Trigger(n.kids[1], true);
       pattern_ += "precedence;";
       Mission out;
@@ -1550,8 +1756,10 @@ class Composer {
     }
     const bool standing =
         !under_cond &&
-        (n.conn == Conn::kWhenever || o == 0 ||
-         (spec_trigger && n.conn != Conn::kIf && n.conn != Conn::kWhen));
+        (n.conn == Conn::kWhenever ||
+         (temporal_trigger ? o == 1
+                           : o == 0 || (spec_trigger && n.conn != Conn::kIf &&
+                                        n.conn != Conn::kWhen)));
     pattern_ += standing ? "reaction;" : "implication;";
     out.constraints.push_back(standing ? G(rule) : rule);
     return out;
@@ -1671,6 +1879,7 @@ Composition ReadClauses(std::string_view lifted_text,
   if (!root) return out;
   out.clauses = composer.clauses();
   out.dangling = composer.dangling();
+  out.spec = composer.spec();
   out.readings = composer.Emit(*root);
   return out;
 }

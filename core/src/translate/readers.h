@@ -28,11 +28,13 @@ Readings ReadPatterns(std::string_view lifted_text,
 /// connectives, gives each clause a meaning and composes the meanings by
 /// the connectives. `clauses` is the number of clauses it found and
 /// `dangling` the number of clauses that name no placeholder (a sign the
-/// split went wrong). Empty readings when the command does not parse.
+/// split went wrong). `spec` says every clause reads as property English
+/// (states, no motion). Empty readings when the command does not parse.
 struct Composition {
   Readings readings;
   int clauses{0};
   int dangling{0};
+  bool spec{false};
 };
 Composition ReadClauses(std::string_view lifted_text,
                         std::span<const std::string> placeholders);

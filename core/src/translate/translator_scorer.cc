@@ -349,6 +349,17 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
                      {Violation{"/text", "no pattern matched", std::nullopt}});
   }
   const std::vector<std::string> cues = CommandCues(lifted_text, words);
+  // "go to b, but first a": a step marked first after another place, so
+  // the text order is not the visiting order.
+  bool late_first = false;
+  bool seen_place = false;
+  for (const std::string& w : words) {
+    seen_place =
+        seen_place || std::find(named.begin(), named.end(), w) != named.end();
+    late_first =
+        late_first ||
+        (seen_place && (w == "first" || w == "firstly" || w == "beforehand"));
+  }
   std::vector<PooledCandidate> out;
   for (const Pooled& p : pool) {
     Features f;
@@ -366,6 +377,7 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
         if (to == std::string::npos) to = pat.size();
         const std::string name = "pattern:" + pat.substr(from, to - from);
         f.emplace_back(name, 1);
+        if (comp.spec) f.emplace_back("spec*" + name, 1);
         // A Lang2LTL pattern over a long command of ordered clauses is
         // often a misreading ("..., and after that return to d").
         if (comp.clauses >= 3) f.emplace_back(name + "*long", 1);
@@ -396,6 +408,13 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
     for (const std::string& o : ops) f.emplace_back("op:" + o, 1);
     const bool grammar_top = p.grammar.present && p.grammar.rank == 0;
     const bool reader_top = p.reader.present && p.reader.rank == 0;
+    // Property English ("a holds infinitely often or b holds next") is
+    // outside the mission patterns of the grammar.
+    if (comp.spec) {
+      f.emplace_back("spec*src:" + src, 1);
+      if (grammar_top) f.emplace_back("spec*grammar_top", 1);
+      if (reader_top) f.emplace_back("spec*reader_top", 1);
+    }
     if (reader_top && comp.clauses >= 2) {
       f.emplace_back("reader_top*multi_clause", 1);
     }
@@ -421,12 +440,14 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
     f.emplace_back("atoms_missing",
                    static_cast<double>(named.size() - order.size()));
     if (order.size() >= 2) {
-      f.emplace_back(order == Words(named.begin(),
-                                    named.begin() + static_cast<std::ptrdiff_t>(
-                                                        order.size()))
-                         ? "order_text"
-                         : "order_other",
-                     1);
+      const std::string name =
+          order == Words(named.begin(),
+                         named.begin() +
+                             static_cast<std::ptrdiff_t>(order.size()))
+              ? "order_text"
+              : "order_other";
+      f.emplace_back(name, 1);
+      if (late_first) f.emplace_back("late_first*" + name, 1);
     }
     f.emplace_back("size",
                    std::min(p.formula.size(), std::size_t{400}) / 100.0);

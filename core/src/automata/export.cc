@@ -116,18 +116,17 @@ class Guard {
   StopPoller poller_;
 };
 
-using EdgeMap = std::map<std::pair<State, State>, std::vector<std::size_t>>;
+// The edges out of one state: destination -> the letter indices on it.
+using OutEdges = std::map<State, std::vector<std::size_t>>;
 
-// Edges grouped by (source, destination): the letter indices on each.
-Result<EdgeMap> Edges(const Dfa& dfa, Guard& guard) {
-  EdgeMap edges;
-  for (State s = 0; s < dfa.num_states(); ++s) {
-    if (auto ok = guard.Check(0); !ok) return Unexpected(ok.error());
-    for (std::size_t l = 0; l < dfa.num_letters(); ++l) {
-      edges[{s, dfa.Step(s, l)}].push_back(l);
-    }
+// Exports walk the states one at a time, so their memory is the output
+// (bounded by the response budget) plus one state's edges, not a copy of
+// the whole transition table grouped by edge.
+void EdgesFrom(const Dfa& dfa, State s, OutEdges& out) {
+  out.clear();
+  for (std::size_t l = 0; l < dfa.num_letters(); ++l) {
+    out[dfa.Step(s, l)].push_back(l);
   }
-  return edges;
 }
 
 std::string Unbounded(Result<std::string> text) {
@@ -284,27 +283,25 @@ Result<std::string> ToHoa(const Dfa& dfa, const std::string& name,
   out << "properties: trans-labels explicit-labels state-acc deterministic";
   if (dfa.alphabet().kind() == AlphabetKind::kFull) out << " complete";
   out << "\n--BODY--\n";
-  const auto edges = Edges(dfa, guard);
-  if (!edges) return Unexpected(edges.error());
-  auto it = edges->begin();
+  OutEdges edges;
   for (State s = 0; s < dfa.num_states(); ++s) {
     out << "State: " << s << (dfa.IsAccepting(s) ? " {0}" : "") << "\n";
-    for (; it != edges->end() && it->first.first == s; ++it) {
+    EdgesFrom(dfa, s, edges);
+    for (const auto& [to, group] : edges) {
       if (auto ok = guard.Check(static_cast<std::size_t>(out.tellp())); !ok) {
         return Unexpected(ok.error());
       }
       if (IsOneHot(dfa)) {
-        out << "[" << OneHotHoaLabel(dfa, it->second) << "] "
-            << it->first.second << "\n";
+        out << "[" << OneHotHoaLabel(dfa, group) << "] " << to << "\n";
         continue;
       }
-      const auto cubes = Label(dfa, it->second, /*exact=*/true);
+      const auto cubes = Label(dfa, group, /*exact=*/true);
       out << "["
           << PrintCover(cubes, props.size(), "&", "t", "f",
                         [](std::size_t i, bool positive) {
                           return (positive ? "" : "!") + std::to_string(i);
                         })
-          << "] " << it->first.second << "\n";
+          << "] " << to << "\n";
     }
   }
   out << "--END--\n";
@@ -325,14 +322,19 @@ Result<std::string> ToDot(const Dfa& dfa, const std::string& name,
         << (sink == s ? ", style=dashed" : "") << "];\n";
   }
   out << "  init -> " << dfa.initial() << ";\n";
-  const auto edges = Edges(dfa, guard);
-  if (!edges) return Unexpected(edges.error());
-  for (const auto& [edge, group] : *edges) {
+  OutEdges edges;
+  for (State s = 0; s < dfa.num_states(); ++s) {
     if (auto ok = guard.Check(static_cast<std::size_t>(out.tellp())); !ok) {
       return Unexpected(ok.error());
     }
-    out << "  " << edge.first << " -> " << edge.second
-        << " [label=" << Quote(TextLabel(dfa, group)) << "];\n";
+    EdgesFrom(dfa, s, edges);
+    for (const auto& [to, group] : edges) {
+      if (auto ok = guard.Check(static_cast<std::size_t>(out.tellp())); !ok) {
+        return Unexpected(ok.error());
+      }
+      out << "  " << s << " -> " << to
+          << " [label=" << Quote(TextLabel(dfa, group)) << "];\n";
+    }
   }
   out << "}\n";
   return out.str();
@@ -353,27 +355,35 @@ Result<std::string> ToJson(const Dfa& dfa, const ExportLimits& limits) {
   const auto sink = dfa.sink();
   j["sink"] = sink ? nlohmann::json(*sink) : nlohmann::json(nullptr);
   nlohmann::json transitions = nlohmann::json::array();
-  const auto edges = Edges(dfa, guard);
-  if (!edges) return Unexpected(edges.error());
+  // Every (state, letter) pair is listed once, in at least 3 bytes: an
+  // answer that cannot fit is refused before any of it is built.
+  if (auto ok = guard.Check(3 * dfa.num_states() * dfa.num_letters()); !ok) {
+    return Unexpected(ok.error());
+  }
   // The serialised size so far, estimated from what each entry adds.
   std::size_t bytes = 64 + 8 * dfa.num_states();
-  for (const auto& [edge, group] : *edges) {
-    nlohmann::json letters = nlohmann::json::array();
-    for (std::size_t l : group) {
-      std::vector<std::string> names =
-          dfa.alphabet().Names(dfa.alphabet().letters()[l]);
-      bytes += 3;
-      for (const std::string& n : names) bytes += n.size() + 3;
-      if (auto ok = guard.Check(bytes); !ok) return Unexpected(ok.error());
-      letters.push_back(std::move(names));
-    }
-    std::string label = TextLabel(dfa, group);
-    bytes += 64 + label.size();
+  OutEdges edges;
+  for (State s = 0; s < dfa.num_states(); ++s) {
     if (auto ok = guard.Check(bytes); !ok) return Unexpected(ok.error());
-    transitions.push_back({{"from", edge.first},
-                           {"to", edge.second},
-                           {"label", std::move(label)},
-                           {"letters", std::move(letters)}});
+    EdgesFrom(dfa, s, edges);
+    for (const auto& [to, group] : edges) {
+      nlohmann::json letters = nlohmann::json::array();
+      for (std::size_t l : group) {
+        std::vector<std::string> names =
+            dfa.alphabet().Names(dfa.alphabet().letters()[l]);
+        bytes += 3;
+        for (const std::string& n : names) bytes += n.size() + 3;
+        if (auto ok = guard.Check(bytes); !ok) return Unexpected(ok.error());
+        letters.push_back(std::move(names));
+      }
+      std::string label = TextLabel(dfa, group);
+      bytes += 64 + label.size();
+      if (auto ok = guard.Check(bytes); !ok) return Unexpected(ok.error());
+      transitions.push_back({{"from", s},
+                             {"to", to},
+                             {"label", std::move(label)},
+                             {"letters", std::move(letters)}});
+    }
   }
   j["transitions"] = std::move(transitions);
   return DumpJson(j);
@@ -414,18 +424,18 @@ std::string ActionLabel(const Dfa& dfa, const std::vector<std::size_t>& group) {
   return JoinWrapped(on, kWidth);
 }
 
-// Pictures are bounded by their own drawing budget (draw/), checked before.
-EdgeMap AllEdges(const Dfa& dfa) {
-  const ExportLimits unlimited;
-  Guard guard(unlimited);
-  auto edges = Edges(dfa, guard);
-  SELP_THROW_UNLESS(edges.has_value(), "an unbounded edge listing failed");
-  return std::move(*edges);
-}
-
 }  // namespace
 
-std::size_t NumDrawnEdges(const Dfa& dfa) { return AllEdges(dfa).size(); }
+// Pictures are bounded by their own drawing budget (draw/), checked before.
+std::size_t NumDrawnEdges(const Dfa& dfa) {
+  std::size_t n = 0;
+  OutEdges edges;
+  for (State s = 0; s < dfa.num_states(); ++s) {
+    EdgesFrom(dfa, s, edges);
+    n += edges.size();
+  }
+  return n;
+}
 
 std::string ToPictureDot(const Dfa& dfa, const std::string& name) {
   std::ostringstream out;
@@ -449,16 +459,19 @@ std::string ToPictureDot(const Dfa& dfa, const std::string& name) {
   }
   out << "  init -> " << dfa.initial() << ";\n";
   const bool onehot = dfa.alphabet().kind() == AlphabetKind::kOneHot;
-  for (const auto& [edge, group] : AllEdges(dfa)) {
-    std::string label = onehot ? ActionLabel(dfa, group)
-                               : NameLabel(dfa, Label(dfa, group, false));
-    if (label == "1") label = "true";
-    out << "  " << edge.first << " -> " << edge.second
-        << " [label=" << Quote(label);
-    if (sink == edge.second) {
-      out << ", style=dashed, color=\"#9aa0a6\", fontcolor=\"#80868b\"";
+  OutEdges edges;
+  for (State s = 0; s < dfa.num_states(); ++s) {
+    EdgesFrom(dfa, s, edges);
+    for (const auto& [to, group] : edges) {
+      std::string label = onehot ? ActionLabel(dfa, group)
+                                 : NameLabel(dfa, Label(dfa, group, false));
+      if (label == "1") label = "true";
+      out << "  " << s << " -> " << to << " [label=" << Quote(label);
+      if (sink == to) {
+        out << ", style=dashed, color=\"#9aa0a6\", fontcolor=\"#80868b\"";
+      }
+      out << "];\n";
     }
-    out << "];\n";
   }
   out << "}\n";
   return out.str();

@@ -178,6 +178,12 @@ TEST(ReaderTest, PropertiesJoinedAsWholes) {
   ExpectReads("once b has happened, a never happens again", kAB,
               "G (b -> X G !a)");
   ExpectReads("b and a are never true at the same time", kAB, "G !(a & b)");
+  ExpectReads("sooner or later a and b hold together", kAB, "F (a & b)");
+  // Logic's vocabulary: "implies" is one implication; an opening "always"
+  // or "it is always the case that" puts the command under G.
+  ExpectReads("b implies a", kAB, "b -> a");
+  ExpectReads("it is always true that a implies b", kAB, "G (a -> b)");
+  ExpectReads("always, b implies that a eventually holds", kAB, "G (b -> F a)");
 }
 
 TEST(ReaderTest, BuildingNavigation) {

@@ -32,6 +32,7 @@ enum class Conn {
   kOtherwise,
   kWithout,
   kResult,      // between a leading condition and what it conditions
+  kImplies,     // "a implies b": a -> b
   kRelease,     // "b releases a": b R a
   kReleasedBy,  // "a holds up to and including b": b R a
 };
@@ -251,6 +252,11 @@ class Splitter {
         return take(1, Conn::kAnd);
       }
       return std::nullopt;
+    }
+    // "a implies (that) b".
+    if ((w == "implies" || w == "entails") && cur_has_atom_ &&
+        AtomAhead(i_ + 1)) {
+      return take(next == "that" ? 2 : 1, Conn::kImplies);
     }
     // "b releases a".
     if ((w == "releases" || w == "release") && cur_has_atom_ &&
@@ -929,6 +935,22 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
       HasAnyPhrase(c, {"same time", "at once", "mutually exclusive",
                        "same moment", "same step"});
 
+  // "eventually a and b hold together": one state of both ("both" alone
+  // does not say at once: "both a and b hold eventually").
+  const bool at_once =
+      together &&
+      (!HasAny(c, {"both"}) ||
+       HasAny(c, {"together", "simultaneously", "concurrently"}) ||
+       HasAnyPhrase(c, {"same time", "at once", "same moment", "same step"}));
+  if (at_once && !neg && !forced_negative && c.atoms.size() >= 2 &&
+      !HasAny(c, {"all"})) {
+    const std::string both = Conj(order, false);
+    const std::string f = always || stay       ? G(both)
+                          : eventual || !state ? F(both)
+                                               : both;
+    return {{Kind::kFormula, order, false, f, 0, "together"},
+            {Kind::kVisit, order, false, "", -1.5, "visit"}};
+  }
   if (!forced_negative && CountCue(c)) {
     std::ostringstream text;
     for (const std::string& w : c.words) text << w << ' ';
@@ -1170,7 +1192,20 @@ class Composer {
     n.type = Node::Type::kLeaf;
     n.leaf = static_cast<int>(leaves_.size());
     leaves_.push_back(ReadClause(items_[k], forced_negative));
+    leaf_items_.push_back(k);
     return n;
+  }
+
+  // A clause of placeholders alone ("b", "b and c"): after "implies" it
+  // is a state, not a goal.
+  bool BareLeaf(const Node& n) const {
+    if (n.type != Node::Type::kLeaf) return false;
+    const Item& item = items_[leaf_items_[static_cast<std::size_t>(n.leaf)]];
+    for (std::size_t i = 0; i < item.words.size(); ++i) {
+      const std::string& w = item.words[i];
+      if (item.atom[i] < 0 && w != "and" && w != "both") return false;
+    }
+    return true;
   }
 
   Node Parse(std::size_t lo, std::size_t hi) {
@@ -1273,6 +1308,19 @@ class Composer {
         n.type = Node::Type::kCond;
         n.conn = c;
         n.kids = {Parse(lo + 2, hi), left};
+        return n;
+      case Conn::kImplies:
+        // Logic's vocabulary: bare placeholders on either side are states
+        // of property English.
+        n.type = Node::Type::kCond;
+        n.conn = c;
+        n.kids = {left, Parse(lo + 2, hi)};
+        for (const Node& k : n.kids) {
+          if (!BareLeaf(k)) continue;
+          for (Meaning& m : leaves_[static_cast<std::size_t>(k.leaf)]) {
+            m.spec = true;
+          }
+        }
         return n;
       case Conn::kOnlyAfter:
         n.type = Node::Type::kOnlyAfter;
@@ -1656,7 +1704,9 @@ class Composer {
       if (temporal && m.spec) {
         if (m.kind == Kind::kRepeat) return Patrolling(m.atoms);
         if (m.kind == Kind::kStay) return G(Conj(m.atoms, false));
-        if (m.kind == Kind::kVisit) return F(Conj(m.atoms, false));
+        if (m.kind == Kind::kVisit && !BareLeaf(n)) {
+          return F(Conj(m.atoms, false));
+        }
       }
       return Conj(m.atoms, false);
     }
@@ -1709,8 +1759,8 @@ class Composer {
     const std::string trigger = Trigger(n.kids[0], true, !precedence);
     // "if a holds infinitely often, then b does too" relates two
     // properties of the whole trace: one implication, not a standing rule
-    // (which is the alternative).
-    const bool temporal_trigger = Temporal(trigger);
+    // (which is the alternative); so does a literal "a implies b".
+    const bool temporal_trigger = Temporal(trigger) || n.conn == Conn::kImplies;
     if (precedence) {
       // No b before a.
       const std::string before = Trigger(n.kids[1], true);
@@ -1721,7 +1771,13 @@ class Composer {
     }
     state_leaf_ = false;
     Mission result = MissionOf(n.kids[1], true);
-    std::string response = Response(result);
+    std::string response =
+        n.conn == Conn::kImplies && BareLeaf(n.kids[1])
+            ? Conj(leaves_[static_cast<std::size_t>(n.kids[1].leaf)]
+                       .front()
+                       .atoms,
+                   false)
+            : Response(result);
     std::string otherwise;
     if (n.kids.size() > 2) {
       state_leaf_ = false;
@@ -1767,6 +1823,7 @@ class Composer {
 
   std::vector<Item> items_;
   std::vector<Meanings> leaves_;
+  std::vector<std::size_t> leaf_items_;  // per leaf: its item
   std::vector<int> choice_;
   std::vector<int> options_;
   std::size_t next_point_{0};
@@ -1868,11 +1925,44 @@ Words Tokenize(std::string_view text) {
 
 }  // namespace
 
+// Strips an opening "it is (always) the case that" or "globally,": an
+// always in it qualifies the whole command.
+Words WithoutFraming(Words words, bool* global) {
+  static const std::vector<Words> kFrames = {
+      {"it", "is", "always", "the", "case", "that"},
+      {"it", "is", "always", "true", "that"},
+      {"it", "always", "holds", "that"},
+      {"it", "is", "globally", "true", "that"},
+      {"it", "is", "the", "case", "that"},
+      {"it", "holds", "that"},
+      {"globally", ","},
+      {"always", ","},
+      {"at", "all", "times", ","},
+      {"at", "every", "step", ","}};
+  for (const Words& frame : kFrames) {
+    if (words.size() > frame.size() &&
+        std::equal(frame.begin(), frame.end(), words.begin())) {
+      *global =
+          frame.back() == "," ||
+          std::find(frame.begin(), frame.end(), "always") != frame.end() ||
+          std::find(frame.begin(), frame.end(), "globally") != frame.end();
+      words.erase(words.begin(),
+                  words.begin() + static_cast<std::ptrdiff_t>(frame.size()));
+      break;
+    }
+  }
+  return words;
+}
+
 Composition ReadClauses(std::string_view lifted_text,
                         std::span<const std::string> placeholders) {
   Composition out;
-  std::vector<Item> items = Splitter(Tokenize(lifted_text), placeholders).Run();
-  const bool global = AttachBareClauses(items);
+  bool framed_global = false;
+  std::vector<Item> items =
+      Splitter(WithoutFraming(Tokenize(lifted_text), &framed_global),
+               placeholders)
+          .Run();
+  const bool global = AttachBareClauses(items) || framed_global;
   Composer composer(std::move(items));
   composer.set_global(global);
   std::optional<Node> root = composer.Parse();

@@ -907,11 +907,11 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
     Words held, goals;
     for (std::size_t i = 0; i < c.words.size(); ++i) {
       if (c.atom[i] < 0) continue;
-      bool only = i + 1 < c.words.size() && c.words[i + 1] == "only" && i > 0 &&
-                  kWithin.count(c.words[i - 1]) > 0;
+      // "only <...> in b" or "in b only".
+      const bool place = i > 0 && kWithin.count(c.words[i - 1]) > 0;
+      bool only = place && i + 1 < c.words.size() && c.words[i + 1] == "only";
       for (std::size_t k = i; k-- > 0 && i - k <= 4 && c.atom[k] < 0;) {
-        only = only || (c.words[k] == "only" && k + 1 < i &&
-                        kWithin.count(c.words[i - 1]) > 0);
+        only = only || (place && c.words[k] == "only");
       }
       Words& dst = only ? held : goals;
       if (std::find(dst.begin(), dst.end(), c.words[i]) == dst.end()) {
@@ -1923,36 +1923,37 @@ Words Tokenize(std::string_view text) {
   return out;
 }
 
-}  // namespace
-
-// Strips an opening "it is (always) the case that" or "globally,": an
-// always in it qualifies the whole command.
+// Strips an opening "it is (always) the case that" or "globally,"; an
+// "always" in it puts the whole command under G.
 Words WithoutFraming(Words words, bool* global) {
-  static const std::vector<Words> kFrames = {
-      {"it", "is", "always", "the", "case", "that"},
-      {"it", "is", "always", "true", "that"},
-      {"it", "always", "holds", "that"},
-      {"it", "is", "globally", "true", "that"},
-      {"it", "is", "the", "case", "that"},
-      {"it", "holds", "that"},
-      {"globally", ","},
-      {"always", ","},
-      {"at", "all", "times", ","},
-      {"at", "every", "step", ","}};
-  for (const Words& frame : kFrames) {
-    if (words.size() > frame.size() &&
-        std::equal(frame.begin(), frame.end(), words.begin())) {
-      *global =
-          frame.back() == "," ||
-          std::find(frame.begin(), frame.end(), "always") != frame.end() ||
-          std::find(frame.begin(), frame.end(), "globally") != frame.end();
-      words.erase(words.begin(),
-                  words.begin() + static_cast<std::ptrdiff_t>(frame.size()));
+  struct Frame {
+    Words words;
+    bool global;
+  };
+  static const std::vector<Frame> kFrames = {
+      {{"it", "is", "always", "the", "case", "that"}, true},
+      {{"it", "is", "always", "true", "that"}, true},
+      {{"it", "always", "holds", "that"}, true},
+      {{"it", "is", "globally", "true", "that"}, true},
+      {{"it", "is", "the", "case", "that"}, false},
+      {{"it", "holds", "that"}, false},
+      {{"globally", ","}, true},
+      {{"always", ","}, true},
+      {{"at", "all", "times", ","}, true},
+      {{"at", "every", "step", ","}, true}};
+  for (const Frame& frame : kFrames) {
+    if (words.size() > frame.words.size() &&
+        std::equal(frame.words.begin(), frame.words.end(), words.begin())) {
+      *global = frame.global;
+      words.erase(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(
+                                                     frame.words.size()));
       break;
     }
   }
   return words;
 }
+
+}  // namespace
 
 Composition ReadClauses(std::string_view lifted_text,
                         std::span<const std::string> placeholders) {

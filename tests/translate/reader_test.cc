@@ -239,6 +239,11 @@ TEST(ReaderTest, OnceYouAreThereIsASequence) {
 // forbidden before the goal is no goal.
 TEST(ReaderTest, UnboundedHoldsAndForbiddenFirsts) {
   ExpectReads("go to a but remain on b", kAB, "F a & G b");
+  ExpectReads("head to a, but never move outside of b", kAB, "F a & G b");
+  ExpectReads("without stepping outside of b, go to a", kAB, "F a & G b");
+  // "through" orders only the places of its own clause.
+  ExpectReads("avoid passing through b until you pass through a", kAB,
+              "!b U a");
   ExpectReads("go to a and never leave b", kAB, "F a & G b");
   ExpectReads("reach a without ever exiting b", kAB, "F a & G b");
   ExpectReads("stay at b until you reach a", kAB, "b U a");

@@ -55,6 +55,15 @@ TEST(LiftingTest, LongestFirstWithArticlesCasePluralsAndPunctuation) {
   EXPECT_EQ(lifted.mapping[2].second, "lab");
 }
 
+// Text tokenised the Penn Treebank way splits contractions: "do n't" is
+// "dont", so the negation is not lost.
+TEST(LiftingTest, ContractionsTokenisedApartAreOneWord) {
+  auto landmarks = LandmarksFromEnvironment(DroneEnv());
+  EXPECT_EQ(Lift("do n't enter the lab , ca n't you ?", landmarks).text,
+            "dont enter a, cant you");
+  EXPECT_EQ(Lift("don't enter the lab", landmarks).text, "dont enter a");
+}
+
 TEST(LiftingTest, AliasesAndRepeatedMentionsShareAPlaceholder) {
   auto landmarks = LandmarksFromEnvironment(DroneEnv());
   LiftedCommand lifted = Lift(

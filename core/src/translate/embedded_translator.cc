@@ -150,7 +150,8 @@ bool IsNegationWord(const std::string& w) {
 
 bool Negated(const Command& c) {
   if (c.HasAnyPhrase({"anywhere but", "anywhere except", "anything but",
-                      "stay out", "keep out", "steer clear"})) {
+                      "stay out", "keep out", "steer clear", "stay outside",
+                      "keep outside", "remain outside"})) {
     return true;
   }
   static const std::set<std::string, std::less<>> kNotNegating = {
@@ -525,6 +526,16 @@ Words TemporalOrder(const Command& c) {
     if (c.PropBefore(i, &before_at) >= 0) {
       left = list_back(before_at, &left_first);
     }
+    // "through" relates the places of its own clause: in "avoid going
+    // through b until you go through a" the second one orders nothing.
+    if (via_word && !left.empty()) {
+      static const std::set<std::string, std::less<>> kBoundary = {
+          "until", "till", "then", "before", "after", "unless", "but", "if"};
+      for (std::size_t k = before_at + 1; k < i; ++k) {
+        if (kBoundary.count(c.words[k]) > 0) left.clear();
+      }
+      if (left.empty()) continue;
+    }
     std::vector<int> right = list_forward(i + 1);
     if (right.empty()) continue;
     if (std::any_of(left.begin(), left.end(), [&](int l) {
@@ -798,15 +809,22 @@ Readings ParseSequence(const Command& c) {
 
 bool HasHoldVerb(const Command& c, int* held) {
   static const std::set<std::string, std::less<>> kHold = {
-      "stay", "stays",   "staying", "remain",  "remains", "remaining", "hold",
-      "wait", "waiting", "leave",   "leaving", "exit",    "exiting",   "linger",
-      "from", "depart",  "idle",    "halt",    "park",    "on"};
+      "stay",    "stays",  "staying", "remain", "remains", "remaining",
+      "hold",    "wait",   "waiting", "leave",  "leaving", "exit",
+      "exiting", "linger", "from",    "depart", "idle",    "halt",
+      "park",    "on",     "outside"};
   for (std::size_t i = 0; i < c.words.size(); ++i) {
     if (kHold.count(c.words[i]) == 0) continue;
     if (i + 1 < c.words.size() &&
         (c.words[i + 1] == "away" || c.words[i + 1] == "clear" ||
-         c.words[i + 1] == "out")) {
+         c.words[i + 1] == "out" || c.words[i + 1] == "outside")) {
       continue;  // "stay away from a", "stay out of a": avoidance
+    }
+    // "never move outside of a" holds a; "stay outside of a" avoids it.
+    if (c.words[i] == "outside" && i > 0 &&
+        (c.words[i - 1] == "stay" || c.words[i - 1] == "keep" ||
+         c.words[i - 1] == "remain" || c.words[i - 1] == "stays")) {
+      continue;
     }
     if (c.words[i] == "on" && !(i > 0 && (c.words[i - 1] == "going" ||
                                           c.words[i - 1] == "staying"))) {
@@ -885,7 +903,7 @@ std::optional<Readings> ParseTwo(const Command& c) {
   // "go to g but remain on h", "go to g without ever leaving h": h holds
   // throughout the way to g.
   const bool leave_verb =
-      c.HasAny({"leave", "leaving", "exit", "exiting", "depart"});
+      c.HasAny({"leave", "leaving", "exit", "exiting", "depart", "outside"});
   if (int held = -1; !bounded_hold && !then_cue && HasHoldVerb(c, &held) &&
                      !IsPatrolling(c) && !HasStrictCue(c) &&
                      (!leave_verb || Negated(c))) {

@@ -646,6 +646,15 @@ std::vector<Token> Tokenize(std::string_view text) {
       i = j;
       continue;
     }
+    // A contraction tokenised apart ("do n't", "ca n't") is one word, as
+    // written together: "dont", "cant".
+    if ((raw == "n't" || raw == "n\u2019t") && !tokens.empty() &&
+        !pending_break) {
+      tokens.back().word += "nt";
+      tokens.back().span.end = j;
+      i = j;
+      continue;
+    }
     t.capitalised = std::isupper(static_cast<unsigned char>(raw[0])) != 0;
     t.all_caps = any_alpha && !any_lower;
     t.sentence_start = sentence_end;

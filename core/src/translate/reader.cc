@@ -845,7 +845,8 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   Words order = RouteOrder(c, &route);
   const bool neg = forced_negative || HasAny(c, NegationWords()) ||
                    HasAnyPhrase(c, {"stay out", "keep out", "steer clear",
-                                    "keep clear", "stay clear"});
+                                    "keep clear", "stay clear", "stay outside",
+                                    "keep outside", "remain outside"});
   const bool motion = HasAny(c, MotionWords());
   const bool state = HasAny(c, StateWords()) && !motion;
   const bool eventual =
@@ -928,8 +929,12 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
               {Kind::kVisit, order, true, "", -1.5, "route"}};
     }
   }
-  const bool leave = HasAny(
-      c, {"leave", "leaving", "exit", "exiting", "depart", "abandon", "quit"});
+  // "never move outside of b" stays in b; "stay outside of b" avoids it.
+  const bool leave =
+      HasAny(c, {"leave", "leaving", "exit", "exiting", "depart", "abandon",
+                 "quit"}) ||
+      (HasAny(c, {"outside"}) &&
+       !HasAnyPhrase(c, {"stay outside", "keep outside", "remain outside"}));
   const bool together =
       HasAny(c, {"together", "simultaneously", "both", "concurrently"}) ||
       HasAnyPhrase(c, {"same time", "at once", "mutually exclusive",
@@ -1262,7 +1267,8 @@ class Composer {
     const bool left_negative =
         items_[lo].conn == Conn::kNone &&
         (HasAny(items_[lo], NegationWords()) ||
-         HasAnyPhrase(items_[lo], {"stay out", "keep out", "steer clear"}));
+         HasAnyPhrase(items_[lo], {"stay out", "keep out", "steer clear",
+                                   "stay outside", "keep outside"}));
     Node left = Leaf(lo, false);
     Node n;
     switch (c) {

@@ -159,6 +159,8 @@ TEST(ReaderTest, PropertiesJoinedAsWholes) {
   ExpectReads("a holds until b holds, or a holds forever", kAB,
               "(a U b) | G a");
   ExpectReads("go to a or go to b", kAB, "F a | F b");
+  // A permission covers both alternatives and obliges nothing.
+  ExpectReads("go to a, then you may go to b or stay at a", kAB, "F a");
   // A list is still one clause.
   ExpectReads("eventually a or b holds", kAB, "F (a | b)");
   ExpectReads(

@@ -169,6 +169,10 @@ class Splitter {
   // with its own predicate (or before a verb) starts a clause; "a or b
   // holds" is a list.
   bool OrClauseAt(std::size_t k) const {
+    // "you may go to b or stay at a": the permission covers both.
+    static const WordSet kPermission = {"may",     "can",       "could",
+                                        "allowed", "permitted", "free"};
+    if (HasAny(cur_, kPermission)) return false;
     const std::string& next = Word(k + 1);
     const bool complete =
         (cur_has_atom_ &&

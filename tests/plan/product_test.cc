@@ -155,6 +155,12 @@ void CompareConstructions(const Environment& env, ltl::Formula f, int seed) {
   }
 }
 
+// Even iterations fly a drone over `rooms` rooms, odd ones stack `blocks`
+// blocks.
+Environment RoomsOrBlocks(int iter, int rooms, int blocks) {
+  return iter % 2 ? Blocks(blocks) : Rooms(rooms);
+}
+
 // A conjunction of `parts` random formulas over the environment's actions.
 ltl::Formula RandomConjunction(ltl::FormulaFactory& factory,
                                std::mt19937_64& rng, const Environment& env,
@@ -172,9 +178,7 @@ ltl::Formula RandomConjunction(ltl::FormulaFactory& factory,
 TEST(ProductTest, MasksEqualTheFullDfaOnRandomConjunctions) {
   std::mt19937_64 rng(1818);
   for (int iter = 0; iter < 120; ++iter) {
-    const DomainKind kind =
-        iter % 2 ? DomainKind::kTabletop : DomainKind::kDrone;
-    const Environment env = kind == DomainKind::kDrone ? Rooms(4) : Blocks(4);
+    const Environment env = RoomsOrBlocks(iter, 4, 4);
     ltl::FormulaFactory factory;
     CompareConstructions(
         env, RandomConjunction(factory, rng, env, 2 + iter % 3), iter);
@@ -204,9 +208,7 @@ bool ReachesAcceptance(PlanningProblem& p, automata::State q, DomainState d) {
 TEST(ProductTest, LivenessGivenTheDomainEqualsReachability) {
   std::mt19937_64 rng(2121);
   for (int iter = 0; iter < 80; ++iter) {
-    const DomainKind kind =
-        iter % 2 ? DomainKind::kTabletop : DomainKind::kDrone;
-    const Environment env = kind == DomainKind::kDrone ? Rooms(4) : Blocks(5);
+    const Environment env = RoomsOrBlocks(iter, 4, 5);
     ltl::FormulaFactory factory;
     const ltl::Formula f = RandomConjunction(factory, rng, env, 2 + iter % 3);
     for (Construction c : {Construction::kFull, Construction::kOnTheFly}) {

@@ -324,9 +324,6 @@ Result<std::string> ToDot(const Dfa& dfa, const std::string& name,
   out << "  init -> " << dfa.initial() << ";\n";
   OutEdges edges;
   for (State s = 0; s < dfa.num_states(); ++s) {
-    if (auto ok = guard.Check(static_cast<std::size_t>(out.tellp())); !ok) {
-      return Unexpected(ok.error());
-    }
     EdgesFrom(dfa, s, edges);
     for (const auto& [to, group] : edges) {
       if (auto ok = guard.Check(static_cast<std::size_t>(out.tellp())); !ok) {
@@ -364,7 +361,6 @@ Result<std::string> ToJson(const Dfa& dfa, const ExportLimits& limits) {
   std::size_t bytes = 64 + 8 * dfa.num_states();
   OutEdges edges;
   for (State s = 0; s < dfa.num_states(); ++s) {
-    if (auto ok = guard.Check(bytes); !ok) return Unexpected(ok.error());
     EdgesFrom(dfa, s, edges);
     for (const auto& [to, group] : edges) {
       nlohmann::json letters = nlohmann::json::array();

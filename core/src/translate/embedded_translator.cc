@@ -484,23 +484,18 @@ Words TemporalOrder(const Command& c) {
       std::vector<int> marked;
       std::size_t marked_at = i;
       static const std::set<std::string, std::less<>> kOpen = {"but", "and",
-                                                               "then", ","};
+                                                               "then"};
       if (c.prop[i - 1] >= 0) {
         marked = list_back(i - 1, &marked_at);
       } else if (kOpen.count(c.words[i - 1]) > 0) {
         marked = list_forward(i + 1);
       }
       // "go to a but do not enter b first" forbids b, it orders nothing.
-      for (std::size_t k = marked_at; k < i && !marked.empty(); ++k) {
+      std::size_t prev_at = 0;
+      const std::size_t from =
+          c.PropBefore(marked_at, &prev_at) >= 0 ? prev_at : 0;
+      for (std::size_t k = from; k < i; ++k) {
         if (IsNegationWord(c.words[k])) marked.clear();
-      }
-      if (!marked.empty() && c.prop[i - 1] >= 0) {
-        std::size_t prev_at = 0;
-        const std::size_t from =
-            c.PropBefore(marked_at, &prev_at) >= 0 ? prev_at : 0;
-        for (std::size_t k = from; k < marked_at; ++k) {
-          if (IsNegationWord(c.words[k])) marked.clear();
-        }
       }
       for (int m : marked) {
         for (std::size_t k = 0; k < marked_at; ++k) {

@@ -101,14 +101,20 @@ bool HasAny(const Item& c, const WordSet& ws) {
   return std::any_of(c.words.begin(), c.words.end(),
                      [&](const std::string& w) { return ws.count(w) > 0; });
 }
-bool HasPhrase(const Item& c, std::string_view phrase) {
+// Where `phrase` (`*length` words) starts in `c`, if it is there.
+std::optional<std::size_t> FindPhrase(const Item& c, std::string_view phrase,
+                                      std::size_t* length = nullptr) {
   std::istringstream in{std::string(phrase)};
   Words p;
   for (std::string w; in >> w;) p.push_back(w);
+  if (length != nullptr) *length = p.size();
   for (std::size_t i = 0; i + p.size() <= c.words.size(); ++i) {
-    if (std::equal(p.begin(), p.end(), c.words.begin() + i)) return true;
+    if (std::equal(p.begin(), p.end(), c.words.begin() + i)) return i;
   }
-  return false;
+  return std::nullopt;
+}
+bool HasPhrase(const Item& c, std::string_view phrase) {
+  return FindPhrase(c, phrase).has_value();
 }
 bool HasAnyPhrase(const Item& c, std::initializer_list<std::string_view> ps) {
   return std::any_of(ps.begin(), ps.end(),
@@ -793,18 +799,15 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
 std::optional<Item> WithoutPhrase(const Item& c,
                                   std::initializer_list<std::string_view> ps) {
   for (std::string_view phrase : ps) {
-    std::istringstream in{std::string(phrase)};
-    Words p;
-    for (std::string w; in >> w;) p.push_back(w);
-    for (std::size_t i = 0; i + p.size() <= c.words.size(); ++i) {
-      if (!std::equal(p.begin(), p.end(), c.words.begin() + i)) continue;
-      Item out = c;
-      const auto from = static_cast<std::ptrdiff_t>(i);
-      const auto to = static_cast<std::ptrdiff_t>(i + p.size());
-      out.words.erase(out.words.begin() + from, out.words.begin() + to);
-      out.atom.erase(out.atom.begin() + from, out.atom.begin() + to);
-      return out;
-    }
+    std::size_t length = 0;
+    const auto at = FindPhrase(c, phrase, &length);
+    if (!at) continue;
+    Item out = c;
+    const auto from = static_cast<std::ptrdiff_t>(*at);
+    const auto to = static_cast<std::ptrdiff_t>(*at + length);
+    out.words.erase(out.words.begin() + from, out.words.begin() + to);
+    out.atom.erase(out.atom.begin() + from, out.atom.begin() + to);
+    return out;
   }
   return std::nullopt;
 }
@@ -833,7 +836,7 @@ Meanings ReadClause(const Item& c, bool forced_negative) {
       (HasAny(c, StateWords()) || HasAny(c, {"occur", "occurs", "happen",
                                              "happens", "follow", "follows"}));
   // "b won't happen again": a property's avoidance from the next step on.
-  const bool again = HasAny(c, {"again", "anymore", "thereafter"}) ||
+  const bool again = HasAny(c, {"again", "anymore"}) ||
                      HasAnyPhrase(c, {"any more", "any longer"});
   for (Meaning& m : ms) {
     m.spec = spec;

@@ -72,7 +72,8 @@ bool IsGenericNoun(const std::string& w) {
       "landmark landmarks area areas spot point points destination "
       "destinations one ones others opposite side middle front top "
       "bottom left right world environment map city building "
-      "waypoint waypoints");
+      "waypoint waypoints state states step steps instant instants "
+      "transition transitions cycle cycles moments");
   return kWords.count(w) > 0;
 }
 

@@ -29,6 +29,7 @@ enum class Conn {
   kWhen,
   kOnce,
   kOnlyAfter,
+  kOnlyIf,  // "a holds only if b holds": a -> b
   kOtherwise,
   kWithout,
   kResult,      // between a leading condition and what it conditions
@@ -119,6 +120,30 @@ bool HasPhrase(const Item& c, std::string_view phrase) {
 bool HasAnyPhrase(const Item& c, std::initializer_list<std::string_view> ps) {
   return std::any_of(ps.begin(), ps.end(),
                      [&](std::string_view p) { return HasPhrase(c, p); });
+}
+
+// A count word or digit: "two" -> 2 (0 when it is none).
+int CountWord(const std::string& w) {
+  static const std::map<std::string, int, std::less<>> kNumbers = {
+      {"one", 1},  {"two", 2},  {"three", 3}, {"four", 4},
+      {"five", 5}, {"six", 6},  {"seven", 7}, {"eight", 8},
+      {"nine", 9}, {"ten", 10}, {"single", 1}};
+  if (auto it = kNumbers.find(w); it != kNumbers.end()) return it->second;
+  if (!w.empty() && w.size() <= 2 &&
+      std::all_of(w.begin(), w.end(),
+                  [](char ch) { return ch >= '0' && ch <= '9'; })) {
+    return std::stoi(w);
+  }
+  return 0;
+}
+
+// The units a number of steps is counted in.
+bool StepUnit(std::string_view w) {
+  static const WordSet kUnit = {
+      "step",  "steps", "state",       "states",    "instant", "instants",
+      "ticks", "tick",  "moments",     "cycles",    "cycle",   "time",
+      "times", "units", "transitions", "transition"};
+  return kUnit.count(w) > 0;
 }
 
 // ---------------------------------------------------------------------------
@@ -293,6 +318,11 @@ class Splitter {
     if (w == "then" && (prev == "from" || prev == "since")) {
       return std::nullopt;
     }
+    // "b holds thereafter": from then on, an adverb closing its clause.
+    if (w == "thereafter" &&
+        (i_ + 1 >= w_.size() || next == "," || next == "and" || next == "or")) {
+      return std::nullopt;
+    }
     if (w == "then" || w == "finally" || w == "lastly" || w == "afterwards" ||
         w == "afterward" || w == "thereafter" || w == "subsequently") {
       return take(1, Conn::kThen);
@@ -328,8 +358,10 @@ class Splitter {
     if (w == "as" && next == "well" && Word(i_ + 2) == "as") {
       return take(3, Conn::kAnd);
     }
-    if (w == "only" &&
-        (next == "after" || next == "if" || next == "once" || next == "when")) {
+    if (w == "only" && (next == "if" || next == "when")) {
+      return take(2, Conn::kOnlyIf);
+    }
+    if (w == "only" && (next == "after" || next == "once")) {
       return take(2, Conn::kOnlyAfter);
     }
     // "b must hold right after": an adverb, not a connective.
@@ -338,6 +370,15 @@ class Splitter {
     static const WordSet kClauseEnd = {",", "and",   "then", "but", "or",
                                        ";", "every", "each", "any", "all"};
     const bool trailing = i_ + 1 >= w_.size() || kClauseEnd.count(next) > 0;
+    // "a holds after three (or more) steps": a count of steps, no clause.
+    // So is "the state after the next state".
+    if ((w == "after" || w == "before") &&
+        ((CountWord(next) > 0 &&
+          (StepUnit(Word(i_ + 2)) ||
+           (Word(i_ + 2) == "or" && StepUnit(Word(i_ + 4))))) ||
+         (i_ > 0 && StepUnit(prev) && prev != "time" && prev != "times"))) {
+      return std::nullopt;
+    }
     if (w == "after" && !trailing) {
       if (prev == "right" || prev == "immediately" || prev == "directly" ||
           prev == "just") {
@@ -355,6 +396,12 @@ class Splitter {
     if (w == "if" && next == "not") return take(2, Conn::kOtherwise);
     if (w == "otherwise" || w == "else") return take(1, Conn::kOtherwise);
     if (w == "or" && next == "else") return take(2, Conn::kOtherwise);
+    // "a is only true when b is": "only" earlier in the clause.
+    if ((w == "if" || w == "when") && cur_has_atom_ &&
+        std::find(cur_.words.begin(), cur_.words.end(), "only") !=
+            cur_.words.end()) {
+      return take(1, Conn::kOnlyIf);
+    }
     if (w == "if" || (w == "in" && next == "case") ||
         (w == "provided" && next == "that")) {
       if (prev == "even" || prev == "as") return std::nullopt;
@@ -642,45 +689,57 @@ bool CountCue(const Item& c) {
   return false;
 }
 
-// A count word or digit: "two" -> 2 (0 when it is none).
-int CountWord(const std::string& w) {
-  static const std::map<std::string, int, std::less<>> kNumbers = {
-      {"one", 1},  {"two", 2},  {"three", 3}, {"four", 4},
-      {"five", 5}, {"six", 6},  {"seven", 7}, {"eight", 8},
-      {"nine", 9}, {"ten", 10}, {"single", 1}};
-  if (auto it = kNumbers.find(w); it != kNumbers.end()) return it->second;
-  if (!w.empty() && w.size() <= 2 &&
-      std::all_of(w.begin(), w.end(),
-                  [](char ch) { return ch >= '0' && ch <= '9'; })) {
-    return std::stoi(w);
-  }
-  return 0;
-}
-
 // "within the next two steps" -> X f | X X f; "two steps later", "after
 // two steps", "in two steps" -> X X f. Empty when the clause has no step
 // count.
 std::string BoundedSteps(const Item& c, const std::string& f) {
-  static const WordSet kUnit = {"step",    "steps",    "state", "states",
-                                "instant", "instants", "ticks", "tick",
-                                "moments", "cycles",   "cycle", "time"};
   static const WordSet kLater = {"later", "afterwards", "afterward", "after",
                                  "on",    "ahead",      "thereafter"};
   for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
     const int n = CountWord(c.words[i]);
-    if (n <= 0 || n > 8 || kUnit.count(c.words[i + 1]) == 0) continue;
-    if (c.words[i + 1] == "time") continue;  // "one time": counting
+    if (n <= 0 || n > 8 || !StepUnit(c.words[i + 1])) continue;
+    // "one time", "two times": counting
+    if (c.words[i + 1] == "time" || c.words[i + 1] == "times") continue;
     bool within = false;
     for (std::size_t k = i; k-- > 0 && i - k <= 3;) {
       within = within || c.words[k] == "within" || c.words[k] == "by";
     }
     if (within) return WithinSteps(f, n);
+    // "after four or more steps", "at least three steps later": then or
+    // any time after.
+    const bool or_more =
+        HasAnyPhrase(c, {"or more", "at least", "or later", "or after"});
+    const std::size_t unit = i + 1;
     const bool later =
-        i + 2 < c.words.size() && kLater.count(c.words[i + 2]) > 0;
+        unit + 1 < c.words.size() && kLater.count(c.words[unit + 1]) > 0;
     const bool before =
         i > 0 && (c.words[i - 1] == "after" || c.words[i - 1] == "in");
-    if (later || before) return NextN(f, n);
+    if (later || before) return NextN(or_more ? F(f) : f, n);
   }
+  // "or more" between the count and its unit: "after 4 or more steps".
+  for (std::size_t i = 0; i + 3 < c.words.size(); ++i) {
+    const int n = CountWord(c.words[i]);
+    if (n <= 0 || n > 8 || c.words[i + 1] != "or" ||
+        (c.words[i + 2] != "more" && c.words[i + 2] != "later") ||
+        !StepUnit(c.words[i + 3])) {
+      continue;
+    }
+    return NextN(F(f), n);
+  }
+  // "in the next next state", "in the state after the next state": as
+  // many steps as it counts.
+  int nexts = 0;
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    const std::string& w = c.words[i];
+    if (w == "next") ++nexts;
+    // "the next state after ..." is one step, counted at its "next".
+    if (w == "after" && i > 0 && StepUnit(c.words[i - 1]) &&
+        (i < 2 || c.words[i - 2] != "next") && i + 1 < c.words.size() &&
+        (c.words[i + 1] == "the" || c.words[i + 1] == "that")) {
+      ++nexts;
+    }
+  }
+  if (nexts >= 2 && nexts <= 8) return NextN(f, nexts);
   return "";
 }
 
@@ -792,6 +851,20 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
                                   "not more than once", "at most one time"})) {
     return {formula(Not(F(And({all, X(F(all))}))), "at_most_once_state")};
   }
+  // "a is true in exactly one state": once, and never after.
+  if (holding && !HasAny(c, MotionWords()) &&
+      HasAnyPhrase(c, {"exactly once", "exactly one state", "exactly one step",
+                       "exactly one time", "exactly one instant",
+                       "exactly one moment", "precisely once"})) {
+    return {formula(And({F(all), G(Implies(all, X(G(Not(all)))))}),
+                    "exactly_once_state")};
+  }
+  // "a is true at least twice", "in at least two states".
+  if (holding && !HasAny(c, MotionWords()) &&
+      HasAnyPhrase(c, {"at least twice", "at least two states",
+                       "at least two steps", "at least two times"})) {
+    return {formula(F(And({all, X(F(all))})), "at_least_twice_state")};
+  }
   return {};
 }
 
@@ -812,7 +885,115 @@ std::optional<Item> WithoutPhrase(const Item& c,
   return std::nullopt;
 }
 
-Meanings ReadClause(const Item& c, bool forced_negative) {
+// "x1 is false", "a and b are not true", "the light turns off", "b does
+// not hold": a negated proposition, not the clause's avoidance ("never",
+// "avoid"). Such a placeholder reads as its negation ("!b") through the
+// clause, and the negating words as a plain state ("b is true").
+Item WithNegatedLiterals(const Item& c) {
+  static const WordSet kFalse = {"false", "low", "unset", "off", "deasserted"};
+  static const WordSet kPositive = {"true",   "high",  "set",    "on",
+                                    "active", "open",  "valid",  "ready",
+                                    "hold",   "holds", "enabled"};
+  static const WordSet kNegatedCopula = {"isnt", "arent", "wasnt", "doesnt",
+                                         "dont"};
+  static const WordSet kCopula = {
+      "is",    "are",  "be",   "becomes", "become", "was",     "were",
+      "turns", "turn", "goes", "stays",   "stay",   "remains", "remain",
+      "gets",  "get",  "been", "being",   "does",   "do",      "did"};
+  static const WordSet kAux = {
+      "will",  "would", "must",    "should", "shall",      "can",
+      "may",   "might", "has",     "have",   "always",     "also",
+      "now",   "then",  "again",   "still",  "eventually", "never",
+      "later", "soon",  "finally", "surely", "indeed",     "immediately"};
+  static const WordSet kList = {"and", "or", ",", "both", "either"};
+  struct Marker {
+    std::size_t at;
+    std::string replacement;  // empty: the word goes
+    std::vector<std::size_t> subject;
+  };
+  std::vector<Marker> markers;
+  std::vector<bool> negated(c.words.size(), false);
+  for (std::size_t m = 1; m < c.words.size(); ++m) {
+    const std::string& w = c.words[m];
+    const std::string& next = m + 1 < c.words.size() ? c.words[m + 1] : "";
+    Marker marker{m, "", {}};
+    std::size_t verb_end = m;  // the verb chain ends before it
+    if (kFalse.count(w) > 0) {
+      marker.replacement = "true";
+    } else if (w == "not" && kPositive.count(next) > 0) {
+      // "not" goes
+    } else if (kNegatedCopula.count(w) > 0 && kPositive.count(next) > 0) {
+      marker.replacement = w == "doesnt" || w == "dont" ? "does" : "is";
+      verb_end = m + 1;
+    } else {
+      continue;
+    }
+    // The verb chain back to the subject: "x1 will always be false".
+    // A time phrase may stand between: "x2 in the next state is false".
+    std::size_t k = verb_end;
+    bool copula = false;
+    while (k-- > 0 && verb_end - k <= 8 && c.atom[k] < 0) {
+      const std::string& v = c.words[k];
+      if (kCopula.count(v) > 0 || kNegatedCopula.count(v) > 0) {
+        copula = true;
+      } else if (kAux.count(v) == 0 && !StepUnit(v) && v != "in" && v != "at" &&
+                 v != "the" && v != "next" && v != "following") {
+        break;
+      }
+    }
+    if (!copula || k >= c.words.size() || c.atom[k] < 0) continue;
+    // The subject: a list of placeholders ("x1 and x2 are false").
+    for (std::size_t s = k + 1; s-- > 0;) {
+      if (c.atom[s] >= 0) {
+        marker.subject.push_back(s);
+        negated[s] = true;
+      } else if (kList.count(c.words[s]) == 0) {
+        break;
+      }
+    }
+    markers.push_back(std::move(marker));
+  }
+  if (markers.empty()) return c;
+  // A placeholder named both ways in the clause keeps its words.
+  std::vector<int> polarity(c.atoms.size(), 0);  // bit 1: plain, 2: negated
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    if (c.atom[i] >= 0) {
+      polarity[static_cast<std::size_t>(c.atom[i])] |= negated[i] ? 2 : 1;
+    }
+  }
+  Item out = c;
+  std::vector<bool> erase(c.words.size(), false);
+  for (const Marker& marker : markers) {
+    const bool whole = std::all_of(
+        marker.subject.begin(), marker.subject.end(), [&](std::size_t s) {
+          return polarity[static_cast<std::size_t>(c.atom[s])] == 2;
+        });
+    if (!whole) continue;
+    if (marker.replacement.empty()) {
+      erase[marker.at] = true;
+    } else {
+      out.words[marker.at] = marker.replacement;
+    }
+  }
+  for (std::size_t a = 0; a < c.atoms.size(); ++a) {
+    if (polarity[a] == 2) out.atoms[a] = "!" + c.atoms[a];
+  }
+  Words words;
+  std::vector<int> atom;
+  for (std::size_t i = 0; i < out.words.size(); ++i) {
+    if (erase[i]) continue;
+    const int a = c.atom[i];
+    words.push_back(a >= 0 ? out.atoms[static_cast<std::size_t>(a)]
+                           : out.words[i]);
+    atom.push_back(a);
+  }
+  out.words = std::move(words);
+  out.atom = std::move(atom);
+  return out;
+}
+
+Meanings ReadClause(const Item& item, bool forced_negative) {
+  const Item c = WithNegatedLiterals(item);
   // "b holds eventually from the next step on": the rest of the clause,
   // one step later; a state "from ... on" holds from then on.
   if (auto later = WithoutPhrase(
@@ -864,12 +1045,13 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   const bool always =
       HasAny(c, {"always", "globally", "invariably", "constantly", "forever",
                  "permanently"}) ||
-      HasAnyPhrase(
-          c, {"at all times", "all the time", "every step", "at every",
-              "each step", "from then on", "from that moment",
-              "from that point", "from now on", "from there on", "ever after",
-              "every state", "any time", "every time step", "each time step",
-              "every time point", "all time steps"});
+      HasAnyPhrase(c, {"at all times",      "all the time",    "every step",
+                       "at every",          "each step",       "from then on",
+                       "from that moment",  "from that point", "from now on",
+                       "from there on",     "ever after",      "every state",
+                       "any time",          "every time step", "each time step",
+                       "every time point",  "all time steps",  "thereafter",
+                       "from then onwards", "ever since"});
   const bool next =
       HasAny(c, {"next", "immediately", "instantly", "directly"}) ||
       HasAnyPhrase(
@@ -1110,6 +1292,7 @@ struct Step {
   bool immediate{false};
   std::vector<std::string> scoped;  // constraints from this step on
   bool weak{false};                 // the guard may hold for good (W)
+  bool initial{false};  // a property's state: holds where the step starts
 };
 struct Mission {
   std::vector<Step> steps;
@@ -1124,9 +1307,10 @@ std::string ToFormula(const Mission& m) {
     inner.insert(inner.end(), s.scoped.begin(), s.scoped.end());
     if (!tail.empty()) inner.push_back(tail);
     const std::string in = And(inner);
-    tail = !s.guard.empty() ? (s.weak ? W(s.guard, in) : U(s.guard, in))
-           : s.immediate    ? X(in)
-                            : F(in);
+    tail = !s.guard.empty()      ? (s.weak ? W(s.guard, in) : U(s.guard, in))
+           : s.immediate         ? X(in)
+           : s.initial && i == 0 ? in
+                                 : F(in);
   }
   std::vector<std::string> parts;
   if (!tail.empty()) parts.push_back(tail);
@@ -1146,6 +1330,7 @@ class Composer {
   int clauses() const { return static_cast<int>(leaves_.size()); }
   // A bare "always" / "at every step" qualified the whole command.
   void set_global(bool g) { global_ = g; }
+  void set_framed(bool f) { framed_ = f; }
   int dangling() const {
     return static_cast<int>(
         std::count_if(leaves_.begin(), leaves_.end(), [](const Meanings& m) {
@@ -1334,6 +1519,18 @@ class Composer {
             m.spec = true;
           }
         }
+        return n;
+      case Conn::kOnlyIf:
+        // "a is true only when b is": a property's necessary condition; a
+        // mission's "visit b only if you have seen a" is a precedence.
+        if (IsSpecLeaf(left)) {
+          n.type = Node::Type::kCond;
+          n.conn = Conn::kIf;
+          n.kids = {left, Parse(lo + 2, hi)};
+          return n;
+        }
+        n.type = Node::Type::kOnlyAfter;
+        n.kids = {left, Parse(lo + 2, hi)};
         return n;
       case Conn::kOnlyAfter:
         n.type = Node::Type::kOnlyAfter;
@@ -1585,7 +1782,12 @@ class Composer {
         }
         break;
       case Kind::kState:
-        out.steps.push_back({Conj(m.atoms, false), "", false, {}});
+        out.steps.push_back({Conj(m.atoms, false),
+                             "",
+                             false,
+                             {},
+                             false,
+                             /*initial=*/m.spec});
         state_leaf_ = true;
         held_ = m.atoms;  // "a holds until b"
         break;
@@ -1610,6 +1812,7 @@ class Composer {
         out.constraints.push_back(m.formula);
         break;
     }
+    delay_ = m.delay;
     if (m.delay > 0) {
       const std::string f = ToFormula(out);
       out = Mission{};
@@ -1673,9 +1876,12 @@ class Composer {
     const int o = Choose();
     avoided_.clear();
     held_.clear();
+    delay_ = 0;
     Mission left = MissionOf(n.kids[0], under_cond);
     const Words avoided = avoided_;
     const Words held = held_;
+    // "a cannot hold again until b": the until starts a step later.
+    const int delay = n.kids[0].type == Node::Type::kLeaf ? delay_ : 0;
     Mission right = MissionOf(n.kids[1], under_cond);
     if (right.steps.empty()) return Conjoin({left, right});
     std::string guard;
@@ -1696,11 +1902,15 @@ class Composer {
     m.steps.front().weak = n.weak;
     // The left clause's own constraints other than the guarded one stay.
     for (const std::string& c : left.constraints) {
-      if (c != GlobalAvoidance(avoided) && c != G(Conj(held, false))) {
+      if (c != NextN(GlobalAvoidance(avoided), delay) &&
+          c != NextN(G(Conj(held, false)), delay)) {
         m.constraints.push_back(c);
       }
     }
-    return m;
+    if (delay == 0) return m;
+    Mission later;
+    later.constraints.push_back(NextN(ToFormula(m), delay));
+    return later;
   }
 
   // The present-tense reading of a condition: "you visit a" -> a. A
@@ -1824,7 +2034,7 @@ class Composer {
       rule = And({rule, Implies(Not(trigger), otherwise)});
     }
     const bool standing =
-        !under_cond &&
+        !under_cond && (!framed_ || n.conn == Conn::kWhenever) &&
         (n.conn == Conn::kWhenever ||
          (temporal_trigger ? o == 1
                            : o == 0 || (spec_trigger && n.conn != Conn::kIf &&
@@ -1846,6 +2056,8 @@ class Composer {
   Words held_;
   bool state_leaf_{false};
   bool global_{false};
+  bool framed_{false};
+  int delay_{0};  // the last leaf's delay
 };
 
 // Clauses that name no placeholder but qualify their neighbour: a bare
@@ -1912,6 +2124,36 @@ bool AttachBareClauses(std::vector<Item>& items) {
   return global;
 }
 
+// "whenever a holds, it cannot hold again until b does": a clause that
+// names nothing and speaks of "it" speaks of the one placeholder of the
+// clause before it.
+void ResolvePronouns(std::vector<Item>& items) {
+  const Item* antecedent = nullptr;
+  for (Item& it : items) {
+    if (it.conn != Conn::kNone) continue;
+    if (it.atoms.empty() && antecedent != nullptr &&
+        antecedent->atoms.size() == 1) {
+      static const WordSet kPredicate = {
+          "is",    "was",     "will",   "must",  "should",    "shall",
+          "may",   "can",     "cannot", "cant",  "does",      "doesnt",
+          "has",   "never",   "always", "holds", "stays",     "remains",
+          "turns", "becomes", "isnt",   "wont",  "eventually"};
+      const auto at = std::find(it.words.begin(), it.words.end(), "it");
+      // The subject "it" ("it must hold"), not "make it to b" or "it is
+      // the case that".
+      const bool subject = at != it.words.end() && at + 1 != it.words.end() &&
+                           kPredicate.count(*(at + 1)) > 0 &&
+                           !HasPhrase(it, "it is the case");
+      if (subject) {
+        *at = antecedent->atoms.front();
+        it.atom[static_cast<std::size_t>(at - it.words.begin())] = 0;
+        it.atoms = antecedent->atoms;
+      }
+    }
+    antecedent = &it;
+  }
+}
+
 Words Tokenize(std::string_view text) {
   Words out;
   std::string cur;
@@ -1936,32 +2178,56 @@ Words Tokenize(std::string_view text) {
   return out;
 }
 
-// Strips an opening "it is (always) the case that" or "globally,"; an
-// "always" in it puts the whole command under G.
-Words WithoutFraming(Words words, bool* global) {
+// Strips the opening frames of a command, "it is (always) the case that",
+// "it eventually holds that", "it is not the case that", "globally,", and
+// returns their operators, outermost first: 'G', 'F', '!'.
+Words WithoutFraming(Words words, std::string* frame) {
   struct Frame {
     Words words;
-    bool global;
+    std::string ops;
   };
   static const std::vector<Frame> kFrames = {
-      {{"it", "is", "always", "the", "case", "that"}, true},
-      {{"it", "is", "always", "true", "that"}, true},
-      {{"it", "always", "holds", "that"}, true},
-      {{"it", "is", "globally", "true", "that"}, true},
-      {{"it", "is", "the", "case", "that"}, false},
-      {{"it", "holds", "that"}, false},
-      {{"globally", ","}, true},
-      {{"always", ","}, true},
-      {{"at", "all", "times", ","}, true},
-      {{"at", "every", "step", ","}, true}};
-  for (const Frame& frame : kFrames) {
-    if (words.size() > frame.words.size() &&
-        std::equal(frame.words.begin(), frame.words.end(), words.begin())) {
-      *global = frame.global;
-      words.erase(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(
-                                                     frame.words.size()));
-      break;
+      {{"it", "is", "always", "the", "case", "that"}, "G"},
+      {{"it", "is", "always", "true", "that"}, "G"},
+      {{"it", "always", "holds", "that"}, "G"},
+      {{"it", "is", "globally", "true", "that"}, "G"},
+      {{"it", "is", "eventually", "the", "case", "that"}, "F"},
+      {{"it", "is", "eventually", "true", "that"}, "F"},
+      {{"it", "eventually", "holds", "that"}, "F"},
+      {{"it", "is", "not", "the", "case", "that"}, "!"},
+      {{"it", "is", "not", "true", "that"}, "!"},
+      {{"it", "is", "never", "the", "case", "that"}, "G!"},
+      {{"it", "is", "the", "case", "that"}, ""},
+      {{"it", "holds", "that"}, ""},
+      {{"globally", ","}, "G"},
+      {{"always", ","}, "G"},
+      {{"at", "all", "times", ","}, "G"},
+      {{"at", "every", "step", ","}, "G"},
+      {{"eventually", ","}, "F"}};
+  auto starts = [&](const Words& w, std::size_t from) {
+    for (const Frame& f : kFrames) {
+      if (w.size() > from + f.words.size() &&
+          std::equal(f.words.begin(), f.words.end(), w.begin() + from)) {
+        return &f;
+      }
     }
+    return static_cast<const Frame*>(nullptr);
+  };
+  for (;;) {
+    // "eventually it is always the case that ...": an adverb before a frame.
+    const bool adverb = words.size() > 1 &&
+                        (words[0] == "eventually" || words[0] == "always") &&
+                        starts(words, 1) != nullptr;
+    if (adverb) {
+      *frame += words[0] == "eventually" ? "F" : "G";
+      words.erase(words.begin());
+      continue;
+    }
+    const Frame* f = starts(words, 0);
+    if (f == nullptr) break;
+    *frame += f->ops;
+    words.erase(words.begin(),
+                words.begin() + static_cast<std::ptrdiff_t>(f->words.size()));
   }
   return words;
 }
@@ -1971,20 +2237,35 @@ Words WithoutFraming(Words words, bool* global) {
 Composition ReadClauses(std::string_view lifted_text,
                         std::span<const std::string> placeholders) {
   Composition out;
-  bool framed_global = false;
+  std::string frame;
   std::vector<Item> items =
-      Splitter(WithoutFraming(Tokenize(lifted_text), &framed_global),
-               placeholders)
+      Splitter(WithoutFraming(Tokenize(lifted_text), &frame), placeholders)
           .Run();
-  const bool global = AttachBareClauses(items) || framed_global;
+  ResolvePronouns(items);
+  bool global = AttachBareClauses(items);
+  // The innermost "always" is the composer's; the rest wrap its readings.
+  if (!frame.empty() && frame.back() == 'G') {
+    global = true;
+    frame.pop_back();
+  }
   Composer composer(std::move(items));
   composer.set_global(global);
+  // Under "it eventually holds that" a condition is the frame's, not a
+  // standing rule.
+  composer.set_framed(!frame.empty());
   std::optional<Node> root = composer.Parse();
   if (!root) return out;
   out.clauses = composer.clauses();
   out.dangling = composer.dangling();
   out.spec = composer.spec();
   out.readings = composer.Emit(*root);
+  for (Reading& r : out.readings) {
+    for (std::size_t k = frame.size(); k-- > 0;) {
+      r.formula = frame[k] == 'G'   ? G(r.formula)
+                  : frame[k] == 'F' ? F(r.formula)
+                                    : Not(r.formula);
+    }
+  }
   return out;
 }
 

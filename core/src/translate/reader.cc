@@ -140,9 +140,9 @@ int CountWord(const std::string& w) {
 // The units a number of steps is counted in.
 bool StepUnit(std::string_view w) {
   static const WordSet kUnit = {
-      "step",  "steps", "state",       "states",    "instant", "instants",
-      "ticks", "tick",  "moments",     "cycles",    "cycle",   "time",
-      "times", "units", "transitions", "transition"};
+      "step",     "steps", "state",       "states",     "instant",
+      "instants", "ticks", "tick",        "moments",    "cycles",
+      "cycle",    "units", "transitions", "transition", "timestamps"};
   return kUnit.count(w) > 0;
 }
 
@@ -376,7 +376,7 @@ class Splitter {
         ((CountWord(next) > 0 &&
           (StepUnit(Word(i_ + 2)) ||
            (Word(i_ + 2) == "or" && StepUnit(Word(i_ + 4))))) ||
-         (i_ > 0 && StepUnit(prev) && prev != "time" && prev != "times"))) {
+         (i_ > 0 && StepUnit(prev)))) {
       return std::nullopt;
     }
     if (w == "after" && !trailing) {
@@ -698,13 +698,20 @@ std::string BoundedSteps(const Item& c, const std::string& f) {
   for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
     const int n = CountWord(c.words[i]);
     if (n <= 0 || n > 8 || !StepUnit(c.words[i + 1])) continue;
-    // "one time", "two times": counting
-    if (c.words[i + 1] == "time" || c.words[i + 1] == "times") continue;
     bool within = false;
     for (std::size_t k = i; k-- > 0 && i - k <= 3;) {
       within = within || c.words[k] == "within" || c.words[k] == "by";
     }
     if (within) return WithinSteps(f, n);
+    // "in the next two steps" counts the current one, as the experts'
+    // corpora read it: f | X f.
+    if (i >= 3 && c.words[i - 1] == "next" && c.words[i - 2] == "the" &&
+        (c.words[i - 3] == "in" || c.words[i - 3] == "during" ||
+         c.words[i - 3] == "over" || c.words[i - 3] == "for")) {
+      std::vector<std::string> alts{f};
+      for (int k = 1; k < n; ++k) alts.push_back(NextN(f, k));
+      return c.words[i - 3] == "in" ? Or(alts) : And(alts);
+    }
     // "after four or more steps", "at least three steps later": then or
     // any time after.
     const bool or_more =
@@ -961,8 +968,11 @@ Item WithNegatedLiterals(const Item& c) {
       polarity[static_cast<std::size_t>(c.atom[i])] |= negated[i] ? 2 : 1;
     }
   }
-  Item out = c;
+  // "a and b do not hold" denies the pair, !(a & b), as the experts'
+  // corpora read it; "a or b is false" is !a | !b, each atom negated.
   std::vector<bool> erase(c.words.size(), false);
+  std::map<std::size_t, std::pair<std::size_t, std::string>> collapsed;
+  Words words = c.words;
   for (const Marker& marker : markers) {
     const bool whole = std::all_of(
         marker.subject.begin(), marker.subject.end(), [&](std::size_t s) {
@@ -972,23 +982,51 @@ Item WithNegatedLiterals(const Item& c) {
     if (marker.replacement.empty()) {
       erase[marker.at] = true;
     } else {
-      out.words[marker.at] = marker.replacement;
+      words[marker.at] = marker.replacement;
+    }
+    const std::size_t first = marker.subject.back();
+    const std::size_t last = marker.subject.front();
+    bool pair = false;
+    for (std::size_t i = first; i <= last; ++i) {
+      pair = pair || c.words[i] == "and" || c.words[i] == "both";
+    }
+    if (pair && marker.subject.size() >= 2) {
+      Words atoms;
+      for (std::size_t k = marker.subject.size(); k-- > 0;) {
+        atoms.push_back(c.words[marker.subject[k]]);
+      }
+      collapsed[first] = {last, Not(And(atoms))};
     }
   }
-  for (std::size_t a = 0; a < c.atoms.size(); ++a) {
-    if (polarity[a] == 2) out.atoms[a] = "!" + c.atoms[a];
-  }
-  Words words;
-  std::vector<int> atom;
-  for (std::size_t i = 0; i < out.words.size(); ++i) {
+  Item out = c;
+  out.words.clear();
+  out.atom.clear();
+  out.atoms.clear();
+  auto add = [&](const std::string& w, bool atom) {
+    out.words.push_back(w);
+    if (!atom) {
+      out.atom.push_back(-1);
+      return;
+    }
+    auto it = std::find(out.atoms.begin(), out.atoms.end(), w);
+    out.atom.push_back(static_cast<int>(it - out.atoms.begin()));
+    if (it == out.atoms.end()) out.atoms.push_back(w);
+  };
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    if (auto it = collapsed.find(i); it != collapsed.end()) {
+      add(it->second.second, true);
+      i = it->second.first;
+      continue;
+    }
     if (erase[i]) continue;
     const int a = c.atom[i];
-    words.push_back(a >= 0 ? out.atoms[static_cast<std::size_t>(a)]
-                           : out.words[i]);
-    atom.push_back(a);
+    if (a < 0) {
+      add(words[i], false);
+    } else {
+      add(polarity[static_cast<std::size_t>(a)] == 2 ? Not(words[i]) : words[i],
+          true);
+    }
   }
-  out.words = std::move(words);
-  out.atom = std::move(atom);
   return out;
 }
 
@@ -1205,6 +1243,14 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
     if (leave) {
       return {{Kind::kStay, order, false, "", 0, "stay"},
               {Kind::kAvoid, order, false, "", -2, "avoid"}};
+    }
+    // "b must not hold in the next step": not b then, not for good.
+    if (!motion && !forced_negative &&
+        (HasAny(c, {"next"}) ||
+         HasAnyPhrase(c, {"following step", "following state"}))) {
+      return {
+          {Kind::kFormula, order, false, X(Conj(order, true)), 0, "next_not"},
+          {Kind::kAvoid, order, false, "", -1.5, "avoid"}};
     }
     if (together && c.atoms.size() >= 3 && !HasAny(c, {"all"})) {
       return {{Kind::kFormula, order, false, G(Pairwise(order)), 0,

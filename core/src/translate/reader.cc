@@ -146,6 +146,78 @@ bool StepUnit(std::string_view w) {
   return kUnit.count(w) > 0;
 }
 
+// The frames a property is stated in, "it is (always) the case that", "it
+// eventually holds that", "it is not the case that", "globally,", with
+// their operators, outermost first: 'G', 'F', '!'.
+struct Frame {
+  Words words;
+  std::string ops;
+};
+const std::vector<Frame>& Frames() {
+  static const std::vector<Frame> k = {
+      {{"it", "is", "always", "the", "case", "that"}, "G"},
+      {{"it", "is", "always", "true", "that"}, "G"},
+      {{"it", "always", "holds", "that"}, "G"},
+      {{"it", "is", "globally", "true", "that"}, "G"},
+      {{"it", "is", "eventually", "the", "case", "that"}, "F"},
+      {{"it", "is", "eventually", "true", "that"}, "F"},
+      {{"it", "eventually", "holds", "that"}, "F"},
+      {{"it", "is", "not", "the", "case", "that"}, "!"},
+      {{"it", "is", "not", "true", "that"}, "!"},
+      {{"it", "is", "never", "the", "case", "that"}, "G!"},
+      {{"it", "is", "the", "case", "that"}, ""},
+      {{"it", "holds", "that"}, ""},
+      {{"globally", ","}, "G"},
+      {{"always", ","}, "G"},
+      {{"at", "all", "times", ","}, "G"},
+      {{"at", "every", "step", ","}, "G"},
+      {{"eventually", ","}, "F"}};
+  return k;
+}
+// The frame starting at w[from], if any (a comma frame only when
+// `commas`).
+const Frame* FrameAt(const Words& w, std::size_t from, bool commas = true) {
+  for (const Frame& f : Frames()) {
+    if (!commas && f.words.back() == ",") continue;
+    if (w.size() > from + f.words.size() &&
+        std::equal(f.words.begin(), f.words.end(), w.begin() + from)) {
+      return &f;
+    }
+  }
+  return nullptr;
+}
+// "x1 is true, and it is always the case that x2 is false": a frame after
+// a connective scopes its own clause.
+bool InlineFrames(const Words& w) {
+  static const WordSet kJoin = {"and", "or", ",", "then", ";", "but"};
+  for (std::size_t k = 1; k < w.size(); ++k) {
+    if (kJoin.count(w[k - 1]) > 0 && FrameAt(w, k, false) != nullptr) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Strips the opening frames of a command and returns their operators.
+Words WithoutFraming(Words words, std::string* frame) {
+  for (;;) {
+    // "eventually it is always the case that ...": an adverb before a frame.
+    if (words.size() > 1 &&
+        (words[0] == "eventually" || words[0] == "always") &&
+        FrameAt(words, 1) != nullptr) {
+      *frame += words[0] == "eventually" ? "F" : "G";
+      words.erase(words.begin());
+      continue;
+    }
+    const Frame* f = FrameAt(words, 0);
+    if (f == nullptr) break;
+    *frame += f->ops;
+    words.erase(words.begin(),
+                words.begin() + static_cast<std::ptrdiff_t>(f->words.size()));
+  }
+  return words;
+}
+
 // ---------------------------------------------------------------------------
 // Words -> items.
 
@@ -155,7 +227,18 @@ class Splitter {
       : w_(std::move(words)), ph_(placeholders.begin(), placeholders.end()) {}
 
   std::vector<Item> Run() {
+    const bool inline_frames = InlineFrames(w_);
     for (i_ = 0; i_ < w_.size();) {
+      // A frame opening a clause becomes its adverbs.
+      if (inline_frames && cur_.words.empty()) {
+        if (const Frame* f = FrameAt(w_, i_, false)) {
+          i_ += f->words.size();
+          for (char op : f->ops) {
+            AddWord(op == 'G' ? "always" : op == 'F' ? "eventually" : "not");
+          }
+          continue;
+        }
+      }
       if (auto conn = ConnectiveAt()) {
         Emit(*conn);
         continue;
@@ -259,6 +342,15 @@ class Splitter {
       return take(1, Conn::kThen);
     }
     if (w == "and" || w == "or") {
+      if (cur_has_atom_ && FrameAt(w_, i_ + 1, false) != nullptr) {
+        return take(1, w == "and" ? Conn::kAnd : Conn::kOr);
+      }
+      // "x2 holds in the next state and in the state after that x3 holds".
+      if (w == "and" && cur_has_atom_ && cur_has_verb_ && next == "in" &&
+          Word(i_ + 2) == "the" &&
+          (Word(i_ + 3) == "next" || StepUnit(Word(i_ + 3)))) {
+        return take(1, Conn::kAnd);
+      }
       if (w == "and" &&
           (next == "then" || next == "finally" || next == "lastly" ||
            next == "later" || next == "next" || next == "afterwards")) {
@@ -815,6 +907,29 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
       f = F(f);
     }
     return {formula(f, "equivalence")};
+  }
+  // "a alternates", "the truth of a flips at each step".
+  if (order.size() == 1 && !neg &&
+      HasAny(c, {"alternates", "toggles", "flips", "alternate", "toggle",
+                 "flip"})) {
+    const std::string& a = order.front();
+    return {formula(G(And({Implies(a, X(Not(a))), Implies(Not(a), X(a))})),
+                    "alternation")};
+  }
+  // "a is true three states in a row": that many consecutive steps.
+  if (HasAnyPhrase(c, {"in a row", "consecutive", "consecutively", "successive",
+                       "in succession"})) {
+    for (const std::string& w : c.words) {
+      const int n = CountWord(w);
+      if (n < 2 || n > 8) continue;
+      std::vector<std::string> run;
+      for (int k = 0; k < n; ++k) run.push_back(NextN(all, k));
+      const std::string f = And(run);
+      if (neg) return {formula(G(Not(f)), "never_in_a_row")};
+      if (always || stay) return {formula(G(f), "in_a_row")};
+      if (eventual || !state) return {formula(F(f), "in_a_row")};
+      return {formula(f, "in_a_row"), formula(F(f), "in_a_row", -1)};
+    }
   }
   const std::string step = BoundedSteps(c, one_of ? Or(order) : all);
   if (!step.empty() && !neg) {
@@ -1480,7 +1595,7 @@ class Composer {
     for (Conn split : {Conn::kOr, Conn::kAnd, Conn::kThen}) {
       std::vector<std::size_t> at;
       for (std::size_t k = lo; k < end; ++k) {
-        if (items_[k].conn == split) at.push_back(k);
+        if (items_[k].conn == split && !UntilsStates(k)) at.push_back(k);
       }
       // Before a leading condition only the connective right before it
       // splits ("go to a and if ...").
@@ -1595,6 +1710,21 @@ class Composer {
         n.kids = {left, Parse(lo + 2, hi)};
         return n;
     }
+  }
+
+  // "a holds until b is false and c is true": the "and" at k joins the
+  // states the until waits for.
+  bool UntilsStates(std::size_t k) const {
+    auto plain_state = [&](const Item& it) {
+      return it.conn == Conn::kNone && !it.atoms.empty() &&
+             HasAny(it, StateWords()) && !HasAny(it, MotionWords()) &&
+             !HasAny(it, {"eventually", "always", "never", "finally", "later",
+                          "forever", "next", "not"});
+    };
+    return items_[k].conn == Conn::kAnd && k >= 2 && k + 1 < items_.size() &&
+           items_[k - 2].conn == Conn::kUntil && plain_state(items_[k - 1]) &&
+           plain_state(items_[k + 1]) &&
+           (k + 2 >= items_.size() || items_[k + 2].conn != Conn::kNone);
   }
 
   Node ParseLeading(std::size_t lo, std::size_t hi) {
@@ -1929,6 +2059,14 @@ class Composer {
     // "a cannot hold again until b": the until starts a step later.
     const int delay = n.kids[0].type == Node::Type::kLeaf ? delay_ : 0;
     Mission right = MissionOf(n.kids[1], under_cond);
+    // "a holds until b is false and c is true": the states together.
+    if (right.steps.empty() && n.kids[1].type == Node::Type::kAnd &&
+        !right.constraints.empty() &&
+        std::none_of(right.constraints.begin(), right.constraints.end(),
+                     Temporal)) {
+      right.steps.push_back({And(right.constraints), "", false, {}});
+      right.constraints.clear();
+    }
     if (right.steps.empty()) return Conjoin({left, right});
     std::string guard;
     if (!avoided.empty()) guard = Conj(avoided, true);
@@ -1970,6 +2108,8 @@ class Composer {
       pattern_ += "trigger;";
       if (m.kind == Kind::kAvoid) return Conj(m.atoms, true);
       if (m.kind == Kind::kFormula) return m.formula;
+      // "if in the next state a is false": the condition is a step ahead.
+      if (m.kind == Kind::kNext && m.spec) return X(Conj(m.atoms, false));
       if (temporal && m.spec) {
         if (m.kind == Kind::kRepeat) return Patrolling(m.atoms);
         if (m.kind == Kind::kStay) return G(Conj(m.atoms, false));
@@ -2224,69 +2364,15 @@ Words Tokenize(std::string_view text) {
   return out;
 }
 
-// Strips the opening frames of a command, "it is (always) the case that",
-// "it eventually holds that", "it is not the case that", "globally,", and
-// returns their operators, outermost first: 'G', 'F', '!'.
-Words WithoutFraming(Words words, std::string* frame) {
-  struct Frame {
-    Words words;
-    std::string ops;
-  };
-  static const std::vector<Frame> kFrames = {
-      {{"it", "is", "always", "the", "case", "that"}, "G"},
-      {{"it", "is", "always", "true", "that"}, "G"},
-      {{"it", "always", "holds", "that"}, "G"},
-      {{"it", "is", "globally", "true", "that"}, "G"},
-      {{"it", "is", "eventually", "the", "case", "that"}, "F"},
-      {{"it", "is", "eventually", "true", "that"}, "F"},
-      {{"it", "eventually", "holds", "that"}, "F"},
-      {{"it", "is", "not", "the", "case", "that"}, "!"},
-      {{"it", "is", "not", "true", "that"}, "!"},
-      {{"it", "is", "never", "the", "case", "that"}, "G!"},
-      {{"it", "is", "the", "case", "that"}, ""},
-      {{"it", "holds", "that"}, ""},
-      {{"globally", ","}, "G"},
-      {{"always", ","}, "G"},
-      {{"at", "all", "times", ","}, "G"},
-      {{"at", "every", "step", ","}, "G"},
-      {{"eventually", ","}, "F"}};
-  auto starts = [&](const Words& w, std::size_t from) {
-    for (const Frame& f : kFrames) {
-      if (w.size() > from + f.words.size() &&
-          std::equal(f.words.begin(), f.words.end(), w.begin() + from)) {
-        return &f;
-      }
-    }
-    return static_cast<const Frame*>(nullptr);
-  };
-  for (;;) {
-    // "eventually it is always the case that ...": an adverb before a frame.
-    const bool adverb = words.size() > 1 &&
-                        (words[0] == "eventually" || words[0] == "always") &&
-                        starts(words, 1) != nullptr;
-    if (adverb) {
-      *frame += words[0] == "eventually" ? "F" : "G";
-      words.erase(words.begin());
-      continue;
-    }
-    const Frame* f = starts(words, 0);
-    if (f == nullptr) break;
-    *frame += f->ops;
-    words.erase(words.begin(),
-                words.begin() + static_cast<std::ptrdiff_t>(f->words.size()));
-  }
-  return words;
-}
-
 }  // namespace
 
 Composition ReadClauses(std::string_view lifted_text,
                         std::span<const std::string> placeholders) {
   Composition out;
   std::string frame;
-  std::vector<Item> items =
-      Splitter(WithoutFraming(Tokenize(lifted_text), &frame), placeholders)
-          .Run();
+  Words words = Tokenize(lifted_text);
+  if (!InlineFrames(words)) words = WithoutFraming(std::move(words), &frame);
+  std::vector<Item> items = Splitter(std::move(words), placeholders).Run();
   ResolvePronouns(items);
   bool global = AttachBareClauses(items);
   // The innermost "always" is the composer's; the rest wrap its readings.

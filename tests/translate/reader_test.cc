@@ -188,6 +188,50 @@ TEST(ReaderTest, PropertiesJoinedAsWholes) {
   ExpectReads("always, b implies that a eventually holds", kAB, "G (b -> F a)");
 }
 
+TEST(ReaderTest, NegatedPropositionsFramesAndCountedSteps) {
+  // A negated proposition is a literal, not the clause's avoidance.
+  ExpectReads("at some point b is false", kAB, "F !b");
+  ExpectReads("a stays true until b is not true", kAB, "a U !b");
+  ExpectReads("whenever a does not hold, b holds", kAB, "G (!a -> b)");
+  ExpectReads("it always holds that c is low", kABC, "G !c");
+  ExpectReads("b is never false", kAB, "G b");
+  // A pair denied together; alternatives each negated.
+  ExpectReads("whenever a and b are not true, c holds in the next step", kABC,
+              "G (!(a & b) -> X c)");
+  ExpectReads("at every step, a or c is false", kABC, "G (!a | !c)");
+  // A property's plain state holds where it starts.
+  ExpectReads("a is true and c is false", kABC, "a & !c");
+  // Stacked frames, and a frame after a connective scoping its clause.
+  ExpectReads("it eventually holds that b is true forever", kAB, "F G b");
+  ExpectReads("it is not the case that a always holds", kAB, "!G a");
+  ExpectReads("it eventually holds that if b holds then a holds thereafter",
+              kAB, "F (b -> G a)");
+  ExpectReads(
+      "it eventually holds that a holds, and it always holds that b is "
+      "false",
+      kAB, "F a & G !b");
+  // Counted steps.
+  ExpectReads("whenever b holds, a holds in the state after the next state",
+              kAB, "G (b -> X X a)");
+  ExpectReads("c holds after two or more steps", kABC, "X X F c");
+  ExpectReads("whenever a holds, b holds in the next three steps", kAB,
+              "G (a -> (b | X b | X X b))");
+  ExpectReads("if in the next step a is true, then b is true", kAB,
+              "G (X a -> b)");
+  ExpectReads("b never holds two steps in a row", {"b", "c"}, "G !(b & X b)");
+  ExpectReads("the value of a flips at every step", kAB,
+              "G ((a -> X !a) & (!a -> X a))");
+  // Counting a state, the subject "it", and a delayed until.
+  ExpectReads("c holds in exactly one step", kABC, "F c & G (c -> X G !c)");
+  ExpectReads("each time a holds, it is false at the next step", kAB,
+              "G (a -> X !a)");
+  ExpectReads("whenever b holds, it can not hold again until a holds", kAB,
+              "G (b -> X (!b U a))");
+  // A necessary condition, and an until waiting for two states.
+  ExpectReads("c holds only when a holds", kABC, "G (c -> a)");
+  ExpectReads("a holds until b is false and c is true", kABC, "a U (!b & c)");
+}
+
 TEST(ReaderTest, BuildingNavigation) {
   ExpectReads("go to a and remain there", {"a"}, "F G a");
   ExpectReads("without ever entering b, go to a and then c", kABC,

@@ -64,6 +64,15 @@ TEST(LiftingTest, ContractionsTokenisedApartAreOneWord) {
   EXPECT_EQ(Lift("don't enter the lab", landmarks).text, "dont enter a");
 }
 
+// A word spelled like a placeholder is kept apart from the mentions.
+TEST(LiftingTest, AnArticleIsNotThePlaceholderA) {
+  auto landmarks = LandmarksFromEnvironment(DroneEnv());
+  EXPECT_EQ(
+      Lift("never enter the lab twice in a row, take a picture", landmarks)
+          .text,
+      "never enter a twice in an row, take an picture");
+}
+
 TEST(LiftingTest, AliasesAndRepeatedMentionsShareAPlaceholder) {
   auto landmarks = LandmarksFromEnvironment(DroneEnv());
   LiftedCommand lifted = Lift(

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace selp::translate {
@@ -44,6 +45,7 @@ Result<LiftedCommand> LiftWith(std::string_view text,
   LiftedCommand lifted;
   std::map<std::string, std::string> placeholder_of;
   std::vector<std::string> out;
+  std::vector<std::size_t> placeholder_at;  // where `out` has a placeholder
   std::size_t next = 0;
   // Punctuation between words stays as a comma on the word before it: the
   // reader splits clauses there ("whenever a, b ..."; "go to a, then b").
@@ -70,11 +72,30 @@ Result<LiftedCommand> LiftWith(std::string_view text,
       it = placeholder_of.emplace(g.prop, name).first;
       lifted.mapping.emplace_back(name, g.prop);
     }
+    placeholder_at.push_back(out.size());
     out.push_back(it->second);
     next = g.end;
     lifted.groundings.push_back(g);
   }
   for (; next < tokens.size(); ++next) push(next, tokens[next].word);
+  // A word spelled like a placeholder is not one: the article in "three
+  // steps in a row" would read as the landmark lifted to "a".
+  std::set<std::string, std::less<>> mentions;
+  for (const auto& [placeholder, id] : lifted.mapping) {
+    mentions.insert(placeholder);
+  }
+  std::size_t g = 0;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    std::string word = out[k];
+    const bool comma = !word.empty() && word.back() == ',';
+    if (comma) word.pop_back();
+    if (mentions.count(word) == 0) continue;
+    if (g < placeholder_at.size() && placeholder_at[g] == k) {
+      ++g;
+      continue;
+    }
+    out[k] = (word == "a" ? "an" : "letter_" + word) + (comma ? "," : "");
+  }
   lifted.text = JoinWords(out);
   return lifted;
 }

@@ -2169,7 +2169,15 @@ class Composer {
     // "if a holds infinitely often, then b does too" relates two
     // properties of the whole trace: one implication, not a standing rule
     // (which is the alternative); so does a literal "a implies b".
-    const bool temporal_trigger = Temporal(trigger) || n.conn == Conn::kImplies;
+    // A condition one step ahead ("if in the next step a holds") is still
+    // read at every step.
+    const bool temporal_trigger =
+        (Temporal(trigger) && (trigger.find("F (") != std::string::npos ||
+                               trigger.find("G (") != std::string::npos ||
+                               trigger.find(" U ") != std::string::npos ||
+                               trigger.find(" W ") != std::string::npos ||
+                               trigger.find(" R ") != std::string::npos)) ||
+        n.conn == Conn::kImplies;
     if (precedence) {
       // No b before a.
       const std::string before = Trigger(n.kids[1], true);

@@ -544,6 +544,13 @@ class Splitter {
         "were", "has",    "have", "had"};
     if (kGlue.count(prev) > 0) return false;
     if (OnsetWords().count(w) > 0 && AtomAhead(i_ + 1)) return true;
+    // "stay in a to get to b": a purpose clause of its own.
+    if (w == "to" &&
+        (OnsetWords().count(Word(i_ + 1)) > 0 ||
+         MotionWords().count(Word(i_ + 1)) > 0) &&
+        AtomAhead(i_ + 2)) {
+      return true;
+    }
     return in_condition_ && IsAtom(i_) && !cur_last_atom_;
   }
 

@@ -231,6 +231,58 @@ Words AtomOrder(const std::string& printed,
   return out;
 }
 
+// What a formula's top-level conjuncts ask of each atom: reach it
+// (under F or as an until's goal) or never meet it (G !a).
+struct Polarity {
+  std::set<std::string> goals;
+  std::set<std::string> forbidden;
+};
+void PositiveAtoms(ltl::Formula f, std::set<std::string>* out) {
+  if (f.op() == ltl::Op::kAtom) {
+    out->insert(std::string(f.name()));
+    return;
+  }
+  if (f.op() == ltl::Op::kNot) return;
+  for (std::size_t i = 0; i < f.num_children(); ++i) {
+    PositiveAtoms(f.child(i), out);
+  }
+}
+void TopPolarity(ltl::Formula f, Polarity* out) {
+  switch (f.op()) {
+    case ltl::Op::kAnd:
+      for (std::size_t i = 0; i < f.num_children(); ++i) {
+        TopPolarity(f.child(i), out);
+      }
+      break;
+    case ltl::Op::kFinally:
+      PositiveAtoms(f.child(0), &out->goals);
+      break;
+    case ltl::Op::kUntil:
+      PositiveAtoms(f.child(1), &out->goals);
+      break;
+    case ltl::Op::kGlobally: {
+      const ltl::Formula g = f.child(0);
+      if (g.op() == ltl::Op::kNot && g.child(0).op() == ltl::Op::kAtom) {
+        out->forbidden.insert(std::string(g.child(0).name()));
+      } else if (g.op() == ltl::Op::kAnd) {
+        for (std::size_t i = 0; i < g.num_children(); ++i) {
+          const ltl::Formula k = g.child(i);
+          if (k.op() == ltl::Op::kNot && k.child(0).op() == ltl::Op::kAtom) {
+            out->forbidden.insert(std::string(k.child(0).name()));
+          }
+        }
+      }
+      break;
+    }
+    default:
+      break;
+  }
+}
+bool Meet(const std::set<std::string>& a, const std::set<std::string>& b) {
+  return std::any_of(a.begin(), a.end(),
+                     [&](const std::string& e) { return b.count(e) > 0; });
+}
+
 struct Source {
   bool present{false};
   double score{0};
@@ -360,9 +412,26 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
         late_first ||
         (seen_place && (w == "first" || w == "firstly" || w == "beforehand"));
   }
+  // The reader's best reading: a candidate that forbids a place it must
+  // reach ("go to a but stay away from b" read as G !a & G !b), or asks
+  // for a place it forbids, contradicts the clauses' own polarity.
+  Polarity reader_best;
+  for (const Pooled& p : pool) {
+    if (p.reader.present && p.reader.rank == 0) {
+      TopPolarity(p.parsed, &reader_best);
+    }
+  }
   std::vector<PooledCandidate> out;
   for (const Pooled& p : pool) {
     Features f;
+    Polarity polarity;
+    TopPolarity(p.parsed, &polarity);
+    if (Meet(polarity.forbidden, reader_best.goals)) {
+      f.emplace_back("forbids_reader_goal", 1);
+    }
+    if (Meet(polarity.goals, reader_best.forbidden)) {
+      f.emplace_back("reaches_reader_forbidden", 1);
+    }
     const std::string src = p.grammar.present && p.reader.present ? "both"
                             : p.grammar.present                   ? "grammar"
                                                                   : "reader";

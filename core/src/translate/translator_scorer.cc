@@ -231,52 +231,58 @@ Words AtomOrder(const std::string& printed,
   return out;
 }
 
-// What a formula's top-level conjuncts ask of each atom: reach it
-// (under F or as an until's goal) or never meet it (G !a).
+// What a formula asks of each atom: reach it (under a top-level F or as an
+// until's goal), or meet it only negated ("G (c -> X !b)" never asks for b).
 struct Polarity {
   std::set<std::string> goals;
   std::set<std::string> forbidden;
 };
-void PositiveAtoms(ltl::Formula f, std::set<std::string>* out) {
+// An until's guard ("!b U a") only delays b: its negated atoms count for
+// neither sign.
+void AtomsBySign(ltl::Formula f, bool negated, std::set<std::string>* pos,
+                 std::set<std::string>* neg, bool guard = false) {
   if (f.op() == ltl::Op::kAtom) {
-    out->insert(std::string(f.name()));
+    if (!negated) {
+      pos->insert(f.name());
+    } else if (!guard) {
+      neg->insert(f.name());
+    }
     return;
   }
-  if (f.op() == ltl::Op::kNot) return;
+  const bool flip = f.op() == ltl::Op::kNot;
+  const bool until = f.op() == ltl::Op::kUntil || f.op() == ltl::Op::kWeakUntil;
   for (std::size_t i = 0; i < f.num_children(); ++i) {
-    PositiveAtoms(f.child(i), out);
+    AtomsBySign(f.child(i), negated != flip, pos, neg,
+                guard || (until && i == 0));
   }
 }
-void TopPolarity(ltl::Formula f, Polarity* out) {
+void Goals(ltl::Formula f, std::set<std::string>* goals) {
+  std::set<std::string> unused;
   switch (f.op()) {
     case ltl::Op::kAnd:
       for (std::size_t i = 0; i < f.num_children(); ++i) {
-        TopPolarity(f.child(i), out);
+        Goals(f.child(i), goals);
       }
       break;
     case ltl::Op::kFinally:
-      PositiveAtoms(f.child(0), &out->goals);
+      AtomsBySign(f.child(0), false, goals, &unused);
       break;
     case ltl::Op::kUntil:
-      PositiveAtoms(f.child(1), &out->goals);
+      AtomsBySign(f.child(1), false, goals, &unused);
       break;
-    case ltl::Op::kGlobally: {
-      const ltl::Formula g = f.child(0);
-      if (g.op() == ltl::Op::kNot && g.child(0).op() == ltl::Op::kAtom) {
-        out->forbidden.insert(std::string(g.child(0).name()));
-      } else if (g.op() == ltl::Op::kAnd) {
-        for (std::size_t i = 0; i < g.num_children(); ++i) {
-          const ltl::Formula k = g.child(i);
-          if (k.op() == ltl::Op::kNot && k.child(0).op() == ltl::Op::kAtom) {
-            out->forbidden.insert(std::string(k.child(0).name()));
-          }
-        }
-      }
-      break;
-    }
     default:
       break;
   }
+}
+Polarity PolarityOf(ltl::Formula f) {
+  Polarity out;
+  Goals(f, &out.goals);
+  std::set<std::string> pos, neg;
+  AtomsBySign(f, false, &pos, &neg);
+  for (const std::string& a : neg) {
+    if (pos.count(a) == 0) out.forbidden.insert(a);
+  }
+  return out;
 }
 bool Meet(const std::set<std::string>& a, const std::set<std::string>& b) {
   return std::any_of(a.begin(), a.end(),
@@ -417,15 +423,13 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
   // for a place it forbids, contradicts the clauses' own polarity.
   Polarity reader_best;
   for (const Pooled& p : pool) {
-    if (p.reader.present && p.reader.rank == 0) {
-      TopPolarity(p.parsed, &reader_best);
-    }
+    if (p.reader.present && p.reader.rank == 0)
+      reader_best = PolarityOf(p.parsed);
   }
   std::vector<PooledCandidate> out;
   for (const Pooled& p : pool) {
     Features f;
-    Polarity polarity;
-    TopPolarity(p.parsed, &polarity);
+    const Polarity polarity = PolarityOf(p.parsed);
     if (Meet(polarity.forbidden, reader_best.goals)) {
       f.emplace_back("forbids_reader_goal", 1);
     }

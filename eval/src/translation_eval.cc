@@ -111,6 +111,13 @@ Result<std::vector<TranslationRow>> ReadTranslationRows(const std::string& path,
       }
     }
     row.pattern = j.value("pattern", "unknown");
+    if (j.contains("weight")) {
+      if (!j["weight"].is_number() || j["weight"].get<double>() <= 0 ||
+          j["weight"].get<double>() > 100) {
+        return bad("'weight' is a number in (0, 100]");
+      }
+      row.weight = j["weight"].get<double>();
+    }
     if (names != nullptr && j.contains("env") && j["env"].is_string() &&
         names->contains(j["env"].get<std::string>())) {
       const json& env = (*names)[j["env"].get<std::string>()];
@@ -155,7 +162,7 @@ std::optional<translate::TranslatorExample> ToExample(
   });
   if (!complete) return std::nullopt;
   return translate::TranslatorExample{lifted.text, placeholders,
-                                      ltl::ToString(lifted_truth)};
+                                      ltl::ToString(lifted_truth), row.weight};
 }
 
 std::string FailureClassOf(const std::string& lifted_text) {

@@ -41,6 +41,12 @@ if "$selp" eval translate --test "$work/bad.jsonl" 2> "$work/bad.err"; then
   exit 1
 fi
 grep -q "bad.jsonl:1" "$work/bad.err"
+printf '%s\n' '{"utterance": "go to a", "ltl": "F a", "props": ["a"], "weight": -2}' > "$work/badweight.jsonl"
+if "$selp" train translator --train "$work/badweight.jsonl" 2> "$work/badweight.err"; then
+  echo "a negative row weight was accepted" >&2
+  exit 1
+fi
+grep -q "weight" "$work/badweight.err"
 
 "$selp" train translator --train "$data/lifted_sample.jsonl" --seed 3 --out "$work/w1.json"
 "$selp" train translator --train "$data/lifted_sample.jsonl" --seed 3 --out "$work/w2.json"

@@ -468,6 +468,24 @@ TEST(TranslatorScorerTest, TrainingIsReproducibleAndLearns) {
   EXPECT_EQ(parsed->weights, a->weights.weights);
 }
 
+// A weighted example counts as that many copies of itself would in one
+// step: the weights move, and weight 1 is the unweighted training.
+TEST(TranslatorScorerTest, ExampleWeightsScaleTheirPull) {
+  std::vector<TranslatorExample> examples = SmallTrainingSet();
+  TranslatorTrainingOptions options;
+  options.epochs = 10;
+  auto plain = TrainTranslatorScorer(examples, options);
+  for (TranslatorExample& e : examples) e.weight = 1;
+  auto ones = TrainTranslatorScorer(examples, options);
+  examples.back().weight = 4;
+  auto weighted = TrainTranslatorScorer(examples, options);
+  ASSERT_TRUE(plain && ones && weighted);
+  EXPECT_EQ(TranslatorWeightsToJson(plain->weights),
+            TranslatorWeightsToJson(ones->weights));
+  EXPECT_NE(TranslatorWeightsToJson(plain->weights),
+            TranslatorWeightsToJson(weighted->weights));
+}
+
 TEST(TranslatorScorerTest, BadWeightsAreAnError) {
   auto bad = ParseTranslatorWeights(R"({"features": ["x"], "weights": []})");
   ASSERT_FALSE(bad.has_value());

@@ -218,6 +218,20 @@ Words WithoutFraming(Words words, std::string* frame) {
   return words;
 }
 
+// "stay out of b", "steering clear of b": an avoidance without a negation.
+bool KeepsOut(const Item& c) {
+  static const WordSet kVerb = {"stay",      "stays",   "staying", "keep",
+                                "keeps",     "keeping", "remain",  "remains",
+                                "remaining", "steer",   "steering"};
+  static const WordSet kOut = {"out", "clear", "outside"};
+  for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
+    if (kVerb.count(c.words[i]) > 0 && kOut.count(c.words[i + 1]) > 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
 // ---------------------------------------------------------------------------
 // Words -> items.
 
@@ -478,7 +492,13 @@ class Splitter {
       }
       return take(1, Conn::kAfter);
     }
-    if (w == "before" && !trailing) return take(1, Conn::kBefore);
+    // "..., but go to a before that": an adverb of its clause.
+    const bool anaphoric =
+        (next == "that" || next == "this" || next == "it") &&
+        (i_ + 2 >= w_.size() || kClauseEnd.count(Word(i_ + 2)) > 0);
+    if (w == "before" && !trailing && !anaphoric) {
+      return take(1, Conn::kBefore);
+    }
     if (w == "prior" && next == "to") return take(2, Conn::kBefore);
     if (w == "until" || w == "till" || w == "til" || w == "untill") {
       return take(1, Conn::kUntil);
@@ -669,12 +689,26 @@ class Splitter {
           marked.atoms.empty() || before.atoms.empty()) {
         continue;
       }
-      const bool leads =
-          marked.words.front() == "first" ||
-          (marked.words.size() > 1 && kFirst.count(marked.words.back()) > 0);
+      // "..., but go to a before that", "..., stopping by a on the way".
+      const std::size_t n = marked.words.size();
+      const bool before_that =
+          n > 2 && marked.words[n - 2] == "before" &&
+          (marked.words[n - 1] == "that" || marked.words[n - 1] == "this" ||
+           marked.words[n - 1] == "it");
+      const bool on_the_way =
+          HasAnyPhrase(marked, {"on the way", "on your way", "along the way",
+                                "en route", "on the way there"});
+      const bool leads = marked.words.front() == "first" ||
+                         (n > 1 && kFirst.count(marked.words.back()) > 0) ||
+                         before_that || on_the_way;
+      const bool negative = HasAny(marked, NegationWords()) || KeepsOut(marked);
+      // "reach a, do not touch b on your way": b is avoided until a.
+      if (on_the_way && negative) {
+        conn.conn = Conn::kWithout;
+        continue;
+      }
       // "go to a but do not enter b first" forbids b, it orders nothing.
-      if (!leads || kFirst.count(before.words.front()) > 0 ||
-          HasAny(marked, NegationWords())) {
+      if (!leads || kFirst.count(before.words.front()) > 0 || negative) {
         continue;
       }
       if (k + 2 < items.size()) continue;  // only a command's last clause
@@ -1191,10 +1225,7 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   if (c.atoms.empty()) return {{Kind::kNone, {}, false, "", 0, "none"}};
   bool route = false;
   Words order = RouteOrder(c, &route);
-  const bool neg = forced_negative || HasAny(c, NegationWords()) ||
-                   HasAnyPhrase(c, {"stay out", "keep out", "steer clear",
-                                    "keep clear", "stay clear", "stay outside",
-                                    "keep outside", "remain outside"});
+  const bool neg = forced_negative || HasAny(c, NegationWords()) || KeepsOut(c);
   const bool motion = HasAny(c, MotionWords());
   const bool state = HasAny(c, StateWords()) && !motion;
   const bool eventual =
@@ -1409,8 +1440,11 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
             {Kind::kVisit, order, false, "", -1, "visit"}};
   }
   const bool ordered =
-      route || HasAny(c, {"order", "sequence", "respectively", "sequentially",
-                          "successively", "consecutively"});
+      route ||
+      HasAny(c, {"order", "sequence", "respectively", "sequentially",
+                 "successively", "consecutively", "succession"}) ||
+      HasAnyPhrase(c, {"one after the other", "one after another", "one by one",
+                       "in turn"});
   if (next && c.atoms.size() == 1) {
     return {{Kind::kNext, order, false, "", 0, "next"},
             {Kind::kVisit, order, false, "", -1, "visit"}};
@@ -1626,9 +1660,7 @@ class Composer {
     const Conn c = items_[lo + 1].conn;
     const bool left_negative =
         items_[lo].conn == Conn::kNone &&
-        (HasAny(items_[lo], NegationWords()) ||
-         HasAnyPhrase(items_[lo], {"stay out", "keep out", "steer clear",
-                                   "stay outside", "keep outside"}));
+        (HasAny(items_[lo], NegationWords()) || KeepsOut(items_[lo]));
     Node left = Leaf(lo, false);
     Node n;
     switch (c) {
@@ -2271,7 +2303,8 @@ bool AttachBareClauses(std::vector<Item>& items) {
       "always",  "globally", "invariably", "at",   "all", "times", "every",
       "each",    "step",     "moment",     "time", "any", "state", "point",
       "forever", "instant",  "constantly", "in",   "and", "also"};
-  static const WordSet kAnaphora = {"there", "here", "put", "in", "place"};
+  static const WordSet kAnaphora = {"there", "here",  "put",
+                                    "in",    "place", "it"};
   static const WordSet kStay = {"stay",    "remain", "wait", "stays",
                                 "remains", "hover",  "keep"};
   bool global = false;
@@ -2289,7 +2322,12 @@ bool AttachBareClauses(std::vector<Item>& items) {
                                     }) &&
                         HasAny(it, {"always", "globally", "invariably", "times",
                                     "step", "constantly", "moment"});
-    const bool stay_there = HasAny(it, kStay) && HasAny(it, kAnaphora);
+    // "stay there", "never leave it": the last place for good.
+    const bool stay_there =
+        (HasAny(it, kStay) ||
+         (HasAny(it, {"never", "not", "dont"}) &&
+          HasAny(it, {"leave", "exit", "leaving", "exiting"}))) &&
+        HasAny(it, kAnaphora);
     const bool relative = !it.words.empty() && (it.words.front() == "which" ||
                                                 it.words.front() == "who");
     const bool after_clause = !out.empty() && out.back().conn != Conn::kNone &&

@@ -66,7 +66,9 @@ std::vector<std::string> Cues(const Words& words) {
           {"stay", {"stay", "remain", "leave", "wait", "exit", "hold"}},
           {"together", {"together", "same", "simultaneously", "both"}},
           {"eventually", {"eventually", "sooner", "future", "some"}},
-          {"order", {"order", "sequence", "respectively"}},
+          {"order",
+           {"order", "sequence", "respectively", "succession", "successively",
+            "sequentially", "consecutively"}},
           {"any", {"any", "arbitrary", "whichever"}},
           {"state", {"holds", "true", "happens", "occurs", "is", "are"}},
       };
@@ -119,6 +121,24 @@ std::vector<std::string> StructureCues(std::string_view lifted_text,
     out.push_back("plain_before");
   }
   if (conditions >= 2) out.push_back("two_conditions");
+  // Phrases that order places: "one after the other", "stopping by a on
+  // the way", "but visit a before that".
+  const std::string text(lifted_text);
+  auto phrase = [&](std::initializer_list<std::string_view> ps) {
+    return std::any_of(ps.begin(), ps.end(), [&](std::string_view p) {
+      return text.find(p) != std::string::npos;
+    });
+  };
+  if (phrase({"one after the other", "one after another", "one by one",
+              "in succession", "in that order", "in this order"})) {
+    out.push_back("in_order");
+  }
+  if (phrase({"on the way", "on your way", "along the way", "en route"})) {
+    out.push_back("on_the_way");
+  }
+  if (phrase({"before that", "before this", "before it"})) {
+    out.push_back("before_that");
+  }
   static const std::set<std::string> kModal = {
       "must",    "have", "has",    "need",  "needs", "should", "required",
       "allowed", "can",  "cannot", "never", "not",   "dont"};
@@ -423,8 +443,9 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
   // for a place it forbids, contradicts the clauses' own polarity.
   Polarity reader_best;
   for (const Pooled& p : pool) {
-    if (p.reader.present && p.reader.rank == 0)
+    if (p.reader.present && p.reader.rank == 0) {
       reader_best = PolarityOf(p.parsed);
+    }
   }
   std::vector<PooledCandidate> out;
   for (const Pooled& p : pool) {
@@ -540,6 +561,7 @@ Result<TranslatorTrainingReport> TrainTranslatorScorer(
   struct Row {
     std::vector<std::vector<std::pair<int, double>>> x;  // per candidate
     std::vector<bool> correct;
+    double weight{1};
   };
   std::vector<Row> rows;
   TranslatorTrainingReport report;
@@ -555,6 +577,7 @@ Result<TranslatorTrainingReport> TrainTranslatorScorer(
                        "ground truth '" + ex.truth + "' does not parse");
     }
     Row row;
+    row.weight = ex.weight;
     bool any = false;
     std::size_t best = 0;
     double best_score = -1e300;
@@ -631,7 +654,7 @@ Result<TranslatorTrainingReport> TrainTranslatorScorer(
         const double c =
             q[static_cast<Eigen::Index>(i)] - p[static_cast<Eigen::Index>(i)];
         if (c == 0) continue;
-        for (const auto& [j, x] : row.x[i]) g[j] += c * x;
+        for (const auto& [j, x] : row.x[i]) g[j] += row.weight * c * x;
       }
       std::vector<std::pair<int, double>> sorted(g.begin(), g.end());
       std::sort(sorted.begin(), sorted.end());

@@ -61,6 +61,9 @@ struct TranslatorExample {
   std::string lifted_text;
   std::vector<std::string> placeholders;
   std::string truth;
+  /// How much the example counts: a small written set covering what the
+  /// large corpora lack is weighted up.
+  double weight{1};
 };
 
 struct TranslatorTrainingOptions {

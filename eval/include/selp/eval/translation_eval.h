@@ -28,6 +28,8 @@ struct TranslationRow {
   std::string failure_class;
   /// The utterance lifted over the props (placeholders a, b, ...).
   std::string lifted_text;
+  /// How much the row counts in training (`weight`, default 1).
+  double weight{1};
 };
 
 /// Reads a corpus. `names` (optional, may be null): an object mapping a

@@ -389,14 +389,23 @@ double RunWrittenAccuracy(const std::string& file) {
 }
 
 TEST(TranslateAccuracyTest, WrittenSpecificationsDev) {
-  EXPECT_GE(RunWrittenAccuracy("spec_selp_dev.jsonl"), 85.0);  // measured 93.5
+  EXPECT_GE(RunWrittenAccuracy("spec_selp_dev.jsonl"), 85.0);  // measured 96.8
 }
 TEST(TranslateAccuracyTest, WrittenSpecificationsHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("spec_selp_heldout.jsonl"),
-            70.0);  // measured 77.4
+            70.0);  // measured 74.2
 }
 TEST(TranslateAccuracyTest, WrittenDroneDev) {
-  EXPECT_GE(RunWrittenAccuracy("drone_selp_dev.jsonl"), 80.0);  // measured 90.3
+  EXPECT_GE(RunWrittenAccuracy("drone_selp_dev.jsonl"), 85.0);  // measured 93.5
+}
+// People-style room and street missions written for the project.
+TEST(TranslateAccuracyTest, WrittenMissionsDev) {
+  EXPECT_GE(RunWrittenAccuracy("missions_selp_dev.jsonl"),
+            75.0);  // measured 83.3
+}
+TEST(TranslateAccuracyTest, WrittenMissionsHeldOut) {
+  EXPECT_GE(RunWrittenAccuracy("missions_selp_heldout.jsonl"),
+            73.0);  // measured 83.3
 }
 TEST(TranslateAccuracyTest, WrittenDroneHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("drone_selp_heldout.jsonl"),
@@ -405,11 +414,11 @@ TEST(TranslateAccuracyTest, WrittenDroneHeldOut) {
 // nl2spec's expert specifications (MIT, tests/data/nl2ltl/README.md).
 TEST(TranslateAccuracyTest, ExpertSpecificationsDev) {
   EXPECT_GE(RunWrittenAccuracy("nl2spec_expert_dev.jsonl"),
-            55.0);  // measured 66.7
+            66.0);  // measured 77.8
 }
 TEST(TranslateAccuracyTest, ExpertSpecificationsHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("nl2spec_expert_heldout.jsonl"),
-            15.0);  // measured 22.2
+            22.0);  // measured 27.8
 }
 
 }  // namespace

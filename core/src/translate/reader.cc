@@ -1266,8 +1266,13 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
                     !repeat;
   // A permission ("then you may stay at a or go to b", "you can now head
   // to b") obliges nothing; the obligation reading is the alternative.
+  // "could you go to a" asks politely: a request, not a permission.
+  const bool request =
+      HasAnyPhrase(c, {"could you", "can you", "would you", "will you",
+                       "may you", "could u", "can u"});
   const bool permission =
-      !neg && !HasAny(c, {"only", "must", "have", "need", "should"}) &&
+      !neg && !request &&
+      !HasAny(c, {"only", "must", "have", "need", "should"}) &&
       (HasAny(c, {"may", "can", "could", "allowed", "permitted"}) ||
        HasAnyPhrase(c, {"free to", "feel free"})) &&
       (motion || stay);

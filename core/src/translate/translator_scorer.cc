@@ -139,6 +139,7 @@ std::vector<std::string> StructureCues(std::string_view lifted_text,
   if (phrase({"before that", "before this", "before it"})) {
     out.push_back("before_that");
   }
+
   static const std::set<std::string> kModal = {
       "must",    "have", "has",    "need",  "needs", "should", "required",
       "allowed", "can",  "cannot", "never", "not",   "dont"};
@@ -426,7 +427,15 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
                      "the command matches no known mission pattern",
                      {Violation{"/text", "no pattern matched", std::nullopt}});
   }
-  const std::vector<std::string> cues = CommandCues(lifted_text, words);
+  std::vector<std::string> cues = CommandCues(lifted_text, words);
+  // A place named twice ("go to a, then b, then back to a"): a revisit the
+  // grammar's patterns cannot express.
+  for (const std::string& p : named) {
+    if (std::count(words.begin(), words.end(), p) >= 2) {
+      cues.push_back("repeated_place");
+      break;
+    }
+  }
   // "go to b, but first a": a step marked first after another place, so
   // the text order is not the visiting order.
   bool late_first = false;

@@ -70,6 +70,8 @@ std::vector<std::string> Cues(const Words& words) {
            {"order", "sequence", "respectively", "succession", "successively",
             "sequentially", "consecutively"}},
           {"any", {"any", "arbitrary", "whichever"}},
+          {"permission",
+           {"may", "can", "allowed", "permitted", "free", "optionally"}},
           {"state", {"holds", "true", "happens", "occurs", "is", "are"}},
       };
   std::vector<std::string> out;

@@ -232,6 +232,19 @@ TEST(ReaderTest, NegatedPropositionsFramesAndCountedSteps) {
   ExpectReads("a holds until b is false and c is true", kABC, "a U (!b & c)");
 }
 
+// Missions as people write them: marked steps that come first, an
+// avoidance on the way, purpose clauses, polite requests.
+TEST(ReaderTest, OnTheWayBeforeThatAndRequests) {
+  ExpectReads("head to b, and stop at a on the way", kAB, "F (a & F b)");
+  ExpectReads("go to c, but see a before that", kABC, "F (a & F c)");
+  ExpectReads("get to b. never touch c on your way", kABC, "!c U b");
+  ExpectReads("remain on a in order to reach b", kAB, "F b & G a");
+  ExpectReads("drive to c while staying out of a", kABC, "F c & G !a");
+  ExpectReads("walk into b and never leave it", kAB, "F G b");
+  ExpectReads("would you go to c, then a, then b", kABC, "F (c & F (a & F b))");
+  ExpectReads("see b, a and c one after another", kABC, "F (b & F (a & F c))");
+}
+
 TEST(ReaderTest, BuildingNavigation) {
   ExpectReads("go to a and remain there", {"a"}, "F G a");
   ExpectReads("without ever entering b, go to a and then c", kABC,

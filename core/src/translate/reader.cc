@@ -759,6 +759,7 @@ struct Meaning {
   bool spec{false};     // property English (states, no motion)
   bool persist{false};  // "... and stay there"
   int delay{0};         // "from the next step on": holds that many steps on
+  bool event{false};    // "a happens", "b becomes true": a change, not a state
 };
 using Meanings = std::vector<Meaning>;
 
@@ -1213,8 +1214,12 @@ Meanings ReadClause(const Item& item, bool forced_negative) {
   // "b won't happen again": a property's avoidance from the next step on.
   const bool again = HasAny(c, {"again", "anymore"}) ||
                      HasAnyPhrase(c, {"any more", "any longer"});
+  const bool event =
+      HasAny(c, {"happens", "happen", "occurs", "occur", "becomes", "become",
+                 "became", "happened", "occurred", "turns", "gets"});
   for (Meaning& m : ms) {
     m.spec = spec;
+    m.event = event;
     m.persist = c.persist && m.kind == Kind::kVisit;
     if (spec && again && m.kind == Kind::kAvoid) m.delay = 1;
   }
@@ -2007,7 +2012,7 @@ class Composer {
                              false,
                              {},
                              false,
-                             /*initial=*/m.spec});
+                             /*initial=*/m.spec && !m.event});
         state_leaf_ = true;
         held_ = m.atoms;  // "a holds until b"
         break;

@@ -75,6 +75,23 @@ TEST(GroundingTest, SpellingVariants) {
             (Strings{"color lab -> colour_lab"}));
 }
 
+// A word no dictionary knows, an edit or two from a name word: a typo.
+TEST(GroundingTest, MisspeltNames) {
+  auto landmarks = Props({"urban_outfitters", "occidental_petroleum_heliport",
+                          "plaza_la_reina", "marlow_theatre"});
+  EXPECT_EQ(Mentions("stay away from urban outfiters", landmarks),
+            (Strings{"urban outfiters -> urban_outfitters"}));
+  EXPECT_EQ(Mentions("fly to the occidental petrolium heliport", landmarks),
+            (Strings{"occidental petrolium heliport -> "
+                     "occidental_petroleum_heliport"}));
+  EXPECT_EQ(Mentions("go to plaza la reyna", landmarks),
+            (Strings{"plaza la reyna -> plaza_la_reina"}));
+  // A real word is no typo, and a spelled name beats a near one.
+  auto near = Props({"marlow_hall", "barlow_hall"});
+  EXPECT_EQ(Mentions("go to marlow hall", near),
+            (Strings{"marlow hall -> marlow_hall"}));
+}
+
 TEST(GroundingTest, PartialNames) {
   auto rooms = Props({"blue_room", "green_room", "red_room"});
   EXPECT_EQ(Mentions("cross the blue into the green", rooms),

@@ -22,6 +22,9 @@ constexpr std::size_t kMaxMentionWords = 12;
 constexpr double kSynonymQuality = 0.8;
 constexpr double kInitialsQuality = 0.8;
 constexpr double kCategoryQuality = 0.6;
+// A misspelt name word ("Outfiters" for "Outfitters") counts as spelled,
+// a little less.
+constexpr double kMisspellingQuality = 0.85;
 // A mention of a name's head noun alone ("the bakery") scores at least
 // this (times the match quality) when it misses the rest of the name.
 constexpr double kHeadScore = 0.55;
@@ -224,6 +227,35 @@ bool ShareAnyId(const std::vector<long>& x, const std::vector<long>& y) {
   return false;
 }
 
+// Whether `a` becomes `b` by at most `limit` insertions, deletions,
+// substitutions or swaps of neighbouring letters.
+bool WithinEdits(const std::string& a, const std::string& b, int limit) {
+  const std::size_t n = a.size(), m = b.size();
+  if ((n > m ? n - m : m - n) > static_cast<std::size_t>(limit)) return false;
+  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] =
+          std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[n][m] <= limit;
+}
+
+// A word no dictionary knows, one or two edits from a name word as long as
+// itself: a misspelling (one edit from five letters, two from nine).
+bool Misspelling(const WordFacts& t, const WordFacts& n) {
+  if (t.sense.known || t.word.size() < 5 || n.word.size() < 5) return false;
+  const int limit = std::min(t.word.size(), n.word.size()) >= 9 ? 2 : 1;
+  return WithinEdits(t.word, n.word, limit);
+}
+
 // How well a command word matches a name word, in [0, 1].
 double Quality(const WordFacts& t, const WordFacts& n) {
   if (t.word == n.word) return 1.0;
@@ -367,6 +399,15 @@ class Matcher {
         const double q = Quality(tf.facts, vocab_.words[w]);
         if (q > 0) tf.quality[static_cast<int>(w)] = q;
       }
+      // Only a word that spells no name word is read as a misspelt one.
+      const bool spelled =
+          std::any_of(tf.quality.begin(), tf.quality.end(),
+                      [](const auto& wq) { return wq.second >= 1.0; });
+      for (std::size_t w = 0; w < vocab_.words.size() && !spelled; ++w) {
+        if (Misspelling(tf.facts, vocab_.words[w])) {
+          tf.quality[static_cast<int>(w)] = kMisspellingQuality;
+        }
+      }
       const bool alpha = std::all_of(t.word.begin(), t.word.end(), [](char c) {
         return std::isalpha(static_cast<unsigned char>(c)) != 0;
       });
@@ -469,7 +510,8 @@ class Matcher {
                                      vocab_.words[name.words[b]].number;
           if (auto it = t.quality.find(name.words[b]);
               it != t.quality.end() && !article_label) {
-            const int exact = content && it->second == 1.0 ? 1 : 0;
+            const int exact =
+                content && it->second >= kMisspellingQuality ? 1 : 0;
             relax(a + 1, b + 1,
                   {cur.weight + name.weights[b] * it->second, cur.matched + 1,
                    cur.content + (content ? 1 : 0), cur.exact + exact});

@@ -227,6 +227,10 @@ TEST(ReaderTest, NegatedPropositionsFramesAndCountedSteps) {
               "G (a -> X !a)");
   ExpectReads("whenever b holds, it can not hold again until a holds", kAB,
               "G (b -> X (!b U a))");
+  // A fronted time phrase scopes what follows it.
+  ExpectReads("whenever c holds, in the next step a holds until b holds", kABC,
+              "G (c -> X (a U b))");
+  ExpectReads("in the next state, b holds or c is false", kABC, "X (b | !c)");
   // A necessary condition, and an until waiting for two states.
   ExpectReads("c holds only when a holds", kABC, "G (c -> a)");
   ExpectReads("a holds until b is false and c is true", kABC, "a U (!b & c)");

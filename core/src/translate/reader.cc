@@ -232,6 +232,24 @@ bool KeepsOut(const Item& c) {
   return false;
 }
 
+// "in the next step", "in the state after the next state": words of time
+// alone, counting their steps (0 when they are not such a phrase).
+int TimePhraseSteps(const Words& words) {
+  static const WordSet kTime = {"in",    "at",   "the",  "next",  "following",
+                                "after", "then", "time", "moment"};
+  int steps = 0;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const std::string& w = words[i];
+    if (kTime.count(w) == 0 && !StepUnit(w)) return 0;
+    if (w == "next" || w == "following" ||
+        (w == "after" && i > 0 && StepUnit(words[i - 1]) &&
+         (i < 2 || words[i - 2] != "next"))) {
+      ++steps;
+    }
+  }
+  return steps <= 8 ? steps : 0;
+}
+
 // ---------------------------------------------------------------------------
 // Words -> items.
 
@@ -258,6 +276,12 @@ class Splitter {
         continue;
       }
       if (ImplicitBreak()) Emit(Conn::kAnd, /*implicit=*/true);
+      // "in the next step b holds until c": the time phrase scopes the
+      // clause that follows it.
+      if (!in_condition_ && !cur_has_atom_ && IsAtom(i_) &&
+          TimePhraseSteps(cur_.words) > 0) {
+        Emit(Conn::kThen, /*implicit=*/true);
+      }
       NoteVerb(w_[i_]);
       AddWord(w_[i_]);
       ++i_;
@@ -343,6 +367,10 @@ class Splitter {
           IsAtom(i_ + 1) && (Word(i_ + 2) == "," || Word(i_ + 2) == "and" ||
                              Word(i_ + 2) == "or");
       if (in_condition_ && cur_has_atom_ && IsAtom(i_ + 1) && !list_goes_on) {
+        return take(1, Conn::kThen);
+      }
+      // "in the next step, c holds ...": a fronted time phrase ends here.
+      if (!in_condition_ && !cur_has_atom_ && TimePhraseSteps(cur_.words) > 0) {
         return take(1, Conn::kThen);
       }
       // "a, b and c" is a list.
@@ -1485,13 +1513,15 @@ struct Node {
     kCond,
     kOnlyAfter,
     kWithout,
-    kRelease  // kids: {released, releaser}: releaser R released
+    kRelease,  // kids: {released, releaser}: releaser R released
+    kDelay     // "in the next step, <rest>": the rest `steps` steps on
   };
   Type type{Type::kAnd};
   Conn conn{Conn::kNone};
   bool immediate{false};  // "right after"
   bool weak{false};       // kUntil: "unless", a precedence (W)
   int leaf{-1};           // index into the leaves' meanings
+  int steps{0};           // kDelay
   std::vector<Node> kids;
 };
 
@@ -1617,9 +1647,41 @@ class Composer {
     return true;
   }
 
+  // The steps of item k if it is a clause of time words alone.
+  int TimeClauseSteps(std::size_t k) const {
+    const Item& it = items_[k];
+    return it.conn == Conn::kNone && it.atoms.empty()
+               ? TimePhraseSteps(it.words)
+               : 0;
+  }
+
   Node Parse(std::size_t lo, std::size_t hi) {
     if (lo >= hi) return Node{};
     if (IsPrefixable(items_[lo].conn)) return ParseLeading(lo, hi);
+    // "in the next step, c holds until a holds or always c holds": the
+    // fronted time scopes the rest, up to the next fronted time ("…, and
+    // in the state after the next state c is false").
+    if (const int steps = TimeClauseSteps(lo);
+        steps > 0 && lo + 2 < hi && items_[lo + 1].conn != Conn::kNone &&
+        !IsPrefixable(items_[lo + 1].conn)) {
+      std::size_t end = lo + 2;
+      while (end + 1 < hi && !(items_[end].conn != Conn::kNone &&
+                               TimeClauseSteps(end + 1) > 0)) {
+        ++end;
+      }
+      if (end + 1 >= hi) end = hi;
+      Node delayed;
+      delayed.type = Node::Type::kDelay;
+      delayed.steps = steps;
+      delayed.kids = {Parse(lo + 2, end)};
+      if (end == hi) return delayed;
+      Node n;
+      n.type = items_[end].conn == Conn::kOr     ? Node::Type::kOr
+               : items_[end].conn == Conn::kThen ? Node::Type::kSeq
+                                                 : Node::Type::kAnd;
+      n.kids = {delayed, Parse(end + 1, hi)};
+      return n;
+    }
     // "without ever using b, go to a": b is avoided throughout.
     if (items_[lo].conn == Conn::kWithout && lo + 1 < hi &&
         items_[lo + 1].conn == Conn::kNone) {
@@ -1973,6 +2035,14 @@ class Composer {
       }
       case Node::Type::kCond:
         return CondMission(n, under_cond);
+      case Node::Type::kDelay: {
+        Choose();
+        const std::string f = ToFormula(MissionOf(n.kids[0], under_cond));
+        pattern_ += "fronted_next;";
+        Mission out;
+        if (!f.empty()) out.constraints.push_back(NextN(f, n.steps));
+        return out;
+      }
     }
     return {};
   }

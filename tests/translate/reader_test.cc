@@ -227,6 +227,9 @@ TEST(ReaderTest, NegatedPropositionsFramesAndCountedSteps) {
               "G (a -> X !a)");
   ExpectReads("whenever b holds, it can not hold again until a holds", kAB,
               "G (b -> X (!b U a))");
+  // A second predicate of the one subject.
+  ExpectReads("b starts out true and is false at the next step", kAB,
+              "b & X !b");
   // A fronted time phrase scopes what follows it.
   ExpectReads("whenever c holds, in the next step a holds until b holds", kABC,
               "G (c -> X (a U b))");

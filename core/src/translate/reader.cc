@@ -273,6 +273,10 @@ class Splitter {
       }
       if (auto conn = ConnectiveAt()) {
         Emit(*conn);
+        if (!pending_subject_.empty()) {
+          AddWord(pending_subject_);
+          pending_subject_.clear();
+        }
         continue;
       }
       if (ImplicitBreak()) Emit(Conn::kAnd, /*implicit=*/true);
@@ -418,6 +422,16 @@ class Splitter {
       }
       if (w == "and" && cur_has_atom_ && OnsetWords().count(next) > 0 &&
           next != "you") {
+        return take(1, Conn::kAnd);
+      }
+      // "c starts true and is false in the next step": a second predicate
+      // of the same one subject.
+      static const WordSet kCopula = {"is",     "are",  "was",   "becomes",
+                                      "turns",  "will", "must",  "should",
+                                      "cannot", "does", "doesnt"};
+      if (w == "and" && cur_has_verb_ && cur_.atoms.size() == 1 &&
+          kCopula.count(next) > 0) {
+        pending_subject_ = cur_.atoms.front();
         return take(1, Conn::kAnd);
       }
       return std::nullopt;
@@ -758,7 +772,8 @@ class Splitter {
   bool cur_quantified_{false};
   bool in_condition_{false};
   bool cur_immediate_{false};
-  bool prev_complete_{false};  // the last clause had a subject and predicate
+  bool prev_complete_{false};    // the last clause had a subject and predicate
+  std::string pending_subject_;  // the next clause's elided subject
 };
 
 // ---------------------------------------------------------------------------

@@ -232,22 +232,32 @@ bool KeepsOut(const Item& c) {
   return false;
 }
 
+// The steps counted by "next", "following" and "<unit> after" in `words`:
+// "in the state after the next state" is 2 ("the next state after ..." is
+// one step, counted at its "next"); 0 above 8.
+int CountedSteps(const Words& words) {
+  int steps = 0;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const std::string& w = words[i];
+    if (w == "next" || w == "following" ||
+        (w == "after" && i > 0 && StepUnit(words[i - 1]) &&
+         (i < 2 || words[i - 2] != "next") && i + 1 < words.size() &&
+         (words[i + 1] == "the" || words[i + 1] == "that"))) {
+      ++steps;
+    }
+  }
+  return steps <= 8 ? steps : 0;
+}
+
 // "in the next step", "in the state after the next state": words of time
 // alone, counting their steps (0 when they are not such a phrase).
 int TimePhraseSteps(const Words& words) {
   static const WordSet kTime = {"in",    "at",   "the",  "next",  "following",
                                 "after", "then", "time", "moment"};
-  int steps = 0;
-  for (std::size_t i = 0; i < words.size(); ++i) {
-    const std::string& w = words[i];
+  for (const std::string& w : words) {
     if (kTime.count(w) == 0 && !StepUnit(w)) return 0;
-    if (w == "next" || w == "following" ||
-        (w == "after" && i > 0 && StepUnit(words[i - 1]) &&
-         (i < 2 || words[i - 2] != "next"))) {
-      ++steps;
-    }
   }
-  return steps <= 8 ? steps : 0;
+  return CountedSteps(words);
 }
 
 // ---------------------------------------------------------------------------
@@ -912,18 +922,7 @@ std::string BoundedSteps(const Item& c, const std::string& f) {
   }
   // "in the next next state", "in the state after the next state": as
   // many steps as it counts.
-  int nexts = 0;
-  for (std::size_t i = 0; i < c.words.size(); ++i) {
-    const std::string& w = c.words[i];
-    if (w == "next") ++nexts;
-    // "the next state after ..." is one step, counted at its "next".
-    if (w == "after" && i > 0 && StepUnit(c.words[i - 1]) &&
-        (i < 2 || c.words[i - 2] != "next") && i + 1 < c.words.size() &&
-        (c.words[i + 1] == "the" || c.words[i + 1] == "that")) {
-      ++nexts;
-    }
-  }
-  if (nexts >= 2 && nexts <= 8) return NextN(f, nexts);
+  if (const int n = CountedSteps(c.words); n >= 2) return NextN(f, n);
   return "";
 }
 

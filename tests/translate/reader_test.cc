@@ -252,6 +252,13 @@ TEST(ReaderTest, OnTheWayBeforeThatAndRequests) {
   ExpectReads("see b, a and c one after another", kABC, "F (b & F (a & F c))");
 }
 
+// A visit at every time is a repetition; "at least once" counts nothing.
+TEST(ReaderTest, AtAnyTimeEventuallyRepeats) {
+  ExpectReads("at any point in time, you should visit a at some later point",
+              kAB, "G F a");
+  ExpectReads("go to b at least once", kAB, "F b");
+}
+
 TEST(ReaderTest, BuildingNavigation) {
   ExpectReads("go to a and remain there", {"a"}, "F G a");
   ExpectReads("without ever entering b, go to a and then c", kABC,

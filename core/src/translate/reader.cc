@@ -864,9 +864,14 @@ bool CountCue(const Item& c) {
   static const WordSet kCount = {"twice", "thrice", "times", "exactly",
                                  "precisely"};
   if (HasAny(c, kCount)) return true;
-  if (HasAnyPhrase(c, {"at most", "at least", "more than", "fewer than",
-                       "less than", "only once", "just once", "one time",
-                       "no more than", "a single time"})) {
+  if (HasAnyPhrase(
+          c, {"at most", "more than", "fewer than", "less than", "only once",
+              "just once", "no more than", "a single time"})) {
+    return true;
+  }
+  // "visit a at least once" asks for a visit, no count.
+  if (HasAnyPhrase(c, {"at least", "one time"}) &&
+      !HasAnyPhrase(c, {"at least once", "at least one time"})) {
     return true;
   }
   // Adverbial "once" after an atom ("visit a once").
@@ -1035,7 +1040,9 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   const bool from_some_point = HasAnyPhrase(
       c, {"from some point", "from a certain point", "from some time",
           "after some point", "after a while", "from some moment"});
-  if ((eventual || from_some_point) && (always || stay)) {
+  // A motion at every time, eventually ("at any time you will visit a
+  // sooner or later"), is a repetition, not a persistence.
+  if ((eventual || from_some_point) && (always || stay) && (state || stay)) {
     return {formula(F(G(all)), "persistence"),
             formula(And({F(all), G(all)}), "visit_stay", -2)};
   }
@@ -1283,13 +1290,15 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   const bool always =
       HasAny(c, {"always", "globally", "invariably", "constantly", "forever",
                  "permanently"}) ||
-      HasAnyPhrase(c, {"at all times",      "all the time",    "every step",
-                       "at every",          "each step",       "from then on",
-                       "from that moment",  "from that point", "from now on",
-                       "from there on",     "ever after",      "every state",
-                       "any time",          "every time step", "each time step",
-                       "every time point",  "all time steps",  "thereafter",
-                       "from then onwards", "ever since"});
+      HasAnyPhrase(c,
+                   {"at all times",      "all the time",     "every step",
+                    "at every",          "each step",        "from then on",
+                    "from that moment",  "from that point",  "from now on",
+                    "from there on",     "ever after",       "every state",
+                    "any time",          "every time step",  "each time step",
+                    "every time point",  "all time steps",   "thereafter",
+                    "from then onwards", "ever since",       "at any point",
+                    "at any moment",     "at any given time"});
   const bool next =
       HasAny(c, {"next", "immediately", "instantly", "directly"}) ||
       HasAnyPhrase(

@@ -405,7 +405,7 @@ TEST(TranslateAccuracyTest, WrittenMissionsDev) {
 }
 TEST(TranslateAccuracyTest, WrittenMissionsHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("missions_selp_heldout.jsonl"),
-            73.0);  // measured 86.7
+            73.0);  // measured 86.7 (90.0 from one sample)
 }
 TEST(TranslateAccuracyTest, WrittenDroneHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("drone_selp_heldout.jsonl"),

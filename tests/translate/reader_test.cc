@@ -250,6 +250,9 @@ TEST(ReaderTest, OnTheWayBeforeThatAndRequests) {
   ExpectReads("walk into b and never leave it", kAB, "F G b");
   ExpectReads("would you go to c, then a, then b", kABC, "F (c & F (a & F b))");
   ExpectReads("see b, a and c one after another", kABC, "F (b & F (a & F c))");
+  ExpectReads("walk to c and keep clear of a until you get there", kABC,
+              "F c & (!a U c)");
+  ExpectReads("pass through b to reach a", kAB, "F (b & F a)");
 }
 
 // A visit at every time is a repetition; "at least once" counts nothing.

@@ -289,7 +289,11 @@ class Splitter {
         }
         continue;
       }
-      if (ImplicitBreak()) Emit(Conn::kAnd, /*implicit=*/true);
+      if (PurposeAt()) {
+        Emit(Conn::kThen, /*implicit=*/true);
+      } else if (ImplicitBreak()) {
+        Emit(Conn::kAnd, /*implicit=*/true);
+      }
       // "in the next step b holds until c": the time phrase scopes the
       // clause that follows it.
       if (!in_condition_ && !cur_has_atom_ && IsAtom(i_) &&
@@ -616,14 +620,16 @@ class Splitter {
         "were", "has",    "have", "had"};
     if (kGlue.count(prev) > 0) return false;
     if (OnsetWords().count(w) > 0 && AtomAhead(i_ + 1)) return true;
-    // "stay in a to get to b": a purpose clause of its own.
-    if (w == "to" &&
-        (OnsetWords().count(Word(i_ + 1)) > 0 ||
-         MotionWords().count(Word(i_ + 1)) > 0) &&
-        AtomAhead(i_ + 2)) {
-      return true;
-    }
     return in_condition_ && IsAtom(i_) && !cur_last_atom_;
+  }
+
+  // "go through a to reach b", "stay in a to get to b": a purpose clause,
+  // the goal after its means.
+  bool PurposeAt() const {
+    if (!cur_has_atom_ || cur_.words.empty() || w_[i_] != "to") return false;
+    return (OnsetWords().count(Word(i_ + 1)) > 0 ||
+            MotionWords().count(Word(i_ + 1)) > 0) &&
+           AtomAhead(i_ + 2);
   }
 
   void AddWord(const std::string& w) {
@@ -2471,8 +2477,21 @@ bool AttachBareClauses(std::vector<Item>& items) {
 // clause before it.
 void ResolvePronouns(std::vector<Item>& items) {
   const Item* antecedent = nullptr;
+  const Item* goal = nullptr;  // the last place to reach, for "there"
   for (Item& it : items) {
     if (it.conn != Conn::kNone) continue;
+    // "stay out of b until you get there": "there" is the last goal.
+    if (it.atoms.empty() && goal != nullptr) {
+      const auto at = std::find(it.words.begin(), it.words.end(), "there");
+      const bool motion = HasAny(it, MotionWords());
+      if (at != it.words.end() && motion &&
+          (at + 1 == it.words.end() ||
+           (*(at + 1) != "is" && *(at + 1) != "are"))) {
+        *at = goal->atoms.front();
+        it.atom[static_cast<std::size_t>(at - it.words.begin())] = 0;
+        it.atoms = goal->atoms;
+      }
+    }
     if (it.atoms.empty() && antecedent != nullptr &&
         antecedent->atoms.size() == 1) {
       static const WordSet kPredicate = {
@@ -2493,6 +2512,10 @@ void ResolvePronouns(std::vector<Item>& items) {
       }
     }
     antecedent = &it;
+    if (it.atoms.size() == 1 && HasAny(it, MotionWords()) &&
+        !HasAny(it, NegationWords()) && !KeepsOut(it)) {
+      goal = &it;
+    }
   }
 }
 

@@ -253,6 +253,10 @@ TEST(ReaderTest, OnTheWayBeforeThatAndRequests) {
   ExpectReads("walk to c and keep clear of a until you get there", kABC,
               "F c & (!a U c)");
   ExpectReads("pass through b to reach a", kAB, "F (b & F a)");
+  ExpectReads("grab a coffee at c on your way to b", {"b", "c"}, "F (c & F b)");
+  ExpectReads("go to b, and when you are done there, go to c", kABC,
+              "F (b & F c)");
+  ExpectReads("travel to a but stay off c", kABC, "F a & G !c");
 }
 
 // A visit at every time is a repetition; "at least once" counts nothing.

@@ -401,11 +401,11 @@ TEST(TranslateAccuracyTest, WrittenDroneDev) {
 // People-style room and street missions written for the project.
 TEST(TranslateAccuracyTest, WrittenMissionsDev) {
   EXPECT_GE(RunWrittenAccuracy("missions_selp_dev.jsonl"),
-            75.0);  // measured 86.4
+            75.0);  // measured 87.5
 }
 TEST(TranslateAccuracyTest, WrittenMissionsHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("missions_selp_heldout.jsonl"),
-            73.0);  // measured 86.7 (90.0 from one sample)
+            73.0);  // measured 93.3 (86.7 from one sample)
 }
 TEST(TranslateAccuracyTest, WrittenDroneHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("drone_selp_heldout.jsonl"),

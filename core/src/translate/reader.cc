@@ -223,7 +223,7 @@ bool KeepsOut(const Item& c) {
   static const WordSet kVerb = {"stay",      "stays",   "staying", "keep",
                                 "keeps",     "keeping", "remain",  "remains",
                                 "remaining", "steer",   "steering"};
-  static const WordSet kOut = {"out", "clear", "outside"};
+  static const WordSet kOut = {"out", "clear", "outside", "off"};
   for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
     if (kVerb.count(c.words[i]) > 0 && kOut.count(c.words[i + 1]) > 0) {
       return true;
@@ -364,6 +364,25 @@ class Splitter {
     return k < w_.size() && IsPredicateWord(w_[k]);
   }
 
+  // The length of "after you are done there" / "once finished" at k: a
+  // condition naming nothing but the previous step's end (0 if none).
+  std::size_t DoneClauseAt(std::size_t k) const {
+    static const WordSet kDone = {"done", "finished", "through", "there"};
+    const std::string& w = Word(k);
+    if (w != "after" && w != "once" && w != "when") return 0;
+    std::size_t end = k + 1;
+    bool done = false;
+    // Up to a comma, "then" or the imperative that follows ("go to b").
+    while (end < w_.size() && !IsAtom(end) && w_[end] != "," &&
+           w_[end] != "then" && end - k <= 6 &&
+           !(done && OnsetWords().count(w_[end]) > 0)) {
+      done = done || kDone.count(w_[end]) > 0;
+      ++end;
+    }
+    if (!done || (end < w_.size() && IsAtom(end))) return 0;
+    return end - k;
+  }
+
   // The connective starting at i_ (and consumes it), if any.
   std::optional<Conn> ConnectiveAt() {
     auto take = [&](std::size_t n, Conn c) {
@@ -402,6 +421,9 @@ class Splitter {
       return take(1, Conn::kThen);
     }
     if (w == "and" || w == "or") {
+      if (w == "and" && DoneClauseAt(i_ + 1) > 0) {
+        return take(1 + DoneClauseAt(i_ + 1), Conn::kThen);
+      }
       if (cur_has_atom_ && FrameAt(w_, i_ + 1, false) != nullptr) {
         return take(1, w == "and" ? Conn::kAnd : Conn::kOr);
       }
@@ -494,6 +516,10 @@ class Splitter {
       return take(2, Conn::kThen);
     }
     if (w == "after" && kAnaphora.count(next) > 0) return take(2, Conn::kThen);
+    // "(and) after you are done there, go home": the previous step is done.
+    if (const std::size_t n = DoneClauseAt(i_); n > 0) {
+      return take(n, Conn::kThen);
+    }
     if (w == "once" && kAnaphora.count(next) > 0 && next != "all") {
       return take(2, Conn::kThen);  // "once that is done"
     }
@@ -837,7 +863,12 @@ Words RouteOrder(const Item& c, bool* route) {
   *route = false;
   for (std::size_t i = 0; i < c.words.size(); ++i) {
     const std::string& w = c.words[i];
-    const bool cue = kRoute.count(w) > 0 ||
+    // "stop at a on the way to b": what comes before is on the way.
+    const bool on_the_way =
+        w == "way" && i >= 2 &&
+        (c.words[i - 2] == "on" || c.words[i - 2] == "along") &&
+        i + 1 < c.words.size() && c.words[i + 1] == "to";
+    const bool cue = kRoute.count(w) > 0 || on_the_way ||
                      (w == "by" && i + 1 < c.words.size() &&
                       (c.words[i + 1] == "way" || c.words[i + 1] == "first"));
     if (cue) {

@@ -70,6 +70,7 @@ std::vector<std::string> Cues(const Words& words) {
            {"order", "sequence", "respectively", "succession", "successively",
             "sequentially", "consecutively"}},
           {"any", {"any", "arbitrary", "whichever"}},
+          {"or", {"or", "either"}},
           {"permission",
            {"may", "can", "allowed", "permitted", "free", "optionally"}},
           {"state", {"holds", "true", "happens", "occurs", "is", "are"}},

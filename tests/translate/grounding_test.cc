@@ -92,6 +92,14 @@ TEST(GroundingTest, MisspeltNames) {
             (Strings{"marlow hall -> marlow_hall"}));
 }
 
+// "every room" names no one room; the rooms it lists are the mentions.
+TEST(GroundingTest, AQuantifiedCategoryIsNoMention) {
+  auto rooms = Props({"blue_room", "green_room", "red_room"});
+  EXPECT_EQ(
+      Mentions("visit every room: red, green and blue", rooms),
+      (Strings{"red -> red_room", "green -> green_room", "blue -> blue_room"}));
+}
+
 TEST(GroundingTest, PartialNames) {
   auto rooms = Props({"blue_room", "green_room", "red_room"});
   EXPECT_EQ(Mentions("cross the blue into the green", rooms),

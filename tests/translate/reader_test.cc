@@ -257,6 +257,7 @@ TEST(ReaderTest, OnTheWayBeforeThatAndRequests) {
   ExpectReads("go to b, and when you are done there, go to c", kABC,
               "F (b & F c)");
   ExpectReads("travel to a but stay off c", kABC, "F a & G !c");
+  ExpectReads("fly over to c, passing by b", kABC, "F (b & F c)");
 }
 
 // A visit at every time is a repetition; "at least once" counts nothing.

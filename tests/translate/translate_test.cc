@@ -401,7 +401,7 @@ TEST(TranslateAccuracyTest, WrittenDroneDev) {
 // People-style room and street missions written for the project.
 TEST(TranslateAccuracyTest, WrittenMissionsDev) {
   EXPECT_GE(RunWrittenAccuracy("missions_selp_dev.jsonl"),
-            75.0);  // measured 87.5
+            75.0);  // measured 83.5
 }
 TEST(TranslateAccuracyTest, WrittenMissionsHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("missions_selp_heldout.jsonl"),

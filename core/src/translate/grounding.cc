@@ -790,6 +790,17 @@ Result<std::vector<Grounding>> GroundMentions(
                      matcher.ScoreSpan(core_first, core_end, l).score);
         if (score >= kAmbiguityRatio * best) rivals.push_back({score, l});
       }
+      // "every room", "all the rooms": a quantified category names no
+      // one landmark.
+      const bool quantified =
+          core_first > 0 && core_end - core_first == 1 &&
+          (tokens[core_first - 1].word == "every" ||
+           tokens[core_first - 1].word == "each" ||
+           tokens[core_first - 1].word == "all" ||
+           tokens[core_first - 1].word == "any" ||
+           (core_first > 1 && tokens[core_first - 1].word == "the" &&
+            tokens[core_first - 2].word == "all"));
+      if (rivals.size() > 1 && quantified) continue;
       if (rivals.size() > 1) {
         std::stable_sort(
             rivals.begin() + 1, rivals.end(),

@@ -782,7 +782,10 @@ class Splitter {
       const bool on_the_way =
           HasAnyPhrase(marked, {"on the way", "on your way", "along the way",
                                 "en route", "on the way there"});
-      const bool leads = marked.words.front() == "first" ||
+      // "head to b, passing by a": a route's via part after its goal.
+      static const WordSet kVia = {"passing", "via", "through", "thru"};
+      const bool via = kVia.count(marked.words.front()) > 0;
+      const bool leads = marked.words.front() == "first" || via ||
                          (n > 1 && kFirst.count(marked.words.back()) > 0) ||
                          before_that || on_the_way;
       const bool negative = HasAny(marked, NegationWords()) || KeepsOut(marked);
@@ -1367,7 +1370,8 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
       !neg && !request &&
       !HasAny(c, {"only", "must", "have", "need", "should"}) &&
       (HasAny(c, {"may", "can", "could", "allowed", "permitted"}) ||
-       HasAnyPhrase(c, {"free to", "feel free"})) &&
+       HasAnyPhrase(c, {"free to", "feel free", "as many times as you",
+                        "as often as you"})) &&
       (motion || stay);
   if (permission) {
     return {{Kind::kNone, order, false, "", 0, "permission"},

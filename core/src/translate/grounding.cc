@@ -232,20 +232,23 @@ bool ShareAnyId(const std::vector<long>& x, const std::vector<long>& y) {
 bool WithinEdits(const std::string& a, const std::string& b, int limit) {
   const std::size_t n = a.size(), m = b.size();
   if ((n > m ? n - m : m - n) > static_cast<std::size_t>(limit)) return false;
-  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1));
-  for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
-  for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
+  std::vector<int> cells((n + 1) * (m + 1));
+  auto d = [&](std::size_t i, std::size_t j) -> int& {
+    return cells[i * (m + 1) + j];
+  };
+  for (std::size_t i = 0; i <= n; ++i) d(i, 0) = static_cast<int>(i);
+  for (std::size_t j = 0; j <= m; ++j) d(0, j) = static_cast<int>(j);
   for (std::size_t i = 1; i <= n; ++i) {
     for (std::size_t j = 1; j <= m; ++j) {
       const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] =
-          std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      d(i, j) =
+          std::min({d(i - 1, j) + 1, d(i, j - 1) + 1, d(i - 1, j - 1) + cost});
       if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+        d(i, j) = std::min(d(i, j), d(i - 2, j - 2) + 1);
       }
     }
   }
-  return d[n][m] <= limit;
+  return d(n, m) <= limit;
 }
 
 // A word no dictionary knows, one or two edits from a name word as long as

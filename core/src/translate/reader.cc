@@ -98,6 +98,12 @@ const WordSet& StateWords() {
   return k;
 }
 
+// The modals of a permission ("you may go to b", "you can stay at a").
+const WordSet& PermissionWords() {
+  static const WordSet k = {"may", "can", "could", "allowed", "permitted"};
+  return k;
+}
+
 bool HasAny(const Item& c, const WordSet& ws) {
   return std::any_of(c.words.begin(), c.words.end(),
                      [&](const std::string& w) { return ws.count(w) > 0; });
@@ -251,13 +257,15 @@ int CountedSteps(const Words& words) {
 
 // "in the next step", "in the state after the next state": words of time
 // alone, counting their steps (0 when they are not such a phrase).
-int TimePhraseSteps(const Words& words) {
+bool IsTimeWord(const std::string& w) {
   static const WordSet kTime = {"in",    "at",   "the",  "next",  "following",
                                 "after", "then", "time", "moment"};
-  for (const std::string& w : words) {
-    if (kTime.count(w) == 0 && !StepUnit(w)) return 0;
-  }
-  return CountedSteps(words);
+  return kTime.count(w) > 0 || StepUnit(w);
+}
+int TimePhraseSteps(const Words& words) {
+  return std::all_of(words.begin(), words.end(), IsTimeWord)
+             ? CountedSteps(words)
+             : 0;
 }
 
 // ---------------------------------------------------------------------------
@@ -340,9 +348,9 @@ class Splitter {
   // holds" is a list.
   bool OrClauseAt(std::size_t k) const {
     // "you may go to b or stay at a": the permission covers both.
-    static const WordSet kPermission = {"may",     "can",       "could",
-                                        "allowed", "permitted", "free"};
-    if (HasAny(cur_, kPermission)) return false;
+    if (HasAny(cur_, PermissionWords()) || HasAny(cur_, {"free"})) {
+      return false;
+    }
     const std::string& next = Word(k + 1);
     const bool complete =
         (cur_has_atom_ &&
@@ -421,8 +429,8 @@ class Splitter {
       return take(1, Conn::kThen);
     }
     if (w == "and" || w == "or") {
-      if (w == "and" && DoneClauseAt(i_ + 1) > 0) {
-        return take(1 + DoneClauseAt(i_ + 1), Conn::kThen);
+      if (const std::size_t n = w == "and" ? DoneClauseAt(i_ + 1) : 0; n > 0) {
+        return take(1 + n, Conn::kThen);
       }
       if (cur_has_atom_ && FrameAt(w_, i_ + 1, false) != nullptr) {
         return take(1, w == "and" ? Conn::kAnd : Conn::kOr);
@@ -1105,7 +1113,8 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     return {formula(Not(F(And({all, X(F(all))}))), "at_most_once_state")};
   }
   // "a is true in exactly one state": once, and never after.
-  if (holding && !HasAny(c, MotionWords()) &&
+  const bool still = holding && !HasAny(c, MotionWords());
+  if (still &&
       HasAnyPhrase(c, {"exactly once", "exactly one state", "exactly one step",
                        "exactly one time", "exactly one instant",
                        "exactly one moment", "precisely once"})) {
@@ -1113,9 +1122,8 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
                     "exactly_once_state")};
   }
   // "a is true at least twice", "in at least two states".
-  if (holding && !HasAny(c, MotionWords()) &&
-      HasAnyPhrase(c, {"at least twice", "at least two states",
-                       "at least two steps", "at least two times"})) {
+  if (still && HasAnyPhrase(c, {"at least twice", "at least two states",
+                                "at least two steps", "at least two times"})) {
     return {formula(F(And({all, X(F(all))})), "at_least_twice_state")};
   }
   return {};
@@ -1189,8 +1197,7 @@ Item WithNegatedLiterals(const Item& c) {
       const std::string& v = c.words[k];
       if (kCopula.count(v) > 0 || kNegatedCopula.count(v) > 0) {
         copula = true;
-      } else if (kAux.count(v) == 0 && !StepUnit(v) && v != "in" && v != "at" &&
-                 v != "the" && v != "next" && v != "following") {
+      } else if (kAux.count(v) == 0 && !IsTimeWord(v)) {
         break;
       }
     }
@@ -1369,7 +1376,7 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   const bool permission =
       !neg && !request &&
       !HasAny(c, {"only", "must", "have", "need", "should"}) &&
-      (HasAny(c, {"may", "can", "could", "allowed", "permitted"}) ||
+      (HasAny(c, PermissionWords()) ||
        HasAnyPhrase(c, {"free to", "feel free", "as many times as you",
                         "as often as you"})) &&
       (motion || stay);
@@ -1412,11 +1419,9 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
     }
   }
   // "never move outside of b" stays in b; "stay outside of b" avoids it.
-  const bool leave =
-      HasAny(c, {"leave", "leaving", "exit", "exiting", "depart", "abandon",
-                 "quit"}) ||
-      (HasAny(c, {"outside"}) &&
-       !HasAnyPhrase(c, {"stay outside", "keep outside", "remain outside"}));
+  const bool leave = HasAny(c, {"leave", "leaving", "exit", "exiting", "depart",
+                                "abandon", "quit"}) ||
+                     (HasAny(c, {"outside"}) && !KeepsOut(c));
   const bool together =
       HasAny(c, {"together", "simultaneously", "both", "concurrently"}) ||
       HasAnyPhrase(c, {"same time", "at once", "mutually exclusive",
@@ -2246,7 +2251,7 @@ class Composer {
     if (right.steps.empty() && n.kids[1].type == Node::Type::kAnd &&
         !right.constraints.empty() &&
         std::none_of(right.constraints.begin(), right.constraints.end(),
-                     Temporal)) {
+                     [](const std::string& f) { return Temporal(f); })) {
       right.steps.push_back({And(right.constraints), "", false, {}});
       right.constraints.clear();
     }
@@ -2306,8 +2311,10 @@ class Composer {
   }
 
   // Whether a formula of formula_text.h has a temporal operator.
-  static bool Temporal(const std::string& f) {
+  // (`with_next` false: one that speaks of more than the next step).
+  static bool Temporal(const std::string& f, bool with_next = true) {
     for (std::string_view op : {"F (", "G (", "X (", " U ", " W ", " R "}) {
+      if (!with_next && op == "X (") continue;
       if (f.find(op) != std::string::npos) return true;
     }
     return false;
@@ -2355,12 +2362,7 @@ class Composer {
     // A condition one step ahead ("if in the next step a holds") is still
     // read at every step.
     const bool temporal_trigger =
-        (Temporal(trigger) && (trigger.find("F (") != std::string::npos ||
-                               trigger.find("G (") != std::string::npos ||
-                               trigger.find(" U ") != std::string::npos ||
-                               trigger.find(" W ") != std::string::npos ||
-                               trigger.find(" R ") != std::string::npos)) ||
-        n.conn == Conn::kImplies;
+        Temporal(trigger, /*with_next=*/false) || n.conn == Conn::kImplies;
     if (precedence) {
       // No b before a.
       const std::string before = Trigger(n.kids[1], true);
@@ -2511,6 +2513,12 @@ bool AttachBareClauses(std::vector<Item>& items) {
 // names nothing and speaks of "it" speaks of the one placeholder of the
 // clause before it.
 void ResolvePronouns(std::vector<Item>& items) {
+  // The pronoun at `at` becomes the one place of `to`.
+  auto substitute = [](Item& it, Words::iterator at, const Item& to) {
+    *at = to.atoms.front();
+    it.atom[static_cast<std::size_t>(at - it.words.begin())] = 0;
+    it.atoms = to.atoms;
+  };
   const Item* antecedent = nullptr;
   const Item* goal = nullptr;  // the last place to reach, for "there"
   for (Item& it : items) {
@@ -2522,9 +2530,7 @@ void ResolvePronouns(std::vector<Item>& items) {
       if (at != it.words.end() && motion &&
           (at + 1 == it.words.end() ||
            (*(at + 1) != "is" && *(at + 1) != "are"))) {
-        *at = goal->atoms.front();
-        it.atom[static_cast<std::size_t>(at - it.words.begin())] = 0;
-        it.atoms = goal->atoms;
+        substitute(it, at, *goal);
       }
     }
     if (it.atoms.empty() && antecedent != nullptr &&
@@ -2540,11 +2546,7 @@ void ResolvePronouns(std::vector<Item>& items) {
       const bool subject = at != it.words.end() && at + 1 != it.words.end() &&
                            kPredicate.count(*(at + 1)) > 0 &&
                            !HasPhrase(it, "it is the case");
-      if (subject) {
-        *at = antecedent->atoms.front();
-        it.atom[static_cast<std::size_t>(at - it.words.begin())] = 0;
-        it.atoms = antecedent->atoms;
-      }
+      if (subject) substitute(it, at, *antecedent);
     }
     antecedent = &it;
     if (it.atoms.size() == 1 && HasAny(it, MotionWords()) &&

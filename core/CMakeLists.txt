@@ -111,6 +111,7 @@ add_library(selp_translate STATIC
   src/translate/lifting.cc
   src/translate/model_translator.cc
   src/translate/reader.cc
+  src/translate/scopes.cc
   src/translate/translator_scorer.cc
   ${CMAKE_CURRENT_BINARY_DIR}/shipped_translator_weights.cc
 )

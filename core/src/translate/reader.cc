@@ -30,6 +30,7 @@ enum class Conn {
   kOnce,
   kOnlyAfter,
   kOnlyIf,  // "a holds only if b holds": a -> b
+  kIff,     // "a holds exactly when b holds": a <-> b
   kOtherwise,
   kWithout,
   kResult,      // between a leading condition and what it conditions
@@ -57,12 +58,12 @@ struct Item {
 
 const WordSet& NegationWords() {
   static const WordSet k = {
-      "never",  "not",     "no",       "dont",      "doesnt",     "cannot",
-      "cant",   "avoid",   "avoiding", "avoided",   "avoids",     "shouldnt",
-      "mustnt", "wont",    "nowhere",  "forbidden", "prohibited", "banned",
-      "nor",    "neither", "refrain",  "isnt",      "arent",      "none",
-      "evade",  "evading", "shun",     "bypass",    "bypassing",  "away",
-      "stayout"};
+      "never",   "not",       "no",       "dont",      "doesnt",     "cannot",
+      "cant",    "avoid",     "avoiding", "avoided",   "avoids",     "shouldnt",
+      "mustnt",  "wont",      "nowhere",  "forbidden", "prohibited", "banned",
+      "nor",     "neither",   "refrain",  "isnt",      "arent",      "none",
+      "evade",   "evading",   "shun",     "bypass",    "bypassing",  "away",
+      "stayout", "impossible"};
   return k;
 }
 const WordSet& OnsetWords() {
@@ -557,6 +558,31 @@ class Splitter {
     if (w == "only" && (next == "if" || next == "when")) {
       return take(2, Conn::kOnlyIf);
     }
+    if ((w == "exactly" || w == "precisely" || w == "just") &&
+        (next == "when" || next == "if" || next == "whenever") &&
+        cur_has_atom_ && AtomAhead(i_ + 2)) {
+      return take(2, Conn::kIff);
+    }
+    if (w == "if" && next == "and" && Word(i_ + 2) == "only" &&
+        Word(i_ + 3) == "if" && cur_has_atom_) {
+      return take(4, Conn::kIff);
+    }
+    // "as long as a holds, b holds": a standing condition.
+    if (w == "as" && next == "long" && Word(i_ + 2) == "as" && IsAtom(i_ + 3)) {
+      return take(3, Conn::kWhenever);
+    }
+    // "in every state where a holds": a standing condition.
+    if ((w == "in" || w == "at") &&
+        (next == "every" || next == "each" || next == "any" || next == "all") &&
+        StepUnit(Word(i_ + 2))) {
+      const std::string& rel = Word(i_ + 3);
+      if (rel == "where" || rel == "when" || rel == "that") {
+        return take(4, Conn::kWhenever);
+      }
+      if (rel == "in" && Word(i_ + 4) == "which") {
+        return take(5, Conn::kWhenever);
+      }
+    }
     if (w == "only" && (next == "after" || next == "once")) {
       return take(2, Conn::kOnlyAfter);
     }
@@ -653,6 +679,10 @@ class Splitter {
         "at",   "in",     "the",  "is",     "are",     "be",    "was",
         "were", "has",    "have", "had"};
     if (kGlue.count(prev) > 0) return false;
+    // "b always precedes a": the adverb of a relation between two subjects.
+    static const WordSet kRelation = {"precedes", "precede", "responds",
+                                      "respond",  "follows", "implies"};
+    if (kRelation.count(Word(i_ + 1)) > 0) return false;
     if (OnsetWords().count(w) > 0 && AtomAhead(i_ + 1)) return true;
     return in_condition_ && IsAtom(i_) && !cur_last_atom_;
   }
@@ -973,6 +1003,17 @@ std::string BoundedSteps(const Item& c, const std::string& f) {
     }
     return NextN(F(f), n);
   }
+  // "in the third state": two steps on.
+  static const std::map<std::string, int, std::less<>> kOrdinal = {
+      {"first", 1}, {"second", 2}, {"third", 3},   {"fourth", 4},
+      {"fifth", 5}, {"sixth", 6},  {"seventh", 7}, {"eighth", 8}};
+  for (std::size_t i = 1; i + 1 < c.words.size(); ++i) {
+    const auto ord = kOrdinal.find(c.words[i]);
+    if (ord != kOrdinal.end() && c.words[i - 1] == "the" &&
+        StepUnit(c.words[i + 1]) && ord->second >= 2) {
+      return NextN(f, ord->second - 1);
+    }
+  }
   // "in the next next state", "in the state after the next state": as
   // many steps as it counts.
   if (const int n = CountedSteps(c.words); n >= 2) return NextN(f, n);
@@ -1027,6 +1068,20 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     return {formula(G(And({Or(order), Pairwise(order)})), "exactly_one")};
   }
   if (forced_negative) return {};
+  // "s precedes p", "p is preceded by s": no p before an s; "s responds
+  // to p", "s always follows p": every p is followed by an s.
+  if (order.size() == 2 && !neg) {
+    if (HasAny(c, {"precedes", "precede"})) {
+      return {formula(W(Not(order[1]), order[0]), "precedence")};
+    }
+    if (HasPhrase(c, "preceded by")) {
+      return {formula(W(Not(order[0]), order[1]), "precedence")};
+    }
+    if (HasAnyPhrase(c, {"responds to", "respond to"}) ||
+        (HasAny(c, {"follows", "follow"}) && !HasAny(c, {"by"}))) {
+      return {formula(G(Implies(order[1], F(order[0]))), "response")};
+    }
+  }
   // "a and b are the same", "a is the same as b", "a equals b".
   const bool same =
       order.size() == 2 &&
@@ -1053,11 +1108,21 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     return {formula(G(And({Implies(a, X(Not(a))), Implies(Not(a), X(a))})),
                     "alternation")};
   }
+  // "a holds only finitely often", "a eventually stops holding (for
+  // good)": from some point on, never.
+  if (!neg && (HasAny(c, {"finitely"}) ||
+               HasAnyPhrase(c, {"stop holding", "stops holding", "stop being",
+                                "stops being", "ceases to", "cease to",
+                                "stop occurring", "stops occurring",
+                                "stop happening", "stops happening"}))) {
+    return {formula(F(G(Not(all))), "finitely_often")};
+  }
   // "a is true three states in a row": that many consecutive steps.
-  if (HasAnyPhrase(c, {"in a row", "consecutive", "consecutively", "successive",
-                       "in succession"})) {
+  // ("in an row": lifting writes an article "a" apart from placeholder a.)
+  if (HasAnyPhrase(c, {"in a row", "in an row", "consecutive", "consecutively",
+                       "successive", "in succession"})) {
     for (const std::string& w : c.words) {
-      const int n = CountWord(w);
+      const int n = w == "twice" ? 2 : w == "thrice" ? 3 : CountWord(w);
       if (n < 2 || n > 8) continue;
       std::vector<std::string> run;
       for (int k = 0; k < n; ++k) run.push_back(NextN(all, k));
@@ -1305,8 +1370,9 @@ Meanings ReadClause(const Item& item, bool forced_negative) {
   // Property English names states, not a robot's moves.
   const bool spec =
       !motion && !HasAny(c, {"you", "your", "robot", "drone", "we"}) &&
-      (HasAny(c, StateWords()) || HasAny(c, {"occur", "occurs", "happen",
-                                             "happens", "follow", "follows"}));
+      (HasAny(c, StateWords()) ||
+       HasAny(c, {"occur", "occurs", "happen", "happens", "follow", "follows",
+                  "precedes", "precede", "preceded", "responds", "respond"}));
   // "b won't happen again": a property's avoidance from the next step on.
   const bool again = HasAny(c, {"again", "anymore"}) ||
                      HasAnyPhrase(c, {"any more", "any longer"});
@@ -1844,6 +1910,7 @@ class Composer {
       case Conn::kIf:
       case Conn::kWhen:
       case Conn::kWhenever:
+      case Conn::kIff:
         n.type = Node::Type::kCond;
         n.conn = c;
         n.kids = {Parse(lo + 2, hi), left};
@@ -1998,7 +2065,7 @@ class Composer {
       case Node::Type::kWithout:
         return 2;
       case Node::Type::kCond:
-        return n.conn == Conn::kWhenever ? 1 : 2;
+        return n.conn == Conn::kWhenever || n.conn == Conn::kIff ? 1 : 2;
       default:
         return 1;
     }
@@ -2408,13 +2475,14 @@ class Composer {
       out.constraints.push_back(G(Implies(trigger, r)));
       return out;
     }
-    std::string rule = Implies(trigger, response);
+    std::string rule = n.conn == Conn::kIff ? Iff(trigger, response)
+                                            : Implies(trigger, response);
     if (!otherwise.empty()) {
       rule = And({rule, Implies(Not(trigger), otherwise)});
     }
     const bool standing =
         !under_cond && (!framed_ || n.conn == Conn::kWhenever) &&
-        (n.conn == Conn::kWhenever ||
+        (n.conn == Conn::kWhenever || n.conn == Conn::kIff ||
          (temporal_trigger ? o == 1
                            : o == 0 || (spec_trigger && n.conn != Conn::kIf &&
                                         n.conn != Conn::kWhen)));
@@ -2582,11 +2650,11 @@ Words Tokenize(std::string_view text) {
 
 }  // namespace
 
-Composition ReadClauses(std::string_view lifted_text,
-                        std::span<const std::string> placeholders) {
+namespace {
+
+Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   Composition out;
   std::string frame;
-  Words words = Tokenize(lifted_text);
   if (!InlineFrames(words)) words = WithoutFraming(std::move(words), &frame);
   std::vector<Item> items = Splitter(std::move(words), placeholders).Run();
   ResolvePronouns(items);
@@ -2615,6 +2683,32 @@ Composition ReadClauses(std::string_view lifted_text,
     }
   }
   return out;
+}
+
+}  // namespace
+
+Composition ReadClauses(std::string_view lifted_text,
+                        std::span<const std::string> placeholders) {
+  Words words = Tokenize(lifted_text);
+  // "between q and r, p never holds": the property's readings restricted
+  // to the scope, when they have a shape the scope knows.
+  Words body = words;
+  if (const std::optional<Scope> scope = TakeScope(body, placeholders)) {
+    Composition inner = ReadWords(std::move(body), placeholders);
+    if (inner.spec) {
+      Readings scoped;
+      for (const Reading& r : inner.readings) {
+        if (auto f = Scoped(*scope, r.formula)) {
+          scoped.push_back({*f, r.score, r.pattern + "scope;"});
+        }
+      }
+      if (!scoped.empty()) {
+        inner.readings = std::move(scoped);
+        return inner;
+      }
+    }
+  }
+  return ReadWords(std::move(words), placeholders);
 }
 
 }  // namespace selp::translate::internal

@@ -4,10 +4,13 @@
 // learned scorer (translator_scorer.h) ranks their union.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "formula_text.h"
 
 namespace selp::translate::internal {
 
@@ -38,5 +41,19 @@ struct Composition {
 };
 Composition ReadClauses(std::string_view lifted_text,
                         std::span<const std::string> placeholders);
+
+/// A scope of the property specification patterns (scopes.cc): the part
+/// of the trace a property speaks of. `q` opens it, `r` closes it.
+struct Scope {
+  enum class Kind { kBefore, kAfter, kBetween, kAfterUntil } kind{};
+  std::string q, r;
+};
+/// Takes a scope phrase off the front ("between q and r, ...", "after q,
+/// ...", "before r, ...") or the end ("... after q until r") of `words`.
+std::optional<Scope> TakeScope(Words& words,
+                               std::span<const std::string> placeholders);
+/// `body` restricted to `scope`; nullopt unless the body has the shape of
+/// a universality or absence, existence, precedence or response.
+std::optional<std::string> Scoped(const Scope& scope, const std::string& body);
 
 }  // namespace selp::translate::internal

@@ -11,6 +11,7 @@
 #include "selp/automata/equivalence.h"
 #include "selp/ltl/formula.h"
 #include "selp/ltl/parser.h"
+#include "selp/ltl/trace_eval.h"
 #include "selp/translate/embedded_translator.h"
 #include "selp/translate/translator_scorer.h"
 
@@ -265,6 +266,62 @@ TEST(ReaderTest, AtAnyTimeEventuallyRepeats) {
   ExpectReads("at any point in time, you should visit a at some later point",
               kAB, "G F a");
   ExpectReads("go to b at least once", kAB, "F b");
+}
+
+// The scopes of the property specification patterns, with their
+// published LTL mappings, and the relation verbs.
+TEST(ReaderTest, SpecificationPatternScopes) {
+  ExpectReads("between b and c, a is never true", kABC,
+              "G ((b & !c & F c) -> (!a U c))");
+  ExpectReads("after b, a is true at every step", kAB, "G (b -> G a)");
+  ExpectReads("before c holds, a becomes true at some point", {"a", "c"},
+              "!c W (a & !c)");
+  ExpectReads("a eventually holds after b until c", kABC,
+              "G ((b & !c) -> (!c U (a & !c)))");
+  ExpectReads("between a and b, d responds to c", kABCD,
+              "G ((a & !b & F b) -> ((c -> (!b U (d & !b))) U b))");
+  ExpectReads("b precedes a", kAB, "!a W b");
+  ExpectReads("a is always preceded by b", kAB, "!a W b");
+  ExpectReads("c responds to a", {"a", "c"}, "G (a -> F c)");
+  ExpectReads("c always follows a", {"a", "c"}, "G (a -> F c)");
+  // A mission keeps its steps.
+  ExpectReads("after visiting a, go to b", kAB, "F (a & F b)");
+}
+
+// The scoped readings on traces: the property binds inside its scope
+// only (an independent check of the mappings, by direct evaluation).
+TEST(ReaderTest, ScopedPropertiesBindInsideTheirScope) {
+  ltl::FormulaFactory factory;
+  auto holds = [&](std::string_view text, std::vector<std::string> atoms,
+                   const ltl::NamedTrace& prefix,
+                   const ltl::NamedTrace& cycle) {
+    auto f = ltl::ParseFormula(factory, Top(text, atoms));
+    EXPECT_TRUE(f.has_value()) << text;
+    return f && ltl::HoldsLtlOnLasso(*f, prefix, cycle);
+  };
+  const std::string between = "between b and c, a is never true";
+  EXPECT_FALSE(holds(between, kABC, {{"b"}, {"a"}, {"c"}}, {{}}));
+  EXPECT_TRUE(holds(between, kABC, {{"a"}, {"b"}, {"c"}, {"a"}}, {{}}));
+  // The scope is not closed: nothing is owed.
+  EXPECT_TRUE(holds(between, kABC, {{"b"}, {"a"}}, {{}}));
+  const std::string after = "after b, a is true at every step";
+  EXPECT_TRUE(holds(after, kAB, {{}, {}}, {{"a"}}));
+  EXPECT_FALSE(holds(after, kAB, {{"b", "a"}, {}}, {{"a"}}));
+  const std::string until = "a eventually holds after b until c";
+  EXPECT_TRUE(holds(until, kABC, {{"b"}, {"a"}, {"c"}}, {{}}));
+  EXPECT_FALSE(holds(until, kABC, {{"b"}, {"c"}, {"a"}}, {{}}));
+  EXPECT_FALSE(holds(until, kABC, {{"b"}}, {{}}));  // c never comes
+}
+
+TEST(ReaderTest, ConditionsOfStatesAndOrdinalSteps) {
+  ExpectReads("a holds exactly when b holds", kAB, "G (a <-> b)");
+  ExpectReads("as long as a holds, b holds", kAB, "G (a -> b)");
+  ExpectReads("in every state where a is false, b is true", kAB, "G (!a -> b)");
+  ExpectReads("a is true in the third state", {"a"}, "X X a");
+  ExpectReads("b holds only finitely often", {"b"}, "F G !b");
+  ExpectReads("b never holds twice in a row", {"b"}, "G !(b & X b)");
+  ExpectReads("it is impossible for a and b to be true at the same time", kAB,
+              "G !(a & b)");
 }
 
 TEST(ReaderTest, BuildingNavigation) {

@@ -395,6 +395,14 @@ TEST(TranslateAccuracyTest, WrittenSpecificationsHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("spec_selp_heldout.jsonl"),
             70.0);  // measured 74.2
 }
+TEST(TranslateAccuracyTest, WrittenPatternScopesDev) {
+  EXPECT_GE(RunWrittenAccuracy("patterns_selp_dev.jsonl"),
+            90.0);  // measured 100.0
+}
+TEST(TranslateAccuracyTest, WrittenPatternScopesHeldOut) {
+  EXPECT_GE(RunWrittenAccuracy("patterns_selp_heldout.jsonl"),
+            65.0);  // measured 70.0
+}
 TEST(TranslateAccuracyTest, WrittenDroneDev) {
   EXPECT_GE(RunWrittenAccuracy("drone_selp_dev.jsonl"), 85.0);  // measured 93.5
 }

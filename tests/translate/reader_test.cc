@@ -324,6 +324,17 @@ TEST(ReaderTest, ConditionsOfStatesAndOrdinalSteps) {
               "G !(a & b)");
 }
 
+TEST(ReaderTest, ClausesAnchoredAtTheStepBefore) {
+  ExpectReads("a holds until b holds, after which c is always true", kABC,
+              "a U (b & G c)");
+  ExpectReads("sooner or later a holds and from then on b is always true", kAB,
+              "F (a & G b)");
+  ExpectReads("b is true and c is not", {"b", "c"}, "b & !c");
+  // "beforehand": strictly earlier.
+  ExpectReads("if b ever holds, a must have held beforehand", kAB,
+              "!b W (a & !b)");
+}
+
 TEST(ReaderTest, BuildingNavigation) {
   ExpectReads("go to a and remain there", {"a"}, "F G a");
   ExpectReads("without ever entering b, go to a and then c", kABC,

@@ -54,6 +54,7 @@ struct Item {
   bool implicit{false};   // split at a verb, not at a connective word
   bool immediate{false};  // "right after"
   bool persist{false};    // "... and stay there": the last place for good
+  bool anchored{false};   // "after which ...": from the previous step on
 };
 
 const WordSet& NegationWords() {
@@ -296,6 +297,8 @@ class Splitter {
           AddWord(pending_subject_);
           pending_subject_.clear();
         }
+        cur_.anchored = anchor_next_;
+        anchor_next_ = false;
         continue;
       }
       if (PurposeAt()) {
@@ -450,6 +453,13 @@ class Splitter {
       if (w == "and" && next == "after" && kAnaphora.count(Word(i_ + 2))) {
         return take(3, Conn::kThen);
       }
+      // "a holds and from then on b holds": from a's step on.
+      if (w == "and" && (next == "thereafter" ||
+                         (next == "from" &&
+                          (Word(i_ + 2) == "then" || Word(i_ + 2) == "that" ||
+                           Word(i_ + 2) == "there")))) {
+        return take(1, Conn::kThen);
+      }
       if (w == "and" && next == "also") return take(2, Conn::kAnd);
       // "a holds until b holds or always a holds": a clause with its own
       // predicate (or verb) after a complete one; "a or b holds" is a list.
@@ -522,6 +532,10 @@ class Splitter {
     }
     // "every a is followed by b" is one response, not a sequence.
     if (w == "followed" && next == "by" && !cur_quantified_) {
+      return take(2, Conn::kThen);
+    }
+    if (w == "after" && next == "which") {
+      anchor_next_ = true;
       return take(2, Conn::kThen);
     }
     if (w == "after" && kAnaphora.count(next) > 0) return take(2, Conn::kThen);
@@ -857,6 +871,7 @@ class Splitter {
   bool cur_immediate_{false};
   bool prev_complete_{false};    // the last clause had a subject and predicate
   std::string pending_subject_;  // the next clause's elided subject
+  bool anchor_next_{false};      // the next clause follows "after which"
 };
 
 // ---------------------------------------------------------------------------
@@ -1251,6 +1266,10 @@ Item WithNegatedLiterals(const Item& c) {
     } else if (kNegatedCopula.count(w) > 0 && kPositive.count(next) > 0) {
       marker.replacement = w == "doesnt" || w == "dont" ? "does" : "is";
       verb_end = m + 1;
+    } else if (next.empty() && (w == "not" || kNegatedCopula.count(w) > 0)) {
+      // "a holds and b does not": the predicate is the previous clause's.
+      marker.replacement = "holds";
+      verb_end = w == "not" ? m : m + 1;
     } else {
       continue;
     }
@@ -2286,7 +2305,7 @@ class Composer {
     Mission out;
     for (const Node& k : n.kids) {
       Mission m = MissionOf(k, under_cond);
-      if (scope == 1 && !out.steps.empty()) {
+      if ((scope == 1 || Anchored(k)) && !out.steps.empty()) {
         for (std::string& c : m.constraints) {
           out.steps.back().scoped.push_back(std::move(c));
         }
@@ -2298,6 +2317,18 @@ class Composer {
     }
     pattern_ += scope == 1 ? "sequence_scoped;" : "sequence;";
     return out;
+  }
+
+  // "after which b holds forever", "and from then on b holds": a clause
+  // that starts where the step before it is reached.
+  bool Anchored(const Node& n) const {
+    if (n.type != Node::Type::kLeaf) return false;
+    const Item& it = items_[leaf_items_[static_cast<std::size_t>(n.leaf)]];
+    return it.anchored ||
+           HasAnyPhrase(it, {"from then on", "from that point on",
+                             "from that moment on", "from there on",
+                             "from then onwards", "from that point onwards"}) ||
+           (!it.words.empty() && it.words.front() == "thereafter");
   }
 
   Mission UntilMission(const Node& n, bool under_cond) {
@@ -2431,11 +2462,16 @@ class Composer {
     const bool temporal_trigger =
         Temporal(trigger, /*with_next=*/false) || n.conn == Conn::kImplies;
     if (precedence) {
-      // No b before a.
+      // No b before a; "beforehand", "earlier": a at a step before b's.
+      const Item& past =
+          items_[leaf_items_[static_cast<std::size_t>(n.kids[1].leaf)]];
+      const bool strict =
+          HasAny(past, {"beforehand", "earlier", "previously", "strictly"});
       const std::string before = Trigger(n.kids[1], true);
       pattern_ += "precedence;";
       Mission out;
-      out.constraints.push_back(W(Not(trigger), before));
+      out.constraints.push_back(
+          W(Not(trigger), strict ? And({before, Not(trigger)}) : before));
       return out;
     }
     state_leaf_ = false;

@@ -324,12 +324,28 @@ TEST(ReaderTest, ConditionsOfStatesAndOrdinalSteps) {
               "G !(a & b)");
 }
 
+TEST(ReaderTest, SimultaneousAndShiftedConditions) {
+  ExpectReads("b is never true while a is true", kAB, "G (a -> !b)");
+  ExpectReads("c holds at least until a holds", {"a", "c"}, "c W a");
+  ExpectReads("there is a state where b and c are both true", {"b", "c"},
+              "F (b & c)");
+  ExpectReads("c is true at every other step", {"c"},
+              "G ((c -> X !c) & (!c -> X c))");
+  ExpectReads("either b or c eventually holds forever", {"b", "c"},
+              "F G b | F G c");
+  ExpectReads("whenever b is true, c was true in the previous step", {"b", "c"},
+              "G (X b -> c)");
+  ExpectReads("b holds at all future times", {"b"}, "G b");
+}
+
 TEST(ReaderTest, ClausesAnchoredAtTheStepBefore) {
   ExpectReads("a holds until b holds, after which c is always true", kABC,
               "a U (b & G c)");
   ExpectReads("sooner or later a holds and from then on b is always true", kAB,
               "F (a & G b)");
   ExpectReads("b is true and c is not", {"b", "c"}, "b & !c");
+  ExpectReads("c becomes true and stays true", {"c"}, "F G c");
+  ExpectReads("b is true now and false in the next state", {"b"}, "b & X !b");
   // "beforehand": strictly earlier.
   ExpectReads("if b ever holds, a must have held beforehand", kAB,
               "!b W (a & !b)");

@@ -26,6 +26,7 @@ enum class Conn {
   kUnless,
   kIf,
   kWhenever,
+  kWhile,  // "a never holds while b holds": at every step, at that step
   kWhen,
   kOnce,
   kOnlyAfter,
@@ -40,9 +41,10 @@ enum class Conn {
 };
 
 bool IsPrefixable(Conn c) {
-  return c == Conn::kIf || c == Conn::kWhenever || c == Conn::kWhen ||
-         c == Conn::kOnce || c == Conn::kAfter || c == Conn::kBefore ||
-         c == Conn::kUntil || c == Conn::kUnless || c == Conn::kOnlyAfter;
+  return c == Conn::kIf || c == Conn::kWhenever || c == Conn::kWhile ||
+         c == Conn::kWhen || c == Conn::kOnce || c == Conn::kAfter ||
+         c == Conn::kBefore || c == Conn::kUntil || c == Conn::kUnless ||
+         c == Conn::kOnlyAfter;
 }
 
 // One clause (conn == kNone) or one connective.
@@ -174,6 +176,10 @@ const std::vector<Frame>& Frames() {
       {{"it", "is", "not", "true", "that"}, "!"},
       {{"it", "is", "never", "the", "case", "that"}, "G!"},
       {{"it", "is", "the", "case", "that"}, ""},
+      {{"there", "is", "a", "state", "where"}, "F"},
+      {{"there", "is", "a", "step", "where"}, "F"},
+      {{"there", "is", "a", "state", "in", "which"}, "F"},
+      {{"there", "is", "some", "state", "where"}, "F"},
       {{"it", "holds", "that"}, ""},
       {{"globally", ","}, "G"},
       {{"always", ","}, "G"},
@@ -187,8 +193,13 @@ const std::vector<Frame>& Frames() {
 const Frame* FrameAt(const Words& w, std::size_t from, bool commas = true) {
   for (const Frame& f : Frames()) {
     if (!commas && f.words.back() == ",") continue;
+    // (An article "a" is "an" where lifting wrote it apart from a
+    // placeholder a.)
+    auto same = [](const std::string& frame_word, const std::string& word) {
+      return frame_word == word || (frame_word == "a" && word == "an");
+    };
     if (w.size() > from + f.words.size() &&
-        std::equal(f.words.begin(), f.words.end(), w.begin() + from)) {
+        std::equal(f.words.begin(), f.words.end(), w.begin() + from, same)) {
       return &f;
     }
   }
@@ -296,6 +307,8 @@ class Splitter {
         if (!pending_subject_.empty()) {
           AddWord(pending_subject_);
           pending_subject_.clear();
+          if (pending_copula_) AddWord("is");
+          pending_copula_ = false;
         }
         cur_.anchored = anchor_next_;
         anchor_next_ = false;
@@ -489,6 +502,24 @@ class Splitter {
         pending_subject_ = cur_.atoms.front();
         return take(1, Conn::kAnd);
       }
+      // "a becomes true and stays true": the hold starts where the change
+      // happens; "a is true now and false in the next state".
+      static const WordSet kHold = {"stays", "remains", "stay", "remain"};
+      static const WordSet kValue = {"true", "false"};
+      if (w == "and" && cur_has_verb_ && cur_.atoms.size() == 1 &&
+          (kHold.count(next) > 0 ||
+           (kValue.count(next) > 0 && HasAny(cur_, kValue)))) {
+        pending_subject_ = cur_.atoms.front();
+        if (kHold.count(next) > 0) {
+          anchor_next_ = true;
+          return take(1, Conn::kThen);
+        }
+        if (IsTimeWord(Word(i_ + 2))) {
+          pending_copula_ = true;
+          return take(1, Conn::kAnd);
+        }
+        pending_subject_.clear();
+      }
       return std::nullopt;
     }
     // "a implies (that) b".
@@ -546,6 +577,11 @@ class Splitter {
     if (w == "once" && kAnaphora.count(next) > 0 && next != "all") {
       return take(2, Conn::kThen);  // "once that is done"
     }
+    // "a never holds while b holds": a standing condition ("go to a while
+    // avoiding b" joins two clauses).
+    if ((w == "while" || w == "whilst") && IsAtom(i_ + 1) && cur_has_atom_) {
+      return take(1, Conn::kWhile);
+    }
     if (w == "but" || w == "also" || w == ";" || w == "while" ||
         w == "whilst") {
       if (w == "but" && (next == "not" || next == "never") &&
@@ -583,7 +619,7 @@ class Splitter {
     }
     // "as long as a holds, b holds": a standing condition.
     if (w == "as" && next == "long" && Word(i_ + 2) == "as" && IsAtom(i_ + 3)) {
-      return take(3, Conn::kWhenever);
+      return take(3, Conn::kWhile);
     }
     // "in every state where a holds": a standing condition.
     if ((w == "in" || w == "at") &&
@@ -591,10 +627,10 @@ class Splitter {
         StepUnit(Word(i_ + 2))) {
       const std::string& rel = Word(i_ + 3);
       if (rel == "where" || rel == "when" || rel == "that") {
-        return take(4, Conn::kWhenever);
+        return take(4, Conn::kWhile);
       }
       if (rel == "in" && Word(i_ + 4) == "which") {
-        return take(5, Conn::kWhenever);
+        return take(5, Conn::kWhile);
       }
     }
     if (w == "only" && (next == "after" || next == "once")) {
@@ -634,6 +670,11 @@ class Splitter {
       return take(1, Conn::kUntil);
     }
     if (w == "up" && next == "until") return take(2, Conn::kUntil);
+    // "a holds at least until b": b need not come.
+    if (w == "at" && next == "least" &&
+        (Word(i_ + 2) == "until" || Word(i_ + 2) == "till")) {
+      return take(3, Conn::kUnless);
+    }
     if (w == "unless") return take(1, Conn::kUnless);
     if (w == "if" && next == "not") return take(2, Conn::kOtherwise);
     if (w == "otherwise" || w == "else") return take(1, Conn::kOtherwise);
@@ -693,10 +734,16 @@ class Splitter {
         "at",   "in",     "the",  "is",     "are",     "be",    "was",
         "were", "has",    "have", "had"};
     if (kGlue.count(prev) > 0) return false;
-    // "b always precedes a": the adverb of a relation between two subjects.
+    // "b always precedes a", "a never holds while b holds": the adverb of
+    // the subject's own verb.
     static const WordSet kRelation = {"precedes", "precede", "responds",
                                       "respond",  "follows", "implies"};
     if (kRelation.count(Word(i_ + 1)) > 0) return false;
+    if ((w == "never" || w == "always" || w == "eventually") &&
+        cur_.atoms.size() == 1 && cur_last_atom_ &&
+        StateWords().count(Word(i_ + 1)) > 0) {
+      return false;
+    }
     if (OnsetWords().count(w) > 0 && AtomAhead(i_ + 1)) return true;
     return in_condition_ && IsAtom(i_) && !cur_last_atom_;
   }
@@ -872,6 +919,7 @@ class Splitter {
   bool prev_complete_{false};    // the last clause had a subject and predicate
   std::string pending_subject_;  // the next clause's elided subject
   bool anchor_next_{false};      // the next clause follows "after which"
+  bool pending_copula_{false};   // ... and its elided "is"
 };
 
 // ---------------------------------------------------------------------------
@@ -954,9 +1002,15 @@ std::string Conj(const Words& atoms, bool negate) {
 }
 
 bool CountCue(const Item& c) {
-  static const WordSet kCount = {"twice", "thrice", "times", "exactly",
-                                 "precisely"};
+  static const WordSet kCount = {"twice", "thrice", "exactly", "precisely"};
   if (HasAny(c, kCount)) return true;
+  // "three times", not "at all times".
+  for (std::size_t i = 1; i < c.words.size(); ++i) {
+    if (c.words[i] == "times" && c.words[i - 1] != "all" &&
+        c.words[i - 1] != "future" && c.words[i - 1] != "any") {
+      return true;
+    }
+  }
   if (HasAnyPhrase(
           c, {"at most", "more than", "fewer than", "less than", "only once",
               "just once", "no more than", "a single time"})) {
@@ -1117,8 +1171,10 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   }
   // "a alternates", "the truth of a flips at each step".
   if (order.size() == 1 && !neg &&
-      HasAny(c, {"alternates", "toggles", "flips", "alternate", "toggle",
-                 "flip"})) {
+      (HasAny(c, {"alternates", "toggles", "flips", "alternate", "toggle",
+                  "flip"}) ||
+       HasAnyPhrase(c, {"every other step", "every other state",
+                        "every second step", "every second state"}))) {
     const std::string& a = order.front();
     return {formula(G(And({Implies(a, X(Not(a))), Implies(Not(a), X(a))})),
                     "alternation")};
@@ -1168,6 +1224,12 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   const bool from_some_point = HasAnyPhrase(
       c, {"from some point", "from a certain point", "from some time",
           "after some point", "after a while", "from some moment"});
+  // "either a or b eventually holds forever": one of them for good.
+  if (one_of && (eventual || from_some_point) && (always || stay)) {
+    std::vector<std::string> each;
+    for (const std::string& a : order) each.push_back(F(G(a)));
+    return {formula(Or(each), "one_of_persistence")};
+  }
   // A motion at every time, eventually ("at any time you will visit a
   // sooner or later"), is a repetition, not a persistence.
   if ((eventual || from_some_point) && (always || stay) && (state || stay)) {
@@ -1176,6 +1238,7 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   }
   if (one_of) {
     const std::string d = Or(order);
+
     // "either a or b holds infinitely often": G F (a | b) is G F a | G F b.
     if (HasAny(c, {"infinitely", "repeatedly"})) {
       return {formula(G(F(d)), "one_of_repeated")};
@@ -1414,8 +1477,11 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   const bool neg = forced_negative || HasAny(c, NegationWords()) || KeepsOut(c);
   const bool motion = HasAny(c, MotionWords());
   const bool state = HasAny(c, StateWords()) && !motion;
+  // ("at all future times" is every step.)
+  const bool all_future = HasAnyPhrase(c, {"all future", "every future"});
   const bool eventual =
-      HasAny(c, {"eventually", "later", "future", "ultimately", "finally"}) ||
+      HasAny(c, {"eventually", "later", "ultimately", "finally"}) ||
+      (HasAny(c, {"future"}) && !all_future) ||
       HasAnyPhrase(
           c, {"sooner or later", "at some point", "some time", "in the end",
               "at some time", "some point", "some later", "at a later"});
@@ -1423,14 +1489,15 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
       HasAny(c, {"always", "globally", "invariably", "constantly", "forever",
                  "permanently"}) ||
       HasAnyPhrase(c,
-                   {"at all times",      "all the time",     "every step",
-                    "at every",          "each step",        "from then on",
-                    "from that moment",  "from that point",  "from now on",
-                    "from there on",     "ever after",       "every state",
-                    "any time",          "every time step",  "each time step",
-                    "every time point",  "all time steps",   "thereafter",
-                    "from then onwards", "ever since",       "at any point",
-                    "at any moment",     "at any given time"});
+                   {"at all times",      "all the time",      "every step",
+                    "at every",          "each step",         "from then on",
+                    "from that moment",  "from that point",   "from now on",
+                    "from there on",     "ever after",        "every state",
+                    "any time",          "every time step",   "each time step",
+                    "every time point",  "all time steps",    "thereafter",
+                    "from then onwards", "ever since",        "at any point",
+                    "at any moment",     "at any given time", "all future",
+                    "every future",      "throughout"});
   const bool next =
       HasAny(c, {"next", "immediately", "instantly", "directly"}) ||
       HasAnyPhrase(
@@ -1929,6 +1996,7 @@ class Composer {
       case Conn::kIf:
       case Conn::kWhen:
       case Conn::kWhenever:
+      case Conn::kWhile:
       case Conn::kIff:
         n.type = Node::Type::kCond;
         n.conn = c;
@@ -2004,7 +2072,8 @@ class Composer {
       const Conn j = items_[k].conn;
       const Conn nxt = items_[k + 1].conn;
       if ((j == Conn::kAnd || j == Conn::kThen) &&
-          (nxt == Conn::kIf || nxt == Conn::kWhenever || nxt == Conn::kWhen)) {
+          (nxt == Conn::kIf || nxt == Conn::kWhenever || nxt == Conn::kWhile ||
+           nxt == Conn::kWhen)) {
         Node n;
         n.type = Node::Type::kAnd;
         n.kids = {ParseLeading(lo, k), Parse(k + 1, hi)};
@@ -2084,7 +2153,10 @@ class Composer {
       case Node::Type::kWithout:
         return 2;
       case Node::Type::kCond:
-        return n.conn == Conn::kWhenever || n.conn == Conn::kIff ? 1 : 2;
+        return n.conn == Conn::kWhenever || n.conn == Conn::kWhile ||
+                       n.conn == Conn::kIff
+                   ? 1
+                   : 2;
       default:
         return 1;
     }
@@ -2476,6 +2548,8 @@ class Composer {
     }
     state_leaf_ = false;
     Mission result = MissionOf(n.kids[1], true);
+    // "while b holds, a never holds": at b's steps only.
+    if (n.conn == Conn::kWhile) result = NextOnly(std::move(result));
     std::string response =
         n.conn == Conn::kImplies && BareLeaf(n.kids[1])
             ? Conj(leaves_[static_cast<std::size_t>(n.kids[1].leaf)]
@@ -2511,14 +2585,26 @@ class Composer {
       out.constraints.push_back(G(Implies(trigger, r)));
       return out;
     }
-    std::string rule = n.conn == Conn::kIff ? Iff(trigger, response)
-                                            : Implies(trigger, response);
+    // "whenever a holds, b held in the previous state": read forwards, b
+    // holds one step before each a.
+    const bool previous =
+        n.kids[1].type == Node::Type::kLeaf &&
+        HasAnyPhrase(
+            items_[leaf_items_[static_cast<std::size_t>(n.kids[1].leaf)]],
+            {"previous state", "previous step", "previous time",
+             "the state before", "the step before", "one step earlier",
+             "one step before", "preceding state", "preceding step"});
+    const std::string cause = previous ? X(trigger) : trigger;
+    std::string rule =
+        n.conn == Conn::kIff ? Iff(cause, response) : Implies(cause, response);
     if (!otherwise.empty()) {
-      rule = And({rule, Implies(Not(trigger), otherwise)});
+      rule = And({rule, Implies(Not(cause), otherwise)});
     }
     const bool standing =
-        !under_cond && (!framed_ || n.conn == Conn::kWhenever) &&
-        (n.conn == Conn::kWhenever || n.conn == Conn::kIff ||
+        !under_cond &&
+        (!framed_ || n.conn == Conn::kWhenever || n.conn == Conn::kWhile) &&
+        (n.conn == Conn::kWhenever || n.conn == Conn::kWhile ||
+         n.conn == Conn::kIff ||
          (temporal_trigger ? o == 1
                            : o == 0 || (spec_trigger && n.conn != Conn::kIf &&
                                         n.conn != Conn::kWhen)));

@@ -324,6 +324,20 @@ TEST(ReaderTest, ConditionsOfStatesAndOrdinalSteps) {
               "G !(a & b)");
 }
 
+// Commas and qualifiers of template-like commands with names.
+TEST(ReaderTest, CommasAfterSubjectsAndClosingClauses) {
+  ExpectReads("b, c, and d, should never be visited", {"b", "c", "d"},
+              "G !b & G !c & G !d");
+  ExpectReads("make sure b, is reached infinitely often", {"b"}, "G F b");
+  ExpectReads("fly to c, b, and d, repeatedly", {"b", "c", "d"},
+              "G F b & G F c & G F d");
+  ExpectReads("go to c, after going to b", {"b", "c"}, "F (b & F c)");
+  ExpectReads("visit all three places b, c, and d", {"b", "c", "d"},
+              "F b & F c & F d");
+  ExpectReads("fly directly to c", {"c"}, "F c");
+  ExpectReads("drive to c, going through b", {"b", "c"}, "F (b & F c)");
+}
+
 TEST(ReaderTest, SimultaneousAndShiftedConditions) {
   ExpectReads("b is never true while a is true", kAB, "G (a -> !b)");
   ExpectReads("c holds at least until a holds", {"a", "c"}, "c W a");

@@ -393,7 +393,7 @@ TEST(TranslateAccuracyTest, WrittenSpecificationsDev) {
 }
 TEST(TranslateAccuracyTest, WrittenSpecificationsHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("spec_selp_heldout.jsonl"),
-            70.0);  // measured 74.2
+            72.0);  // measured 77.4
 }
 TEST(TranslateAccuracyTest, WrittenPatternScopesDev) {
   EXPECT_GE(RunWrittenAccuracy("patterns_selp_dev.jsonl"),
@@ -401,7 +401,7 @@ TEST(TranslateAccuracyTest, WrittenPatternScopesDev) {
 }
 TEST(TranslateAccuracyTest, WrittenPatternScopesHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("patterns_selp_heldout.jsonl"),
-            65.0);  // measured 70.0
+            70.0);  // measured 75.0
 }
 TEST(TranslateAccuracyTest, WrittenDroneDev) {
   EXPECT_GE(RunWrittenAccuracy("drone_selp_dev.jsonl"), 85.0);  // measured 93.5
@@ -409,11 +409,11 @@ TEST(TranslateAccuracyTest, WrittenDroneDev) {
 // People-style room and street missions written for the project.
 TEST(TranslateAccuracyTest, WrittenMissionsDev) {
   EXPECT_GE(RunWrittenAccuracy("missions_selp_dev.jsonl"),
-            75.0);  // measured 83.5
+            82.0);  // measured 88.6
 }
 TEST(TranslateAccuracyTest, WrittenMissionsHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("missions_selp_heldout.jsonl"),
-            73.0);  // measured 93.3 (86.7 from one sample)
+            85.0);  // measured 96.7 (93.3 from one sample)
 }
 TEST(TranslateAccuracyTest, WrittenDroneHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("drone_selp_heldout.jsonl"),
@@ -422,7 +422,7 @@ TEST(TranslateAccuracyTest, WrittenDroneHeldOut) {
 // nl2spec's expert specifications (MIT, tests/data/nl2ltl/README.md).
 TEST(TranslateAccuracyTest, ExpertSpecificationsDev) {
   EXPECT_GE(RunWrittenAccuracy("nl2spec_expert_dev.jsonl"),
-            66.0);  // measured 77.8
+            75.0);  // measured 83.3
 }
 TEST(TranslateAccuracyTest, ExpertSpecificationsHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("nl2spec_expert_heldout.jsonl"),

@@ -251,6 +251,20 @@ bool KeepsOut(const Item& c) {
   return false;
 }
 
+// A clause that forbids or avoids: a negation word ("put away a" stores
+// a block, it avoids nothing) or a "stay out of".
+bool Negative(const Item& c) {
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    if (NegationWords().count(c.words[i]) == 0) continue;
+    const bool put_away =
+        c.words[i] == "away" && i > 0 &&
+        (c.words[i - 1] == "put" || c.words[i - 1] == "puts" ||
+         c.words[i - 1] == "putting");
+    if (!put_away) return true;
+  }
+  return KeepsOut(c);
+}
+
 // The steps counted by "next", "following" and "<unit> after" in `words`:
 // "in the state after the next state" is 2 ("the next state after ..." is
 // one step, counted at its "next"); 0 above 8.
@@ -434,6 +448,25 @@ class Splitter {
       // "in the next step, c holds ...": a fronted time phrase ends here.
       if (!in_condition_ && !cur_has_atom_ && TimePhraseSteps(cur_.words) > 0) {
         return take(1, Conn::kThen);
+      }
+      // "a, b, and c, should never be visited": the subject's comma.
+      static const WordSet kPredicate = {
+          "should", "must", "can",  "cannot", "cant",  "is",
+          "are",    "will", "may",  "shall",  "has",   "have",
+          "needs",  "need", "wont", "isnt",   "arent", "shouldnt",
+          "mustnt", "was",  "were", "might",  "would"};
+      static const WordSet kListWord = {"and",    "or",      "both",
+                                        "either", "neither", "nor"};
+      const bool subject_only =
+          cur_has_atom_ &&
+          std::all_of(
+              cur_.words.begin(), cur_.words.end(), [&](const std::string& x) {
+                return kListWord.count(x) > 0 ||
+                       std::find(ph_.begin(), ph_.end(), x) != ph_.end();
+              });
+      if (subject_only && kPredicate.count(next) > 0) {
+        ++i_;
+        return std::nullopt;  // dropped
       }
       // "a, b and c" is a list.
       if (IsAtom(i_ + 1) ||
@@ -822,10 +855,13 @@ class Splitter {
       if (it.conn != Conn::kNone && !out.empty() &&
           out.back().conn != Conn::kNone) {
         Conn& last = out.back().conn;
-        // "visit a, but only after b": the qualifier is infix.
-        if (it.conn == Conn::kOnlyAfter &&
+        // "visit a, but only after b": the qualifier is infix; so is a
+        // closing "go to a, after going to b".
+        const bool closing = IsPrefixable(it.conn) && k + 2 == items.size() &&
+                             items[k + 1].conn == Conn::kNone;
+        if ((it.conn == Conn::kOnlyAfter || closing) &&
             (last == Conn::kThen || last == Conn::kAnd) && out.size() >= 2) {
-          last = Conn::kOnlyAfter;
+          last = it.conn;
           continue;
         }
         // ", then" / "then, " -> then; "and if" keeps both.
@@ -882,12 +918,20 @@ class Splitter {
           HasAnyPhrase(marked, {"on the way", "on your way", "along the way",
                                 "en route", "on the way there"});
       // "head to b, passing by a": a route's via part after its goal.
+      // So is "..., going through a", "..., travelling via a".
       static const WordSet kVia = {"passing", "via", "through", "thru"};
-      const bool via = kVia.count(marked.words.front()) > 0;
+      static const WordSet kGoing = {"going",   "travelling", "traveling",
+                                     "moving",  "flying",     "walking",
+                                     "driving", "heading",    "cutting"};
+      const bool via =
+          kVia.count(marked.words.front()) > 0 ||
+          (n > 1 && kGoing.count(marked.words.front()) > 0 &&
+           (marked.words[1] == "through" || marked.words[1] == "via" ||
+            marked.words[1] == "thru" || marked.words[1] == "past"));
       const bool leads = marked.words.front() == "first" || via ||
                          (n > 1 && kFirst.count(marked.words.back()) > 0) ||
                          before_that || on_the_way;
-      const bool negative = HasAny(marked, NegationWords()) || KeepsOut(marked);
+      const bool negative = Negative(marked);
       // "reach a, do not touch b on your way": b is avoided until a.
       if (on_the_way && negative) {
         conn.conn = Conn::kWithout;
@@ -1474,7 +1518,7 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   if (c.atoms.empty()) return {{Kind::kNone, {}, false, "", 0, "none"}};
   bool route = false;
   Words order = RouteOrder(c, &route);
-  const bool neg = forced_negative || HasAny(c, NegationWords()) || KeepsOut(c);
+  const bool neg = forced_negative || Negative(c);
   const bool motion = HasAny(c, MotionWords());
   const bool state = HasAny(c, StateWords()) && !motion;
   // ("at all future times" is every step.)
@@ -1499,7 +1543,9 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
                     "at any moment",     "at any given time", "all future",
                     "every future",      "throughout"});
   const bool next =
-      HasAny(c, {"next", "immediately", "instantly", "directly"}) ||
+      HasAny(c, {"next", "immediately", "instantly"}) ||
+      // ("go directly to a": no detour, not the next step.)
+      (HasAny(c, {"directly"}) && !motion) ||
       HasAnyPhrase(
           c, {"right after", "right away", "right afterwards", "the step after",
               "one step later", "following state", "following step",
@@ -1621,8 +1667,9 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
                "response"}};
     }
   }
-  // "each a is followed by b", "every a is answered by b sooner or later".
-  if (c.atoms.size() >= 2 && !neg && c.atom[0] < 0) {
+  // "each a is followed by b", "every a is answered by b sooner or later"
+  // ("visit all three places a, b and c" is a list of goals).
+  if (c.atoms.size() >= 2 && !neg && !motion && c.atom[0] < 0) {
     std::size_t first = 0;
     while (first < c.words.size() && c.atom[first] < 0) ++first;
     bool quantified = false;
@@ -1952,8 +1999,7 @@ class Composer {
     // Infix: <clause> <connective> <rest>.
     const Conn c = items_[lo + 1].conn;
     const bool left_negative =
-        items_[lo].conn == Conn::kNone &&
-        (HasAny(items_[lo], NegationWords()) || KeepsOut(items_[lo]));
+        items_[lo].conn == Conn::kNone && Negative(items_[lo]);
     Node left = Leaf(lo, false);
     Node n;
     switch (c) {
@@ -2664,8 +2710,14 @@ bool AttachBareClauses(std::vector<Item>& items) {
          (HasAny(it, {"never", "not", "dont"}) &&
           HasAny(it, {"leave", "exit", "leaving", "exiting"}))) &&
         HasAny(it, kAnaphora);
-    const bool relative = !it.words.empty() && (it.words.front() == "which" ||
-                                                it.words.front() == "who");
+    // "..., which must ...", "visit a, b and c, infinitely": the clause
+    // before it goes on.
+    static const WordSet kRepeat = {"infinitely", "repeatedly", "endlessly",
+                                    "continuously", "periodically"};
+    const bool relative =
+        !it.words.empty() &&
+        (it.words.front() == "which" || it.words.front() == "who" ||
+         (it.words.size() <= 3 && HasAny(it, kRepeat)));
     const bool after_clause = !out.empty() && out.back().conn != Conn::kNone &&
                               out.size() >= 2 &&
                               out[out.size() - 2].conn == Conn::kNone;
@@ -2739,8 +2791,7 @@ void ResolvePronouns(std::vector<Item>& items) {
       if (subject) substitute(it, at, *antecedent);
     }
     antecedent = &it;
-    if (it.atoms.size() == 1 && HasAny(it, MotionWords()) &&
-        !HasAny(it, NegationWords()) && !KeepsOut(it)) {
+    if (it.atoms.size() == 1 && HasAny(it, MotionWords()) && !Negative(it)) {
       goal = &it;
     }
   }

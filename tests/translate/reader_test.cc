@@ -350,6 +350,26 @@ TEST(ReaderTest, SimultaneousAndShiftedConditions) {
   ExpectReads("whenever b is true, c was true in the previous step", {"b", "c"},
               "G (X b -> c)");
   ExpectReads("b holds at all future times", {"b"}, "G b");
+  ExpectReads("c holds if and only if b held in the previous step", {"b", "c"},
+              "G (X c <-> b)");
+  ExpectReads("whenever a holds and b does not hold, c holds", kABC,
+              "G ((a & !b) -> c)");
+  ExpectReads("whenever a holds, either b or c holds in the next step", kABC,
+              "G (a -> X (b | c))");
+}
+
+TEST(ReaderTest, ResponsesNecessaryConditionsAndCountedStates) {
+  ExpectReads("b is always followed by c", {"b", "c"}, "G (b -> F c)");
+  ExpectReads("a is always followed eventually by b or c", kABC,
+              "G (a -> F (b | c))");
+  ExpectReads("c is immediately followed by b", {"b", "c"}, "G (c -> X b)");
+  ExpectReads("b never holds unless c holds", {"b", "c"}, "G (b -> c)");
+  ExpectReads("b holds continuously until c holds", {"b", "c"}, "b U c");
+  ExpectReads("c must hold in the first three steps", {"c"}, "c & X c & X X c");
+  ExpectReads("b is true at least once and c is true at least once", {"b", "c"},
+              "F b & F c");
+  // A mission's sequence keeps "followed by".
+  ExpectReads("visit b followed by c", {"b", "c"}, "F (b & F c)");
 }
 
 TEST(ReaderTest, ClausesAnchoredAtTheStepBefore) {

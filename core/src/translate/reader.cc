@@ -265,6 +265,30 @@ bool Negative(const Item& c) {
   return KeepsOut(c);
 }
 
+// `c` with its negation undone: "a never holds" -> "a holds", "a cannot
+// hold" -> "a can hold".
+Item WithoutNegation(const Item& c) {
+  static const std::map<std::string, std::string, std::less<>> kPositive = {
+      {"cannot", "can"},  {"cant", "can"},        {"wont", "will"},
+      {"doesnt", "does"}, {"dont", "do"},         {"isnt", "is"},
+      {"arent", "are"},   {"shouldnt", "should"}, {"mustnt", "must"}};
+  Item out = c;
+  out.words.clear();
+  out.atom.clear();
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    const std::string& w = c.words[i];
+    if (auto it = kPositive.find(w); it != kPositive.end()) {
+      out.words.push_back(it->second);
+    } else if (w == "never" || w == "not" || w == "no") {
+      continue;
+    } else {
+      out.words.push_back(w);
+    }
+    out.atom.push_back(c.atom[i]);
+  }
+  return out;
+}
+
 // The steps counted by "next", "following" and "<unit> after" in `words`:
 // "in the state after the next state" is 2 ("the next state after ..." is
 // one step, counted at its "next"); 0 above 8.
@@ -383,6 +407,11 @@ class Splitter {
       return false;
     }
     const std::string& next = Word(k + 1);
+    // "a is followed by b or c": a list closing the clause.
+    if (IsAtom(k + 1) && !SubjectVerbAt(k + 2) &&
+        OnsetWords().count(Word(k + 2)) == 0) {
+      return false;
+    }
     const bool complete =
         (cur_has_atom_ &&
          (cur_has_verb_ || (OnsetWords().count(next) > 0 && next != "you"))) ||
@@ -517,8 +546,10 @@ class Splitter {
         return take(1, Conn::kAnd);
       }
       // "a always holds and b eventually holds": a second subject.
+      // (Inside a leading condition both are the condition: "whenever a
+      // holds and b does not, c holds".)
       if (w == "and" && cur_has_atom_ && cur_has_verb_ && IsAtom(i_ + 1) &&
-          SubjectVerbAt(i_ + 2)) {
+          SubjectVerbAt(i_ + 2) && !in_condition_) {
         return take(1, Conn::kAnd);
       }
       if (w == "and" && cur_has_atom_ && OnsetWords().count(next) > 0 &&
@@ -595,7 +626,9 @@ class Splitter {
       return take(1, Conn::kThen);
     }
     // "every a is followed by b" is one response, not a sequence.
-    if (w == "followed" && next == "by" && !cur_quantified_) {
+    // "a is (always) followed by b" states a response in one clause.
+    const bool passive = HasAny(cur_, {"is", "are", "be", "always"});
+    if (w == "followed" && next == "by" && !cur_quantified_ && !passive) {
       return take(2, Conn::kThen);
     }
     if (w == "after" && next == "which") {
@@ -761,11 +794,11 @@ class Splitter {
     const std::string& w = w_[i_];
     const std::string& prev = cur_.words.back();
     static const WordSet kGlue = {
-        "and",  "or",     "nor",  "not",    "to",      "do",    "dont",
-        "must", "should", "will", "can",    "please",  "never", "always",
-        "you",  "also",   "then", "either", "neither", "of",    "from",
-        "at",   "in",     "the",  "is",     "are",     "be",    "was",
-        "were", "has",    "have", "had"};
+        "and",  "or",     "nor",  "not",    "to",       "do",      "dont",
+        "must", "should", "will", "can",    "please",   "never",   "always",
+        "you",  "also",   "then", "either", "neither",  "of",      "from",
+        "at",   "in",     "the",  "is",     "are",      "be",      "was",
+        "were", "has",    "have", "had",    "followed", "preceded"};
     if (kGlue.count(prev) > 0) return false;
     // "b always precedes a", "a never holds while b holds": the adverb of
     // the subject's own verb.
@@ -1086,6 +1119,12 @@ std::string BoundedSteps(const Item& c, const std::string& f) {
       within = within || c.words[k] == "within" || c.words[k] == "by";
     }
     if (within) return WithinSteps(f, n);
+    // "in the first three steps": each of them.
+    if (i >= 2 && c.words[i - 1] == "first" && c.words[i - 2] == "the") {
+      std::vector<std::string> run{f};
+      for (int k = 1; k < n; ++k) run.push_back(NextN(f, k));
+      return And(run);
+    }
     // "in the next two steps" counts the current one, as the experts'
     // corpora read it: f | X f.
     if (i >= 3 && c.words[i - 1] == "next" && c.words[i - 2] == "the" &&
@@ -1182,7 +1221,16 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   }
   if (forced_negative) return {};
   // "s precedes p", "p is preceded by s": no p before an s; "s responds
-  // to p", "s always follows p": every p is followed by an s.
+  // to p", "s always follows p", "p is always followed by s (or t)": every
+  // p is followed by an s.
+  if (order.size() >= 2 && !neg && HasAny(c, {"followed"}) &&
+      HasAny(c, {"is", "are", "be", "always"})) {
+    const Words rest(order.begin() + 1, order.end());
+    const std::string effect = HasAny(c, {"or"}) ? Or(rest) : And(rest);
+    const bool at_once = HasAny(c, {"immediately", "directly", "next"});
+    return {formula(G(Implies(order[0], at_once ? X(effect) : F(effect))),
+                    "response")};
+  }
   if (order.size() == 2 && !neg) {
     if (HasAny(c, {"precedes", "precede"})) {
       return {formula(W(Not(order[1]), order[0]), "precedence")};
@@ -1288,6 +1336,7 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
       return {formula(G(F(d)), "one_of_repeated")};
     }
     if (always || stay) return {formula(G(d), "one_of_always")};
+    if (HasAny(c, {"next"})) return {formula(X(d), "one_of_next")};
     if (eventual || !state) return {formula(F(d), "one_of_eventually")};
     return {formula(d, "one_of"), formula(F(d), "one_of_eventually", -1)};
   }
@@ -1526,12 +1575,14 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   const bool eventual =
       HasAny(c, {"eventually", "later", "ultimately", "finally"}) ||
       (HasAny(c, {"future"}) && !all_future) ||
-      HasAnyPhrase(
-          c, {"sooner or later", "at some point", "some time", "in the end",
-              "at some time", "some point", "some later", "at a later"});
+      HasAnyPhrase(c, {"sooner or later", "at some point", "some time",
+                       "in the end", "at some time", "some point", "some later",
+                       "at a later", "at least once", "at least one time"});
   const bool always =
       HasAny(c, {"always", "globally", "invariably", "constantly", "forever",
                  "permanently"}) ||
+      (!HasAny(c, MotionWords()) &&
+       HasAny(c, {"continuously", "continually"})) ||
       HasAnyPhrase(c,
                    {"at all times",      "all the time",      "every step",
                     "at every",          "each step",         "from then on",
@@ -1550,17 +1601,21 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
           c, {"right after", "right away", "right afterwards", "the step after",
               "one step later", "following state", "following step",
               "subsequent state", "subsequent step", "following instant"});
+  // "a holds continuously": at every step (a motion's "continuously"
+  // repeats it).
+  const bool steady = !motion && HasAny(c, {"continuously", "continually"});
   const bool repeat =
-      HasAny(c, {"infinitely",  "repeatedly",   "patrol",       "patrolling",
-                 "endlessly",   "perpetually",  "continuously", "continually",
-                 "regularly",   "periodically", "recurrently",  "cyclically",
-                 "circling",    "circle",       "loop",         "looping",
-                 "alternating", "cycle",        "cycling",      "shuttle",
-                 "shuttling"}) ||
-      HasAnyPhrase(
-          c, {"again and again", "over and over", "keep visiting", "keep going",
-              "keep returning", "keep coming", "always eventually",
-              "never stop", "not stop", "dont stop", "without end"});
+      !steady &&
+      (HasAny(c, {"infinitely",  "repeatedly",   "patrol",       "patrolling",
+                  "endlessly",   "perpetually",  "continuously", "continually",
+                  "regularly",   "periodically", "recurrently",  "cyclically",
+                  "circling",    "circle",       "loop",         "looping",
+                  "alternating", "cycle",        "cycling",      "shuttle",
+                  "shuttling"}) ||
+       HasAnyPhrase(c, {"again and again", "over and over", "keep visiting",
+                        "keep going", "keep returning", "keep coming",
+                        "always eventually", "never stop", "not stop",
+                        "dont stop", "without end"}));
   const bool stay = HasAny(c, {"stay", "remain", "wait", "staying", "remaining",
                                "stays", "remains", "keep", "keeps", "persist",
                                "persists", "persisting"}) &&
@@ -2014,6 +2069,17 @@ class Composer {
         return n;
       case Conn::kUntil:
       case Conn::kUnless:
+        // "a never holds unless b holds": a property's necessary condition,
+        // G (a -> b).
+        if (c == Conn::kUnless && left_negative && IsSpecLeaf(left) &&
+            lo + 3 == hi) {
+          items_.push_back(WithoutNegation(items_[lo]));
+          Node held = Leaf(items_.size() - 1, false);
+          n.type = Node::Type::kCond;
+          n.conn = Conn::kIf;
+          n.kids = {held, Parse(lo + 2, hi)};
+          return n;
+        }
         n.type = Node::Type::kUntil;
         // "a holds unless b" (a property) is W; a mission's "do not go to b
         // unless you have visited a" keeps the datasets' U.
@@ -2632,17 +2698,22 @@ class Composer {
       return out;
     }
     // "whenever a holds, b held in the previous state": read forwards, b
-    // holds one step before each a.
-    const bool previous =
-        n.kids[1].type == Node::Type::kLeaf &&
-        HasAnyPhrase(
-            items_[leaf_items_[static_cast<std::size_t>(n.kids[1].leaf)]],
-            {"previous state", "previous step", "previous time",
-             "the state before", "the step before", "one step earlier",
-             "one step before", "preceding state", "preceding step"});
-    const std::string cause = previous ? X(trigger) : trigger;
+    // holds one step before each a ("a holds if b held in the previous
+    // step": a one step after each b).
+    auto previous = [&](const Node& k) {
+      return k.type == Node::Type::kLeaf &&
+             HasAnyPhrase(
+                 items_[leaf_items_[static_cast<std::size_t>(k.leaf)]],
+                 {"previous state", "previous step", "previous time",
+                  "the state before", "the step before", "one step earlier",
+                  "one step before", "preceding state", "preceding step"});
+    };
+    const bool earlier_result = previous(n.kids[1]);
+    const std::string cause = earlier_result ? X(trigger) : trigger;
+    const std::string effect =
+        !earlier_result && previous(n.kids[0]) ? X(response) : response;
     std::string rule =
-        n.conn == Conn::kIff ? Iff(cause, response) : Implies(cause, response);
+        n.conn == Conn::kIff ? Iff(cause, effect) : Implies(cause, effect);
     if (!otherwise.empty()) {
       rule = And({rule, Implies(Not(cause), otherwise)});
     }

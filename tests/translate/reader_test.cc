@@ -372,6 +372,25 @@ TEST(ReaderTest, ResponsesNecessaryConditionsAndCountedStates) {
   ExpectReads("visit b followed by c", {"b", "c"}, "F (b & F c)");
 }
 
+TEST(ReaderTest, TimeCountedFromTheClauseBeforeAndFramedRules) {
+  ExpectReads(
+      "whenever a holds, it is false in the next state and true again in the "
+      "state after that",
+      {"a"}, "G (a -> (X !a & X X a))");
+  ExpectReads(
+      "whenever a holds, b holds in the next step and c holds two steps after "
+      "that",
+      kABC, "G (a -> (X b & X X X c))");
+  ExpectReads("globally if a holds then c holds until b holds", kABC,
+              "G (a -> (c U b))");
+  ExpectReads(
+      "it eventually holds that if a is true then it always holds that b is "
+      "true",
+      kAB, "F (a -> G b)");
+  ExpectReads("a is true until b is true or c is true", kABC, "a U (b | c)");
+  ExpectReads("b can only happen if a happened before", kAB, "!b W a");
+}
+
 TEST(ReaderTest, ClausesAnchoredAtTheStepBefore) {
   ExpectReads("a holds until b holds, after which c is always true", kABC,
               "a U (b & G c)");

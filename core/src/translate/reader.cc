@@ -182,6 +182,7 @@ const std::vector<Frame>& Frames() {
       {{"there", "is", "some", "state", "where"}, "F"},
       {{"it", "holds", "that"}, ""},
       {{"globally", ","}, "G"},
+      {{"globally"}, "G"},
       {{"always", ","}, "G"},
       {{"at", "all", "times", ","}, "G"},
       {{"at", "every", "step", ","}, "G"},
@@ -570,15 +571,20 @@ class Splitter {
       // happens; "a is true now and false in the next state".
       static const WordSet kHold = {"stays", "remains", "stay", "remain"};
       static const WordSet kValue = {"true", "false"};
-      if (w == "and" && cur_has_verb_ && cur_.atoms.size() == 1 &&
+      // (The subject may be "it", resolved later.)
+      const bool it_subject = cur_.atoms.empty() && !cur_.words.empty() &&
+                              cur_.words.front() == "it" &&
+                              HasAny(cur_, StateWords());
+      if (w == "and" &&
+          ((cur_has_verb_ && cur_.atoms.size() == 1) || it_subject) &&
           (kHold.count(next) > 0 ||
            (kValue.count(next) > 0 && HasAny(cur_, kValue)))) {
-        pending_subject_ = cur_.atoms.front();
+        pending_subject_ = it_subject ? "it" : cur_.atoms.front();
         if (kHold.count(next) > 0) {
           anchor_next_ = true;
           return take(1, Conn::kThen);
         }
-        if (IsTimeWord(Word(i_ + 2))) {
+        if (IsTimeWord(Word(i_ + 2)) || Word(i_ + 2) == "again") {
           pending_copula_ = true;
           return take(1, Conn::kAnd);
         }
@@ -635,7 +641,10 @@ class Splitter {
       anchor_next_ = true;
       return take(2, Conn::kThen);
     }
-    if (w == "after" && kAnaphora.count(next) > 0) return take(2, Conn::kThen);
+    // ("in the state after that" is a time phrase.)
+    if (w == "after" && kAnaphora.count(next) > 0 && !StepUnit(prev)) {
+      return take(2, Conn::kThen);
+    }
     // "(and) after you are done there, go home": the previous step is done.
     if (const std::size_t n = DoneClauseAt(i_); n > 0) {
       return take(n, Conn::kThen);
@@ -1777,8 +1786,10 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
     }
     return {{Kind::kAvoid, order, false, "", 0, "avoid"}};
   }
-  // "a must have happened before": what a condition requires earlier.
-  if (HasAny(c, {"have", "has", "had"}) &&
+  // "a must have happened before", "b happened before": what a condition
+  // requires earlier.
+  if (HasAny(c, {"have", "has", "had", "happened", "occurred", "held", "was",
+                 "were", "became"}) &&
       HasAny(c, {"before", "earlier", "previously", "beforehand", "already",
                  "prior"})) {
     return {{Kind::kPast, order, false, "", 0, "precedence"},
@@ -2130,10 +2141,13 @@ class Composer {
       case Conn::kOnlyIf:
         // "a is true only when b is": a property's necessary condition; a
         // mission's "visit b only if you have seen a" is a precedence.
+        // "a can only happen if b happened before" is a precedence.
         if (IsSpecLeaf(left)) {
-          n.type = Node::Type::kCond;
+          Node right = Parse(lo + 2, hi);
+          n.type =
+              IsPastLeaf(right) ? Node::Type::kOnlyAfter : Node::Type::kCond;
           n.conn = Conn::kIf;
-          n.kids = {left, Parse(lo + 2, hi)};
+          n.kids = {left, right};
           return n;
         }
         n.type = Node::Type::kOnlyAfter;
@@ -2152,7 +2166,7 @@ class Composer {
         return n;
       }
       default:
-        n.type = Node::Type::kAnd;
+        n.type = c == Conn::kOr ? Node::Type::kOr : Node::Type::kAnd;
         n.kids = {left, Parse(lo + 2, hi)};
         return n;
     }
@@ -2167,7 +2181,9 @@ class Composer {
              !HasAny(it, {"eventually", "always", "never", "finally", "later",
                           "forever", "next", "not"});
     };
-    return items_[k].conn == Conn::kAnd && k >= 2 && k + 1 < items_.size() &&
+    // (Or waiting for one of them: "a holds until b is true or c is true".)
+    return (items_[k].conn == Conn::kAnd || items_[k].conn == Conn::kOr) &&
+           k >= 2 && k + 1 < items_.size() &&
            items_[k - 2].conn == Conn::kUntil && plain_state(items_[k - 1]) &&
            plain_state(items_[k + 1]) &&
            (k + 2 >= items_.size() || items_[k + 2].conn != Conn::kNone);
@@ -2529,7 +2545,14 @@ class Composer {
     // "a cannot hold again until b": the until starts a step later.
     const int delay = n.kids[0].type == Node::Type::kLeaf ? delay_ : 0;
     Mission right = MissionOf(n.kids[1], under_cond);
-    // "a holds until b is false and c is true": the states together.
+    // "a holds until b is false and c is true": the states together (or
+    // one of them, "until b is true or c is true": the disjunction is the
+    // right side's one constraint).
+    if (right.steps.empty() && n.kids[1].type == Node::Type::kOr &&
+        right.constraints.size() == 1 && !Temporal(right.constraints[0])) {
+      right.steps.push_back({right.constraints[0], "", false, {}});
+      right.constraints.clear();
+    }
     if (right.steps.empty() && n.kids[1].type == Node::Type::kAnd &&
         !right.constraints.empty() &&
         std::none_of(right.constraints.begin(), right.constraints.end(),
@@ -2868,6 +2891,37 @@ void ResolvePronouns(std::vector<Item>& items) {
   }
 }
 
+// "a is false in the next state and true in the state after that": a
+// step counted from the clause before ("after that") is written out from
+// the start, "in the next next state".
+void ChainTimePhrases(std::vector<Item>& items) {
+  int previous = 0;  // the steps of the last clause
+  for (Item& it : items) {
+    if (it.conn != Conn::kNone) continue;
+    Words& w = it.words;
+    for (std::size_t j = 3; j < w.size(); ++j) {
+      if ((w[j] != "that" && w[j] != "this") || w[j - 1] != "after" ||
+          !StepUnit(w[j - 2])) {
+        continue;
+      }
+      const int count = CountWord(w[j - 3]);
+      if (count == 0 && w[j - 3] != "the") continue;
+      const int steps = previous + std::max(count, 1);
+      if (previous == 0 || steps > 8) break;
+      Words phrase = {"the"};
+      phrase.insert(phrase.end(), static_cast<std::size_t>(steps), "next");
+      phrase.push_back("state");
+      const auto at = static_cast<std::ptrdiff_t>(j - 3);
+      w.erase(w.begin() + at, w.begin() + at + 4);
+      w.insert(w.begin() + at, phrase.begin(), phrase.end());
+      it.atom.erase(it.atom.begin() + at, it.atom.begin() + at + 4);
+      it.atom.insert(it.atom.begin() + at, phrase.size(), -1);
+      break;
+    }
+    previous = CountedSteps(w);
+  }
+}
+
 Words Tokenize(std::string_view text) {
   Words out;
   std::string cur;
@@ -2899,9 +2953,18 @@ namespace {
 Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   Composition out;
   std::string frame;
-  if (!InlineFrames(words)) words = WithoutFraming(std::move(words), &frame);
+  // A frame before a condition scopes the whole rule ("it eventually holds
+  // that if a holds then it always holds that b holds").
+  static const WordSet kCondition = {"if", "whenever", "when", "once"};
+  const Frame* lead = FrameAt(words, 0);
+  if (!InlineFrames(words) ||
+      (lead != nullptr && words.size() > lead->words.size() &&
+       kCondition.count(words[lead->words.size()]) > 0)) {
+    words = WithoutFraming(std::move(words), &frame);
+  }
   std::vector<Item> items = Splitter(std::move(words), placeholders).Run();
   ResolvePronouns(items);
+  ChainTimePhrases(items);
   bool global = AttachBareClauses(items);
   // The innermost "always" is the composer's; the rest wrap its readings.
   if (!frame.empty() && frame.back() == 'G') {

@@ -368,6 +368,9 @@ TEST(ReaderTest, ResponsesNecessaryConditionsAndCountedStates) {
   ExpectReads("c must hold in the first three steps", {"c"}, "c & X c & X X c");
   ExpectReads("b is true at least once and c is true at least once", {"b", "c"},
               "F b & F c");
+  ExpectReads("b is true at most two times", {"b"}, "!F (b & X F (b & X F b))");
+  ExpectReads("c holds in at least three states", {"c"},
+              "F (c & X F (c & X F c))");
   // A mission's sequence keeps "followed by".
   ExpectReads("visit b followed by c", {"b", "c"}, "F (b & F c)");
 }

@@ -1193,6 +1193,31 @@ std::string Pairwise(const Words& atoms) {
 
 Meanings ReadClauseCore(const Item& c, bool forced_negative);
 
+// The count after `bound` ("at least", "at most"): "twice", "three
+// times", "two states"; 0 when there is none.
+int BoundCount(const Item& c, std::string_view bound) {
+  std::size_t length = 0;
+  const std::optional<std::size_t> at = FindPhrase(c, bound, &length);
+  if (!at || *at + length >= c.words.size()) return 0;
+  const std::string& w = c.words[*at + length];
+  if (w == "once") return 1;
+  if (w == "twice") return 2;
+  if (w == "thrice") return 3;
+  const int n = CountWord(w);
+  const std::size_t unit = *at + length + 1;
+  const bool counted = unit < c.words.size() &&
+                       (c.words[unit] == "times" || c.words[unit] == "time" ||
+                        StepUnit(c.words[unit]));
+  return counted && n <= 8 ? n : 0;
+}
+
+// f at n distinct steps: F (f & X F (f & ...)).
+std::string Occurrences(const std::string& f, int n) {
+  std::string out = f;
+  for (int k = 1; k < n; ++k) out = And({f, X(F(out))});
+  return F(out);
+}
+
 // Readings of property English that the mission reading lacks: bounded
 // next, "from some point on ... forever", "not always", "one of",
 // "at most one of", "at most once" for a state. Empty when none applies.
@@ -1366,10 +1391,15 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     return {formula(And({F(all), G(Implies(all, X(G(Not(all)))))}),
                     "exactly_once_state")};
   }
-  // "a is true at least twice", "in at least two states".
-  if (still && HasAnyPhrase(c, {"at least twice", "at least two states",
-                                "at least two steps", "at least two times"})) {
-    return {formula(F(And({all, X(F(all))})), "at_least_twice_state")};
+  // "a is true at least twice", "in at least two states", "at most three
+  // times": steps where it holds, counted.
+  if (still) {
+    if (const int n = BoundCount(c, "at least"); n >= 2) {
+      return {formula(Occurrences(all, n), "at_least_state")};
+    }
+    if (const int n = BoundCount(c, "at most"); n >= 2) {
+      return {formula(Not(Occurrences(all, n + 1)), "at_most_state")};
+    }
   }
   return {};
 }

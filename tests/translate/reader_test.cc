@@ -338,6 +338,15 @@ TEST(ReaderTest, CommasAfterSubjectsAndClosingClauses) {
   ExpectReads("drive to c, going through b", {"b", "c"}, "F (b & F c)");
 }
 
+TEST(ReaderTest, LeavingAPlaceAndPronounObjects) {
+  ExpectReads("go into b, leave it, and go into it again", {"b"},
+              "F (b & F (!b & F b))");
+  ExpectReads("enter b, exit it, then fly to c", {"b", "c"},
+              "F (b & F (!b & F c))");
+  // "never leave it" keeps the place.
+  ExpectReads("go to b and never leave it", {"b"}, "F G b");
+}
+
 TEST(ReaderTest, SimultaneousAndShiftedConditions) {
   ExpectReads("b is never true while a is true", kAB, "G (a -> !b)");
   ExpectReads("c holds at least until a holds", {"a", "c"}, "c W a");

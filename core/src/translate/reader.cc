@@ -1562,8 +1562,23 @@ Item WithNegatedLiterals(const Item& c) {
   return out;
 }
 
+// "leave a", "get out of a": a step to where a does not hold ("never
+// leave a" keeps it).
+Item WithLeftPlaces(const Item& c) {
+  static const WordSet kLeave = {"leave", "leaves", "leaving",
+                                 "exit",  "exits",  "exiting"};
+  if (c.atoms.size() != 1 || !HasAny(c, kLeave) || Negative(c)) return c;
+  Item out = c;
+  for (std::size_t i = 0; i < out.words.size(); ++i) {
+    if (kLeave.count(out.words[i]) > 0) out.words[i] = "reach";
+    if (out.atom[i] >= 0) out.words[i] = Not(out.words[i]);
+  }
+  out.atoms = {Not(c.atoms.front())};
+  return out;
+}
+
 Meanings ReadClause(const Item& item, bool forced_negative) {
-  const Item c = WithNegatedLiterals(item);
+  const Item c = WithNegatedLiterals(WithLeftPlaces(item));
   // "b holds eventually from the next step on": the rest of the clause,
   // one step later; a state "from ... on" holds from then on.
   if (auto later = WithoutPhrase(
@@ -2913,6 +2928,21 @@ void ResolvePronouns(std::vector<Item>& items) {
                            kPredicate.count(*(at + 1)) > 0 &&
                            !HasPhrase(it, "it is the case");
       if (subject) substitute(it, at, *antecedent);
+    }
+    // "enter a, leave it, and enter it again": the object "it" is the
+    // last place reached.
+    // ("never leave it" is the persistence of AttachBareClauses.)
+    if (it.atoms.empty() && goal != nullptr && !Negative(it)) {
+      static const WordSet kVerb = {"enter",   "leave", "exit",  "visit",
+                                    "reach",   "into",  "to",    "reenter",
+                                    "revisit", "of",    "return"};
+      for (auto at = it.words.begin(); at != it.words.end(); ++at) {
+        if (*at == "it" && at != it.words.begin() &&
+            kVerb.count(*(at - 1)) > 0) {
+          substitute(it, at, *goal);
+          break;
+        }
+      }
     }
     antecedent = &it;
     if (it.atoms.size() == 1 && HasAny(it, MotionWords()) && !Negative(it)) {

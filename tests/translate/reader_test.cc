@@ -338,6 +338,31 @@ TEST(ReaderTest, CommasAfterSubjectsAndClosingClauses) {
   ExpectReads("drive to c, going through b", {"b", "c"}, "F (b & F c)");
 }
 
+TEST(ReaderTest, PersistenceTurnsOneOffsAndExistenceBefore) {
+  ExpectReads("c is true from some point on", {"c"}, "F G c");
+  ExpectReads("b and c hold in turn", {"b", "c"},
+              "G ((b -> X c) & (c -> X b))");
+  ExpectReads("there is no state where b holds and c does not", {"b", "c"},
+              "G !(b & !c)");
+  ExpectReads("if c holds now, then b holds in the next step", {"b", "c"},
+              "c -> X b");
+  ExpectReads("eventually b holds and from then on b never stops holding",
+              {"b"}, "F G b");
+  ExpectReads("c is true precisely in the states where b is true", {"b", "c"},
+              "G (c <-> b)");
+  ExpectReads("c holds at least once before b holds", {"b", "c"},
+              "!b W (c & !b)");
+  ExpectReads("b holds infinitely often, and c is true only finitely often",
+              {"b", "c"}, "G F b & F G !c");
+  ExpectReads("b holds in each of the next three steps", {"b"},
+              "X b & X X b & X X X b");
+  // A scope's body of no pattern's shape is read whole.
+  ExpectReads("after b becomes true, c is true in the following step",
+              {"b", "c"}, "G (b -> X c)");
+  // A mission's "before" is a sequence.
+  ExpectReads("visit c before going to b", {"b", "c"}, "F (c & F b)");
+}
+
 TEST(ReaderTest, LeavingAPlaceAndPronounObjects) {
   ExpectReads("go into b, leave it, and go into it again", {"b"},
               "F (b & F (!b & F b))");

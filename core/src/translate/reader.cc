@@ -177,6 +177,11 @@ const std::vector<Frame>& Frames() {
       {{"it", "is", "never", "the", "case", "that"}, "G!"},
       {{"it", "is", "the", "case", "that"}, ""},
       {{"there", "is", "a", "state", "where"}, "F"},
+      {{"there", "is", "never", "a", "state", "where"}, "G!"},
+      {{"there", "is", "never", "a", "step", "where"}, "G!"},
+      {{"there", "is", "no", "state", "where"}, "G!"},
+      {{"there", "is", "no", "step", "where"}, "G!"},
+      {{"there", "is", "no", "state", "in", "which"}, "G!"},
       {{"there", "is", "a", "step", "where"}, "F"},
       {{"there", "is", "a", "state", "in", "which"}, "F"},
       {{"there", "is", "some", "state", "where"}, "F"},
@@ -498,9 +503,13 @@ class Splitter {
         ++i_;
         return std::nullopt;  // dropped
       }
-      // "a, b and c" is a list.
-      if (IsAtom(i_ + 1) ||
-          ((next == "and" || next == "or") && IsAtom(i_ + 2))) {
+      // "a, b and c" is a list ("c holds infinitely often, and a is true
+      // only finitely often" is not: a second subject with its verb).
+      const std::size_t subject = IsAtom(i_ + 1) ? i_ + 1 : i_ + 2;
+      const bool second_clause = cur_has_verb_ && SubjectVerbAt(subject + 1);
+      if (!second_clause &&
+          (IsAtom(i_ + 1) ||
+           ((next == "and" || next == "or") && IsAtom(i_ + 2)))) {
         ++i_;
         return std::nullopt;  // dropped
       }
@@ -695,6 +704,16 @@ class Splitter {
     // "as long as a holds, b holds": a standing condition.
     if (w == "as" && next == "long" && Word(i_ + 2) == "as" && IsAtom(i_ + 3)) {
       return take(3, Conn::kWhile);
+    }
+    // "a is true exactly in the states where b is false": equivalence.
+    if ((w == "exactly" || w == "precisely") &&
+        (next == "in" || next == "at") &&
+        (Word(i_ + 2) == "the" || Word(i_ + 2) == "those") &&
+        StepUnit(Word(i_ + 3)) &&
+        (Word(i_ + 4) == "where" || Word(i_ + 4) == "when" ||
+         Word(i_ + 4) == "in")) {
+      return take(Word(i_ + 4) == "in" && Word(i_ + 5) == "which" ? 6 : 5,
+                  Conn::kIff);
     }
     // "in every state where a holds": a standing condition.
     if ((w == "in" || w == "at") &&
@@ -1128,6 +1147,15 @@ std::string BoundedSteps(const Item& c, const std::string& f) {
       within = within || c.words[k] == "within" || c.words[k] == "by";
     }
     if (within) return WithinSteps(f, n);
+    // "in each of the next two steps": X f & X X f.
+    if (i >= 4 && c.words[i - 1] == "next" && c.words[i - 2] == "the" &&
+        c.words[i - 3] == "of" &&
+        (c.words[i - 4] == "each" || c.words[i - 4] == "all" ||
+         c.words[i - 4] == "every")) {
+      std::vector<std::string> run;
+      for (int k = 1; k <= n; ++k) run.push_back(NextN(f, k));
+      return And(run);
+    }
     // "in the first three steps": each of them.
     if (i >= 2 && c.words[i - 1] == "first" && c.words[i - 2] == "the") {
       std::vector<std::string> run{f};
@@ -1307,12 +1335,25 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   }
   // "a holds only finitely often", "a eventually stops holding (for
   // good)": from some point on, never.
-  if (!neg && (HasAny(c, {"finitely"}) ||
-               HasAnyPhrase(c, {"stop holding", "stops holding", "stop being",
-                                "stops being", "ceases to", "cease to",
-                                "stop occurring", "stops occurring",
-                                "stop happening", "stops happening"}))) {
+  const bool stops =
+      HasAnyPhrase(c, {"stop holding", "stops holding", "stop being",
+                       "stops being", "ceases to", "cease to", "stop occurring",
+                       "stops occurring", "stop happening", "stops happening"});
+  if (!neg && (HasAny(c, {"finitely"}) || stops)) {
     return {formula(F(G(Not(all))), "finitely_often")};
+  }
+  // "a never stops holding": it holds from here on.
+  if (neg && stops) {
+    return {formula(G(all), "never_stops")};
+  }
+  // "a and b hold in turn", "a and b alternate".
+  if (order.size() == 2 && !neg &&
+      (HasAnyPhrase(c, {"in turn", "take turns", "by turns"}) ||
+       HasAny(c, {"alternate", "alternately"}))) {
+    const std::string& a = order[0];
+    const std::string& b = order[1];
+    return {
+        formula(G(And({Implies(a, X(b)), Implies(b, X(a))})), "alternation")};
   }
   // "a is true three states in a row": that many consecutive steps.
   // ("in an row": lifting writes an article "a" apart from placeholder a.)
@@ -1350,6 +1391,12 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   const bool from_some_point = HasAnyPhrase(
       c, {"from some point", "from a certain point", "from some time",
           "after some point", "after a while", "from some moment"});
+  // "b holds from some point on": from then on.
+  const bool onwards =
+      from_some_point && HasAny(c, {"on", "onwards", "onward"});
+  if (onwards && state && !one_of) {
+    return {formula(F(G(all)), "persistence")};
+  }
   // "either a or b eventually holds forever": one of them for good.
   if (one_of && (eventual || from_some_point) && (always || stay)) {
     std::vector<std::string> each;
@@ -1893,7 +1940,8 @@ struct Node {
     kOnlyAfter,
     kWithout,
     kRelease,  // kids: {released, releaser}: releaser R released
-    kDelay     // "in the next step, <rest>": the rest `steps` steps on
+    kDelay,    // "in the next step, <rest>": the rest `steps` steps on
+    kPrecedes  // kids: {p, r}: "p holds (at least once) before r holds"
   };
   Type type{Type::kAnd};
   Conn conn{Conn::kNone};
@@ -2150,8 +2198,13 @@ class Composer {
           n.weak = leaves_[static_cast<std::size_t>(left.leaf)].front().spec;
           n.kids = {left, Parse(lo + 2, hi)};
         } else {
-          n.type = Node::Type::kSeq;
-          n.kids = {left, Parse(lo + 2, hi)};
+          // "b holds at least once before a holds": a property's existence
+          // before a, which need not come; a mission's "visit b before a"
+          // is a sequence.
+          Node right = Parse(lo + 2, hi);
+          n.type = IsSpecLeaf(left) && IsSpecLeaf(right) ? Node::Type::kPrecedes
+                                                         : Node::Type::kSeq;
+          n.kids = {left, right};
         }
         return n;
       case Conn::kAfter:
@@ -2435,6 +2488,15 @@ class Composer {
       }
       case Node::Type::kCond:
         return CondMission(n, under_cond);
+      case Node::Type::kPrecedes: {
+        Choose();
+        const std::string p = Trigger(n.kids[0], under_cond, false);
+        const std::string r = Trigger(n.kids[1], under_cond, false);
+        pattern_ += "existence_before;";
+        Mission out;
+        out.constraints.push_back(W(Not(r), And({p, Not(r)})));
+        return out;
+      }
       case Node::Type::kDelay: {
         Choose();
         const std::string f = ToFormula(MissionOf(n.kids[0], under_cond));
@@ -2785,8 +2847,17 @@ class Composer {
     if (!otherwise.empty()) {
       rule = And({rule, Implies(Not(cause), otherwise)});
     }
+    // "if b holds now, …", "if a is true in the current state": once, at
+    // the start.
+    const bool at_start =
+        n.kids[0].type == Node::Type::kLeaf && [&](const Item& cause) {
+          return HasAny(cause, {"now", "currently", "initially"}) ||
+                 HasAnyPhrase(
+                     cause, {"current state", "current step", "first state",
+                             "first step", "at the start", "at the beginning"});
+        }(items_[leaf_items_[static_cast<std::size_t>(n.kids[0].leaf)]]);
     const bool standing =
-        !under_cond &&
+        !under_cond && !at_start &&
         (!framed_ || n.conn == Conn::kWhenever || n.conn == Conn::kWhile) &&
         (n.conn == Conn::kWhenever || n.conn == Conn::kWhile ||
          n.conn == Conn::kIff ||
@@ -3062,17 +3133,18 @@ Composition ReadClauses(std::string_view lifted_text,
   Words body = words;
   if (const std::optional<Scope> scope = TakeScope(body, placeholders)) {
     Composition inner = ReadWords(std::move(body), placeholders);
-    if (inner.spec) {
+    // (Only when the best reading has a pattern's shape: "after a becomes
+    // true, b is true in the following step" is a response, not a scope.)
+    if (inner.spec && !inner.readings.empty() &&
+        Scoped(*scope, inner.readings.front().formula)) {
       Readings scoped;
       for (const Reading& r : inner.readings) {
         if (auto f = Scoped(*scope, r.formula)) {
           scoped.push_back({*f, r.score, r.pattern + "scope;"});
         }
       }
-      if (!scoped.empty()) {
-        inner.readings = std::move(scoped);
-        return inner;
-      }
+      inner.readings = std::move(scoped);
+      return inner;
     }
   }
   return ReadWords(std::move(words), placeholders);

@@ -88,11 +88,15 @@ struct Shape {
   std::string x, y;  // G x, F x, x W y, G (x -> F y)
 };
 
-std::optional<Shape> ShapeOf(ltl::Formula f) {
+// `interval`: the scope is closed by r, so a plain state, "p is false
+// between q and r", holds throughout it.
+std::optional<Shape> ShapeOf(ltl::Formula f, bool interval) {
   using ltl::Op;
   auto text = [](ltl::Formula g) { return ltl::ToString(g); };
-  // A plain state, "p is false between q and r", holds throughout.
-  if (f.is_boolean()) return Shape{Shape::Kind::kUniversality, text(f), ""};
+  if (f.is_boolean()) {
+    if (!interval) return std::nullopt;
+    return Shape{Shape::Kind::kUniversality, text(f), ""};
+  }
   const bool unary = f.num_children() == 1;
   if (unary && f.op() == Op::kGlobally && f.child(0).is_boolean()) {
     return Shape{Shape::Kind::kUniversality, text(f.child(0)), ""};
@@ -173,7 +177,9 @@ std::optional<std::string> Scoped(const Scope& scope, const std::string& body) {
   ltl::FormulaFactory factory;
   auto parsed = ltl::ParseFormula(factory, body);
   if (!parsed) return std::nullopt;
-  const std::optional<Shape> shape = ShapeOf(*parsed);
+  const std::optional<Shape> shape =
+      ShapeOf(*parsed, scope.kind == Scope::Kind::kBetween ||
+                           scope.kind == Scope::Kind::kAfterUntil);
   if (!shape) return std::nullopt;
   const std::string& q = scope.q;
   const std::string& r = scope.r;

@@ -363,6 +363,20 @@ TEST(ReaderTest, PersistenceTurnsOneOffsAndExistenceBefore) {
   ExpectReads("visit c before going to b", {"b", "c"}, "F (c & F b)");
 }
 
+TEST(ReaderTest, RelationWordsAndWholeTraceQualifiers) {
+  ExpectReads("c leads to b", {"b", "c"}, "G (c -> F b)");
+  ExpectReads("b always leads to c eventually", {"b", "c"}, "G (b -> F c)");
+  ExpectReads("c causes b in the next step", {"b", "c"}, "G (c -> X b)");
+  ExpectReads("b is necessary for c", {"b", "c"}, "G (c -> b)");
+  ExpectReads("c is sufficient for b", {"b", "c"}, "G (c -> b)");
+  ExpectReads("b and c are mutually exclusive", {"b", "c"}, "G !(b & c)");
+  ExpectReads("c is true in some state", {"c"}, "F c");
+  ExpectReads("in all states, b or c holds", {"b", "c"}, "G (b | c)");
+  ExpectReads("b holds in every state after the first one", {"b"}, "X G b");
+  ExpectReads("if b is ever true, c becomes true afterwards", {"b", "c"},
+              "G (b -> F c)");
+}
+
 TEST(ReaderTest, LeavingAPlaceAndPronounObjects) {
   ExpectReads("go into b, leave it, and go into it again", {"b"},
               "F (b & F (!b & F b))");

@@ -187,6 +187,10 @@ const std::vector<Frame>& Frames() {
       {{"there", "is", "some", "state", "where"}, "F"},
       {{"it", "holds", "that"}, ""},
       {{"globally", ","}, "G"},
+      {{"in", "all", "states", ","}, "G"},
+      {{"in", "every", "state", ","}, "G"},
+      {{"in", "all", "steps", ","}, "G"},
+      {{"at", "all", "steps", ","}, "G"},
       {{"globally"}, "G"},
       {{"always", ","}, "G"},
       {{"at", "all", "times", ","}, "G"},
@@ -506,7 +510,11 @@ class Splitter {
       // "a, b and c" is a list ("c holds infinitely often, and a is true
       // only finitely often" is not: a second subject with its verb).
       const std::size_t subject = IsAtom(i_ + 1) ? i_ + 1 : i_ + 2;
-      const bool second_clause = cur_has_verb_ && SubjectVerbAt(subject + 1);
+      // (So is "a holds until b, and b holds until c".)
+      const bool after_until =
+          !items_.empty() && items_.back().conn == Conn::kUntil;
+      const bool second_clause =
+          (cur_has_verb_ || after_until) && SubjectVerbAt(subject + 1);
       if (!second_clause &&
           (IsAtom(i_ + 1) ||
            ((next == "and" || next == "or") && IsAtom(i_ + 2)))) {
@@ -632,7 +640,9 @@ class Splitter {
       return std::nullopt;
     }
     // "b holds thereafter": from then on, an adverb closing its clause.
-    if (w == "thereafter" &&
+    // So is a closing "afterwards": later ("c becomes true afterwards").
+    if ((w == "thereafter" || w == "afterwards" || w == "afterward") &&
+        cur_has_atom_ &&
         (i_ + 1 >= w_.size() || next == "," || next == "and" || next == "or")) {
       return std::nullopt;
     }
@@ -680,6 +690,10 @@ class Splitter {
           (Word(i_ + 2) == "through" || Word(i_ + 2) == "via" ||
            Word(i_ + 2) == "past")) {
         return take(3, Conn::kWithout);
+      }
+      // "either a or b holds, but not both": one clause.
+      if (w == "but" && next == "not" && Word(i_ + 2) == "both") {
+        return std::nullopt;
       }
       if (w == "but" && next == "not" && AtomAhead(i_ + 2)) {
         return take(2, Conn::kWithout);  // "a but not b"
@@ -830,8 +844,9 @@ class Splitter {
     if (kGlue.count(prev) > 0) return false;
     // "b always precedes a", "a never holds while b holds": the adverb of
     // the subject's own verb.
-    static const WordSet kRelation = {"precedes", "precede", "responds",
-                                      "respond",  "follows", "implies"};
+    static const WordSet kRelation = {
+        "precedes", "precede", "responds", "respond", "follows",  "implies",
+        "leads",    "lead",    "causes",   "cause",   "triggers", "results"};
     if (kRelation.count(Word(i_ + 1)) > 0) return false;
     if ((w == "never" || w == "always" || w == "eventually") &&
         cur_.atoms.size() == 1 && cur_last_atom_ &&
@@ -1282,6 +1297,12 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     return {formula(G(And({Or(order), Pairwise(order)})), "exactly_one")};
   }
   if (forced_negative) return {};
+  // "either a or b holds, but not both": exactly one.
+  if (order.size() >= 2 && HasPhrase(c, "not both") &&
+      HasAny(c, {"either", "or"})) {
+    const std::string one = And({Or(order), Pairwise(order)});
+    return {formula(always || stay ? G(one) : one, "exactly_one")};
+  }
   // "s precedes p", "p is preceded by s": no p before an s; "s responds
   // to p", "s always follows p", "p is always followed by s (or t)": every
   // p is followed by an s.
@@ -1294,6 +1315,26 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
                     "response")};
   }
   if (order.size() == 2 && !neg) {
+    const std::string& a = order[0];
+    const std::string& b = order[1];
+    // "a leads to b", "a causes b (to hold in the next step)".
+    if (HasAnyPhrase(c, {"leads to", "lead to", "results in", "result in",
+                         "brings about"}) ||
+        HasAny(c, {"causes", "cause", "triggers", "trigger"})) {
+      const bool at_once = HasAny(c, {"next", "immediately", "directly"});
+      return {formula(G(Implies(a, at_once ? X(b) : F(b))), "response")};
+    }
+    // "a is necessary for b" / "a is sufficient for b".
+    if (HasAnyPhrase(c, {"necessary for", "required for", "needed for",
+                         "a prerequisite for", "a precondition for"})) {
+      return {formula(G(Implies(b, a)), "necessary_condition")};
+    }
+    if (HasAnyPhrase(c, {"sufficient for", "enough for"})) {
+      return {formula(G(Implies(a, b)), "sufficient_condition")};
+    }
+    if (HasAnyPhrase(c, {"mutually exclusive", "exclusive of each other"})) {
+      return {formula(G(Not(And({a, b}))), "mutual_exclusion")};
+    }
     if (HasAny(c, {"precedes", "precede"})) {
       return {formula(W(Not(order[1]), order[0]), "precedence")};
     }
@@ -1391,6 +1432,13 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   const bool from_some_point = HasAnyPhrase(
       c, {"from some point", "from a certain point", "from some time",
           "after some point", "after a while", "from some moment"});
+  // "a is true in every state after the first one": from the second on.
+  if (always && !neg &&
+      HasAnyPhrase(
+          c, {"after the first state", "after the first step",
+              "after the first one", "except the first", "but the first"})) {
+    return {formula(X(G(all)), "always_after_first")};
+  }
   // "b holds from some point on": from then on.
   const bool onwards =
       from_some_point && HasAny(c, {"on", "onwards", "onward"});
@@ -1674,11 +1722,14 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   // ("at all future times" is every step.)
   const bool all_future = HasAnyPhrase(c, {"all future", "every future"});
   const bool eventual =
-      HasAny(c, {"eventually", "later", "ultimately", "finally"}) ||
+      HasAny(c, {"eventually", "later", "ultimately", "finally", "afterwards",
+                 "afterward"}) ||
       (HasAny(c, {"future"}) && !all_future) ||
-      HasAnyPhrase(c, {"sooner or later", "at some point", "some time",
-                       "in the end", "at some time", "some point", "some later",
-                       "at a later", "at least once", "at least one time"});
+      HasAnyPhrase(
+          c, {"sooner or later", "at some point", "some time", "in the end",
+              "at some time", "some point", "some later", "at a later",
+              "at least once", "at least one time", "some state", "some step",
+              "some moment", "some instant", "a future state"});
   const bool always =
       HasAny(c, {"always", "globally", "invariably", "constantly", "forever",
                  "permanently"}) ||
@@ -1693,7 +1744,8 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
                     "every time point",  "all time steps",    "thereafter",
                     "from then onwards", "ever since",        "at any point",
                     "at any moment",     "at any given time", "all future",
-                    "every future",      "throughout"});
+                    "every future",      "throughout",        "all states",
+                    "all steps"});
   const bool next =
       HasAny(c, {"next", "immediately", "instantly"}) ||
       // ("go directly to a": no detour, not the next step.)

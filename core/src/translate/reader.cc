@@ -1008,8 +1008,10 @@ class Splitter {
                          (n > 1 && kFirst.count(marked.words.back()) > 0) ||
                          before_that || on_the_way;
       const bool negative = Negative(marked);
-      // "reach a, do not touch b on your way": b is avoided until a.
-      if (on_the_way && negative) {
+      // "reach a, do not touch b on your way", "head to a, but do not pass
+      // through b first": b is avoided until a.
+      const bool marked_first = n > 1 && kFirst.count(marked.words.back()) > 0;
+      if ((on_the_way || marked_first) && negative) {
         conn.conn = Conn::kWithout;
         continue;
       }

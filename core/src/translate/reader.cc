@@ -102,6 +102,15 @@ const WordSet& StateWords() {
   return k;
 }
 
+// The verbs relating two properties ("b precedes a", "a leads to b").
+const WordSet& RelationWords() {
+  static const WordSet k = {"precedes", "precede", "preceded", "responds",
+                            "respond",  "follows", "follow",   "implies",
+                            "leads",    "lead",    "causes",   "cause",
+                            "triggers", "trigger", "results"};
+  return k;
+}
+
 // The modals of a permission ("you may go to b", "you can stay at a").
 const WordSet& PermissionWords() {
   static const WordSet k = {"may", "can", "could", "allowed", "permitted"};
@@ -844,10 +853,7 @@ class Splitter {
     if (kGlue.count(prev) > 0) return false;
     // "b always precedes a", "a never holds while b holds": the adverb of
     // the subject's own verb.
-    static const WordSet kRelation = {
-        "precedes", "precede", "responds", "respond", "follows",  "implies",
-        "leads",    "lead",    "causes",   "cause",   "triggers", "results"};
-    if (kRelation.count(Word(i_ + 1)) > 0) return false;
+    if (RelationWords().count(Word(i_ + 1)) > 0) return false;
     if ((w == "never" || w == "always" || w == "eventually") &&
         cur_.atoms.size() == 1 && cur_last_atom_ &&
         StateWords().count(Word(i_ + 1)) > 0) {
@@ -1305,9 +1311,9 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     const std::string one = And({Or(order), Pairwise(order)});
     return {formula(always || stay ? G(one) : one, "exactly_one")};
   }
-  // "s precedes p", "p is preceded by s": no p before an s; "s responds
-  // to p", "s always follows p", "p is always followed by s (or t)": every
-  // p is followed by an s.
+  // Relations between two properties. "p is always followed by s (or
+  // t)", "s responds to p", "s always follows p": every p is followed by
+  // an s; "s precedes p", "p is preceded by s": no p before an s.
   if (order.size() >= 2 && !neg && HasAny(c, {"followed"}) &&
       HasAny(c, {"is", "are", "be", "always"})) {
     const Words rest(order.begin() + 1, order.end());
@@ -1461,7 +1467,6 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   }
   if (one_of) {
     const std::string d = Or(order);
-
     // "either a or b holds infinitely often": G F (a | b) is G F a | G F b.
     if (HasAny(c, {"infinitely", "repeatedly"})) {
       return {formula(G(F(d)), "one_of_repeated")};
@@ -1694,11 +1699,10 @@ Meanings ReadClause(const Item& item, bool forced_negative) {
   Meanings ms = ReadClauseCore(c, forced_negative);
   const bool motion = HasAny(c, MotionWords());
   // Property English names states, not a robot's moves.
-  const bool spec =
-      !motion && !HasAny(c, {"you", "your", "robot", "drone", "we"}) &&
-      (HasAny(c, StateWords()) ||
-       HasAny(c, {"occur", "occurs", "happen", "happens", "follow", "follows",
-                  "precedes", "precede", "preceded", "responds", "respond"}));
+  const bool spec = !motion &&
+                    !HasAny(c, {"you", "your", "robot", "drone", "we"}) &&
+                    (HasAny(c, StateWords()) || HasAny(c, RelationWords()) ||
+                     HasAny(c, {"occur", "occurs", "happen", "happens"}));
   // "b won't happen again": a property's avoidance from the next step on.
   const bool again = HasAny(c, {"again", "anymore"}) ||
                      HasAnyPhrase(c, {"any more", "any longer"});
@@ -1732,11 +1736,13 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
               "at some time", "some point", "some later", "at a later",
               "at least once", "at least one time", "some state", "some step",
               "some moment", "some instant", "a future state"});
+  // "a holds continuously": at every step (a motion's "continuously"
+  // repeats it).
+  const bool steady = !motion && HasAny(c, {"continuously", "continually"});
   const bool always =
       HasAny(c, {"always", "globally", "invariably", "constantly", "forever",
                  "permanently"}) ||
-      (!HasAny(c, MotionWords()) &&
-       HasAny(c, {"continuously", "continually"})) ||
+      steady ||
       HasAnyPhrase(c,
                    {"at all times",      "all the time",      "every step",
                     "at every",          "each step",         "from then on",
@@ -1756,9 +1762,6 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
           c, {"right after", "right away", "right afterwards", "the step after",
               "one step later", "following state", "following step",
               "subsequent state", "subsequent step", "following instant"});
-  // "a holds continuously": at every step (a motion's "continuously"
-  // repeats it).
-  const bool steady = !motion && HasAny(c, {"continuously", "continually"});
   const bool repeat =
       !steady &&
       (HasAny(c, {"infinitely",  "repeatedly",   "patrol",       "patrolling",

@@ -377,6 +377,18 @@ TEST(ReaderTest, RelationWordsAndWholeTraceQualifiers) {
               "G (b -> F c)");
 }
 
+TEST(ReaderTest, WaitingThereAndAvoidanceForGood) {
+  ExpectReads("fly to b and wait there until c happens", {"b", "c"},
+              "F (b & (b U c))");
+  ExpectReads("go to b without ever stopping at c or d", {"b", "c", "d"},
+              "F b & G !c & G !d");
+  ExpectReads("reach b, then avoid c for the rest of the time", {"b", "c"},
+              "F (b & G !c)");
+  ExpectReads("go back and forth between b and c", {"b", "c"}, "G F b & G F c");
+  // A plain "stay there" keeps the place for good.
+  ExpectReads("fly to b and stay there", {"b"}, "F G b");
+}
+
 TEST(ReaderTest, LeavingAPlaceAndPronounObjects) {
   ExpectReads("go into b, leave it, and go into it again", {"b"},
               "F (b & F (!b & F b))");

@@ -1770,10 +1770,11 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
                   "circling",    "circle",       "loop",         "looping",
                   "alternating", "cycle",        "cycling",      "shuttle",
                   "shuttling"}) ||
-       HasAnyPhrase(c, {"again and again", "over and over", "keep visiting",
-                        "keep going", "keep returning", "keep coming",
-                        "always eventually", "never stop", "not stop",
-                        "dont stop", "without end"}));
+       HasAnyPhrase(c,
+                    {"again and again", "over and over", "keep visiting",
+                     "keep going", "keep returning", "keep coming",
+                     "always eventually", "never stop", "not stop", "dont stop",
+                     "without end", "back and forth", "to and fro"}));
   const bool stay = HasAny(c, {"stay", "remain", "wait", "staying", "remaining",
                                "stays", "remains", "keep", "keeps", "persist",
                                "persists", "persisting"}) &&
@@ -2531,7 +2532,16 @@ class Composer {
         return m;
       }
       case Node::Type::kWithout: {
-        const int o = Choose();
+        // ("go to a without ever stopping at b": b at no time, first.)
+        const Node* first = &n.kids[1];
+        while (first->type != Node::Type::kLeaf && !first->kids.empty()) {
+          first = &first->kids.front();
+        }
+        const bool ever =
+            first->type == Node::Type::kLeaf &&
+            HasAny(items_[leaf_items_[static_cast<std::size_t>(first->leaf)]],
+                   {"ever"});
+        const int o = Choose() ^ (ever ? 1 : 0);
         Mission goal = MissionOf(n.kids[0], under_cond);
         Mission avoid = MissionOf(n.kids[1], under_cond);
         if (o == 0 && !goal.steps.empty() && !avoided_.empty()) {
@@ -2691,7 +2701,8 @@ class Composer {
     return it.anchored ||
            HasAnyPhrase(it, {"from then on", "from that point on",
                              "from that moment on", "from there on",
-                             "from then onwards", "from that point onwards"}) ||
+                             "from then onwards", "from that point onwards",
+                             "for the rest of", "for the remainder of"}) ||
            (!it.words.empty() && it.words.front() == "thereafter");
   }
 
@@ -3030,16 +3041,27 @@ void ResolvePronouns(std::vector<Item>& items) {
   };
   const Item* antecedent = nullptr;
   const Item* goal = nullptr;  // the last place to reach, for "there"
-  for (Item& it : items) {
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    Item& it = items[k];
     if (it.conn != Conn::kNone) continue;
-    // "stay out of b until you get there": "there" is the last goal.
+    // "stay out of b until you get there": "there" is the last goal; so
+    // is a wait's ("go to a and wait there until b happens"; a plain "stay
+    // there" is the persistence of AttachBareClauses).
     if (it.atoms.empty() && goal != nullptr) {
       const auto at = std::find(it.words.begin(), it.words.end(), "there");
-      const bool motion = HasAny(it, MotionWords());
+      const bool until_next =
+          k + 1 < items.size() && items[k + 1].conn == Conn::kUntil;
+      const bool motion = HasAny(it, MotionWords()) ||
+                          (until_next && HasAny(it, {"wait", "stay", "remain",
+                                                     "waiting", "staying"}));
       if (at != it.words.end() && motion &&
           (at + 1 == it.words.end() ||
            (*(at + 1) != "is" && *(at + 1) != "are"))) {
         substitute(it, at, *goal);
+        // The wait follows the arrival: "and" is "then".
+        if (until_next && k > 0 && items[k - 1].conn == Conn::kAnd) {
+          items[k - 1].conn = Conn::kThen;
+        }
       }
     }
     if (it.atoms.empty() && antecedent != nullptr &&

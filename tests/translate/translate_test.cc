@@ -403,6 +403,14 @@ TEST(TranslateAccuracyTest, WrittenPatternScopesHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("patterns_selp_heldout.jsonl"),
             70.0);  // measured 75.0
 }
+TEST(TranslateAccuracyTest, WrittenPropertiesDev) {
+  EXPECT_GE(RunWrittenAccuracy("properties_selp_dev.jsonl"),
+            75.0);  // measured 81.2
+}
+TEST(TranslateAccuracyTest, WrittenPropertiesHeldOut) {
+  EXPECT_GE(RunWrittenAccuracy("properties_selp_heldout.jsonl"),
+            58.0);  // measured 63.3
+}
 TEST(TranslateAccuracyTest, WrittenDroneDev) {
   EXPECT_GE(RunWrittenAccuracy("drone_selp_dev.jsonl"), 85.0);  // measured 93.5
 }

@@ -377,6 +377,16 @@ TEST(ReaderTest, RelationWordsAndWholeTraceQualifiers) {
               "G (b -> F c)");
 }
 
+TEST(ReaderTest, StrictlyLaterAndOnlyAfter) {
+  ExpectReads("c becomes true strictly after b becomes true", {"b", "c"},
+              "!c W (b & !c)");
+  ExpectReads("c can only occur after b has occurred", {"b", "c"}, "!c W b");
+  ExpectReads("b is true at some point and c is true at some later point",
+              {"b", "c"}, "F (b & X F c)");
+  // A mission's "later" is its next step.
+  ExpectReads("visit b and later c", {"b", "c"}, "F (b & F c)");
+}
+
 TEST(ReaderTest, WaitingThereAndAvoidanceForGood) {
   ExpectReads("fly to b and wait there until c happens", {"b", "c"},
               "F (b & (b U c))");

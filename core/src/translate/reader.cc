@@ -57,6 +57,7 @@ struct Item {
   bool immediate{false};  // "right after"
   bool persist{false};    // "... and stay there": the last place for good
   bool anchored{false};   // "after which ...": from the previous step on
+  bool strict{false};     // "strictly after"
 };
 
 const WordSet& NegationWords() {
@@ -575,9 +576,16 @@ class Splitter {
       // "a always holds and b eventually holds": a second subject.
       // (Inside a leading condition both are the condition: "whenever a
       // holds and b does not, c holds".)
+      // ("… and b is true at some later point": b after a.)
       if (w == "and" && cur_has_atom_ && cur_has_verb_ && IsAtom(i_ + 1) &&
           SubjectVerbAt(i_ + 2) && !in_condition_) {
-        return take(1, Conn::kAnd);
+        bool later = false;
+        for (std::size_t k = i_ + 1;
+             k < w_.size() && w_[k] != "," && w_[k] != "and" && w_[k] != "or";
+             ++k) {
+          later = later || w_[k] == "later";
+        }
+        return take(1, later ? Conn::kThen : Conn::kAnd);
       }
       if (w == "and" && cur_has_atom_ && OnsetWords().count(next) > 0 &&
           next != "you") {
@@ -753,6 +761,11 @@ class Splitter {
     if (w == "only" && (next == "after" || next == "once")) {
       return take(2, Conn::kOnlyAfter);
     }
+    // "b becomes true strictly after a does": no b up to and including a.
+    if (w == "strictly" && (next == "after" || next == "later")) {
+      strict_next_ = true;
+      return take(2, Conn::kOnlyAfter);
+    }
     // "b must hold right after": an adverb, not a connective.
     // So is an "after" / "before" that ends its clause ("b holds right
     // after and c ...") or is quantified ("b right after every a").
@@ -767,6 +780,12 @@ class Splitter {
            (Word(i_ + 2) == "or" && StepUnit(Word(i_ + 4))))) ||
          (i_ > 0 && StepUnit(prev)))) {
       return std::nullopt;
+    }
+    // "b can only occur after a has occurred": "only" earlier in the clause.
+    if (w == "after" && !trailing && cur_has_atom_ &&
+        std::find(cur_.words.begin(), cur_.words.end(), "only") !=
+            cur_.words.end()) {
+      return take(1, Conn::kOnlyAfter);
     }
     if (w == "after" && !trailing) {
       if (prev == "right" || prev == "immediately" || prev == "directly" ||
@@ -910,6 +929,8 @@ class Splitter {
     Item item;
     item.conn = c;
     item.implicit = implicit;
+    item.strict = strict_next_;
+    strict_next_ = false;
     item.immediate = cur_immediate_;
     cur_immediate_ = false;
     items_.push_back(std::move(item));
@@ -944,6 +965,7 @@ class Splitter {
         if ((it.conn == Conn::kOnlyAfter || closing) &&
             (last == Conn::kThen || last == Conn::kAnd) && out.size() >= 2) {
           last = it.conn;
+          out.back().strict = it.strict;
           continue;
         }
         // ", then" / "then, " -> then; "and if" keeps both.
@@ -1048,6 +1070,7 @@ class Splitter {
   std::string pending_subject_;  // the next clause's elided subject
   bool anchor_next_{false};      // the next clause follows "after which"
   bool pending_copula_{false};   // ... and its elided "is"
+  bool strict_next_{false};      // the connective just taken is strict
 };
 
 // ---------------------------------------------------------------------------
@@ -2005,6 +2028,7 @@ struct Node {
   Conn conn{Conn::kNone};
   bool immediate{false};  // "right after"
   bool weak{false};       // kUntil: "unless", a precedence (W)
+  bool strict{false};     // kOnlyAfter: "strictly after", not at the same step
   int leaf{-1};           // index into the leaves' meanings
   int steps{0};           // kDelay
   std::vector<Node> kids;
@@ -2020,6 +2044,7 @@ struct Step {
   std::vector<std::string> scoped;  // constraints from this step on
   bool weak{false};                 // the guard may hold for good (W)
   bool initial{false};  // a property's state: holds where the step starts
+  bool strict{false};   // a property's "at some later point": X F
 };
 struct Mission {
   std::vector<Step> steps;
@@ -2037,6 +2062,7 @@ std::string ToFormula(const Mission& m) {
     tail = !s.guard.empty()      ? (s.weak ? W(s.guard, in) : U(s.guard, in))
            : s.immediate         ? X(in)
            : s.initial && i == 0 ? in
+           : s.strict            ? X(F(in))
                                  : F(in);
   }
   std::vector<std::string> parts;
@@ -2311,6 +2337,7 @@ class Composer {
         return n;
       case Conn::kOnlyAfter:
         n.type = Node::Type::kOnlyAfter;
+        n.strict = items_[lo + 1].strict;
         n.kids = {left, Parse(lo + 2, hi)};
         return n;
       case Conn::kWithout: {
@@ -2515,7 +2542,7 @@ class Composer {
           const std::string a = Trigger(n.kids[1], under_cond);
           pattern_ += "precedence;";
           Mission out;
-          out.constraints.push_back(W(Not(b), a));
+          out.constraints.push_back(W(Not(b), n.strict ? And({a, Not(b)}) : a));
           return out;
         }
         // "b only after a": !b until a, and b.
@@ -2679,6 +2706,12 @@ class Composer {
     Mission out;
     for (const Node& k : n.kids) {
       Mission m = MissionOf(k, under_cond);
+      // "a is true at some point and b is true at some later point".
+      if (!out.steps.empty() && !m.steps.empty() && IsSpecLeaf(k) &&
+          HasAny(items_[leaf_items_[static_cast<std::size_t>(k.leaf)]],
+                 {"later"})) {
+        m.steps.front().strict = true;
+      }
       if ((scope == 1 || Anchored(k)) && !out.steps.empty()) {
         for (std::string& c : m.constraints) {
           out.steps.back().scoped.push_back(std::move(c));

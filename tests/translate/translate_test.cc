@@ -405,7 +405,7 @@ TEST(TranslateAccuracyTest, WrittenPatternScopesHeldOut) {
 }
 TEST(TranslateAccuracyTest, WrittenPropertiesDev) {
   EXPECT_GE(RunWrittenAccuracy("properties_selp_dev.jsonl"),
-            75.0);  // measured 81.2
+            75.0);  // measured 82.5
 }
 TEST(TranslateAccuracyTest, WrittenPropertiesHeldOut) {
   EXPECT_GE(RunWrittenAccuracy("properties_selp_heldout.jsonl"),

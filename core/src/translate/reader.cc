@@ -40,6 +40,9 @@ enum class Conn {
   kReleasedBy,  // "a holds up to and including b": b R a
 };
 
+// A condition read at every step by its very word ("whenever", "while").
+bool EveryStep(Conn c) { return c == Conn::kWhenever || c == Conn::kWhile; }
+
 bool IsPrefixable(Conn c) {
   return c == Conn::kIf || c == Conn::kWhenever || c == Conn::kWhile ||
          c == Conn::kWhen || c == Conn::kOnce || c == Conn::kAfter ||
@@ -1337,11 +1340,11 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   // Relations between two properties. "p is always followed by s (or
   // t)", "s responds to p", "s always follows p": every p is followed by
   // an s; "s precedes p", "p is preceded by s": no p before an s.
+  const bool at_once = HasAny(c, {"immediately", "directly", "next"});
   if (order.size() >= 2 && !neg && HasAny(c, {"followed"}) &&
       HasAny(c, {"is", "are", "be", "always"})) {
     const Words rest(order.begin() + 1, order.end());
     const std::string effect = HasAny(c, {"or"}) ? Or(rest) : And(rest);
-    const bool at_once = HasAny(c, {"immediately", "directly", "next"});
     return {formula(G(Implies(order[0], at_once ? X(effect) : F(effect))),
                     "response")};
   }
@@ -1352,7 +1355,6 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     if (HasAnyPhrase(c, {"leads to", "lead to", "results in", "result in",
                          "brings about"}) ||
         HasAny(c, {"causes", "cause", "triggers", "trigger"})) {
-      const bool at_once = HasAny(c, {"next", "immediately", "directly"});
       return {formula(G(Implies(a, at_once ? X(b) : F(b))), "response")};
     }
     // "a is necessary for b" / "a is sufficient for b".
@@ -2146,11 +2148,19 @@ class Composer {
     return n;
   }
 
+  // The clause a leaf reads (an empty one for other nodes).
+  const Item& Clause(const Node& n) const {
+    static const Item kNoClause;
+    return n.type == Node::Type::kLeaf
+               ? items_[leaf_items_[static_cast<std::size_t>(n.leaf)]]
+               : kNoClause;
+  }
+
   // A clause of placeholders alone ("b", "b and c"): after "implies" it
   // is a state, not a goal.
   bool BareLeaf(const Node& n) const {
     if (n.type != Node::Type::kLeaf) return false;
-    const Item& item = items_[leaf_items_[static_cast<std::size_t>(n.leaf)]];
+    const Item& item = Clause(n);
     for (std::size_t i = 0; i < item.words.size(); ++i) {
       const std::string& w = item.words[i];
       if (item.atom[i] < 0 && w != "and" && w != "both") return false;
@@ -2464,10 +2474,7 @@ class Composer {
       case Node::Type::kWithout:
         return 2;
       case Node::Type::kCond:
-        return n.conn == Conn::kWhenever || n.conn == Conn::kWhile ||
-                       n.conn == Conn::kIff
-                   ? 1
-                   : 2;
+        return EveryStep(n.conn) || n.conn == Conn::kIff ? 1 : 2;
       default:
         return 1;
     }
@@ -2564,10 +2571,7 @@ class Composer {
         while (first->type != Node::Type::kLeaf && !first->kids.empty()) {
           first = &first->kids.front();
         }
-        const bool ever =
-            first->type == Node::Type::kLeaf &&
-            HasAny(items_[leaf_items_[static_cast<std::size_t>(first->leaf)]],
-                   {"ever"});
+        const bool ever = HasAny(Clause(*first), {"ever"});
         const int o = Choose() ^ (ever ? 1 : 0);
         Mission goal = MissionOf(n.kids[0], under_cond);
         Mission avoid = MissionOf(n.kids[1], under_cond);
@@ -2708,8 +2712,7 @@ class Composer {
       Mission m = MissionOf(k, under_cond);
       // "a is true at some point and b is true at some later point".
       if (!out.steps.empty() && !m.steps.empty() && IsSpecLeaf(k) &&
-          HasAny(items_[leaf_items_[static_cast<std::size_t>(k.leaf)]],
-                 {"later"})) {
+          HasAny(Clause(k), {"later"})) {
         m.steps.front().strict = true;
       }
       if ((scope == 1 || Anchored(k)) && !out.steps.empty()) {
@@ -2730,7 +2733,7 @@ class Composer {
   // that starts where the step before it is reached.
   bool Anchored(const Node& n) const {
     if (n.type != Node::Type::kLeaf) return false;
-    const Item& it = items_[leaf_items_[static_cast<std::size_t>(n.leaf)]];
+    const Item& it = Clause(n);
     return it.anchored ||
            HasAnyPhrase(it, {"from then on", "from that point on",
                              "from that moment on", "from there on",
@@ -2878,10 +2881,8 @@ class Composer {
         Temporal(trigger, /*with_next=*/false) || n.conn == Conn::kImplies;
     if (precedence) {
       // No b before a; "beforehand", "earlier": a at a step before b's.
-      const Item& past =
-          items_[leaf_items_[static_cast<std::size_t>(n.kids[1].leaf)]];
-      const bool strict =
-          HasAny(past, {"beforehand", "earlier", "previously", "strictly"});
+      const bool strict = HasAny(Clause(n.kids[1]), {"beforehand", "earlier",
+                                                     "previously", "strictly"});
       const std::string before = Trigger(n.kids[1], true);
       pattern_ += "precedence;";
       Mission out;
@@ -2932,12 +2933,10 @@ class Composer {
     // holds one step before each a ("a holds if b held in the previous
     // step": a one step after each b).
     auto previous = [&](const Node& k) {
-      return k.type == Node::Type::kLeaf &&
-             HasAnyPhrase(
-                 items_[leaf_items_[static_cast<std::size_t>(k.leaf)]],
-                 {"previous state", "previous step", "previous time",
-                  "the state before", "the step before", "one step earlier",
-                  "one step before", "preceding state", "preceding step"});
+      return HasAnyPhrase(
+          Clause(k), {"previous state", "previous step", "previous time",
+                      "the state before", "the step before", "one step earlier",
+                      "one step before", "preceding state", "preceding step"});
     };
     const bool earlier_result = previous(n.kids[1]);
     const std::string cause = earlier_result ? X(trigger) : trigger;
@@ -2950,18 +2949,15 @@ class Composer {
     }
     // "if b holds now, …", "if a is true in the current state": once, at
     // the start.
+    const Item& condition = Clause(n.kids[0]);
     const bool at_start =
-        n.kids[0].type == Node::Type::kLeaf && [&](const Item& cause) {
-          return HasAny(cause, {"now", "currently", "initially"}) ||
-                 HasAnyPhrase(
-                     cause, {"current state", "current step", "first state",
-                             "first step", "at the start", "at the beginning"});
-        }(items_[leaf_items_[static_cast<std::size_t>(n.kids[0].leaf)]]);
+        HasAny(condition, {"now", "currently", "initially"}) ||
+        HasAnyPhrase(condition,
+                     {"current state", "current step", "first state",
+                      "first step", "at the start", "at the beginning"});
     const bool standing =
-        !under_cond && !at_start &&
-        (!framed_ || n.conn == Conn::kWhenever || n.conn == Conn::kWhile) &&
-        (n.conn == Conn::kWhenever || n.conn == Conn::kWhile ||
-         n.conn == Conn::kIff ||
+        !under_cond && !at_start && (!framed_ || EveryStep(n.conn)) &&
+        (EveryStep(n.conn) || n.conn == Conn::kIff ||
          (temporal_trigger ? o == 1
                            : o == 0 || (spec_trigger && n.conn != Conn::kIf &&
                                         n.conn != Conn::kWhen)));
@@ -3247,14 +3243,15 @@ Composition ReadClauses(std::string_view lifted_text,
     Composition inner = ReadWords(std::move(body), placeholders);
     // (Only when the best reading has a pattern's shape: "after a becomes
     // true, b is true in the following step" is a response, not a scope.)
-    if (inner.spec && !inner.readings.empty() &&
-        Scoped(*scope, inner.readings.front().formula)) {
-      Readings scoped;
-      for (const Reading& r : inner.readings) {
-        if (auto f = Scoped(*scope, r.formula)) {
-          scoped.push_back({*f, r.score, r.pattern + "scope;"});
-        }
+    Readings scoped;
+    for (const Reading& r : inner.readings) {
+      if (auto f = Scoped(*scope, r.formula)) {
+        scoped.push_back({*f, r.score, r.pattern + "scope;"});
+      } else if (scoped.empty()) {
+        break;
       }
+    }
+    if (inner.spec && !scoped.empty()) {
       inner.readings = std::move(scoped);
       return inner;
     }

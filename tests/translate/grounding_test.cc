@@ -223,6 +223,82 @@ TEST(GroundingTest, UnmatchedMentionIsAnErrorNotADroppedWord) {
   EXPECT_EQ(lenient.text, "go to zorblax tower, then a");
 }
 
+// Propositions named by whole clauses, the way specifications name them.
+std::vector<Landmark> Named(
+    std::initializer_list<std::pair<const char*, const char*>> names) {
+  std::vector<Landmark> out;
+  for (const auto& [id, name] : names) {
+    out.push_back(MakeLandmark(id, std::vector<std::string>{name}));
+  }
+  return out;
+}
+
+TEST(GroundingTest, ClauseNamesLiftToStatedPropositions) {
+  auto door =
+      Named({{"door", "the door is open"}, {"alarm", "the alarm is on"}});
+  auto lifted =
+      LiftGrounded("whenever the door is open, the alarm is on", door);
+  ASSERT_TRUE(lifted.has_value());
+  EXPECT_EQ(lifted->text, "whenever a is true, b is true");
+  // The clause keeps its negation and adverbs.
+  lifted = LiftGrounded("the door isn't open until the alarm is on", door);
+  ASSERT_TRUE(lifted.has_value());
+  EXPECT_EQ(lifted->text, "a is not true until b is true");
+  // Pieces of an id around grammar are one mention.
+  auto ids = Props({"door_open", "alarm_on"});
+  EXPECT_EQ(Mentions("the door is never open", ids),
+            (Strings{"door is never open -> door_open"}));
+  lifted = LiftGrounded("the door is never open", ids);
+  ASSERT_TRUE(lifted.has_value());
+  EXPECT_EQ(lifted->text, "a is never true");
+  // A clause with a verb: "goes off", "was pressed"; not a place's name.
+  auto events = Named(
+      {{"alarm", "the alarm goes off"}, {"button", "a button is pressed"}});
+  lifted =
+      LiftGrounded("if the button was pressed, the alarm goes off", events);
+  ASSERT_TRUE(lifted.has_value());
+  EXPECT_EQ(lifted->text, "if a is true, b is true");
+  lifted = LiftGrounded("go to the yellow rooms",
+                        Props({"yellow_rooms", "blue_room"}));
+  ASSERT_TRUE(lifted.has_value());
+  EXPECT_EQ(lifted->text, "go to a");
+  // The same name twice is two mentions.
+  EXPECT_EQ(Mentions("visit the red room only after the red room",
+                     Props({"red_room", "blue_room"})),
+            (Strings{"red room -> red_room", "red room -> red_room"}));
+}
+
+TEST(GroundingTest, ASharedSubjectFollowsItsPredicate) {
+  auto message = Named(
+      {{"sent", "a message is sent"}, {"received", "the message is received"}});
+  EXPECT_EQ(Mentions("if a message is sent, the message will eventually be "
+                     "received",
+                     message),
+            (Strings{"message is sent -> sent",
+                     "the message will eventually be received -> received"}));
+  // "every request": the request no other mention names.
+  auto request = Named(
+      {{"asked", "a request is made"}, {"granted", "the request is granted"}});
+  EXPECT_EQ(Mentions("every request will eventually be granted", request),
+            (Strings{"request -> asked", "granted -> granted"}));
+  // Nothing decides: still ambiguous.
+  auto alone = LiftGrounded("the message arrives", message);
+  ASSERT_FALSE(alone.has_value());
+  EXPECT_EQ(alone.error().reason, "translate.ambiguous_landmark");
+}
+
+TEST(GroundingTest, ParticiplesNameTheirVerbsNouns) {
+  auto ids = Props({"request", "answer", "grant"});
+  EXPECT_EQ(Mentions("each request is answered sooner or later", ids),
+            (Strings{"request -> request", "answered -> answer"}));
+  EXPECT_EQ(Mentions("every request is eventually granted", ids),
+            (Strings{"request -> request", "granted -> grant"}));
+  // A gerund is no verb's noun: "parking" does not name the park.
+  auto lot = LiftGrounded("go to the parking lot", Props({"park", "lot_b"}));
+  ASSERT_FALSE(lot.has_value() && !lot->groundings.empty() &&
+               lot->groundings[0].prop == "park");
+}
+
 TEST(GroundingTest, Deterministic) {
   auto landmarks = Props({"blue_room", "green_room", "landmark_2"});
   const std::string text = "cross the blue into the green, then landmark two";
@@ -275,6 +351,27 @@ TEST(GroundingServiceTest, PropsObjectsWithNamesAndGroundingsInCommandOrder) {
                     {});
   ASSERT_TRUE(named.has_value()) << named.error().ToString();
   EXPECT_TRUE(testing::EquivalentLtlf((*named)["formula"], "F x7"));
+}
+
+TEST(GroundingServiceTest, PropositionsNamedByClausesReadAsProperties) {
+  const json props = {{{"id", "x1"}, {"names", {"The door is open"}}},
+                      {{"id", "x2"}, {"names", {"The alarm goes off"}}},
+                      {{"id", "x3"}, {"names", {"A request is made"}}},
+                      {{"id", "x4"}, {"names", {"The request is granted"}}}};
+  auto formula = [&](const char* text) -> std::string {
+    auto r = TranslateJson({{"text", text}, {"props", props}, {"seed", 1}}, {});
+    if (!r) return "error: " + r.error().reason;
+    return (*r)["formula"];
+  };
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      formula("whenever the door is open, the alarm goes off"),
+      "G (x1 -> x2)"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      formula("the door is open until the alarm goes off"), "x1 U x2"));
+  EXPECT_TRUE(
+      testing::EquivalentLtlf(formula("the door is never open"), "G !x1"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      formula("every request will eventually be granted"), "G (x3 -> F x4)"));
 }
 
 TEST(GroundingServiceTest, PropsEntriesAreStrict) {

@@ -363,6 +363,23 @@ TEST(ReaderTest, PersistenceTurnsOneOffsAndExistenceBefore) {
   ExpectReads("visit c before going to b", {"b", "c"}, "F (c & F b)");
 }
 
+TEST(ReaderTest, ElidedPredicatesAndStatedConditions) {
+  // Placeholders alone beside a stated property share its predicate.
+  ExpectReads("a is true if and only if b or c", kABC, "G (a <-> (b | c))");
+  ExpectReads("a holds only if b does", kAB, "G (a -> b)");
+  ExpectReads("if a is true then b", kAB, "G (a -> b)");
+  ExpectReads("whenever a holds, b and c", kABC, "G (a -> (b & c))");
+  // A mission's goal stays a goal.
+  ExpectReads("if you see a, then b", kAB, "G (a -> F b)");
+  // Conditions stated as "given that", "provided that", "on condition
+  // that".
+  ExpectReads("a is true given that b is true", kAB, "G (b -> a)");
+  ExpectReads("given that a holds, b holds in the next step", kAB,
+              "G (a -> X b)");
+  ExpectReads("a holds on condition that b holds", kAB, "G (b -> a)");
+  ExpectReads("assuming that a holds, b holds", kAB, "G (a -> b)");
+}
+
 TEST(ReaderTest, RelationWordsAndWholeTraceQualifiers) {
   ExpectReads("c leads to b", {"b", "c"}, "G (c -> F b)");
   ExpectReads("b always leads to c eventually", {"b", "c"}, "G (b -> F c)");

@@ -17,6 +17,8 @@ namespace {
 
 // Longest mention, in words.
 constexpr std::size_t kMaxMentionWords = 12;
+// Grammar words that may stand between two pieces of one name.
+constexpr std::size_t kMaxGrammarGap = 3;
 // Quality of a word match by kind: the same word after normalisation, a
 // WordNet synonym, initials, a category word (hypernym).
 constexpr double kSynonymQuality = 0.8;
@@ -50,7 +52,8 @@ const std::unordered_set<std::string>& FunctionWords() {
       "while until till unless before after once twice thrice again "
       "also as because since where wherever which who what how i you "
       "we it its they them your my our their he she me us is are was "
-      "were be been being am do does did dont doesnt not never "
+      "were be been being am isnt arent wasnt werent wont do does did dont "
+      "doesnt not never "
       "always eventually finally last next later now soon still ever "
       "must should shall will would can cannot cant could may might "
       "have has had having go goes going went gone visit visits "
@@ -202,6 +205,11 @@ WordFacts FactsOf(const std::string& word, bool possessive) {
   f.sense = internal::LookUp(word);
   for (const std::string& b : f.sense.bases) keys.push_back(b);
   if (f.sense.bases.empty()) keys.push_back(RuleSingular(word));
+  // A participle or past names its verb's noun ("granted" the `grant`,
+  // "requested" the `request`); not a gerund ("parking" is no park).
+  if (!EndsWith(word, "ing")) {
+    for (const std::string& b : f.sense.verb_bases) keys.push_back(b);
+  }
   const std::size_t plain = keys.size();
   for (std::size_t i = 0; i < plain; ++i) {
     keys.push_back(CanonicalSpelling(keys[i]));
@@ -320,9 +328,19 @@ Vocabulary BuildVocabulary(std::span<const Landmark> landmarks) {
   for (std::size_t l = 0; l < landmarks.size(); ++l) {
     std::set<std::vector<int>> seen;
     for (const std::string& phrase : landmarks[l].phrases) {
+      std::vector<std::string> words = SplitSpaces(phrase);
+      // A name stated as a clause opens with its article ("A request is
+      // made"), not with a label (as "A Street Deli" may).
+      const bool clause =
+          std::any_of(words.begin(), words.end(), [](const std::string& w) {
+            return w == "is" || w == "are" || w == "was" || w == "were" ||
+                   w == "can" || w == "will" || w == "must" || w == "has";
+          });
+      if (clause && (words[0] == "a" || words[0] == "an")) {
+        words.erase(words.begin());
+      }
       std::vector<int> ids;
-      for (const std::string& w : SplitSpaces(phrase))
-        ids.push_back(word_id(w));
+      for (const std::string& w : words) ids.push_back(word_id(w));
       if (ids.empty()) continue;
       for (int id : ids) landmarks_of[id].insert(static_cast<int>(l));
       std::vector<std::vector<int>> variants{ids};
@@ -454,6 +472,33 @@ class Matcher {
     double recall{0};
     int matched{0};
   };
+
+  // Do tokens [a_first, a_end) and [b_first, b_end) match different words
+  // of one of landmark `l`'s names (two pieces of the name, not the name
+  // twice)?
+  bool Complementary(std::size_t a_first, std::size_t a_end,
+                     std::size_t b_first, std::size_t b_end,
+                     std::size_t l) const {
+    for (const Name& name : vocab_.names[l]) {
+      auto words_of = [&](std::size_t first, std::size_t end) {
+        std::set<int> out;
+        for (std::size_t i = first; i < end; ++i) {
+          for (int w : name.words) {
+            if (facts_[i].quality.count(w) > 0) out.insert(w);
+          }
+        }
+        return out;
+      };
+      const std::set<int> a = words_of(a_first, a_end);
+      const std::set<int> b = words_of(b_first, b_end);
+      if (a.empty() || b.empty()) continue;
+      if (std::none_of(a.begin(), a.end(),
+                       [&](int w) { return b.count(w) > 0; })) {
+        return true;
+      }
+    }
+    return false;
+  }
 
   // The score of landmark `l` for tokens [first, end).
   Score ScoreSpan(std::size_t first, std::size_t end, std::size_t l) const {
@@ -766,6 +811,9 @@ Result<std::vector<Grounding>> GroundMentions(
     std::size_t first, end, landmark;
     Matcher::Score score;
     std::size_t length;  // before taking in the rest of the name
+    // Landmarks the mention matches about equally (best first), until a
+    // neighbouring piece of one of their names decides; empty if none.
+    std::vector<std::pair<double, std::size_t>> rivals{};
   };
   std::vector<Chosen> chosen;
   for (const SpanScores& s : spans) {
@@ -803,13 +851,38 @@ Result<std::vector<Grounding>> GroundMentions(
            tokens[core_first - 1].word == "any" ||
            (core_first > 1 && tokens[core_first - 1].word == "the" &&
             tokens[core_first - 2].word == "all"));
-      if (rivals.size() > 1 && quantified) continue;
+      if (rivals.size() > 1 && quantified) {
+        // "every request ... granted" with "a request is made" and "the
+        // request is granted": the quantified noun is the landmark no
+        // other mention names.
+        std::vector<std::pair<double, std::size_t>> unnamed;
+        for (const auto& r : rivals) {
+          if (std::none_of(chosen.begin(), chosen.end(), [&](const Chosen& c) {
+                return c.rivals.empty() && c.landmark == r.second;
+              })) {
+            unnamed.push_back(r);
+          }
+        }
+        if (unnamed.size() != 1 || unnamed.size() == rivals.size()) continue;
+        for (std::size_t i = s.first; i < s.end; ++i) {
+          owner[i] = static_cast<int>(chosen.size());
+        }
+        const std::size_t l = unnamed.front().second;
+        chosen.push_back({s.first, s.end, l,
+                          matcher.ScoreSpan(s.first, s.end, l),
+                          s.end - s.first});
+        continue;
+      }
       if (rivals.size() > 1) {
         std::stable_sort(
             rivals.begin() + 1, rivals.end(),
             [](const auto& x, const auto& y) { return x.first > y.first; });
-        return Unexpected(
-            Ambiguous(text, SpanOf(tokens, s.first, s.end), rivals, landmarks));
+        for (std::size_t i = s.first; i < s.end; ++i) {
+          owner[i] = static_cast<int>(chosen.size());
+        }
+        chosen.push_back({s.first, s.end, s.scores[0].second, s.details[0],
+                          s.end - s.first, std::move(rivals)});
+        continue;
       }
     }
     for (std::size_t i = s.first; i < s.end; ++i) {
@@ -873,6 +946,62 @@ Result<std::vector<Grounding>> GroundMentions(
   }
   std::sort(chosen.begin(), chosen.end(),
             [](const Chosen& x, const Chosen& y) { return x.first < y.first; });
+  // Two pieces of one landmark's name around a few words of grammar are
+  // one mention when they match different words of it: "the door is never
+  // open" for `door_open` ("room_a only after room_a" is two), "the message
+  // will be received" for "the message is received" (the shared subject
+  // alone matched "a message is sent" as well).
+  std::vector<Chosen> merged;
+  for (const Chosen& m : chosen) {
+    if (!merged.empty() && m.first > merged.back().end &&
+        m.first - merged.back().end <= kMaxGrammarGap) {
+      Chosen& last = merged.back();
+      auto may_be = [](const Chosen& c, std::size_t l) {
+        return c.landmark == l ||
+               std::any_of(c.rivals.begin(), c.rivals.end(),
+                           [&](const auto& r) { return r.second == l; });
+      };
+      // The landmark both pieces may name; an ambiguous piece follows the
+      // other.
+      std::size_t l = last.rivals.empty() ? last.landmark : m.landmark;
+      bool grammar = may_be(last, l) && may_be(m, l) &&
+                     (last.rivals.empty() || m.rivals.empty());
+      for (std::size_t i = last.end; i <= m.first && grammar; ++i) {
+        const std::string& w = tokens[i].word;
+        grammar = !tokens[i].break_before &&
+                  (i == m.first || (IsFunction(w) && w != "and" && w != "or" &&
+                                    w != "then" && w != "but"));
+      }
+      if (grammar &&
+          matcher.Complementary(last.first, last.end, m.first, m.end, l)) {
+        // Disjoint words of one name: their shares of it add up.
+        const Matcher::Score a = matcher.ScoreSpan(last.first, last.end, l);
+        const Matcher::Score b = matcher.ScoreSpan(m.first, m.end, l);
+        last.landmark = l;
+        last.rivals.clear();
+        last.score.score = std::min(1.0, a.score + b.score);
+        last.score.recall = std::min(1.0, a.recall + b.recall);
+        last.end = m.end;
+        last.length = last.end - last.first;  // the grammar costs nothing
+        continue;
+      }
+    }
+    merged.push_back(m);
+  }
+  chosen = std::move(merged);
+  // A mention still ambiguous: the one with the best score is the error.
+  const Chosen* ambiguous = nullptr;
+  for (const Chosen& m : chosen) {
+    if (!m.rivals.empty() && (ambiguous == nullptr ||
+                              m.rivals[0].first > ambiguous->rivals[0].first)) {
+      ambiguous = &m;
+    }
+  }
+  if (ambiguous != nullptr) {
+    return Unexpected(
+        Ambiguous(text, SpanOf(tokens, ambiguous->first, ambiguous->end),
+                  ambiguous->rivals, landmarks));
+  }
   std::vector<Grounding> out;
   for (const Chosen& m : chosen) {
     // Words taken in lower the precision part of the score.

@@ -77,6 +77,14 @@ struct Lexicon {
     std::vector<long> adjectives = Senses(word, ADJ, kSynonymSenses);
     sense.synsets = nouns;
     for (long a : adjectives) sense.synsets.push_back(-a);  // own namespace
+    std::vector<std::string> verb_bases;
+    for (char* base = morphstr(buffer.data(), VERB); base != nullptr;
+         base = morphstr(nullptr, VERB)) {
+      if (word != base) verb_bases.emplace_back(base);
+    }
+    for (const std::string& base : verb_bases) {
+      if (!Senses(base, VERB, 1).empty()) sense.verb_bases.push_back(base);
+    }
     sense.known = !nouns.empty() || !adjectives.empty() ||
                   !Senses(word, VERB, 1).empty() ||
                   !Senses(word, ADV, 1).empty();

@@ -25,6 +25,10 @@ struct WordSense {
   bool place{false};
   /// WordNet knows the word (as any part of speech).
   bool known{false};
+  /// Verb base forms of an inflected verb ("granted" -> "grant", "sent" ->
+  /// "send", "goes" -> "go"), without the word itself; empty for a word
+  /// that is no inflected verb.
+  std::vector<std::string> verb_bases;
 };
 
 /// Looks `word` up (lower case, ASCII letters/digits). Answers are cached

@@ -6,6 +6,8 @@
 #include <set>
 #include <sstream>
 
+#include "lexicon.h"
+
 namespace selp::translate {
 namespace {
 
@@ -34,6 +36,78 @@ std::string PhraseOf(std::string_view text) {
 
 bool IsArticle(const std::string& w) {
   return w == "the" || w == "a" || w == "an";
+}
+
+bool IsCopula(const std::string& w) {
+  static const std::set<std::string, std::less<>> kWords{
+      "is", "are",  "was",   "were",  "be",    "been",
+      "am", "isnt", "arent", "wasnt", "werent"};
+  return kWords.count(w) > 0;
+}
+
+// An inflected verb that is no plural noun: "pressed", "rang", "sent" are
+// verbs, "rooms" is a plural before it is a verb.
+bool Inflected(const std::string& w) {
+  const internal::WordSense sense = internal::LookUp(w);
+  return !sense.verb_bases.empty() && sense.bases.empty();
+}
+
+// The words a mention that is a whole clause ("the door is open", "the
+// alarm goes off", "a user can print") lifts to: the placeholder stated as
+// true, keeping the clause's own negation and adverbs ("the door is never
+// open" -> "a is never true"), so the reader reads a property of states, not
+// a place to visit. Empty when the mention is no clause: no subject followed
+// by a copula, an auxiliary or (after an article or pronoun) an inflected
+// verb.
+std::vector<std::string> ClauseWords(std::span<const Token> tokens,
+                                     const Grounding& g,
+                                     const std::string& placeholder) {
+  static const std::set<std::string, std::less<>> kKept{
+      "not", "never", "no", "always", "eventually", "still", "also"};
+  static const std::set<std::string, std::less<>> kAuxiliaries{
+      "can", "cannot", "cant",   "will", "must", "shall", "should",
+      "may", "does",   "doesnt", "has",  "have", "had"};
+  static const std::set<std::string, std::less<>> kObjectOpeners{
+      "a",     "an", "the",  "off", "on",   "up",   "down", "out", "above",
+      "below", "to", "into", "for", "from", "with", "by",   "at",  "over"};
+  static const std::set<std::string, std::less<>> kPronouns{
+      "it", "we", "i", "he", "she", "they", "you"};
+  auto word = [&](std::size_t i) -> const std::string& {
+    return tokens[i].word;
+  };
+  auto content = [&](std::size_t i) {
+    return !IsCopula(word(i)) && !IsArticle(word(i)) &&
+           kKept.count(word(i)) == 0 && kAuxiliaries.count(word(i)) == 0;
+  };
+  const bool determined = IsArticle(word(g.first)) ||
+                          kPronouns.count(word(g.first)) > 0 ||
+                          (g.first > 0 && IsArticle(word(g.first - 1)));
+  std::size_t predicate = g.end;
+  for (std::size_t i = g.first + 1; i < g.end && predicate == g.end; ++i) {
+    const bool subject = content(i - 1) || kPronouns.count(word(i - 1)) > 0;
+    if (!subject) continue;
+    if ((IsCopula(word(i)) && i + 1 < g.end && content(g.end - 1)) ||
+        (kAuxiliaries.count(word(i)) > 0 && i + 1 < g.end) ||
+        (determined && !word(i).ends_with("ing") &&
+         (Inflected(word(i)) ||
+          // "makes a request", "goes off": a verb before its object
+          (i + 1 < g.end && !internal::LookUp(word(i)).verb_bases.empty() &&
+           kObjectOpeners.count(word(i + 1)) > 0)))) {
+      predicate = i;
+    }
+  }
+  if (predicate == g.end) return {};
+  std::vector<std::string> out{placeholder, "is"};
+  for (std::size_t i = predicate; i < g.end; ++i) {
+    const std::string& w = word(i);
+    if (w.ends_with("nt") && (IsCopula(w) || kAuxiliaries.count(w) > 0)) {
+      out.emplace_back("not");
+    }
+    if (w == "cannot") out.emplace_back("not");
+    if (kKept.count(w) > 0) out.push_back(w);
+  }
+  out.emplace_back("true");
+  return out;
 }
 
 Result<LiftedCommand> LiftWith(std::string_view text,
@@ -73,7 +147,9 @@ Result<LiftedCommand> LiftWith(std::string_view text,
       lifted.mapping.emplace_back(name, g.prop);
     }
     placeholder_at.push_back(out.size());
-    out.push_back(it->second);
+    std::vector<std::string> clause = ClauseWords(tokens, g, it->second);
+    if (clause.empty()) clause.push_back(it->second);
+    out.insert(out.end(), clause.begin(), clause.end());
     next = g.end;
     lifted.groundings.push_back(g);
   }

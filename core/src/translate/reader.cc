@@ -824,8 +824,13 @@ class Splitter {
             cur_.words.end()) {
       return take(1, Conn::kOnlyIf);
     }
+    if (w == "on" && next == "condition" && Word(i_ + 2) == "that") {
+      return take(3, Conn::kIf);
+    }
     if (w == "if" || (w == "in" && next == "case") ||
-        (w == "provided" && next == "that")) {
+        ((w == "provided" || w == "given" || w == "assuming" ||
+          w == "supposing") &&
+         next == "that")) {
       if (prev == "even" || prev == "as") return std::nullopt;
       return take(w == "if" ? 1 : 2, Conn::kIf);
     }
@@ -2316,6 +2321,8 @@ class Composer {
         n.type = Node::Type::kCond;
         n.conn = c;
         n.kids = {Parse(lo + 2, hi), left};
+        SharePredicate(left, n.kids[0]);
+        SharePredicate(n.kids[0], left);
         return n;
       case Conn::kImplies:
         // Logic's vocabulary: bare placeholders on either side are states
@@ -2336,6 +2343,7 @@ class Composer {
         // "a can only happen if b happened before" is a precedence.
         if (IsSpecLeaf(left)) {
           Node right = Parse(lo + 2, hi);
+          SharePredicate(left, right);
           n.type =
               IsPastLeaf(right) ? Node::Type::kOnlyAfter : Node::Type::kCond;
           n.conn = Conn::kIf;
@@ -2435,6 +2443,8 @@ class Composer {
         n.type = Node::Type::kCond;
         n.conn = c;
         n.immediate = items_[lo].immediate;
+        SharePredicate(cond, result);
+        SharePredicate(result, cond);
         n.kids = {cond, result};
         if (otherwise < hi) n.kids.push_back(Parse(otherwise + 1, hi));
         return n;
@@ -2445,6 +2455,35 @@ class Composer {
     return n.type == Node::Type::kLeaf &&
            leaves_[static_cast<std::size_t>(n.leaf)].front().spec;
   }
+  // "a is true if and only if b or c", "if a holds then b", "a holds only
+  // if b does": a clause of placeholders alone (and an elided verb) beside
+  // a stated property shares its predicate, so it is a state, not a goal.
+  void SharePredicate(const Node& stated, const Node& bare) {
+    if (!IsSpecLeaf(stated) || bare.type != Node::Type::kLeaf) return;
+    static const WordSet kList = {"and",  "or",   "both", "either", "too",
+                                  "also", "does", "do",   "is",     "are"};
+    const std::size_t k = leaf_items_[static_cast<std::size_t>(bare.leaf)];
+    Item& item = items_[k];
+    bool placeholders = false;
+    for (std::size_t i = 0; i < item.words.size(); ++i) {
+      if (item.atom[i] >= 0) {
+        placeholders = true;
+      } else if (kList.count(item.words[i]) == 0) {
+        return;
+      }
+    }
+    if (!placeholders) return;
+    while (!item.words.empty() && item.atom.back() < 0 &&
+           kList.count(item.words.back()) > 0 && item.words.back() != "and" &&
+           item.words.back() != "or") {
+      item.words.pop_back();
+      item.atom.pop_back();
+    }
+    item.words.push_back("holds");
+    item.atom.push_back(-1);
+    leaves_[static_cast<std::size_t>(bare.leaf)] = ReadClause(item, false);
+  }
+
   bool IsPastLeaf(const Node& n) const {
     return n.type == Node::Type::kLeaf &&
            leaves_[static_cast<std::size_t>(n.leaf)].front().kind ==

@@ -380,6 +380,34 @@ TEST(ReaderTest, ElidedPredicatesAndStatedConditions) {
   ExpectReads("assuming that a holds, b holds", kAB, "G (a -> b)");
 }
 
+TEST(ReaderTest, ValuesOverStepsFramesAndAdverbs) {
+  // A second value of the same subject, counted from the clause before.
+  ExpectReads(
+      "whenever a is on, it is off in the next state and on again in the "
+      "state after that",
+      kAB, "G (a -> (X !a & X X a))");
+  ExpectReads("a is off now and on in the next state", kAB, "!a & X a");
+  // "in the same state" is at once.
+  ExpectReads("a and b cannot hold in the same state", kAB, "G !(a & b)");
+  // "always" over the condition's steps.
+  ExpectReads("a is always true when b is true", kAB, "G (b -> a)");
+  ExpectReads("a always holds if b holds", kAB, "G (b -> a)");
+  ExpectReads("if b holds, a always holds from then on", kAB, "G (b -> G a)");
+  // "always eventually" is infinitely often; "eventually always" is a
+  // persistence.
+  ExpectReads("b is always eventually true", kAB, "G F b");
+  ExpectReads("a and b are always eventually true", kAB, "G F a & G F b");
+  ExpectReads("b is eventually always true", kAB, "F G b");
+  // A condition stated without its verb.
+  ExpectReads("if a infinitely often then b infinitely often", kAB,
+              "G F a -> G F b");
+  // "from any state": every state.
+  ExpectReads("from any state, eventually a holds", kAB, "G F a");
+  // "also" after a verb is an adverb, not a new clause.
+  ExpectReads("if a is initially on, then it is also on after three steps", kAB,
+              "a -> X X X a");
+}
+
 TEST(ReaderTest, RelationWordsAndWholeTraceQualifiers) {
   ExpectReads("c leads to b", {"b", "c"}, "G (c -> F b)");
   ExpectReads("b always leads to c eventually", {"b", "c"}, "G (b -> F c)");

@@ -202,6 +202,14 @@ const std::vector<Frame>& Frames() {
       {{"globally", ","}, "G"},
       {{"in", "all", "states", ","}, "G"},
       {{"in", "every", "state", ","}, "G"},
+      {{"from", "any", "state", ","}, "G"},
+      {{"from", "every", "state", ","}, "G"},
+      {{"for", "any", "state", ","}, "G"},
+      {{"for", "every", "state", ","}, "G"},
+      {{"for", "all", "states", ","}, "G"},
+      {{"in", "any", "state", ","}, "G"},
+      {{"from", "any", "state"}, "G"},
+      {{"from", "every", "state"}, "G"},
       {{"in", "all", "steps", ","}, "G"},
       {{"at", "all", "steps", ","}, "G"},
       {{"globally"}, "G"},
@@ -607,7 +615,8 @@ class Splitter {
       // "a becomes true and stays true": the hold starts where the change
       // happens; "a is true now and false in the next state".
       static const WordSet kHold = {"stays", "remains", "stay", "remain"};
-      static const WordSet kValue = {"true", "false"};
+      static const WordSet kValue = {"true", "false", "on",
+                                     "off",  "high",  "low"};
       // (The subject may be "it", resolved later.)
       const bool it_subject = cur_.atoms.empty() && !cur_.words.empty() &&
                               cur_.words.front() == "it" &&
@@ -696,6 +705,11 @@ class Splitter {
     if ((w == "while" || w == "whilst") && IsAtom(i_ + 1) && cur_has_atom_) {
       return take(1, Conn::kWhile);
     }
+    // "it is also on", "b must also hold": an adverb.
+    static const WordSet kAuxiliary = {"is",   "are",   "was",    "were",
+                                       "will", "must",  "should", "can",
+                                       "does", "shall", "would"};
+    if (w == "also" && kAuxiliary.count(prev) > 0) return std::nullopt;
     if (w == "but" || w == "also" || w == ";" || w == "while" ||
         w == "whilst") {
       if (w == "but" && (next == "not" || next == "never") &&
@@ -1390,8 +1404,8 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
       (HasAnyPhrase(c, {"the same", "same as", "equivalent to",
                         "are equivalent", "same value", "same truth"}) ||
        HasAny(c, {"equals", "equal", "iff"})) &&
-      !HasAnyPhrase(c,
-                    {"same time", "same moment", "same step", "same instant"});
+      !HasAnyPhrase(c, {"same time", "same moment", "same step", "same instant",
+                        "same state", "same time step"});
   if (same) {
     std::string f = Iff(order[0], order[1]);
     if (neg) f = Not(f);
@@ -1488,6 +1502,16 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     std::vector<std::string> each;
     for (const std::string& a : order) each.push_back(F(G(a)));
     return {formula(Or(each), "one_of_persistence")};
+  }
+  // "a is always eventually true": at every step, a later one: infinitely
+  // often ("eventually always" is the persistence below).
+  if (state && !one_of &&
+      HasAnyPhrase(c, {"always eventually", "always finally",
+                       "globally eventually", "always sooner or later"})) {
+    std::vector<std::string> each;
+    for (const std::string& a : order) each.push_back(G(F(a)));
+    return {formula(And(each), "infinitely_often"),
+            formula(G(F(all)), "infinitely_often_together", -1)};
   }
   // A motion at every time, eventually ("at any time you will visit a
   // sooner or later"), is a repetition, not a persistence.
@@ -1729,10 +1753,13 @@ Meanings ReadClause(const Item& item, bool forced_negative) {
   Meanings ms = ReadClauseCore(c, forced_negative);
   const bool motion = HasAny(c, MotionWords());
   // Property English names states, not a robot's moves.
-  const bool spec = !motion &&
-                    !HasAny(c, {"you", "your", "robot", "drone", "we"}) &&
-                    (HasAny(c, StateWords()) || HasAny(c, RelationWords()) ||
-                     HasAny(c, {"occur", "occurs", "happen", "happens"}));
+  const bool spec =
+      !motion && !HasAny(c, {"you", "your", "robot", "drone", "we"}) &&
+      (HasAny(c, StateWords()) || HasAny(c, RelationWords()) ||
+       HasAny(c, {"occur", "occurs", "happen", "happens"}) ||
+       // "if a infinitely often, then b infinitely often"
+       (c.conn == Conn::kNone && HasPhrase(c, "infinitely often") &&
+        c.words.size() == c.atoms.size() + 2));
   // "b won't happen again": a property's avoidance from the next step on.
   const bool again = HasAny(c, {"again", "anymore"}) ||
                      HasAnyPhrase(c, {"any more", "any longer"});
@@ -1866,8 +1893,9 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
                      (HasAny(c, {"outside"}) && !KeepsOut(c));
   const bool together =
       HasAny(c, {"together", "simultaneously", "both", "concurrently"}) ||
-      HasAnyPhrase(c, {"same time", "at once", "mutually exclusive",
-                       "same moment", "same step"});
+      HasAnyPhrase(c,
+                   {"same time", "at once", "mutually exclusive", "same moment",
+                    "same step", "same state", "same instant"});
 
   // "eventually a and b hold together": one state of both ("both" alone
   // does not say at once: "both a and b hold eventually").
@@ -2323,6 +2351,7 @@ class Composer {
         n.kids = {Parse(lo + 2, hi), left};
         SharePredicate(left, n.kids[0]);
         SharePredicate(n.kids[0], left);
+        if (c != Conn::kIff) AlwaysAtTheConditionsSteps(left);
         return n;
       case Conn::kImplies:
         // Logic's vocabulary: bare placeholders on either side are states
@@ -2482,6 +2511,24 @@ class Composer {
     item.words.push_back("holds");
     item.atom.push_back(-1);
     leaves_[static_cast<std::size_t>(bare.leaf)] = ReadClause(item, false);
+  }
+
+  // "a is always true when b is true": the "always" ranges over b's steps
+  // (every step where b holds, a holds), not over the rest of the trace.
+  void AlwaysAtTheConditionsSteps(const Node& response) {
+    if (!IsSpecLeaf(response)) return;
+    const std::size_t k = leaf_items_[static_cast<std::size_t>(response.leaf)];
+    Item& item = items_[k];
+    if (HasAny(item, {"stays", "remains", "forever", "thereafter", "onwards",
+                      "eventually", "again", "never"}) ||
+        HasPhrase(item, "from then on")) {
+      return;
+    }
+    auto at = std::find(item.words.begin(), item.words.end(), "always");
+    if (at == item.words.end()) return;
+    item.atom.erase(item.atom.begin() + (at - item.words.begin()));
+    item.words.erase(at);
+    leaves_[static_cast<std::size_t>(response.leaf)] = ReadClause(item, false);
   }
 
   bool IsPastLeaf(const Node& n) const {

@@ -287,6 +287,19 @@ TEST(GroundingTest, ASharedSubjectFollowsItsPredicate) {
   EXPECT_EQ(alone.error().reason, "translate.ambiguous_landmark");
 }
 
+TEST(GroundingTest, TheSubjectOfAGroundedPredicateIsNoLandmark) {
+  auto states = Named({{"x1", "locked"}, {"x2", "open"}, {"x3", "unlocked"}});
+  EXPECT_EQ(Mentions("if the door is locked, it will not open until someone "
+                     "unlocks it",
+                     states),
+            (Strings{"locked -> x1", "open -> x2", "unlocks -> x3"}));
+  // A place after "the" still is one.
+  auto park =
+      LiftGrounded("go to the library and then the park", Props({"park"}));
+  ASSERT_FALSE(park.has_value());
+  EXPECT_EQ(park.error().reason, "translate.unmatched_landmark");
+}
+
 TEST(GroundingTest, ParticiplesNameTheirVerbsNouns) {
   auto ids = Props({"request", "answer", "grant"});
   EXPECT_EQ(Mentions("each request is answered sooner or later", ids),

@@ -848,6 +848,13 @@ int TriggerProp(const Command& c, std::size_t* at = nullptr) {
                                  "when",     "soon",    "every", "upon",
                                  "each",     "anytime", "since"};
   for (std::size_t i = 0; i < c.words.size(); ++i) {
+    // "after that", "once this is done": the clause before, no trigger.
+    static const List kAnaphora = {"that", "this", "which", "it", "then"};
+    if (i + 1 < c.words.size() &&
+        std::find(kAnaphora.begin(), kAnaphora.end(), c.words[i + 1]) !=
+            kAnaphora.end()) {
+      continue;
+    }
     for (std::string_view t : kTriggers) {
       if (c.words[i] != t) continue;
       int p = c.PropAfter(i);
@@ -964,7 +971,13 @@ std::optional<Readings> ParseTwo(const Command& c) {
         {G(Implies(c.props[t], X(other(t)))), -2, "prompt_reaction"},
         {G(Iff(other(t), X(c.props[t]))), -3, "bound_delay"}};
   }
-  if (prompt) {
+  // "in the next step a holds, and later b": a next step with no
+  // condition is no reaction.
+  const bool reaction_cue =
+      trigger >= 0 || c.HasAny({"follow", "followed", "follows", "responds",
+                                "response", "reaction", "triggers", "causes",
+                                "succeeded", "preceded", "implies"});
+  if (prompt && reaction_cue) {
     int t = trigger >= 0 ? trigger : 0;
     return Readings{
         {G(Implies(c.props[t], X(other(t)))), 0, "prompt_reaction"},

@@ -329,14 +329,10 @@ Vocabulary BuildVocabulary(std::span<const Landmark> landmarks) {
     std::set<std::vector<int>> seen;
     for (const std::string& phrase : landmarks[l].phrases) {
       std::vector<std::string> words = SplitSpaces(phrase);
-      // A name stated as a clause opens with its article ("A request is
-      // made"), not with a label (as "A Street Deli" may).
-      const bool clause =
-          std::any_of(words.begin(), words.end(), [](const std::string& w) {
-            return w == "is" || w == "are" || w == "was" || w == "were" ||
-                   w == "can" || w == "will" || w == "must" || w == "has";
-          });
-      if (clause && (words[0] == "a" || words[0] == "an")) {
+      // A name a person wrote opens with its article ("A request is
+      // made"); only an id's words make "a" a label ("room_a").
+      if (&phrase != &landmarks[l].phrases.front() && words.size() > 1 &&
+          (words[0] == "a" || words[0] == "an")) {
         words.erase(words.begin());
       }
       std::vector<int> ids;
@@ -932,6 +928,26 @@ Result<std::vector<Grounding>> GroundMentions(
              (tokens[end].capitalised ||
               NameLike(tokens[end], FactsOf(tokens[end].word, false)))) {
         ++end;
+      }
+      // The subject of a grounded predicate ("the door is locked" with a
+      // proposition named "locked") names no landmark.
+      static const std::unordered_set<std::string> kCopulas = WordSet(
+          "is are was were be been will must can cannot should shall may "
+          "might isnt arent wasnt werent wont");
+      std::size_t verb = end;
+      bool copula = false;
+      while (verb < n && verb - end < 4 && owner[verb] < 0 &&
+             !tokens[verb].break_before &&
+             (kCopulas.count(tokens[verb].word) > 0 ||
+              tokens[verb].word == "not" || tokens[verb].word == "never" ||
+              tokens[verb].word == "always" || tokens[verb].word == "be")) {
+        copula = copula || kCopulas.count(tokens[verb].word) > 0;
+        ++verb;
+      }
+      if (copula && verb < n && owner[verb] >= 0 &&
+          !tokens[verb].break_before) {
+        i = end - 1;
+        continue;
       }
       const Span span = SpanOf(tokens, i, end);
       const std::string mention = TextOf(text, span);

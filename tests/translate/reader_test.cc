@@ -408,6 +408,28 @@ TEST(ReaderTest, ValuesOverStepsFramesAndAdverbs) {
               "a -> X X X a");
 }
 
+TEST(ReaderTest, LaterStepsDeadlinesAndStopping) {
+  // A later step after a stated one, the time phrase the sequence's.
+  ExpectReads("a holds and at some time after that b holds", kAB, "a & F b");
+  ExpectReads(
+      "in the next moment, a holds and at some time after that b "
+      "holds",
+      kAB, "X (a & F b)");
+  ExpectReads(
+      "a is true in the next step and eventually after that b is "
+      "true",
+      kAB, "X (a & F b)");
+  // A deadline: now or in the next step.
+  ExpectReads("whenever a holds, b holds by the next step at the latest", kAB,
+              "G (a -> (b | X b))");
+  // What stops is the subject; "stop at" a place is a visit.
+  ExpectReads("a eventually stops", kAB, "F G !a");
+  ExpectReads("eventually a stops holding", kAB, "F G !a");
+  ExpectReads("a never stops", kAB, "G a");
+  ExpectReads("never stop at a", kAB, "G !a");
+  ExpectReads("go to b but never stop at a", kAB, "F b & G !a");
+}
+
 TEST(ReaderTest, RelationWordsAndWholeTraceQualifiers) {
   ExpectReads("c leads to b", {"b", "c"}, "G (c -> F b)");
   ExpectReads("b always leads to c eventually", {"b", "c"}, "G (b -> F c)");

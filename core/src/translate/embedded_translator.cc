@@ -368,7 +368,9 @@ bool IsPatrolling(const Command& c) {
                       "never cease", "never end", "no limit", "no limits",
                       "finite number", "ever stop", "all the time",
                       "cannot stop", "cant stop", "any time in the future"}) &&
-      !(c.HasAny({"until", "till"}) && c.HasAny({"stop", "stopping"}))) {
+      !(c.HasAny({"until", "till"}) && c.HasAny({"stop", "stopping"})) &&
+      // ("never stop at b" is no visit at all)
+      !c.HasAnyPhrase({"stop at", "stop in", "stop by"})) {
     return true;
   }
   if ((c.Has("always") || c.HasAnyPhrase({"any point in time", "all times"})) &&

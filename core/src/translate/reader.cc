@@ -102,7 +102,7 @@ const WordSet& StateWords() {
       "sent",     "received", "acknowledged", "served",   "false",   "off",
       "low",      "valid",    "ready",        "done",     "busy",    "open",
       "closed",   "happened", "occurred",     "held",     "was",     "were",
-      "became"};
+      "became",   "holding"};
   return k;
 }
 
@@ -566,6 +566,26 @@ class Splitter {
       }
       if (w == "and" && next == "after" && kAnaphora.count(Word(i_ + 2))) {
         return take(3, Conn::kThen);
+      }
+      // "and at some time after that", "and eventually after that", "and
+      // some time later": a later step, the time phrase the sequence's.
+      if (w == "and" || w == ",") {
+        static const WordSet kLater = {
+            "at",     "some",    "a",     "time",       "point",
+            "moment", "step",    "state", "eventually", "sometime",
+            "later",  "instant", "future"};
+        std::size_t k = i_ + 1;
+        while (k < w_.size() && k - i_ <= 5 && kLater.count(w_[k]) > 0 &&
+               w_[k] != "later") {
+          ++k;
+        }
+        const bool after_that =
+            k + 1 < w_.size() && w_[k] == "after" && kAnaphora.count(w_[k + 1]);
+        const bool later = k < w_.size() && k > i_ + 1 && w_[k] == "later" &&
+                           (w_[i_ + 1] == "some" || w_[i_ + 1] == "at");
+        if (cur_has_atom_ && (after_that || later)) {
+          return take(k + (after_that ? 2 : 1) - i_, Conn::kThen);
+        }
       }
       // "a holds and from then on b holds": from a's step on.
       if (w == "and" && (next == "thereafter" ||
@@ -1317,6 +1337,23 @@ std::string Occurrences(const std::string& f, int n) {
 // Readings of property English that the mission reading lacks: bounded
 // next, "from some point on ... forever", "not always", "one of",
 // "at most one of", "at most once" for a state. Empty when none applies.
+// "a eventually stops", "eventually b will stop": the placeholder is what
+// stops (not "stop at a", a place to stop at).
+bool SubjectStops(const Item& c) {
+  static const WordSet kBetween = {"eventually", "will",  "must",   "finally",
+                                   "never",      "does",  "doesnt", "not",
+                                   "wont",       "shall", "should", "later"};
+  static const WordSet kStop = {"stop", "stops", "cease", "ceases"};
+  for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
+    if (c.atom[i] < 0) continue;
+    std::size_t k = i + 1;
+    while (k < c.words.size() && kBetween.count(c.words[k]) > 0) ++k;
+    if (k >= c.words.size() || kStop.count(c.words[k]) == 0) continue;
+    return k + 1 == c.words.size() || c.words[k + 1].ends_with("ing");
+  }
+  return false;
+}
+
 Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
                         bool always, bool eventual, bool stay, bool state,
                         const Words& order) {
@@ -1432,11 +1469,17 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
       HasAnyPhrase(c, {"stop holding", "stops holding", "stop being",
                        "stops being", "ceases to", "cease to", "stop occurring",
                        "stops occurring", "stop happening", "stops happening"});
-  if (!neg && (HasAny(c, {"finitely"}) || stops)) {
+  if (!neg && (HasAny(c, {"finitely"}) || stops || SubjectStops(c))) {
     return {formula(F(G(Not(all))), "finitely_often")};
   }
+  // "b holds in the next step at the latest": now or in the next step.
+  if (!neg && HasAnyPhrase(c, {"at the latest", "at latest"}) &&
+      HasAnyPhrase(c, {"next step", "next state", "next cycle", "next moment",
+                       "next instant", "next time step"})) {
+    return {formula(Or({all, X(all)}), "by_the_next_step")};
+  }
   // "a never stops holding": it holds from here on.
-  if (neg && stops) {
+  if (neg && (stops || SubjectStops(c))) {
     return {formula(G(all), "never_stops")};
   }
   // "a and b hold in turn", "a and b alternate".
@@ -1751,12 +1794,12 @@ Meanings ReadClause(const Item& item, bool forced_negative) {
     return ms;
   }
   Meanings ms = ReadClauseCore(c, forced_negative);
-  const bool motion = HasAny(c, MotionWords());
+  const bool motion = HasAny(c, MotionWords()) && !SubjectStops(c);
   // Property English names states, not a robot's moves.
   const bool spec =
       !motion && !HasAny(c, {"you", "your", "robot", "drone", "we"}) &&
       (HasAny(c, StateWords()) || HasAny(c, RelationWords()) ||
-       HasAny(c, {"occur", "occurs", "happen", "happens"}) ||
+       HasAny(c, {"occur", "occurs", "happen", "happens"}) || SubjectStops(c) ||
        // "if a infinitely often, then b infinitely often"
        (c.conn == Conn::kNone && HasPhrase(c, "infinitely often") &&
         c.words.size() == c.atoms.size() + 2));
@@ -1780,7 +1823,7 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   bool route = false;
   Words order = RouteOrder(c, &route);
   const bool neg = forced_negative || Negative(c);
-  const bool motion = HasAny(c, MotionWords());
+  const bool motion = HasAny(c, MotionWords()) && !SubjectStops(c);
   const bool state = HasAny(c, StateWords()) && !motion;
   // ("at all future times" is every step.)
   const bool all_future = HasAnyPhrase(c, {"all future", "every future"});
@@ -1827,11 +1870,13 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
                   "circling",    "circle",       "loop",         "looping",
                   "alternating", "cycle",        "cycling",      "shuttle",
                   "shuttling"}) ||
-       HasAnyPhrase(c,
-                    {"again and again", "over and over", "keep visiting",
-                     "keep going", "keep returning", "keep coming",
-                     "always eventually", "never stop", "not stop", "dont stop",
-                     "without end", "back and forth", "to and fro"}));
+       HasAnyPhrase(c, {"again and again", "over and over", "keep visiting",
+                        "keep going", "keep returning", "keep coming",
+                        "always eventually", "without end", "back and forth",
+                        "to and fro"}) ||
+       // ("never stop at b" is no visit at all)
+       (HasAnyPhrase(c, {"never stop", "not stop", "dont stop"}) &&
+        !HasAnyPhrase(c, {"stop at", "stop in", "stop by"})));
   const bool stay = HasAny(c, {"stay", "remain", "wait", "staying", "remaining",
                                "stays", "remains", "keep", "keeps", "persist",
                                "persists", "persisting"}) &&
@@ -1965,7 +2010,9 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
     }
   }
   if (neg) {
-    const bool stop = HasAny(c, {"stop", "stopping", "cease", "end"});
+    // "never stop visiting a" repeats; "never stop at a" avoids a.
+    const bool stop = HasAny(c, {"stop", "stopping", "cease", "end"}) &&
+                      !HasAnyPhrase(c, {"stop at", "stop in", "stop by"});
     if (stop && !forced_negative) {
       return {{Kind::kRepeat, order, false, "", 0, "patrolling"}};
     }

@@ -73,6 +73,21 @@ TEST(ReaderTest, AvoidanceScope) {
   ExpectReads("you must never leave a", {"a"}, "G a");
   // The other scope stays an alternative reading.
   EXPECT_TRUE(InTop("go to a without touching b", kAB, "F a & G !b", 4));
+  // "on your way to a", "without first", a later verb of motion.
+  ExpectReads("avoid b on your way to a", kAB, "!b U a");
+  ExpectReads("stay away from b en route to a", kAB, "!b U a");
+  ExpectReads("go to a without first passing through b", kAB, "!b U a");
+  ExpectReads("go to a but do not first go through b", kAB, "!b U a");
+  ExpectReads("avoid b and travel to a", kAB, "F a & G !b");
+  ExpectReads("visit b on your way to a", kAB, "F (b & F a)");
+  // A place avoided and permitted once the goal is reached is avoided
+  // until then; permitted, it is no goal.
+  ExpectReads("avoid b on your way to a. once you get to a you can go to b",
+              kAB, "!b U a");
+  EXPECT_TRUE(InTop(
+      "go to a while avoiding b and if you have reached a then you can go "
+      "to b",
+      kAB, "!b U a", 2));
 }
 
 TEST(ReaderTest, GeneralSpecificationEnglish) {

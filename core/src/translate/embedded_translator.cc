@@ -756,6 +756,26 @@ std::vector<bool> ImmediateSteps(const Command& c, const Words& order) {
 
 std::vector<bool> NegatedOnly(const Command& c);
 
+// Every mention of landmark `l` outside a negation follows a permission's
+// modal ("then you can go to a"): a place allowed, not a goal.
+bool PermittedOnly(const Command& c, std::size_t l) {
+  static const std::set<std::string, std::less<>> kModals = {
+      "can", "may", "allowed", "free", "permitted"};
+  bool permitted = false;
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    if (c.prop[i] != static_cast<int>(l)) continue;
+    bool negated = false, modal = false;
+    for (std::size_t k = i; k-- > 0 && i - k <= 5 && c.prop[k] < 0;) {
+      negated = negated || IsNegationWord(c.words[k]);
+      modal = modal || kModals.count(c.words[k]) > 0;
+    }
+    if (negated) continue;
+    if (!modal || c.HasAny({"must", "need", "have", "should"})) return false;
+    permitted = true;
+  }
+  return permitted;
+}
+
 Readings ParseSequence(const Command& c) {
   Words order = TemporalOrder(c);
   if (std::vector<bool> immediate = ImmediateSteps(c, order);
@@ -783,7 +803,7 @@ Readings ParseSequence(const Command& c) {
   if (HasOrderedCue(c) && order.size() == 2 && Negated(c)) {
     const std::size_t later = static_cast<std::size_t>(
         std::find(c.props.begin(), c.props.end(), order[1]) - c.props.begin());
-    if (NegatedOnly(c)[later]) {
+    if (NegatedOnly(c)[later] || PermittedOnly(c, later)) {
       return {{U(Not(order[1]), order[0]), 0, "past_avoidance"},
               {ordered, -2, "ordered_visit"}};
     }
@@ -974,11 +994,13 @@ std::optional<Readings> ParseTwo(const Command& c) {
         {G(Iff(other(t), X(c.props[t]))), -3, "bound_delay"}};
   }
   // "in the next step a holds, and later b": a next step with no
-  // condition is no reaction.
+  // condition is no reaction ("go to b immediately afterwards" is one).
   const bool reaction_cue =
-      trigger >= 0 || c.HasAny({"follow", "followed", "follows", "responds",
-                                "response", "reaction", "triggers", "causes",
-                                "succeeded", "preceded", "implies"});
+      trigger >= 0 ||
+      c.HasAny({"follow", "followed", "follows", "responds", "response",
+                "reaction", "triggers", "causes", "succeeded", "preceded",
+                "implies", "immediately", "right", "directly", "straight",
+                "instantly", "promptly", "means"});
   if (prompt && reaction_cue) {
     int t = trigger >= 0 ? trigger : 0;
     return Readings{
@@ -1028,8 +1050,13 @@ std::optional<Readings> ParseTwo(const Command& c) {
     const std::string f = other(enabler);
     bool permission = c.HasAny({"can", "cannot", "cant", "allowed", "may",
                                 "permitted", "avoid", "able"});
-    bool sequence = c.HasAny({"then", "finally"}) ||
-                    (c.Has("first") && c.words.back() != "first");
+    // ("without first passing a", "do not first go to a": no visit first)
+    const bool denied_first =
+        c.HasAnyPhrase({"without first", "not first", "never first",
+                        "dont first", "nor first"});
+    bool sequence =
+        c.HasAny({"then", "finally"}) ||
+        (c.Has("first") && c.words.back() != "first" && !denied_first);
     // "visit f but do not visit f before e": f is itself a goal.
     static const std::set<std::string, std::less<>> kImperatives = {
         "go",   "reach",  "visit", "move", "navigate",
@@ -1103,10 +1130,14 @@ std::optional<Readings> ParseTwo(const Command& c) {
 
 std::vector<bool> NegatedOnly(const Command& c) {
   static const std::set<std::string, std::less<>> kBreak = {
-      "then",  "while",   "but",      "after",   "before", "until",
-      "till",  "finally", "also",     "first",   "later",  "once",
-      "when",  "if",      "whenever", "however", "so",     "instead",
-      "visit", "go",      "reach",    "head",    "move"};
+      "then", "while",   "but",      "after",   "before", "until",
+      "till", "finally", "also",     "first",   "later",  "once",
+      "when", "if",      "whenever", "however", "so",     "instead"};
+  // A new verb phrase after an avoided landmark list ends the scope.
+  static const std::set<std::string, std::less<>> kVerbs = {
+      "visit", "go",       "reach", "head",  "move",    "travel",
+      "fly",   "navigate", "drive", "walk",  "proceed", "advance",
+      "get",   "return",   "come",  "enter", "arrive"};
   std::vector<int> positive(c.props.size(), 0);
   std::vector<int> negative(c.props.size(), 0);
   bool in_scope = false;
@@ -1121,14 +1152,11 @@ std::vector<bool> NegatedOnly(const Command& c) {
       (in_scope ? negative : positive)[c.prop[i]]++;
       continue;
     }
-    if (in_scope && kBreak.count(w) > 0 &&
-        !(w == "visit" || w == "go" || w == "reach" || w == "move" ||
-          w == "head")) {
-      in_scope = false;
-    }
-    // After an avoided landmark list, a new verb phrase ends the scope.
-    if (in_scope && (w == "visit" || w == "go" || w == "reach" || w == "move" ||
-                     w == "head")) {
+    // ("without first passing a": the negation's own "first")
+    const bool negated_first =
+        w == "first" && i > 0 && IsNegationWord(c.words[i - 1]);
+    if (in_scope && kBreak.count(w) > 0 && !negated_first) in_scope = false;
+    if (in_scope && kVerbs.count(w) > 0) {
       bool seen_prop = false;
       for (std::size_t k = i; k-- > 0 && !IsNegationWord(c.words[k]);) {
         seen_prop = seen_prop || c.prop[k] >= 0;

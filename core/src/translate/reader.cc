@@ -843,6 +843,17 @@ class Splitter {
       return take(1, Conn::kUntil);
     }
     if (w == "up" && next == "until") return take(2, Conn::kUntil);
+    // "avoid a on your way to b": until b is reached.
+    if (w == "on" && Word(i_ + 2) == "way" && Word(i_ + 3) == "to" &&
+        (next == "your" || next == "the" || next == "its" || next == "my" ||
+         next == "our") &&
+        cur_has_atom_ && Negative(cur_) && (IsAtom(i_ + 4) || IsAtom(i_ + 5))) {
+      return take(4, Conn::kUntil);
+    }
+    if (w == "en" && next == "route" && Word(i_ + 2) == "to" && cur_has_atom_ &&
+        Negative(cur_) && (IsAtom(i_ + 3) || IsAtom(i_ + 4))) {
+      return take(3, Conn::kUntil);
+    }
     // "a holds at least until b": b need not come.
     if (w == "at" && next == "least" &&
         (Word(i_ + 2) == "until" || Word(i_ + 2) == "till")) {
@@ -1080,7 +1091,11 @@ class Splitter {
       const bool negative = Negative(marked);
       // "reach a, do not touch b on your way", "head to a, but do not pass
       // through b first": b is avoided until a.
-      const bool marked_first = n > 1 && kFirst.count(marked.words.back()) > 0;
+      // ("do not first go through b": the negation's own "first")
+      const bool marked_first =
+          n > 1 &&
+          (kFirst.count(marked.words.back()) > 0 ||
+           HasAnyPhrase(marked, {"not first", "never first", "dont first"}));
       if ((on_the_way || marked_first) && negative) {
         conn.conn = Conn::kWithout;
         continue;
@@ -2174,6 +2189,22 @@ class Composer {
         }));
   }
 
+  // "go to b avoiding a; once you reach b you may go to a": a place the
+  // mission avoids and later permits is avoided only until the goal.
+  void PermittedAfterTheGoal(Mission& m) const {
+    if (m.steps.empty()) return;
+    const std::string& goal = m.steps.back().event;
+    for (const Meanings& leaf : leaves_) {
+      if (leaf.front().pattern != "permission") continue;
+      for (const std::string& a : leaf.front().atoms) {
+        if (a == goal) continue;
+        for (std::string& c : m.constraints) {
+          if (c == G(Not(a))) c = U(Not(a), goal);
+        }
+      }
+    }
+  }
+
   // Every clause that names something reads as property English.
   bool spec() const {
     bool any = false;
@@ -2201,6 +2232,7 @@ class Composer {
       pattern_.clear();
       next_point_ = 0;
       Mission m = MissionOf(root, false);
+      PermittedAfterTheGoal(m);
       std::string f = ToFormula(m);
       if (global_ && !f.empty() && f.rfind("G ", 0) != 0) f = G(f);
       if (!f.empty()) out.push_back({f, score_, "reader:" + pattern_});

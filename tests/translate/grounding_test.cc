@@ -300,6 +300,19 @@ TEST(GroundingTest, TheSubjectOfAGroundedPredicateIsNoLandmark) {
   EXPECT_EQ(park.error().reason, "translate.unmatched_landmark");
 }
 
+TEST(GroundingTest, ADefiniteHeadNounNamesTheOneMentionedBefore) {
+  auto landmarks = Props({"landmark_1", "landmark_2", "red_room"});
+  EXPECT_EQ(Mentions("go to landmark two, avoid the red room until you have "
+                     "been to the landmark",
+                     landmarks),
+            (Strings{"landmark two -> landmark_2", "red room -> red_room",
+                     "landmark -> landmark_2"}));
+  // With none of its kind before it, it is still ambiguous.
+  auto alone = LiftGrounded("go to the landmark", landmarks);
+  ASSERT_FALSE(alone.has_value());
+  EXPECT_EQ(alone.error().reason, "translate.ambiguous_landmark");
+}
+
 TEST(GroundingTest, ParticiplesNameTheirVerbsNouns) {
   auto ids = Props({"request", "answer", "grant"});
   EXPECT_EQ(Mentions("each request is answered sooner or later", ids),

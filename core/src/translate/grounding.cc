@@ -810,6 +810,7 @@ Result<std::vector<Grounding>> GroundMentions(
     // Landmarks the mention matches about equally (best first), until a
     // neighbouring piece of one of their names decides; empty if none.
     std::vector<std::pair<double, std::size_t>> rivals{};
+    bool definite{false};  // "the landmark": may refer back
   };
   std::vector<Chosen> chosen;
   for (const SpanScores& s : spans) {
@@ -869,6 +870,12 @@ Result<std::vector<Grounding>> GroundMentions(
                           s.end - s.first});
         continue;
       }
+      // "go to landmark two, avoid b until you have been to the
+      // landmark": a definite head noun may name the one landmark of its
+      // kind mentioned before it (decided after the pieces are joined).
+      const bool definite = core_first > 0 && core_end - core_first == 1 &&
+                            (tokens[core_first - 1].word == "the" ||
+                             tokens[core_first - 1].word == "that");
       if (rivals.size() > 1) {
         std::stable_sort(
             rivals.begin() + 1, rivals.end(),
@@ -877,7 +884,7 @@ Result<std::vector<Grounding>> GroundMentions(
           owner[i] = static_cast<int>(chosen.size());
         }
         chosen.push_back({s.first, s.end, s.scores[0].second, s.details[0],
-                          s.end - s.first, std::move(rivals)});
+                          s.end - s.first, std::move(rivals), definite});
         continue;
       }
     }
@@ -1005,6 +1012,22 @@ Result<std::vector<Grounding>> GroundMentions(
     merged.push_back(m);
   }
   chosen = std::move(merged);
+  for (Chosen& m : chosen) {
+    if (m.rivals.empty() || !m.definite) continue;
+    std::vector<std::size_t> named;
+    for (const auto& r : m.rivals) {
+      if (std::any_of(chosen.begin(), chosen.end(), [&](const Chosen& c) {
+            return c.rivals.empty() && c.landmark == r.second &&
+                   c.end <= m.first;
+          })) {
+        named.push_back(r.second);
+      }
+    }
+    if (named.size() != 1) continue;
+    m.landmark = named.front();
+    m.score = matcher.ScoreSpan(m.first, m.end, m.landmark);
+    m.rivals.clear();
+  }
   // A mention still ambiguous: the one with the best score is the error.
   const Chosen* ambiguous = nullptr;
   for (const Chosen& m : chosen) {

@@ -445,6 +445,21 @@ TEST(ReaderTest, LaterStepsDeadlinesAndStopping) {
   ExpectReads("go to b but never stop at a", kAB, "F b & G !a");
 }
 
+TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
+  // An until whose end need not come is weak.
+  ExpectReads("a must hold until b holds, but b need not ever hold", kAB,
+              "a W b");
+  ExpectReads("a holds until b, though b may never hold", kAB, "a W b");
+  // "after that", "afterwards": avoided from the step on.
+  ExpectReads("a must eventually hold, and after that b must never hold", kAB,
+              "F (a & G !b)");
+  EXPECT_TRUE(
+      InTop("go to a and after that never go to b", kAB, "F (a & G !b)", 3));
+  ExpectReads("visit a, and afterwards avoid b", kAB, "F (a & X G !b)");
+  // "before it": the one named before it comes first.
+  ExpectReads("there is no b without an a before it", kAB, "!b U a");
+}
+
 TEST(ReaderTest, RelationWordsAndWholeTraceQualifiers) {
   ExpectReads("c leads to b", {"b", "c"}, "G (c -> F b)");
   ExpectReads("b always leads to c eventually", {"b", "c"}, "G (b -> F c)");

@@ -453,6 +453,17 @@ Words TemporalOrder(const Command& c) {
     const bool via_word =
         w == "via" || w == "through" || w == "past" ||
         ((w == "way" || w == "first") && i > 0 && c.words[i - 1] == "by");
+    // "there is no b without an a before it": a, then b.
+    if (w == "before" && i + 1 < c.words.size() &&
+        kAnaphora.count(c.words[i + 1]) > 0) {
+      std::size_t at = 0;
+      const int r = c.PropBefore(i, &at);
+      const int l = r >= 0 ? c.PropBefore(at) : -1;
+      if (l >= 0) {
+        edge(r, l);
+        continue;
+      }
+    }
     // "do not visit b without visiting a": a first.
     // "reach a without passing b": a first.
     if (w == "without" && i + 1 < c.words.size() &&
@@ -1040,6 +1051,20 @@ std::optional<Readings> ParseTwo(const Command& c) {
     int forbidden = NegatedProp(c);
     if (trigger >= 0) forbidden = 1 - trigger;
     if (forbidden < 0) forbidden = 1;
+    // "visit a, and afterwards avoid b": a is a goal, b avoided from it on.
+    static const std::set<std::string, std::less<>> kImperatives = {
+        "go", "visit", "reach", "head", "move", "navigate", "travel", "fly"};
+    if (trigger < 0 && !c.words.empty() &&
+        kImperatives.count(c.words.front()) > 0) {
+      const std::string& goal = c.props[1 - forbidden];
+      Readings r{{F(And({goal, X(G(Not(c.props[forbidden])))})), 0,
+                  "visit_then_avoid"}};
+      for (Reading& alt : future(forbidden)) {
+        alt.score -= 2;
+        r.push_back(std::move(alt));
+      }
+      return r;
+    }
     return future(forbidden);
   }
   if (until_cue) {

@@ -399,7 +399,7 @@ class Splitter {
       ++i_;
     }
     FlushClause();
-    return FirstThingsFirst(Tidy(std::move(items_)));
+    return UntilNotNeeded(FirstThingsFirst(Tidy(std::move(items_))));
   }
 
  private:
@@ -562,9 +562,12 @@ class Splitter {
       if (w == "and" &&
           (next == "then" || next == "finally" || next == "lastly" ||
            next == "later" || next == "next" || next == "afterwards")) {
+        anchor_next_ = next == "afterwards";
         return take(2, Conn::kThen);
       }
+      // "a, and after that never b": b avoided from a's step on.
       if (w == "and" && next == "after" && kAnaphora.count(Word(i_ + 2))) {
+        anchor_next_ = true;
         return take(3, Conn::kThen);
       }
       // "and at some time after that", "and eventually after that", "and
@@ -697,6 +700,7 @@ class Splitter {
     }
     if (w == "then" || w == "finally" || w == "lastly" || w == "afterwards" ||
         w == "afterward" || w == "thereafter" || w == "subsequently") {
+      anchor_next_ = w == "afterwards" || w == "afterward" || w == "thereafter";
       return take(1, Conn::kThen);
     }
     // "every a is followed by b" is one response, not a sequence.
@@ -1054,6 +1058,28 @@ class Splitter {
 
   // "head to b, but first go to a", "go to b, but visit a first": the
   // step marked first comes before the clause it follows.
+  // "a holds until b holds, but b need not ever hold": the until is weak,
+  // and the last clause says only that.
+  static std::vector<Item> UntilNotNeeded(std::vector<Item> items) {
+    const std::size_t n = items.size();
+    if (n < 5 || items[n - 2].conn == Conn::kNone) return items;
+    const Item& last = items[n - 1];
+    if (last.conn != Conn::kNone || last.atoms.size() != 1 ||
+        !HasAnyPhrase(last, {"need not", "neednt", "does not have to",
+                             "doesnt have to", "does not need to",
+                             "doesnt need to", "may never", "might never"})) {
+      return items;
+    }
+    for (std::size_t k = n - 2; k-- > 1;) {
+      if (items[k].conn == Conn::kUntil && items[k + 1].atoms == last.atoms) {
+        items[k].conn = Conn::kUnless;
+        items.resize(n - 2);
+        break;
+      }
+    }
+    return items;
+  }
+
   static std::vector<Item> FirstThingsFirst(std::vector<Item> items) {
     static const WordSet kFirst = {"first", "beforehand", "firstly"};
     for (std::size_t k = 1; k + 1 < items.size(); ++k) {

@@ -319,6 +319,11 @@ TEST(GroundingTest, ParticiplesNameTheirVerbsNouns) {
             (Strings{"request -> request", "answered -> answer"}));
   EXPECT_EQ(Mentions("every request is eventually granted", ids),
             (Strings{"request -> request", "granted -> grant"}));
+  // A noun names the event of its verb (WordNet's derivations).
+  auto events = Props({"acknowledgement", "arrival", "lot_b"});
+  EXPECT_EQ(
+      Mentions("once the robot arrives, the alarm is acknowledged", events),
+      (Strings{"arrives -> arrival", "acknowledged -> acknowledgement"}));
   // A gerund is no verb's noun: "parking" does not name the park.
   auto lot = LiftGrounded("go to the parking lot", Props({"park", "lot_b"}));
   ASSERT_FALSE(lot.has_value() && !lot->groundings.empty() &&

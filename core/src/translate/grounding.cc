@@ -207,8 +207,10 @@ WordFacts FactsOf(const std::string& word, bool possessive) {
   if (f.sense.bases.empty()) keys.push_back(RuleSingular(word));
   // A participle or past names its verb's noun ("granted" the `grant`,
   // "requested" the `request`); not a gerund ("parking" is no park).
+  // A noun names its verb's event ("acknowledgement" is "acknowledged").
   if (!EndsWith(word, "ing")) {
     for (const std::string& b : f.sense.verb_bases) keys.push_back(b);
+    for (const std::string& v : f.sense.derived_verbs) keys.push_back(v);
   }
   const std::size_t plain = keys.size();
   for (std::size_t i = 0; i < plain; ++i) {

@@ -46,6 +46,39 @@ struct Lexicon {
     return out;
   }
 
+  // The verbs a noun synset's `word` is derived from (or gives).
+  static std::vector<std::string> DerivedVerbs(long offset,
+                                               const std::string& word) {
+    std::vector<std::string> out;
+    std::string empty;
+    SynsetPtr synset = read_synset(NOUN, offset, empty.data());
+    if (synset == nullptr) return out;
+    // The pointer's source word is `word` or a spelling of it
+    // ("acknowledgement" and WordNet's "acknowledgment").
+    auto spelling = [&](int from) {
+      if (from <= 0 || from > synset->wcount) return from == 0;
+      const std::string w = synset->words[from - 1];
+      const std::size_t d = w.size() > word.size() ? w.size() - word.size()
+                                                   : word.size() - w.size();
+      return w == word ||
+             (d <= 1 && w.size() >= 6 && w.compare(0, 6, word, 0, 6) == 0);
+    };
+    for (int i = 0; i < synset->ptrcount; ++i) {
+      if (synset->ptrtyp[i] != DERIVATION || synset->ppos[i] != VERB ||
+          !spelling(synset->pfrm[i]) || synset->pto[i] <= 0) {
+        continue;
+      }
+      SynsetPtr verb = read_synset(VERB, synset->ptroff[i], empty.data());
+      if (verb == nullptr) continue;
+      if (synset->pto[i] <= verb->wcount) {
+        out.emplace_back(verb->words[synset->pto[i] - 1]);
+      }
+      free_synset(verb);
+    }
+    free_synset(synset);
+    return out;
+  }
+
   // The hypernyms (and instance hypernyms) of a noun synset.
   static std::vector<long> Parents(long offset) {
     std::vector<long> out;
@@ -71,8 +104,19 @@ struct Lexicon {
       if (word != base) sense.bases.emplace_back(base);
     }
     std::vector<long> nouns = Senses(word, NOUN, kSynonymSenses);
+    std::string noun = word;
     if (nouns.empty() && !sense.bases.empty()) {
-      nouns = Senses(sense.bases.front(), NOUN, kSynonymSenses);
+      noun = sense.bases.front();
+      nouns = Senses(noun, NOUN, kSynonymSenses);
+    }
+    for (long n : nouns) {
+      for (std::string& v : DerivedVerbs(n, noun)) {
+        if (v != word &&
+            std::find(sense.derived_verbs.begin(), sense.derived_verbs.end(),
+                      v) == sense.derived_verbs.end()) {
+          sense.derived_verbs.push_back(std::move(v));
+        }
+      }
     }
     std::vector<long> adjectives = Senses(word, ADJ, kSynonymSenses);
     sense.synsets = nouns;

@@ -29,6 +29,9 @@ struct WordSense {
   /// "send", "goes" -> "go"), without the word itself; empty for a word
   /// that is no inflected verb.
   std::vector<std::string> verb_bases;
+  /// Verbs WordNet derives the word's two most common noun senses from
+  /// ("acknowledgement" -> "acknowledge", "arrival" -> "arrive").
+  std::vector<std::string> derived_verbs;
 };
 
 /// Looks `word` up (lower case, ASCII letters/digits). Answers are cached

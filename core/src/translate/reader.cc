@@ -1870,7 +1870,7 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   const bool all_future = HasAnyPhrase(c, {"all future", "every future"});
   const bool eventual =
       HasAny(c, {"eventually", "later", "ultimately", "finally", "afterwards",
-                 "afterward"}) ||
+                 "afterward", "sometime", "sometimes", "someday"}) ||
       (HasAny(c, {"future"}) && !all_future) ||
       HasAnyPhrase(
           c, {"sooner or later", "at some point", "some time", "in the end",

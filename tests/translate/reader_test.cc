@@ -456,6 +456,8 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
   EXPECT_TRUE(
       InTop("go to a and after that never go to b", kAB, "F (a & G !b)", 3));
   ExpectReads("visit a, and afterwards avoid b", kAB, "F (a & X G !b)");
+  // "proceed to b" is a move ("b does not proceed a" misspells precede).
+  ExpectReads("go to a, then proceed to b", kAB, "F (a & F b)");
   // "before it": the one named before it comes first.
   ExpectReads("there is no b without an a before it", kAB, "!b U a");
 }

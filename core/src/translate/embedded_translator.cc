@@ -712,12 +712,16 @@ bool OrderingBefore(const Command& c) {
 }
 
 bool HasOrderedCue(const Command& c) {
-  return c.HasAny({"until",   "till",     "unless",      "only",
-                   "never",   "not",      "cannot",      "cant",
-                   "dont",    "avoid",    "avoiding",    "without",
-                   "latter",  "former",   "specific",    "away",
-                   "bypass",  "strict",   "strictly",    "proceed",
-                   "precede", "precedes", "predecessor", "successor"}) ||
+  // "b does not proceed a" misspells "precede"; "proceed to b" is a move.
+  for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
+    if (c.words[i] == "proceed" && c.prop[i + 1] >= 0) return true;
+  }
+  return c.HasAny({"until",    "till",        "unless",   "only",
+                   "never",    "not",         "cannot",   "cant",
+                   "dont",     "avoid",       "avoiding", "without",
+                   "latter",   "former",      "specific", "away",
+                   "bypass",   "strict",      "strictly", "precede",
+                   "precedes", "predecessor", "successor"}) ||
          c.HasAnyPhrase({"stay away", "keep away"}) || OrderingBefore(c);
 }
 

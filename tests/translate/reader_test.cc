@@ -60,6 +60,18 @@ TEST(ReaderTest, RoutesAreSequences) {
   ExpectReads("go past a and b to c", kABC, "F (a & F (b & F c))");
 }
 
+TEST(ReaderTest, EmphaticAlwaysAndRoutesByVisiting) {
+  // An opening "always" on a route or sequence of places repeats nothing.
+  ExpectReads("always go through a to get to b", kAB, "F (a & F b)");
+  ExpectReads("always go from a to b", kAB, "F (a & F b)");
+  ExpectReads("always go through a before going to b", kAB, "F (a & F b)");
+  // On places without an order it still patrols.
+  ExpectReads("always go to a and b", kAB, "G F a & G F b");
+  // "by touching a", "by visiting a": a route through a.
+  ExpectReads("go to b by touching a", kAB, "F (a & F b)");
+  ExpectReads("go to b by visiting a", kAB, "F (a & F b)");
+}
+
 TEST(ReaderTest, AvoidanceScope) {
   // Restricted: avoided on the way to the goal (the datasets' reading of
   // "to a but not through b" and "do not visit b without visiting a").

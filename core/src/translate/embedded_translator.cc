@@ -373,11 +373,13 @@ bool IsPatrolling(const Command& c) {
       !c.HasAnyPhrase({"stop at", "stop in", "stop by"})) {
     return true;
   }
+  // ("always go through a to get to b" is a route, said emphatically.)
   if ((c.Has("always") || c.HasAnyPhrase({"any point in time", "all times"})) &&
       !Negated(c) &&
       !c.HasAny({"if", "whenever", "once", "after", "when", "before", "until",
                  "then", "immediately", "next", "right", "occurs", "holds",
-                 "happens"})) {
+                 "happens", "through", "via", "past"}) &&
+      !(c.Has("from") && c.Has("to"))) {
     return true;
   }
   for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {

@@ -1206,9 +1206,13 @@ Words RouteOrder(const Item& c, bool* route) {
         w == "way" && i >= 2 &&
         (c.words[i - 2] == "on" || c.words[i - 2] == "along") &&
         i + 1 < c.words.size() && c.words[i + 1] == "to";
+    // "to b by first visiting a", "to b by touching a", "by way of a".
+    static const WordSet kByVia = {"way",      "first",    "touching",
+                                   "visiting", "passing",  "going",
+                                   "crossing", "entering", "stopping"};
     const bool cue = kRoute.count(w) > 0 || on_the_way ||
                      (w == "by" && i + 1 < c.words.size() &&
-                      (c.words[i + 1] == "way" || c.words[i + 1] == "first"));
+                      kByVia.count(c.words[i + 1]) > 0);
     if (cue) {
       *route = true;
       if (!before.empty() && state == 0) state = 1;
@@ -2091,7 +2095,8 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
     return {{Kind::kPast, order, false, "", 0, "precedence"},
             {Kind::kState, order, false, "", -1.5, "state"}};
   }
-  if (repeat || (always && motion && !stay)) {
+  // ("always go through a to get to b": a route, said emphatically)
+  if (repeat || (always && motion && !stay && !(route && order.size() >= 2))) {
     return {{Kind::kRepeat, order, false, "", 0, "patrolling"},
             {Kind::kVisit, order, false, "", -2, "visit"}};
   }
@@ -3380,6 +3385,32 @@ Words Tokenize(std::string_view text) {
 
 namespace {
 
+// "always go through a to get to b", "always go from a to b", "always
+// visit a before b": an opening "always" on a route or a sequence of
+// places stresses the order, it repeats nothing.
+Words WithoutEmphaticAlways(Words words,
+                            std::span<const std::string> placeholders) {
+  if (words.size() < 4 || words[0] != "always" ||
+      MotionWords().count(words[1]) == 0) {
+    return words;
+  }
+  std::set<std::string> places;
+  bool order = false, from = false, to = false;
+  static const WordSet kOrder = {"through", "via", "past", "before", "then"};
+  for (const std::string& w : words) {
+    if (std::find(placeholders.begin(), placeholders.end(), w) !=
+        placeholders.end()) {
+      places.insert(w);
+    }
+    order = order || kOrder.count(w) > 0;
+    from = from || w == "from";
+    to = to || w == "to";
+  }
+  if (places.size() < 2 || !(order || (from && to))) return words;
+  words.erase(words.begin());
+  return words;
+}
+
 Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   Composition out;
   std::string frame;
@@ -3392,6 +3423,7 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
        kCondition.count(words[lead->words.size()]) > 0)) {
     words = WithoutFraming(std::move(words), &frame);
   }
+  words = WithoutEmphaticAlways(std::move(words), placeholders);
   std::vector<Item> items = Splitter(std::move(words), placeholders).Run();
   ResolvePronouns(items);
   ChainTimePhrases(items);

@@ -67,6 +67,8 @@ TEST(ReaderTest, EmphaticAlwaysAndRoutesByVisiting) {
   ExpectReads("always go through a before going to b", kAB, "F (a & F b)");
   // On places without an order it still patrols.
   ExpectReads("always go to a and b", kAB, "G F a & G F b");
+  // "once there" is the conjunction, not the count "once".
+  ExpectReads("go to b. once there, you may go to a", kAB, "F b");
   // "by touching a", "by visiting a": a route through a.
   ExpectReads("go to b by touching a", kAB, "F (a & F b)");
   ExpectReads("go to b by visiting a", kAB, "F (a & F b)");

@@ -658,9 +658,11 @@ bool HasStrictCue(const Command& c) {
     return true;
   }
   // Adverbial "once": right after a landmark ("visit a once then ...").
+  // ("…b once you are there", "…b. once there, …": the conjunction.)
   static const std::set<std::string, std::less<>> kSubjects = {
-      "you",  "we",    "i",     "it", "the", "that", "this",
-      "they", "robot", "agent", "is", "has", "have"};
+      "you",  "we",    "i",     "it",      "the",     "that",
+      "this", "they",  "robot", "agent",   "is",      "has",
+      "have", "there", "here",  "arrived", "reached", "done"};
   static const std::set<std::string, std::less<>> kEach = {
       "location", "locations", "landmark", "landmarks", "place",
       "places",   "them",      "each",     "region",    "regions",

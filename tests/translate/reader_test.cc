@@ -87,6 +87,12 @@ TEST(ReaderTest, AvoidanceScope) {
   ExpectReads("you must never leave a", {"a"}, "G a");
   // The other scope stays an alternative reading.
   EXPECT_TRUE(InTop("go to a without touching b", kAB, "F a & G !b", 4));
+  // An avoided way to a goal forbids the way; "but never through b"
+  // forbids b.
+  ExpectReads("always avoid going to a through b", kAB, "!b U a");
+  ExpectReads("do not go to a via b", kAB, "!b U a");
+  ExpectReads("never pass through a or b", kAB, "G !a & G !b");
+  ExpectReads("go to a but never through b", kAB, "F a & G !b");
   // "on your way to a", "without first", a later verb of motion.
   ExpectReads("avoid b on your way to a", kAB, "!b U a");
   ExpectReads("stay away from b en route to a", kAB, "!b U a");

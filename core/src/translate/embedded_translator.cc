@@ -1182,7 +1182,12 @@ std::vector<bool> NegatedOnly(const Command& c) {
       continue;
     }
     if (c.prop[i] >= 0) {
-      (in_scope ? negative : positive)[c.prop[i]]++;
+      // "avoid going to a through b": a is the goal of the avoided way.
+      const bool target =
+          in_scope && i + 2 < c.words.size() &&
+          (c.words[i + 1] == "through" || c.words[i + 1] == "via") &&
+          c.prop[i + 2] >= 0;
+      (in_scope && !target ? negative : positive)[c.prop[i]]++;
       continue;
     }
     // ("without first passing a": the negation's own "first")
@@ -1233,6 +1238,20 @@ Command Restrict(const Command& c, const std::vector<bool>& keep) {
 
 std::optional<Readings> ParseCommand(const Command& c, bool allow_split);
 
+// "avoid going to a through b", "never go through b to a": the negation
+// governs a way to a goal ("go to a but never through b" forbids b).
+bool AvoidedRoute(const Command& c) {
+  if (c.props.size() != 2 || c.HasAny({"or", "and", "nor"})) return false;
+  std::size_t i = 0;
+  while (i < c.words.size() && !IsNegationWord(c.words[i])) ++i;
+  bool to = false, via = false;
+  for (; i < c.words.size(); ++i) {
+    to = to || c.words[i] == "to";
+    via = via || c.words[i] == "through" || c.words[i] == "via";
+  }
+  return to && via;
+}
+
 Readings ParseSimple(const Command& c) {
   if (auto r = ParseRestricted(c)) return *r;
   int held = -1;
@@ -1250,7 +1269,9 @@ Readings ParseSimple(const Command& c) {
                 "order",       "sequence", "turn",   "skipping", "prior",
                 "first",       "unless",   "when",   "whenever", "if",
                 "immediately", "next",     "later",  "only",     "once",
-                "followed",    "finally"});
+                "followed",    "finally"}) ||
+      // "avoid going to a through b": a route is avoided, not a place.
+      AvoidedRoute(c);
   if (Negated(c) && !relation) {
     return {{GlobalAvoidance(c.props), 0, "global_avoidance"}};
   }

@@ -2055,6 +2055,16 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
     }
   }
   if (neg) {
+    // "avoid going to a through b": the way through b is forbidden, a is
+    // the goal.
+    if (route && order.size() == 2 && !forced_negative &&
+        HasAny(c, {"through", "via", "thru", "past"}) &&
+        HasAny(c, {"to", "into", "reach", "reaching", "toward", "towards"}) &&
+        !HasAny(c, {"or", "and", "nor"})) {
+      return {{Kind::kFormula, order, false, U(Not(order[0]), order[1]), 0,
+               "avoided_route"},
+              {Kind::kAvoid, order, false, "", -1.5, "avoid"}};
+    }
     // "never stop visiting a" repeats; "never stop at a" avoids a.
     const bool stop = HasAny(c, {"stop", "stopping", "cease", "end"}) &&
                       !HasAnyPhrase(c, {"stop at", "stop in", "stop by"});

@@ -90,7 +90,7 @@ TEST(ReaderTest, AvoidanceScope) {
   // An avoided way to a goal forbids the way; "but never through b"
   // forbids b.
   ExpectReads("always avoid going to a through b", kAB, "!b U a");
-  ExpectReads("do not go to a via b", kAB, "!b U a");
+  ExpectReads("never go through b to a", kAB, "!b U a");
   ExpectReads("never pass through a or b", kAB, "G !a & G !b");
   ExpectReads("go to a but never through b", kAB, "F a & G !b");
   // "on your way to a", "without first", a later verb of motion.

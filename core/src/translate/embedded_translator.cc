@@ -1254,6 +1254,16 @@ bool AvoidedRoute(const Command& c) {
 
 Readings ParseSimple(const Command& c) {
   if (auto r = ParseRestricted(c)) return *r;
+  if (Negated(c) && AvoidedRoute(c)) {
+    int via = -1;
+    for (std::size_t i = 0; i + 1 < c.words.size() && via < 0; ++i) {
+      if (c.words[i] == "through" || c.words[i] == "via") via = c.PropAfter(i);
+    }
+    if (via >= 0) {
+      return {{U(Not(c.props[via]), c.props[1 - via]), 0, "past_avoidance"},
+              {GlobalAvoidance(c.props), -2, "global_avoidance"}};
+    }
+  }
   int held = -1;
   bool wait = c.props.size() == 2 && HasHoldVerb(c, &held) &&
               c.HasAny({"until", "till", "unless", "before", "til", "util"});

@@ -108,6 +108,8 @@ TEST(ReaderTest, AvoidanceScope) {
       "go to a while avoiding b and if you have reached a then you can go "
       "to b",
       kAB, "!b U a", 2));
+  ExpectReads("avoid b and go to a. if you reached a then you can go to b", kAB,
+              "!b U a");
 }
 
 TEST(ReaderTest, GeneralSpecificationEnglish) {

@@ -826,6 +826,14 @@ Readings ParseSequence(const Command& c) {
       return {{U(Not(order[1]), order[0]), 0, "past_avoidance"},
               {ordered, -2, "ordered_visit"}};
     }
+    // "avoid a and go to b; once there you can go to a": a, avoided and
+    // then permitted, is avoided until b.
+    const std::size_t earlier = static_cast<std::size_t>(
+        std::find(c.props.begin(), c.props.end(), order[0]) - c.props.begin());
+    if (PermittedOnly(c, earlier)) {
+      return {{U(Not(order[0]), order[1]), 0, "past_avoidance"},
+              {ordered, -2, "ordered_visit"}};
+    }
   }
   if (HasOrderedCue(c)) {
     return {{ordered, 0, "ordered_visit"},

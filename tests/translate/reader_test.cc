@@ -456,6 +456,14 @@ TEST(ReaderTest, LaterStepsDeadlinesAndStopping) {
       "a is true in the next step and eventually after that b is "
       "true",
       kAB, "X (a & F b)");
+  // "but not both": exactly one; "until then": until the clause before.
+  ExpectReads("either a holds or b holds, but not both", kAB,
+              "(a | b) & !(a & b)");
+  ExpectReads("at every step, either a holds or b holds, but not both", kAB,
+              "G ((a | b) & !(a & b))");
+  ExpectReads("a eventually holds and b holds until then", kAB, "b U a");
+  ExpectReads("whenever a holds, b holds at the same time or in the next step",
+              kAB, "G (a -> (b | X b))");
   // A deadline: now or in the next step.
   ExpectReads("whenever a holds, b holds by the next step at the latest", kAB,
               "G (a -> (b | X b))");

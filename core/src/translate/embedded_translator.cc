@@ -986,6 +986,11 @@ std::optional<Readings> ParseTwo(const Command& c) {
          "bounded_reaction"},
         {G(Implies(c.props[t], X(other(t)))), -2.5, "prompt_reaction"}};
   }
+  // "b at the same time or in the next step": now or next, no prompt.
+  if (c.HasAnyPhrase({"same time or", "same step or", "same state or",
+                      "at the latest", "at latest"})) {
+    return std::nullopt;
+  }
   bool prompt =
       c.HasAny({"immediately", "right", "directly", "straight", "instantly",
                 "promptly", "previous"}) ||

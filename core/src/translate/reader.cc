@@ -399,7 +399,7 @@ class Splitter {
       ++i_;
     }
     FlushClause();
-    return UntilNotNeeded(FirstThingsFirst(Tidy(std::move(items_))));
+    return NotBoth(UntilNotNeeded(FirstThingsFirst(Tidy(std::move(items_)))));
   }
 
  private:
@@ -547,6 +547,11 @@ class Splitter {
       return take(1, Conn::kThen);
     }
     if (w == "and" || w == "or") {
+      // "b holds at the same time or in the next step": one deadline.
+      if (w == "or" && (prev == "time" || prev == "now" || prev == "step") &&
+          next == "in" && Word(i_ + 2) == "the" && Word(i_ + 3) == "next") {
+        return std::nullopt;
+      }
       if (const std::size_t n = w == "and" ? DoneClauseAt(i_ + 1) : 0; n > 0) {
         return take(1 + n, Conn::kThen);
       }
@@ -1058,6 +1063,35 @@ class Splitter {
 
   // "head to b, but first go to a", "go to b, but visit a first": the
   // step marked first comes before the clause it follows.
+  // A clause of the given words over the given placeholders.
+  static Item ClauseOf(const Words& words, const Words& atoms) {
+    Item it;
+    for (const std::string& w : words) {
+      const auto at = std::find(atoms.begin(), atoms.end(), w);
+      it.words.push_back(w);
+      it.atom.push_back(
+          at == atoms.end() ? -1 : static_cast<int>(at - atoms.begin()));
+    }
+    it.atoms = atoms;
+    return it;
+  }
+
+  // "either a holds or b holds, but not both": exactly one of them.
+  static std::vector<Item> NotBoth(std::vector<Item> items) {
+    const std::size_t n = items.size();
+    if (n != 5 || items[1].conn != Conn::kOr || items[3].conn == Conn::kNone ||
+        items[4].conn != Conn::kNone || !items[4].atoms.empty() ||
+        (items[4].words != Words{"not", "both"} &&
+         items[4].words != Words{"but", "not", "both"}) ||
+        items[0].atoms.size() != 1 || items[2].atoms.size() != 1) {
+      return items;
+    }
+    const Words atoms = {items[0].atoms.front(), items[2].atoms.front()};
+    return {ClauseOf(
+        {"either", atoms[0], "or", atoms[1], "holds", "but", "not", "both"},
+        atoms)};
+  }
+
   // "a holds until b holds, but b need not ever hold": the until is weak,
   // and the last clause says only that.
   static std::vector<Item> UntilNotNeeded(std::vector<Item> items) {
@@ -1407,6 +1441,16 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     return Meaning{Kind::kFormula, order, false,
                    std::move(f),   score, std::move(pattern)};
   };
+  // "b holds in the next step at the latest": now or in the next step.
+  // So is "at the same time or in the next step".
+  if (!neg &&
+      HasAnyPhrase(
+          c, {"at the latest", "at latest", "same time or", "same step or",
+              "now or", "or in the next", "or by the next"}) &&
+      HasAnyPhrase(c, {"next step", "next state", "next cycle", "next moment",
+                       "next instant", "next time step"})) {
+    return {formula(Or({all, X(all)}), "by_the_next_step")};
+  }
   bool listed_or = false;  // "sooner or later" lists nothing
   for (std::size_t i = 0; i < c.words.size(); ++i) {
     listed_or = listed_or ||
@@ -1516,12 +1560,6 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
                        "stops occurring", "stop happening", "stops happening"});
   if (!neg && (HasAny(c, {"finitely"}) || stops || SubjectStops(c))) {
     return {formula(F(G(Not(all))), "finitely_often")};
-  }
-  // "b holds in the next step at the latest": now or in the next step.
-  if (!neg && HasAnyPhrase(c, {"at the latest", "at latest"}) &&
-      HasAnyPhrase(c, {"next step", "next state", "next cycle", "next moment",
-                       "next instant", "next time step"})) {
-    return {formula(Or({all, X(all)}), "by_the_next_step")};
   }
   // "a never stops holding": it holds from here on.
   if (neg && (stops || SubjectStops(c))) {
@@ -3395,6 +3433,24 @@ Words Tokenize(std::string_view text) {
 
 namespace {
 
+// "a eventually holds and b holds until then": b until a.
+Words UntilThen(Words words) {
+  const std::size_t n = words.size();
+  if (n < 6 || words[n - 1] != "then" ||
+      (words[n - 2] != "until" && words[n - 2] != "till")) {
+    return words;
+  }
+  const auto join = std::find(words.begin(), words.end(), "and");
+  if (join == words.begin() ||
+      std::count(words.begin(), words.end(), "and") != 1) {
+    return words;
+  }
+  Words out(join + 1, words.end() - 2);
+  out.push_back("until");
+  out.insert(out.end(), words.begin(), join);
+  return out;
+}
+
 // "always go through a to get to b", "always go from a to b", "always
 // visit a before b": an opening "always" on a route or a sequence of
 // places stresses the order, it repeats nothing.
@@ -3434,6 +3490,7 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
     words = WithoutFraming(std::move(words), &frame);
   }
   words = WithoutEmphaticAlways(std::move(words), placeholders);
+  words = UntilThen(std::move(words));
   std::vector<Item> items = Splitter(std::move(words), placeholders).Run();
   ResolvePronouns(items);
   ChainTimePhrases(items);

@@ -1055,7 +1055,10 @@ std::optional<Readings> ParseTwo(const Command& c) {
   // orders.
   bool until_cue =
       c.HasAny({"until", "till", "unless", "til", "util"}) ||
-      (OrderingBefore(c) || (c.HasAny({"prior", "before"}) && event)) ||
+      (OrderingBefore(c) ||
+       (c.HasAny({"prior", "before"}) && event &&
+        // ("go to c, but see a before that": a sequence)
+        !c.HasAnyPhrase({"before that", "before this", "before it"}))) ||
       c.HasAnyPhrase({"without visiting", "without going", "without reaching",
                       "without first", "without having"}) ||
       (c.Has("only") && c.HasAny({"after", "then", "if", "once"}));

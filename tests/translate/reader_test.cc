@@ -476,6 +476,11 @@ TEST(ReaderTest, LaterStepsDeadlinesAndStopping) {
 }
 
 TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
+  // What must hold is the subject of "hold" ("never let any of a, or b,
+  // hold" still forbids both).
+  ExpectReads("p must hold until q does, and q must hold eventually",
+              {"p", "q"}, "p U q");
+  ExpectReads("never let any of a, or b, hold", kAB, "G !a & G !b");
   // An until whose end need not come is weak.
   ExpectReads("a must hold until b holds, but b need not ever hold", kAB,
               "a W b");

@@ -879,6 +879,21 @@ bool HasHoldVerb(const Command& c, int* held) {
                           "place from"}))) {
       continue;
     }
+    // "p must hold until q does": the subject of "hold" is what holds.
+    if (c.words[i] == "hold" || c.words[i] == "remains" ||
+        c.words[i] == "stays") {
+      static const std::set<std::string, std::less<>> kModal = {
+          "must", "will", "should", "shall", "always",   "still",    "does",
+          "to",   "can",  "has",    "have",  "continue", "continues"};
+      std::size_t k = i;
+      while (k > 0 && kModal.count(c.words[k - 1]) > 0) --k;
+      // ("never let any of a, or b, hold" lists what may not hold)
+      if (k > 0 && c.prop[k - 1] >= 0 && (k < i || c.words[i] != "hold") &&
+          !Negated(c) && !(i + 1 < c.words.size() && c.prop[i + 1] >= 0)) {
+        *held = c.prop[k - 1];
+        return true;
+      }
+    }
     // The held landmark follows the verb closely ("stay at a").
     for (std::size_t k = i + 1; k < c.words.size() && k <= i + 4; ++k) {
       if (c.prop[k] >= 0) {

@@ -186,6 +186,14 @@ std::optional<int> NumberWord(const std::string& w) {
 // ---------------------------------------------------------------------------
 // Restricted avoidance: one landmark and a number of visits.
 
+// The command opens with an imperative of motion ("go to a …", "visit a …").
+bool OpensWithMotionVerb(const Command& c) {
+  static const std::set<std::string, std::less<>> kImperatives = {
+      "go",     "reach", "visit", "move",   "navigate", "head",
+      "travel", "find",  "enter", "arrive", "fly"};
+  return !c.words.empty() && kImperatives.count(c.words.front()) > 0;
+}
+
 std::optional<Readings> ParseRestricted(const Command& c) {
   if (c.props.size() != 1) return std::nullopt;
   const std::string& p = c.props[0];
@@ -265,11 +273,7 @@ std::optional<Readings> ParseRestricted(const Command& c) {
                       "just once", "only once"})) {
     return exact(k);
   }
-  static const std::set<std::string, std::less<>> kImperatives = {
-      "go",   "reach",  "visit", "move",  "navigate",
-      "head", "travel", "find",  "enter", "arrive"};
-  if (again && negated && !c.words.empty() &&
-      kImperatives.count(c.words.front()) > 0 && !c.Has("after") &&
+  if (again && negated && OpensWithMotionVerb(c) && !c.Has("after") &&
       !c.HasAny({"most", "more", "maximum"})) {
     return exact(k);  // "reach a, leave it, then never come back"
   }
@@ -911,9 +915,9 @@ int TriggerProp(const Command& c, std::size_t* at = nullptr) {
   static const List kTriggers = {"whenever", "if",      "once",  "after",
                                  "when",     "soon",    "every", "upon",
                                  "each",     "anytime", "since"};
+  // "after that", "once this is done": the clause before, no trigger.
+  static const List kAnaphora = {"that", "this", "which", "it", "then"};
   for (std::size_t i = 0; i < c.words.size(); ++i) {
-    // "after that", "once this is done": the clause before, no trigger.
-    static const List kAnaphora = {"that", "this", "which", "it", "then"};
     if (i + 1 < c.words.size() &&
         std::find(kAnaphora.begin(), kAnaphora.end(), c.words[i + 1]) !=
             kAnaphora.end()) {
@@ -1091,10 +1095,7 @@ std::optional<Readings> ParseTwo(const Command& c) {
     if (trigger >= 0) forbidden = 1 - trigger;
     if (forbidden < 0) forbidden = 1;
     // "visit a, and afterwards avoid b": a is a goal, b avoided from it on.
-    static const std::set<std::string, std::less<>> kImperatives = {
-        "go", "visit", "reach", "head", "move", "navigate", "travel", "fly"};
-    if (trigger < 0 && !c.words.empty() &&
-        kImperatives.count(c.words.front()) > 0) {
+    if (trigger < 0 && OpensWithMotionVerb(c)) {
       const std::string& goal = c.props[1 - forbidden];
       Readings r{{F(And({goal, X(G(Not(c.props[forbidden])))})), 0,
                   "visit_then_avoid"}};
@@ -1122,10 +1123,7 @@ std::optional<Readings> ParseTwo(const Command& c) {
         c.HasAny({"then", "finally"}) ||
         (c.Has("first") && c.words.back() != "first" && !denied_first);
     // "visit f but do not visit f before e": f is itself a goal.
-    static const std::set<std::string, std::less<>> kImperatives = {
-        "go",   "reach",  "visit", "move", "navigate",
-        "head", "travel", "find",  "enter"};
-    if (!c.words.empty() && kImperatives.count(c.words.front()) > 0) {
+    if (OpensWithMotionVerb(c)) {
       for (std::size_t i = 0; i < c.words.size(); ++i) {
         if (IsNegationWord(c.words[i])) break;
         if (c.prop[i] >= 0 && c.props[c.prop[i]] == f) sequence = true;
@@ -1270,30 +1268,28 @@ Command Restrict(const Command& c, const std::vector<bool>& keep) {
 std::optional<Readings> ParseCommand(const Command& c, bool allow_split);
 
 // "avoid going to a through b", "never go through b to a": the negation
-// governs a way to a goal ("go to a but never through b" forbids b).
-bool AvoidedRoute(const Command& c) {
-  if (c.props.size() != 2 || c.HasAny({"or", "and", "nor"})) return false;
+// governs a way to a goal ("go to a but never through b" forbids b). The
+// landmark of the way (b), or -1.
+int AvoidedRouteVia(const Command& c) {
+  if (c.props.size() != 2 || c.HasAny({"or", "and", "nor"})) return -1;
   std::size_t i = 0;
   while (i < c.words.size() && !IsNegationWord(c.words[i])) ++i;
-  bool to = false, via = false;
+  bool to = false;
+  int via = -1;
   for (; i < c.words.size(); ++i) {
     to = to || c.words[i] == "to";
-    via = via || c.words[i] == "through" || c.words[i] == "via";
+    if (via < 0 && (c.words[i] == "through" || c.words[i] == "via")) {
+      via = c.PropAfter(i);
+    }
   }
-  return to && via;
+  return to ? via : -1;
 }
 
 Readings ParseSimple(const Command& c) {
   if (auto r = ParseRestricted(c)) return *r;
-  if (Negated(c) && AvoidedRoute(c)) {
-    int via = -1;
-    for (std::size_t i = 0; i + 1 < c.words.size() && via < 0; ++i) {
-      if (c.words[i] == "through" || c.words[i] == "via") via = c.PropAfter(i);
-    }
-    if (via >= 0) {
-      return {{U(Not(c.props[via]), c.props[1 - via]), 0, "past_avoidance"},
-              {GlobalAvoidance(c.props), -2, "global_avoidance"}};
-    }
+  if (const int via = AvoidedRouteVia(c); via >= 0 && Negated(c)) {
+    return {{U(Not(c.props[via]), c.props[1 - via]), 0, "past_avoidance"},
+            {GlobalAvoidance(c.props), -2, "global_avoidance"}};
   }
   int held = -1;
   bool wait = c.props.size() == 2 && HasHoldVerb(c, &held) &&
@@ -1310,9 +1306,7 @@ Readings ParseSimple(const Command& c) {
                 "order",       "sequence", "turn",   "skipping", "prior",
                 "first",       "unless",   "when",   "whenever", "if",
                 "immediately", "next",     "later",  "only",     "once",
-                "followed",    "finally"}) ||
-      // "avoid going to a through b": a route is avoided, not a place.
-      AvoidedRoute(c);
+                "followed",    "finally"});
   if (Negated(c) && !relation) {
     return {{GlobalAvoidance(c.props), 0, "global_avoidance"}};
   }

@@ -815,6 +815,12 @@ Result<std::vector<Grounding>> GroundMentions(
     bool definite{false};  // "the landmark": may refer back
   };
   std::vector<Chosen> chosen;
+  // Whether an unambiguous mention ending by token `before` names `l`.
+  auto named = [&](std::size_t l, std::size_t before) {
+    return std::any_of(chosen.begin(), chosen.end(), [&](const Chosen& c) {
+      return c.rivals.empty() && c.landmark == l && c.end <= before;
+    });
+  };
   for (const SpanScores& s : spans) {
     if (s.scores[0].first < kMinGroundingScore) break;
     bool free = true;
@@ -856,11 +862,7 @@ Result<std::vector<Grounding>> GroundMentions(
         // other mention names.
         std::vector<std::pair<double, std::size_t>> unnamed;
         for (const auto& r : rivals) {
-          if (std::none_of(chosen.begin(), chosen.end(), [&](const Chosen& c) {
-                return c.rivals.empty() && c.landmark == r.second;
-              })) {
-            unnamed.push_back(r);
-          }
+          if (!named(r.second, n)) unnamed.push_back(r);
         }
         if (unnamed.size() != 1 || unnamed.size() == rivals.size()) continue;
         for (std::size_t i = s.first; i < s.end; ++i) {
@@ -1016,17 +1018,12 @@ Result<std::vector<Grounding>> GroundMentions(
   chosen = std::move(merged);
   for (Chosen& m : chosen) {
     if (m.rivals.empty() || !m.definite) continue;
-    std::vector<std::size_t> named;
+    std::vector<std::size_t> before;
     for (const auto& r : m.rivals) {
-      if (std::any_of(chosen.begin(), chosen.end(), [&](const Chosen& c) {
-            return c.rivals.empty() && c.landmark == r.second &&
-                   c.end <= m.first;
-          })) {
-        named.push_back(r.second);
-      }
+      if (named(r.second, m.first)) before.push_back(r.second);
     }
-    if (named.size() != 1) continue;
-    m.landmark = named.front();
+    if (before.size() != 1) continue;
+    m.landmark = before.front();
     m.score = matcher.ScoreSpan(m.first, m.end, m.landmark);
     m.rivals.clear();
   }

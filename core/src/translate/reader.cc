@@ -1418,6 +1418,11 @@ std::string Occurrences(const std::string& f, int n) {
 // "at most one of", "at most once" for a state. Empty when none applies.
 // "a eventually stops", "eventually b will stop": the placeholder is what
 // stops (not "stop at a", a place to stop at).
+// "stop at a", "stop by a": a place to stop at, a visit.
+bool StopsAtAPlace(const Item& c) {
+  return HasAnyPhrase(c, {"stop at", "stop in", "stop by"});
+}
+
 bool SubjectStops(const Item& c) {
   static const WordSet kBetween = {"eventually", "will",  "must",   "finally",
                                    "never",      "does",  "doesnt", "not",
@@ -1555,14 +1560,16 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   // "a holds only finitely often", "a eventually stops holding (for
   // good)": from some point on, never.
   const bool stops =
-      HasAnyPhrase(c, {"stop holding", "stops holding", "stop being",
-                       "stops being", "ceases to", "cease to", "stop occurring",
-                       "stops occurring", "stop happening", "stops happening"});
-  if (!neg && (HasAny(c, {"finitely"}) || stops || SubjectStops(c))) {
+      HasAnyPhrase(
+          c, {"stop holding", "stops holding", "stop being", "stops being",
+              "ceases to", "cease to", "stop occurring", "stops occurring",
+              "stop happening", "stops happening"}) ||
+      SubjectStops(c);
+  if (!neg && (HasAny(c, {"finitely"}) || stops)) {
     return {formula(F(G(Not(all))), "finitely_often")};
   }
   // "a never stops holding": it holds from here on.
-  if (neg && (stops || SubjectStops(c))) {
+  if (neg && stops) {
     return {formula(G(all), "never_stops")};
   }
   // "a and b hold in turn", "a and b alternate".
@@ -1959,7 +1966,7 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
                         "to and fro"}) ||
        // ("never stop at b" is no visit at all)
        (HasAnyPhrase(c, {"never stop", "not stop", "dont stop"}) &&
-        !HasAnyPhrase(c, {"stop at", "stop in", "stop by"})));
+        !StopsAtAPlace(c)));
   const bool stay = HasAny(c, {"stay", "remain", "wait", "staying", "remaining",
                                "stays", "remains", "keep", "keeps", "persist",
                                "persists", "persisting"}) &&
@@ -2104,8 +2111,8 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
               {Kind::kAvoid, order, false, "", -1.5, "avoid"}};
     }
     // "never stop visiting a" repeats; "never stop at a" avoids a.
-    const bool stop = HasAny(c, {"stop", "stopping", "cease", "end"}) &&
-                      !HasAnyPhrase(c, {"stop at", "stop in", "stop by"});
+    const bool stop =
+        HasAny(c, {"stop", "stopping", "cease", "end"}) && !StopsAtAPlace(c);
     if (stop && !forced_negative) {
       return {{Kind::kRepeat, order, false, "", 0, "patrolling"}};
     }
@@ -2642,6 +2649,14 @@ class Composer {
     return n.type == Node::Type::kLeaf &&
            leaves_[static_cast<std::size_t>(n.leaf)].front().spec;
   }
+  // The clause a leaf reads, to rewrite before Reread.
+  Item& LeafItem(const Node& n) {
+    return items_[leaf_items_[static_cast<std::size_t>(n.leaf)]];
+  }
+  void Reread(const Node& n) {
+    leaves_[static_cast<std::size_t>(n.leaf)] = ReadClause(LeafItem(n), false);
+  }
+
   // "a is true if and only if b or c", "if a holds then b", "a holds only
   // if b does": a clause of placeholders alone (and an elided verb) beside
   // a stated property shares its predicate, so it is a state, not a goal.
@@ -2649,8 +2664,7 @@ class Composer {
     if (!IsSpecLeaf(stated) || bare.type != Node::Type::kLeaf) return;
     static const WordSet kList = {"and",  "or",   "both", "either", "too",
                                   "also", "does", "do",   "is",     "are"};
-    const std::size_t k = leaf_items_[static_cast<std::size_t>(bare.leaf)];
-    Item& item = items_[k];
+    Item& item = LeafItem(bare);
     bool placeholders = false;
     for (std::size_t i = 0; i < item.words.size(); ++i) {
       if (item.atom[i] >= 0) {
@@ -2668,15 +2682,14 @@ class Composer {
     }
     item.words.push_back("holds");
     item.atom.push_back(-1);
-    leaves_[static_cast<std::size_t>(bare.leaf)] = ReadClause(item, false);
+    Reread(bare);
   }
 
   // "a is always true when b is true": the "always" ranges over b's steps
   // (every step where b holds, a holds), not over the rest of the trace.
   void AlwaysAtTheConditionsSteps(const Node& response) {
     if (!IsSpecLeaf(response)) return;
-    const std::size_t k = leaf_items_[static_cast<std::size_t>(response.leaf)];
-    Item& item = items_[k];
+    Item& item = LeafItem(response);
     if (HasAny(item, {"stays", "remains", "forever", "thereafter", "onwards",
                       "eventually", "again", "never"}) ||
         HasPhrase(item, "from then on")) {
@@ -2686,7 +2699,7 @@ class Composer {
     if (at == item.words.end()) return;
     item.atom.erase(item.atom.begin() + (at - item.words.begin()));
     item.words.erase(at);
-    leaves_[static_cast<std::size_t>(response.leaf)] = ReadClause(item, false);
+    Reread(response);
   }
 
   bool IsPastLeaf(const Node& n) const {

@@ -183,6 +183,19 @@ TEST(GroundingTest, UserNamesAndTheLongestName) {
                      "Emerson College -> hall_a"}));
 }
 
+TEST(GroundingTest, SentencesStopBetweenMentionsNotInsideANamesOwnStop) {
+  std::vector<Landmark> landmarks = {
+      MakeLandmark("academy", std::vector<std::string>{"Creativo! Academy"}),
+      MakeLandmark("cafe")};
+  EXPECT_EQ(Mentions("go to the cafe and then to Creativo! Academy", landmarks),
+            (Strings{"cafe -> cafe", "Creativo! Academy -> academy"}));
+  // Between two mentions a full stop stays a stop for the reader.
+  auto lifted =
+      LiftGrounded("go to the cafe. avoid Creativo! Academy", landmarks);
+  ASSERT_TRUE(lifted.has_value());
+  EXPECT_EQ(lifted->text, "go to a. avoid b");
+}
+
 TEST(GroundingTest, AmbiguousMentionIsAnErrorWithTheCandidates) {
   auto landmarks = Props({"marlow_theatre", "globe_theatre", "city_hall"});
   auto lifted = LiftGrounded("go to the theatre then city hall", landmarks);

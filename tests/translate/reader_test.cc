@@ -689,6 +689,50 @@ TEST(ReaderTest, BoundedResponsesAndNestedConditions) {
 
 // Every reading of many generated sentences parses and names only the
 // sentence's atoms.
+TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
+  // Sentences that do not refer back are statements of their own; one that
+  // does ("on your way", "then") continues the one before it.
+  ExpectReads(
+      "it always holds that if a is true then b is true. c is not true until "
+      "a and b are true",
+      kABC, "G (a -> b) & (!c U (a & b))");
+  ExpectReads("go to a. avoid b at all times.", kAB, "F a & G !b");
+  ExpectReads("reach a. do not touch b on your way.", kAB, "!b U a");
+  ExpectReads("go to a. then go to b.", kAB, "F (a & F b)");
+  // A frame of its own after "and" starts a statement.
+  ExpectReads(
+      "it always holds that if a is true then b is false in the next state, "
+      "and it always holds that if b is true then a is true",
+      kAB, "G (a -> X !b) & G (b -> a)");
+  // ", and" between two properties conjoins them; it orders missions.
+  ExpectReads(
+      "a is true until b is true or c is true, and c is true eventually", kABC,
+      "(a U (b | c)) & F c");
+  ExpectReads("a remains true until b becomes true, and b does become true",
+              kAB, "a U b");
+  ExpectReads(
+      "whenever a is true, b is true until c is true and c is true if "
+      "b is true",
+      kABC, "G (a -> ((b U c) & (b -> c)))");
+  // A time before a frame is the outermost operator.
+  ExpectReads(
+      "in the next state, it is always the case that if a is true "
+      "then eventually b is true",
+      kAB, "X G (a -> F b)");
+  ExpectReads("if a is false then b is true, otherwise c is true", kABC,
+              "G ((!a -> b) & (a -> c))");
+  // A reaction with a second time is no prompt reaction.
+  ExpectReads(
+      "if a is true then in the next state a is false and eventually "
+      "b is true",
+      kAB, "G (a -> X (!a & F b))");
+  // A clause that opens with its verb shares the main clause's subject; a
+  // stay after a step holds from it on.
+  ExpectReads("b is false until a holds, and then becomes true", kAB,
+              "!b U (a & F b)");
+  ExpectReads("a becomes true and then stays true", {"a"}, "F (a & G a)");
+}
+
 TEST(ReaderTest, EveryFormulaParsesAndNamesOnlyKnownAtoms) {
   const std::vector<std::string> atoms = {"a", "b",       "c",    "d",
                                           "h", "request", "grant"};

@@ -1052,7 +1052,12 @@ std::optional<Readings> ParseTwo(const Command& c) {
                 "reaction", "triggers", "causes", "succeeded", "preceded",
                 "implies", "immediately", "right", "directly", "straight",
                 "instantly", "promptly", "means"});
-  if (prompt && reaction_cue) {
+  // (A property whose reaction has a second time, "if a holds then in the
+  // next state a is false and eventually b holds", is the reader's.)
+  const bool second_time =
+      c.HasAny({"true", "false", "holds"}) &&
+      c.HasAny({"eventually", "until", "later", "finally", "always"});
+  if (prompt && reaction_cue && !second_time) {
     int t = trigger >= 0 ? trigger : 0;
     return Readings{
         {G(Implies(c.props[t], X(other(t)))), 0, "prompt_reaction"},
@@ -1481,7 +1486,9 @@ Readings ReadPatterns(std::string_view lifted_text,
 
 }  // namespace internal
 
-Result<std::vector<Candidate>> TranslateLifted(
+namespace {
+
+Result<std::vector<Candidate>> TranslateStatement(
     std::string_view lifted_text, std::span<const std::string> placeholders,
     const TranslatorWeights& weights) {
   auto pool = PoolCandidates(lifted_text, placeholders);
@@ -1491,6 +1498,48 @@ Result<std::vector<Candidate>> TranslateLifted(
   for (PooledCandidate& c : *pool) {
     out.push_back({std::move(c.formula), weights.Score(c.features),
                    std::move(c.pattern)});
+  }
+  std::stable_sort(
+      out.begin(), out.end(),
+      [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  return out;
+}
+
+}  // namespace
+
+Result<std::vector<Candidate>> TranslateLifted(
+    std::string_view lifted_text, std::span<const std::string> placeholders,
+    const TranslatorWeights& weights) {
+  const std::vector<std::string> statements =
+      internal::SplitStatements(lifted_text, placeholders);
+  if (statements.size() == 1) {
+    return TranslateStatement(lifted_text, placeholders, weights);
+  }
+  // Statements are conjoined: every statement's best reading, then each
+  // statement in turn at each of its other readings.
+  std::vector<std::vector<Candidate>> parts;
+  for (const std::string& st : statements) {
+    auto part = TranslateStatement(st, placeholders, weights);
+    if (!part) return Unexpected(part.error());
+    parts.push_back(std::move(*part));
+  }
+  auto conjoined = [&](std::size_t statement, std::size_t choice) {
+    Candidate c;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      const Candidate& p = parts[i][i == statement ? choice : 0];
+      c.formula += (i == 0 ? "(" : " & (") + p.formula + ")";
+      c.score += p.score;
+      c.pattern += (i == 0 ? "" : " . ") + p.pattern;
+    }
+    return c;
+  };
+  constexpr std::size_t kMaxCandidates = 32;
+  std::vector<Candidate> out{conjoined(0, 0)};
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    for (std::size_t j = 1; j < parts[i].size() && out.size() < kMaxCandidates;
+         ++j) {
+      out.push_back(conjoined(i, j));
+    }
   }
   std::stable_sort(
       out.begin(), out.end(),

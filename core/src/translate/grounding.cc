@@ -755,9 +755,39 @@ std::vector<Token> Tokenize(std::string_view text) {
   return tokens;
 }
 
+namespace {
+
+// A full stop or "!" between two words that follow each other in a name
+// is the name's own ("Creativo! Academy"): it ends no sentence there.
+std::vector<Token> WithNamesUnbroken(std::span<const Token> tokens,
+                                     std::span<const Landmark> landmarks) {
+  std::vector<Token> out(tokens.begin(), tokens.end());
+  for (std::size_t i = 1; i < out.size(); ++i) {
+    if (!out[i].sentence_start) continue;
+    const std::string pair = out[i - 1].word + " " + out[i].word;
+    for (const Landmark& l : landmarks) {
+      const bool inside = std::any_of(
+          l.phrases.begin(), l.phrases.end(), [&](const std::string& p) {
+            const std::size_t at = (" " + p + " ").find(" " + pair + " ");
+            return at != std::string::npos;
+          });
+      if (inside) {
+        out[i].sentence_start = out[i].break_before = false;
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 Result<std::vector<Grounding>> GroundMentions(
-    std::string_view text, std::span<const Token> tokens,
+    std::string_view text, std::span<const Token> command_tokens,
     std::span<const Landmark> landmarks, const GroundingOptions& options) {
+  const std::vector<Token> unbroken =
+      WithNamesUnbroken(command_tokens, landmarks);
+  const std::span<const Token> tokens = unbroken;
   const Matcher matcher(text, tokens, landmarks);
   const std::size_t n = tokens.size();
 

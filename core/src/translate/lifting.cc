@@ -121,12 +121,21 @@ Result<LiftedCommand> LiftWith(std::string_view text,
   std::vector<std::string> out;
   std::vector<std::size_t> placeholder_at;  // where `out` has a placeholder
   std::size_t next = 0;
-  // Punctuation between words stays as a comma on the word before it: the
-  // reader splits clauses there ("whenever a, b ..."; "go to a, then b").
-  auto push = [&](std::size_t k, std::string word) {
-    if (tokens[k].break_before && !out.empty() && out.back().back() != ',') {
-      out.back() += ',';
+  // Punctuation between words stays as a comma on the word before it, a
+  // full stop as a stop: the reader splits clauses at commas ("whenever a,
+  // b ..."; "go to a, then b") and statements at stops ("go to a. avoid
+  // b").
+  auto mark_break = [&](std::size_t k) {
+    if (!tokens[k].break_before || out.empty()) return;
+    const char mark = tokens[k].sentence_start ? '.' : ',';
+    if (out.back().back() == ',' || out.back().back() == '.') {
+      if (mark == '.') out.back().back() = '.';
+    } else {
+      out.back() += mark;
     }
+  };
+  auto push = [&](std::size_t k, std::string word) {
+    mark_break(k);
     out.push_back(std::move(word));
   };
   for (const Grounding& g : *groundings) {
@@ -136,10 +145,7 @@ Result<LiftedCommand> LiftWith(std::string_view text,
         (lifted.groundings.empty() || lifted.groundings.back().end < g.first)) {
       out.pop_back();
     }
-    if (tokens[g.first].break_before && !out.empty() &&
-        out.back().back() != ',') {
-      out.back() += ',';
-    }
+    mark_break(g.first);
     auto it = placeholder_of.find(g.prop);
     if (it == placeholder_of.end()) {
       std::string name = PlaceholderName(lifted.mapping.size());
@@ -163,14 +169,17 @@ Result<LiftedCommand> LiftWith(std::string_view text,
   std::size_t g = 0;
   for (std::size_t k = 0; k < out.size(); ++k) {
     std::string word = out[k];
-    const bool comma = !word.empty() && word.back() == ',';
-    if (comma) word.pop_back();
+    std::string mark;
+    if (!word.empty() && (word.back() == ',' || word.back() == '.')) {
+      mark = word.substr(word.size() - 1);
+      word.pop_back();
+    }
     if (mentions.count(word) == 0) continue;
     if (g < placeholder_at.size() && placeholder_at[g] == k) {
       ++g;
       continue;
     }
-    out[k] = (word == "a" ? "an" : "letter_" + word) + (comma ? "," : "");
+    out[k] = (word == "a" ? "an" : "letter_" + word) + mark;
   }
   lifted.text = JoinWords(out);
   return lifted;

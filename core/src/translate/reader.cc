@@ -61,6 +61,7 @@ struct Item {
   bool persist{false};    // "... and stay there": the last place for good
   bool anchored{false};   // "after which ...": from the previous step on
   bool strict{false};     // "strictly after"
+  bool apart{false};      // ", and" between two properties, side by side
 };
 
 const WordSet& NegationWords() {
@@ -463,6 +464,29 @@ class Splitter {
     return k < w_.size() && IsPredicateWord(w_[k]);
   }
 
+  // The words from k up to the next comma or connective word.
+  Words ClauseWordsAt(std::size_t k) const {
+    static const WordSet kEnd = {",",        ";",      "and",    "or",
+                                 "if",       "until",  "unless", "when",
+                                 "whenever", "before", "after",  "once"};
+    Words out;
+    for (; k < w_.size() && kEnd.count(w_[k]) == 0; ++k) out.push_back(w_[k]);
+    return out;
+  }
+
+  // A clause stating a property of states ("b is true", "c holds
+  // eventually"), no motion and no later step.
+  static bool StatesAProperty(const Words& words) {
+    static const WordSet kLater = {"then",      "later",   "afterwards",
+                                   "afterward", "finally", "next"};
+    bool state = false;
+    for (const std::string& w : words) {
+      if (MotionWords().count(w) > 0 || kLater.count(w) > 0) return false;
+      state = state || StateWords().count(w) > 0;
+    }
+    return state;
+  }
+
   // The length of "after you are done there" / "once finished" at k: a
   // condition naming nothing but the previous step's end (0 if none).
   std::size_t DoneClauseAt(std::size_t k) const {
@@ -496,6 +520,9 @@ class Splitter {
         "doing", "finishing", "completing", "all", "everything"};
     if (w == "," && next == "or" && OrClauseAt(i_ + 1)) {
       return take(2, Conn::kOr);
+    }
+    if (w == "," && (next == "otherwise" || next == "else")) {
+      return take(2, Conn::kOtherwise);
     }
     if (w == ",") {
       // A leading condition ends at its comma: "whenever a, b ...".
@@ -541,6 +568,13 @@ class Splitter {
            ((next == "and" || next == "or") && IsAtom(i_ + 2)))) {
         ++i_;
         return std::nullopt;  // dropped
+      }
+      // "a holds until b holds, and c holds eventually": a second property
+      // beside the first (steps in order say so: "and then", "after that").
+      if (next == "and" && second_clause && StatesAProperty(cur_.words) &&
+          StatesAProperty(ClauseWordsAt(i_ + 2))) {
+        apart_next_ = true;
+        return take(2, Conn::kAnd);
       }
       // Clauses between commas are steps in order; a constraint among
       // them still holds throughout (the sequence's first option).
@@ -993,6 +1027,8 @@ class Splitter {
     item.implicit = implicit;
     item.strict = strict_next_;
     strict_next_ = false;
+    item.apart = apart_next_;
+    apart_next_ = false;
     item.immediate = cur_immediate_;
     cur_immediate_ = false;
     items_.push_back(std::move(item));
@@ -1188,6 +1224,7 @@ class Splitter {
   bool anchor_next_{false};      // the next clause follows "after which"
   bool pending_copula_{false};   // ... and its elided "is"
   bool strict_next_{false};      // the connective just taken is strict
+  bool apart_next_{false};       // the connective just taken is apart
 };
 
 // ---------------------------------------------------------------------------
@@ -2577,11 +2614,19 @@ class Composer {
                           "forever", "next", "not"});
     };
     // (Or waiting for one of them: "a holds until b is true or c is true".)
+    // (Not a condition's consequent: "a holds until b holds and b holds if
+    // c holds" states two properties.)
+    auto condition = [&](std::size_t j) {
+      const Conn c = items_[j].conn;
+      return c == Conn::kIf || c == Conn::kWhen || c == Conn::kWhenever ||
+             c == Conn::kIff || c == Conn::kOnlyIf;
+    };
     return (items_[k].conn == Conn::kAnd || items_[k].conn == Conn::kOr) &&
-           k >= 2 && k + 1 < items_.size() &&
+           !items_[k].apart && k >= 2 && k + 1 < items_.size() &&
            items_[k - 2].conn == Conn::kUntil && plain_state(items_[k - 1]) &&
            plain_state(items_[k + 1]) &&
-           (k + 2 >= items_.size() || items_[k + 2].conn != Conn::kNone);
+           (k + 2 >= items_.size() ||
+            (items_[k + 2].conn != Conn::kNone && !condition(k + 2)));
   }
 
   Node ParseLeading(std::size_t lo, std::size_t hi) {
@@ -2868,6 +2913,7 @@ class Composer {
     const Meanings& ms = leaves_[n.leaf];
     const int o = choice_[next_point_++];
     const Meaning& m = ms[static_cast<std::size_t>(o)];
+    last_leaf_kind_ = m.kind;
     score_ += m.score;
     pattern_ += m.pattern + ";";
     Mission out;
@@ -2972,7 +3018,11 @@ class Composer {
           HasAny(Clause(k), {"later"})) {
         m.steps.front().strict = true;
       }
-      if ((scope == 1 || Anchored(k)) && !out.steps.empty()) {
+      // "a holds now, and later stays false": a stay after a step holds
+      // from that step on.
+      const bool stays_on = k.type == Node::Type::kLeaf &&
+                            last_leaf_kind_ == Kind::kStay && IsSpecLeaf(k);
+      if ((scope == 1 || Anchored(k) || stays_on) && !out.steps.empty()) {
         for (std::string& c : m.constraints) {
           out.steps.back().scoped.push_back(std::move(c));
         }
@@ -3234,6 +3284,7 @@ class Composer {
   Words avoided_;
   Words held_;
   bool state_leaf_{false};
+  Kind last_leaf_kind_{Kind::kNone};  // the meaning the last leaf read
   bool global_{false};
   bool framed_{false};
   int delay_{0};  // the last leaf's delay
@@ -3326,7 +3377,8 @@ void ResolvePronouns(std::vector<Item>& items) {
     it.atoms = to.atoms;
   };
   const Item* antecedent = nullptr;
-  const Item* goal = nullptr;  // the last place to reach, for "there"
+  const Item* goal = nullptr;     // the last place to reach, for "there"
+  const Item* subject = nullptr;  // the last main clause
   for (std::size_t k = 0; k < items.size(); ++k) {
     Item& it = items[k];
     if (it.conn != Conn::kNone) continue;
@@ -3364,6 +3416,25 @@ void ResolvePronouns(std::vector<Item>& items) {
                            kPredicate.count(*(at + 1)) > 0 &&
                            !HasPhrase(it, "it is the case");
       if (subject) substitute(it, at, *antecedent);
+    }
+    // "a is on for a while, and then turns off and stays off": a clause
+    // that opens with its verb shares the subject of the one before it.
+    static const WordSet kVerbFirst = {"turns", "becomes",  "remains", "stays",
+                                       "holds", "switches", "changes", "goes",
+                                       "is",    "keeps",    "returns"};
+    // (The subject of a main clause: "b is false until a holds, and then
+    // becomes true" speaks of b.)
+    if (it.atoms.empty() && subject != nullptr && subject->atoms.size() == 1 &&
+        !it.words.empty() && kVerbFirst.count(it.words.front()) > 0 &&
+        HasAny(*subject, StateWords())) {
+      it.words.insert(it.words.begin(), subject->atoms.front());
+      it.atom.insert(it.atom.begin(), 0);
+      it.atoms = subject->atoms;
+    }
+    const Conn before = k > 0 ? items[k - 1].conn : Conn::kNone;
+    if (before == Conn::kNone || before == Conn::kAnd ||
+        before == Conn::kThen || before == Conn::kOr) {
+      subject = &it;
     }
     // "enter a, leave it, and enter it again": the object "it" is the
     // last place reached.
@@ -3433,7 +3504,7 @@ Words Tokenize(std::string_view text) {
       // "don't" -> "dont"
     } else if (ch == ',' || ch == ';' || ch == '.' || ch == ':') {
       flush();
-      out.push_back(ch == ';' ? ";" : ",");
+      out.push_back(ch == ';' ? ";" : ch == '.' ? "." : ",");
     } else {
       flush();
     }
@@ -3496,6 +3567,18 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   // A frame before a condition scopes the whole rule ("it eventually holds
   // that if a holds then it always holds that b holds").
   static const WordSet kCondition = {"if", "whenever", "when", "once"};
+  // "in the next state, it is always the case that ...": a time before a
+  // frame is the outermost frame.
+  if (const auto comma = std::find(words.begin(), words.end(), ",");
+      comma != words.end() && comma - words.begin() <= 8 &&
+      FrameAt(words, static_cast<std::size_t>(comma - words.begin()) + 1) !=
+          nullptr) {
+    const int steps = TimePhraseSteps(Words(words.begin(), comma));
+    if (steps > 0) {
+      frame.assign(static_cast<std::size_t>(steps), 'X');
+      words.erase(words.begin(), comma + 1);
+    }
+  }
   const Frame* lead = FrameAt(words, 0);
   if (!InlineFrames(words) ||
       (lead != nullptr && words.size() > lead->words.size() &&
@@ -3505,6 +3588,7 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   words = WithoutEmphaticAlways(std::move(words), placeholders);
   words = UntilThen(std::move(words));
   std::vector<Item> items = Splitter(std::move(words), placeholders).Run();
+
   ResolvePronouns(items);
   ChainTimePhrases(items);
   bool global = AttachBareClauses(items);
@@ -3528,17 +3612,146 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
     for (std::size_t k = frame.size(); k-- > 0;) {
       r.formula = frame[k] == 'G'   ? G(r.formula)
                   : frame[k] == 'F' ? F(r.formula)
+                  : frame[k] == 'X' ? X(r.formula)
                                     : Not(r.formula);
     }
   }
   return out;
 }
 
+// Whether a sentence continues the one before it: it opens with a
+// connective ("then go to b", "but first a") or refers back to it ("do not
+// touch c on the way", "stay there", "after that ...", "it must not hold
+// again"), or lifts one of its constraints ("you may now enter b"). An
+// opening frame ("it is always the case that") and an
+// existential "there is" refer to nothing.
+bool ContinuesTheSentenceBefore(const Words& sentence) {
+  static const WordSet kOpening = {
+      "and",       "but",        "then",       "so",        "or",    "once",
+      "after",     "afterwards", "afterward",  "finally",   "next",  "lastly",
+      "later",     "before",     "thereafter", "meanwhile", "until", "till",
+      "otherwise", "else",       "from",       "while",     "when",  "there"};
+  static const WordSet kBack = {
+      "then",       "there",      "thereafter", "afterwards", "afterward",
+      "again",      "back",       "way",        "first",      "same",
+      "previous",   "earlier",    "meanwhile",  "otherwise",  "it",
+      "its",        "them",       "they",       "here",       "later",
+      "previously", "beforehand", "firstly",    "such",       "now",
+      "already"};
+  static const WordSet kDemonstrative = {"that", "this", "these", "those"};
+  static const WordSet kBeforeDemonstrative = {
+      "after",    "before", "from",     "until", "till", "than",
+      "do",       "doing",  "done",     "with",  "of",   "reach",
+      "reaching", "visit",  "visiting", "at"};
+  static const WordSet kExistential = {
+      "is", "are", "was", "were", "will", "must", "should", "exists", "exist"};
+  Words w = sentence;
+  std::string frame;
+  w = WithoutFraming(std::move(w), &frame);
+  if (w.empty()) return true;
+  if (frame.empty() && kOpening.count(w.front()) > 0) return true;
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const std::string& x = w[k];
+    const std::string& next = k + 1 < w.size() ? w[k + 1] : std::string();
+    if (x == "there" && kExistential.count(next) > 0) continue;
+    // A permission ("you can now go to b") lifts a constraint before it.
+    if (kBack.count(x) > 0 || PermissionWords().count(x) > 0) return true;
+    if (kDemonstrative.count(x) > 0 &&
+        (k + 1 == w.size() || next == "," ||
+         (k > 0 && kBeforeDemonstrative.count(w[k - 1]) > 0))) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// A command's statements, read apart and conjoined: its sentences ("go to
+// a. avoid b.") unless one continues the sentence before it, and a clause
+// that opens with its own frame after "and" ("..., and it is always the
+// case that ..."). A statement that names no placeholder joins its
+// neighbour. Inside a statement a full stop is a comma.
+std::vector<Words> Statements(const Words& words,
+                              std::span<const std::string> placeholders) {
+  auto names = [&](const Words& w) {
+    return std::any_of(w.begin(), w.end(), [&](const std::string& x) {
+      return std::find(placeholders.begin(), placeholders.end(), x) !=
+             placeholders.end();
+    });
+  };
+  // Cut at full stops and at "and" before a frame of its own.
+  struct Piece {
+    Words words;
+    bool framed{false};
+  };
+  std::vector<Piece> pieces(1);
+  for (std::size_t k = 0; k < words.size(); ++k) {
+    const std::string& x = words[k];
+    if (x == ".") {
+      pieces.emplace_back();
+      continue;
+    }
+    const Frame* own = x == "and" ? FrameAt(words, k + 1, false) : nullptr;
+    if (own != nullptr && !own->ops.empty() && own->words.front() == "it" &&
+        names(pieces.back().words)) {
+      Words& before = pieces.back().words;
+      if (!before.empty() && before.back() == ",") before.pop_back();
+      pieces.push_back({{}, true});
+      continue;
+    }
+    pieces.back().words.push_back(x);
+  }
+  std::vector<Words> out;
+  for (Piece& piece : pieces) {
+    if (piece.words.empty()) continue;
+    const bool own = piece.framed ||
+                     (!ContinuesTheSentenceBefore(piece.words) &&
+                      names(piece.words) && !out.empty() && names(out.back()));
+    if (own || out.empty()) {
+      out.push_back(std::move(piece.words));
+    } else {
+      out.back().emplace_back(",");
+      out.back().insert(out.back().end(), piece.words.begin(),
+                        piece.words.end());
+    }
+  }
+  // A leading statement that names nothing joins the one after it.
+  if (out.size() > 1 && !names(out.front())) {
+    out[1].insert(out[1].begin(), ",");
+    out[1].insert(out[1].begin(), out[0].begin(), out[0].end());
+    out.erase(out.begin());
+  }
+  return out;
+}
+
+Composition ReadStatement(Words words,
+                          std::span<const std::string> placeholders);
+
 }  // namespace
+
+std::vector<std::string> SplitStatements(
+    std::string_view lifted_text, std::span<const std::string> placeholders) {
+  std::vector<std::string> out;
+  for (const Words& st : Statements(Tokenize(lifted_text), placeholders)) {
+    std::string text;
+    for (const std::string& w : st) {
+      if (!text.empty() && w != "," && w != ";") text += ' ';
+      text += w;
+    }
+    out.push_back(std::move(text));
+  }
+  return out;
+}
 
 Composition ReadClauses(std::string_view lifted_text,
                         std::span<const std::string> placeholders) {
-  Words words = Tokenize(lifted_text);
+  return ReadStatement(Tokenize(lifted_text), placeholders);
+}
+
+namespace {
+
+Composition ReadStatement(Words words,
+                          std::span<const std::string> placeholders) {
+  std::replace(words.begin(), words.end(), std::string("."), std::string(","));
   // "between q and r, p never holds": the property's readings restricted
   // to the scope, when they have a shape the scope knows.
   Words body = words;
@@ -3561,5 +3774,7 @@ Composition ReadClauses(std::string_view lifted_text,
   }
   return ReadWords(std::move(words), placeholders);
 }
+
+}  // namespace
 
 }  // namespace selp::translate::internal

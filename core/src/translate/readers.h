@@ -42,6 +42,15 @@ struct Composition {
 Composition ReadClauses(std::string_view lifted_text,
                         std::span<const std::string> placeholders);
 
+/// A command's statements, to translate apart and conjoin: its sentences
+/// ("go to a. avoid b at all times."), unless one continues the sentence
+/// before it ("then go to b", "do not touch c on your way"), and a clause
+/// opening with its own frame after "and" ("..., and it is always the
+/// case that ..."). A statement that names no placeholder joins its
+/// neighbour; one statement when there is nothing to split.
+std::vector<std::string> SplitStatements(
+    std::string_view lifted_text, std::span<const std::string> placeholders);
+
 /// A scope of the property specification patterns (scopes.cc): the part
 /// of the trace a property speaks of. `q` opens it, `r` closes it.
 struct Scope {

@@ -100,6 +100,31 @@ TEST(GroundingTest, AQuantifiedCategoryIsNoMention) {
       (Strings{"red -> red_room", "green -> green_room", "blue -> blue_room"}));
 }
 
+// "both kitchens", "all three rooms": a collective mention names every
+// landmark it matches about equally; "any kitchen" names one of them.
+TEST(GroundingTest, CollectiveMentionsNameEveryLandmarkTheyMatch) {
+  auto kitchens = Props({"kitchen_1", "kitchen_2", "hall"});
+  EXPECT_EQ(Mentions("visit both kitchens", kitchens),
+            (Strings{"kitchens -> kitchen_1", "kitchens -> kitchen_2"}));
+  auto both = LiftGrounded("visit both kitchens, then the hall", kitchens);
+  ASSERT_TRUE(both.has_value());
+  EXPECT_EQ(both->text, "visit both a and b, then c");
+  auto any = LiftGrounded("enter any kitchen", kitchens);
+  ASSERT_TRUE(any.has_value());
+  EXPECT_EQ(any->text, "enter a or b");
+  auto rooms = Props({"blue_room", "green_room", "red_room"});
+  auto three = LiftGrounded("avoid all three rooms", rooms);
+  ASSERT_TRUE(three.has_value());
+  EXPECT_EQ(three->text, "avoid a and b and c");
+  // A count that does not fit, or a singular with no quantifier, is still
+  // ambiguous.
+  for (const char* text : {"visit both rooms", "visit the room"}) {
+    auto wrong = LiftGrounded(text, rooms);
+    ASSERT_FALSE(wrong.has_value()) << text;
+    EXPECT_EQ(wrong.error().reason, "translate.ambiguous_landmark");
+  }
+}
+
 TEST(GroundingTest, PartialNames) {
   auto rooms = Props({"blue_room", "green_room", "red_room"});
   EXPECT_EQ(Mentions("cross the blue into the green", rooms),

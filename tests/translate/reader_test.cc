@@ -138,6 +138,8 @@ TEST(ReaderTest, LongCommands) {
   ExpectReads("visit a and then b, after that head to c", kABC,
               "F (a & F (b & F c))");
   ExpectReads("once you reach a, go to b, then c", kABC, "F (a & F (b & F c))");
+  // A choice of places is one step of the sequence.
+  ExpectReads("go to a or b, then c", kABC, "F ((a | b) & F c)");
   ExpectReads("go to a then b then c but never d", kABCD,
               "F (a & F (b & F c)) & G !d");
   ExpectReads("before going to c, visit a and then b", kABC,

@@ -782,6 +782,43 @@ std::vector<Token> WithNamesUnbroken(std::span<const Token> tokens,
 
 }  // namespace
 
+// How a mention names several landmarks at once: "both kitchens", "all
+// three rooms", "each of the kitchens", "the kitchens" (all of them), "any
+// kitchen", "either kitchen" (one of them).
+struct Collective {
+  bool any{false};
+};
+std::optional<Collective> CollectiveAt(std::span<const Token> tokens,
+                                       std::size_t first, std::size_t end,
+                                       std::size_t landmarks) {
+  static const std::map<std::string, std::size_t, std::less<>> kCount = {
+      {"two", 2}, {"three", 3}, {"four", 4},  {"five", 5},
+      {"six", 6}, {"seven", 7}, {"eight", 8}, {"2", 2},
+      {"3", 3},   {"4", 4},     {"5", 5},     {"6", 6}};
+  const std::string& head = tokens[end - 1].word;
+  const internal::WordSense sense = internal::LookUp(head);
+  const bool plural = !sense.bases.empty() && head.back() == 's';
+  std::string quantifier;
+  std::size_t count = 0;
+  for (std::size_t i = first; i-- > 0 && first - i <= 4;) {
+    const std::string& w = tokens[i].word;
+    if (tokens[i + 1].break_before) break;
+    if (auto it = kCount.find(w); it != kCount.end()) {
+      count = it->second;
+    } else if (w == "all" || w == "both" || w == "each" || w == "every" ||
+               w == "any" || w == "either") {
+      quantifier = w;
+    } else if (w != "the" && w != "of") {
+      break;
+    }
+  }
+  if (quantifier == "both" || quantifier == "either") count = 2;
+  if (count != 0 && count != landmarks) return std::nullopt;
+  if (quantifier.empty() && !plural) return std::nullopt;
+  // ("every room" alone is a category, "each of the rooms" a collection.)
+  return Collective{quantifier == "any" || quantifier == "either"};
+}
+
 Result<std::vector<Grounding>> GroundMentions(
     std::string_view text, std::span<const Token> command_tokens,
     std::span<const Landmark> landmarks, const GroundingOptions& options) {
@@ -843,6 +880,9 @@ Result<std::vector<Grounding>> GroundMentions(
     // neighbouring piece of one of their names decides; empty if none.
     std::vector<std::pair<double, std::size_t>> rivals{};
     bool definite{false};  // "the landmark": may refer back
+    // A collective mention's landmarks ("both kitchens"), in id order.
+    std::vector<std::size_t> group{};
+    bool any{false};
   };
   std::vector<Chosen> chosen;
   // Whether an unambiguous mention ending by token `before` names `l`.
@@ -894,15 +934,40 @@ Result<std::vector<Grounding>> GroundMentions(
         for (const auto& r : rivals) {
           if (!named(r.second, n)) unnamed.push_back(r);
         }
-        if (unnamed.size() != 1 || unnamed.size() == rivals.size()) continue;
-        for (std::size_t i = s.first; i < s.end; ++i) {
-          owner[i] = static_cast<int>(chosen.size());
+        if (unnamed.size() != 1 || unnamed.size() == rivals.size()) {
+          if (unnamed.size() != rivals.size()) continue;  // listed apart
+        } else {
+          for (std::size_t i = s.first; i < s.end; ++i) {
+            owner[i] = static_cast<int>(chosen.size());
+          }
+          const std::size_t l = unnamed.front().second;
+          chosen.push_back({s.first, s.end, l,
+                            matcher.ScoreSpan(s.first, s.end, l),
+                            s.end - s.first});
+          continue;
         }
-        const std::size_t l = unnamed.front().second;
-        chosen.push_back({s.first, s.end, l,
-                          matcher.ScoreSpan(s.first, s.end, l),
-                          s.end - s.first});
-        continue;
+      }
+      // "visit both kitchens", "avoid all three rooms": every landmark the
+      // mention matches about equally, none of them named on its own.
+      if (rivals.size() > 1) {
+        const bool listed =
+            std::any_of(rivals.begin(), rivals.end(),
+                        [&](const auto& r) { return named(r.second, n); });
+        if (auto group =
+                CollectiveAt(tokens, core_first, core_end, rivals.size());
+            group && !listed) {
+          for (std::size_t i = s.first; i < s.end; ++i) {
+            owner[i] = static_cast<int>(chosen.size());
+          }
+          Chosen c{s.first, s.end, s.scores[0].second, s.details[0],
+                   s.end - s.first};
+          for (const auto& r : rivals) c.group.push_back(r.second);
+          std::sort(c.group.begin(), c.group.end());
+          c.any = group->any;
+          chosen.push_back(std::move(c));
+          continue;
+        }
+        if (quantified) continue;
       }
       // "go to landmark two, avoid b until you have been to the
       // landmark": a definite head noun may name the one landmark of its
@@ -1022,7 +1087,8 @@ Result<std::vector<Grounding>> GroundMentions(
       // other.
       std::size_t l = last.rivals.empty() ? last.landmark : m.landmark;
       bool grammar = may_be(last, l) && may_be(m, l) &&
-                     (last.rivals.empty() || m.rivals.empty());
+                     (last.rivals.empty() || m.rivals.empty()) &&
+                     last.group.empty() && m.group.empty();
       for (std::size_t i = last.end; i <= m.first && grammar; ++i) {
         const std::string& w = tokens[i].word;
         grammar = !tokens[i].break_before &&
@@ -1079,9 +1145,17 @@ Result<std::vector<Grounding>> GroundMentions(
     };
     const double score =
         m.score.score * precision(m.end - m.first) / precision(m.length);
-    out.push_back({TextOf(text, SpanOf(tokens, m.first, m.end)),
-                   landmarks[m.landmark].id, Rounded(std::min(score, 1.0)),
-                   m.first, m.end});
+    const std::string mention = TextOf(text, SpanOf(tokens, m.first, m.end));
+    if (!m.group.empty()) {
+      for (std::size_t l : m.group) {
+        const double s = matcher.ScoreSpan(m.first, m.end, l).score;
+        out.push_back({mention, landmarks[l].id, Rounded(std::min(s, 1.0)),
+                       m.first, m.end, m.any});
+      }
+      continue;
+    }
+    out.push_back({mention, landmarks[m.landmark].id,
+                   Rounded(std::min(score, 1.0)), m.first, m.end});
   }
   return out;
 }

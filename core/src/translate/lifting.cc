@@ -138,23 +138,59 @@ Result<LiftedCommand> LiftWith(std::string_view text,
     mark_break(k);
     out.push_back(std::move(word));
   };
-  for (const Grounding& g : *groundings) {
-    for (; next < g.first; ++next) push(next, tokens[next].word);
-    // An article right before the mention (not a placeholder "a").
-    if (g.first > 0 && IsArticle(tokens[g.first - 1].word) &&
-        (lifted.groundings.empty() || lifted.groundings.back().end < g.first)) {
-      out.pop_back();
-    }
-    mark_break(g.first);
-    auto it = placeholder_of.find(g.prop);
+  auto placeholder = [&](const std::string& prop) {
+    auto it = placeholder_of.find(prop);
     if (it == placeholder_of.end()) {
       std::string name = PlaceholderName(lifted.mapping.size());
-      it = placeholder_of.emplace(g.prop, name).first;
-      lifted.mapping.emplace_back(name, g.prop);
+      it = placeholder_of.emplace(prop, name).first;
+      lifted.mapping.emplace_back(name, prop);
     }
+    return it->second;
+  };
+  const std::vector<Grounding>& all = *groundings;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Grounding& g = all[i];
+    for (; next < g.first; ++next) push(next, tokens[next].word);
+    // An article right before the mention (not a placeholder "a").
+    const std::size_t previous_end =
+        lifted.groundings.empty() ? 0 : lifted.groundings.back().end;
+    std::size_t from = g.first;
+    if (g.first > 0 && IsArticle(tokens[g.first - 1].word) &&
+        previous_end < g.first) {
+      out.pop_back();
+      --from;
+    }
+    mark_break(g.first);
+    // A collective mention lists its landmarks: "visit both kitchens" ->
+    // "visit both a and b", "enter any kitchen" -> "enter a or b".
+    std::size_t group_end = i + 1;
+    while (group_end < all.size() && all[group_end].first == g.first) {
+      ++group_end;
+    }
+    if (group_end > i + 1) {
+      static const std::set<std::string, std::less<>> kQuantifier = {
+          "all",   "each", "every", "any", "the",   "of",   "two",
+          "three", "four", "five",  "six", "seven", "eight"};
+      while (from > previous_end && !out.empty() &&
+             kQuantifier.count(tokens[from - 1].word) > 0 &&
+             out.back() == tokens[from - 1].word) {
+        out.pop_back();
+        --from;
+      }
+      for (std::size_t k = i; k < group_end; ++k) {
+        if (k > i) out.emplace_back(g.any ? "or" : "and");
+        placeholder_at.push_back(out.size());
+        out.push_back(placeholder(all[k].prop));
+        lifted.groundings.push_back(all[k]);
+      }
+      next = g.end;
+      i = group_end - 1;
+      continue;
+    }
+    const std::string name = placeholder(g.prop);
     placeholder_at.push_back(out.size());
-    std::vector<std::string> clause = ClauseWords(tokens, g, it->second);
-    if (clause.empty()) clause.push_back(it->second);
+    std::vector<std::string> clause = ClauseWords(tokens, g, name);
+    if (clause.empty()) clause.push_back(name);
     out.insert(out.end(), clause.begin(), clause.end());
     next = g.end;
     lifted.groundings.push_back(g);

@@ -1697,8 +1697,12 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     }
     if (always || stay) return {formula(G(d), "one_of_always")};
     if (HasAny(c, {"next"})) return {formula(X(d), "one_of_next")};
-    if (eventual || !state) return {formula(F(d), "one_of_eventually")};
-    return {formula(d, "one_of"), formula(F(d), "one_of_eventually", -1)};
+    // (A step to reach, so "go to a or b, then c" orders it.)
+    const Meaning reach{Kind::kVisit, {d}, false, "", 0, "one_of_eventually"};
+    if (eventual || !state) return {reach};
+    Meaning later = reach;
+    later.score = -1;
+    return {formula(d, "one_of"), later};
   }
   // "a holds at most once": at most one step (a event's "happens at most
   // once" keeps the datasets' reading: at most one visit).

@@ -64,6 +64,11 @@ struct Grounding {
   /// Token range [first, end) of the mention (see Tokenize).
   std::size_t first{0};
   std::size_t end{0};
+  /// A collective mention ("both kitchens", "all three rooms", "any
+  /// kitchen") names every landmark it matches about equally: one grounding
+  /// per landmark, all with the mention's span. `any` when it names one of
+  /// them, whichever ("any kitchen", "either kitchen").
+  bool any{false};
 };
 
 struct GroundingOptions {

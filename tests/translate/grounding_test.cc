@@ -338,6 +338,25 @@ TEST(GroundingTest, TheSubjectOfAGroundedPredicateIsNoLandmark) {
   EXPECT_EQ(park.error().reason, "translate.unmatched_landmark");
 }
 
+// "the door is closed", "after the door opens" with propositions named by
+// their predicates alone: the subject goes, the proposition is stated.
+TEST(GroundingTest, ASubjectBeforeItsGroundedPredicateLiftsToAStatement) {
+  auto states = Props({"open", "alarm", "closed"});
+  auto lifted = LiftGrounded(
+      "after the door opens, the alarm must not sound until the door is "
+      "closed",
+      states);
+  ASSERT_TRUE(lifted.has_value());
+  EXPECT_EQ(lifted->text, "after a holds, b must not sound until c is true");
+  auto negated = LiftGrounded("the door is never closed", states);
+  ASSERT_TRUE(negated.has_value());
+  EXPECT_EQ(negated->text, "a is never true");
+  // An object keeps its words: "go to the blue rooms".
+  auto object = LiftGrounded("go to the blue rooms", Props({"rooms"}));
+  ASSERT_TRUE(object.has_value());
+  EXPECT_EQ(object->text, "go to the blue a");
+}
+
 TEST(GroundingTest, ADefiniteHeadNounNamesTheOneMentionedBefore) {
   auto landmarks = Props({"landmark_1", "landmark_2", "red_room"});
   EXPECT_EQ(Mentions("go to landmark two, avoid the red room until you have "

@@ -733,6 +733,14 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
   ExpectReads("b is false until a holds, and then becomes true", kAB,
               "!b U (a & F b)");
   ExpectReads("a becomes true and then stays true", {"a"}, "F (a & G a)");
+  // "..., and before that a": a first.
+  ExpectReads("b holds at some point, and before that a holds", kAB,
+              "F b & (!b U a)");
+  ExpectReads("go to b, but before that go to a", kAB, "F (a & F b)");
+  // A run of steps is no count of visits; a state reached is a time.
+  ExpectReads("p must never happen twice in a row", {"p"}, "G !(p & X p)");
+  ExpectReads("the system eventually reaches a state from which p always holds",
+              {"p"}, "F G p");
 }
 
 TEST(ReaderTest, EveryFormulaParsesAndNamesOnlyKnownAtoms) {

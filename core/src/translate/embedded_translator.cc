@@ -196,6 +196,12 @@ bool OpensWithMotionVerb(const Command& c) {
 
 std::optional<Readings> ParseRestricted(const Command& c) {
   if (c.props.size() != 1) return std::nullopt;
+  // "twice in a row", "three consecutive steps": a run of steps, the
+  // reader's, not a count of visits.
+  if (c.HasAnyPhrase({"in a row", "in an row", "in succession"}) ||
+      c.HasAny({"consecutive", "consecutively", "successive"})) {
+    return std::nullopt;
+  }
   const std::string& p = c.props[0];
   static const std::set<std::string, std::less<>> kSubjects = {
       "you", "we", "i", "it", "the", "that", "this", "they", "a"};
@@ -467,6 +473,12 @@ Words TemporalOrder(const Command& c) {
       const int l = r >= 0 ? c.PropBefore(at) : -1;
       if (l >= 0) {
         edge(r, l);
+        continue;
+      }
+      // "go to b, but before that go to a (and c)": a, then b.
+      if (const std::vector<int> first = list_forward(i + 2);
+          r >= 0 && !first.empty()) {
+        for (int a : first) edge(a, r);
         continue;
       }
     }

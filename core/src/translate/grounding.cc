@@ -1050,7 +1050,12 @@ Result<std::vector<Grounding>> GroundMentions(
         copula = copula || kCopulas.count(tokens[verb].word) > 0;
         ++verb;
       }
-      if (copula && verb < n && owner[verb] >= 0 &&
+      // (So is the subject of a grounded verb: "the door opens" with a
+      // proposition named "open".)
+      const bool grounded_verb =
+          verb == end && verb < n && owner[verb] >= 0 &&
+          !internal::LookUp(tokens[verb].word).verb_bases.empty();
+      if ((copula || grounded_verb) && verb < n && owner[verb] >= 0 &&
           !tokens[verb].break_before) {
         i = end - 1;
         continue;

@@ -110,6 +110,54 @@ std::vector<std::string> ClauseWords(std::span<const Token> tokens,
   return out;
 }
 
+// "the door is closed", "the door opens" with propositions named "closed",
+// "open": a subject no mention names before a predicate that is one. The
+// first token of the subject's article, or `at` when there is none.
+std::size_t SubjectOfPredicate(std::span<const Token> tokens, std::size_t at,
+                               std::size_t after) {
+  static const std::set<std::string, std::less<>> kChain{
+      "will",  "would", "must",   "should", "shall", "can",   "may",
+      "might", "not",   "never",  "always", "now",   "again", "eventually",
+      "also",  "still", "cannot", "wont",   "be",    "been",  "being"};
+  std::size_t k = at;
+  bool copula = false;
+  while (k > after && at - k < 5 &&
+         (IsCopula(tokens[k - 1].word) || kChain.count(tokens[k - 1].word))) {
+    copula = copula || IsCopula(tokens[k - 1].word) ||
+             tokens[k - 1].word == "be" || tokens[k - 1].word == "been";
+    --k;
+  }
+  // (A verb after a singular subject: "the door opens", "the alarm
+  // sounds"; "opens" is also a plural noun.)
+  const bool verb = k == at && k > after + 1 &&
+                    !internal::LookUp(tokens[at].word).verb_bases.empty() &&
+                    internal::LookUp(tokens[at - 1].word).bases.empty() &&
+                    !IsArticle(tokens[at - 1].word);
+  if (!copula && !verb) return at;
+  // One or two words of a noun phrase after its article.
+  for (std::size_t nouns = 1; nouns <= 2 && k >= after + nouns + 1; ++nouns) {
+    const std::size_t article = k - nouns - 1;
+    if (!IsArticle(tokens[article].word)) continue;
+    bool plain = true;
+    for (std::size_t i = article + 1; i <= at && plain; ++i) {
+      plain = !tokens[i].break_before;
+    }
+    for (std::size_t i = article + 1; i < k && plain; ++i) {
+      plain = !IsArticle(tokens[i].word) && !IsCopula(tokens[i].word);
+    }
+    // A subject opens its clause ("after the door opens"); "go to the blue
+    // rooms" has an object.
+    static const std::set<std::string, std::less<>> kOpening{
+        "after", "when",   "whenever", "if",  "while", "until",  "unless",
+        "once",  "before", "and",      "but", "or",    "that",   "then",
+        "as",    "since",  "because",  "so",  "till",  "whereas"};
+    const bool opens = article == 0 || tokens[article].break_before ||
+                       kOpening.count(tokens[article - 1].word) > 0;
+    if (plain && opens) return article;
+  }
+  return at;
+}
+
 Result<LiftedCommand> LiftWith(std::string_view text,
                                std::span<const Landmark> landmarks,
                                const GroundingOptions& options) {
@@ -188,8 +236,25 @@ Result<LiftedCommand> LiftWith(std::string_view text,
       continue;
     }
     const std::string name = placeholder(g.prop);
-    placeholder_at.push_back(out.size());
     std::vector<std::string> clause = ClauseWords(tokens, g, name);
+    // "the door is closed" -> "b is true", "the door opens" -> "a holds".
+    if (const std::size_t subject =
+            SubjectOfPredicate(tokens, g.first, previous_end);
+        clause.empty() && subject < g.first && g.end - g.first == 1) {
+      std::size_t k = subject + 1;
+      while (k < g.first && !IsCopula(tokens[k].word) &&
+             tokens[k].word != "will" && tokens[k].word != "must" &&
+             tokens[k].word != "can" && tokens[k].word != "should" &&
+             tokens[k].word != "cannot" && tokens[k].word != "never" &&
+             tokens[k].word != "not") {
+        ++k;  // the subject's words
+      }
+      out.resize(out.size() - (g.first - subject));
+      clause.push_back(name);
+      for (; k < g.first; ++k) clause.push_back(tokens[k].word);
+      clause.emplace_back(clause.size() == 1 ? "holds" : "true");
+    }
+    placeholder_at.push_back(out.size());
     if (clause.empty()) clause.push_back(name);
     out.insert(out.end(), clause.begin(), clause.end());
     next = g.end;

@@ -1642,9 +1642,16 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   const bool plain_not =
       HasAny(c, {"not", "isnt", "doesnt", "arent", "dont"}) &&
       !HasAny(c, {"never", "avoid", "avoiding", "no"});
-  if (plain_not && (always || stay) && !eventual) {
+  // ("a and b are not both true at any point": at no point.)
+  const bool at_any = HasAnyPhrase(
+      c, {"at any point", "at any time", "at any step", "at any moment",
+          "in any state", "at any instant"});
+  if (plain_not && (always || stay) && !eventual && !at_any) {
     return {formula(F(Not(all)), "not_always"),
             formula(G(Not(all)), "avoid", -1.5)};
+  }
+  if (plain_not && at_any && !eventual) {
+    return {formula(G(Not(all)), "never")};
   }
   if (plain_not && eventual && !always) {
     return {formula(G(Not(all)), "never")};
@@ -2898,7 +2905,13 @@ class Composer {
         const std::string r = Trigger(n.kids[1], under_cond, false);
         pattern_ += "existence_before;";
         Mission out;
-        out.constraints.push_back(W(Not(r), And({p, Not(r)})));
+        // ("a holds before b holds at some point": b comes.)
+        const bool comes =
+            HasAny(Clause(n.kids[1]), {"eventually", "will"}) ||
+            HasAnyPhrase(Clause(n.kids[1]), {"at some point", "sooner or later",
+                                             "some time", "at some time"});
+        out.constraints.push_back(comes ? And({F(r), U(Not(r), p)})
+                                        : W(Not(r), And({p, Not(r)})));
         return out;
       }
       case Node::Type::kDelay: {
@@ -3521,6 +3534,57 @@ Words Tokenize(std::string_view text) {
 
 namespace {
 
+// "the system eventually reaches a state from which a always holds": a
+// state reached is a time, "at some point" ("reach" is no motion there).
+Words ReachedState(Words words) {
+  static const WordSet kReach = {"reach",  "reaches", "reached", "enter",
+                                 "enters", "arrive",  "arrives"};
+  static const WordSet kTime = {"state", "point", "moment", "step", "time"};
+  static const WordSet kRelative = {"where", "from",  "in",
+                                    "at",    "after", "such"};
+  for (std::size_t k = 0; k + 4 < words.size(); ++k) {
+    std::size_t at = k + 1;
+    if (words[at] == "at") ++at;  // "arrive at a state"
+    if (kReach.count(words[k]) == 0 ||
+        (words[at] != "a" && words[at] != "an" && words[at] != "some") ||
+        kTime.count(words[at + 1]) == 0 || at + 2 >= words.size() ||
+        kRelative.count(words[at + 2]) == 0) {
+      continue;
+    }
+    std::size_t end = at + 3;  // past "where", "from which", "such that"
+    if (words[at + 2] != "where" && end < words.size()) ++end;
+    Words out(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(k));
+    out.insert(out.end(), {"at", "some", "point"});
+    out.insert(out.end(), words.begin() + static_cast<std::ptrdiff_t>(end),
+               words.end());
+    return out;
+  }
+  return words;
+}
+
+// "b holds at some point, and before that a holds": a before b.
+Words BeforeThat(Words words) {
+  static const WordSet kThat = {"that", "this", "it", "then"};
+  for (std::size_t k = 1; k + 3 < words.size(); ++k) {
+    if (words[k - 1] != ",") continue;
+    std::size_t at = k;
+    if (words[at] == "and" || words[at] == "but") ++at;
+    if (at + 2 >= words.size() || words[at] != "before" ||
+        kThat.count(words[at + 1]) == 0) {
+      continue;
+    }
+    std::size_t rest = at + 2;
+    if (words[rest] == ",") ++rest;
+    if (rest >= words.size()) return words;
+    Words out(words.begin() + static_cast<std::ptrdiff_t>(rest), words.end());
+    out.emplace_back("before");
+    out.insert(out.end(), words.begin(),
+               words.begin() + static_cast<std::ptrdiff_t>(k - 1));
+    return out;
+  }
+  return words;
+}
+
 // "a eventually holds and b holds until then": b until a.
 Words UntilThen(Words words) {
   const std::size_t n = words.size();
@@ -3591,6 +3655,8 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   }
   words = WithoutEmphaticAlways(std::move(words), placeholders);
   words = UntilThen(std::move(words));
+  words = BeforeThat(std::move(words));
+  words = ReachedState(std::move(words));
   std::vector<Item> items = Splitter(std::move(words), placeholders).Run();
 
   ResolvePronouns(items);

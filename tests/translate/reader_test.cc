@@ -85,6 +85,8 @@ TEST(ReaderTest, AvoidanceScope) {
   ExpectReads("navigate to a always avoiding b", kAB, "F a & G !b");
   ExpectReads("do not leave a", {"a"}, "G a");
   ExpectReads("you must never leave a", {"a"}, "G a");
+  // A leave with no object after a visit keeps the place for good.
+  ExpectReads("move to a and dont ever leave", {"a"}, "F G a");
   // The other scope stays an alternative reading.
   EXPECT_TRUE(InTop("go to a without touching b", kAB, "F a & G !b", 4));
   // An avoided way to a goal forbids the way; "but never through b"

@@ -3337,11 +3337,15 @@ bool AttachBareClauses(std::vector<Item>& items) {
                         HasAny(it, {"always", "globally", "invariably", "times",
                                     "step", "constantly", "moment"});
     // "stay there", "never leave it": the last place for good.
+    // ("and don't ever leave": a leave with no object is the place's.)
+    static const WordSet kLeave = {"leave", "exit", "leaving", "exiting"};
+    const bool never_leave = HasAny(it, {"never", "not", "dont"}) &&
+                             HasAny(it, kLeave) &&
+                             (HasAny(it, kAnaphora) ||
+                              (!it.words.empty() &&
+                               kLeave.count(it.words.back()) > 0));
     const bool stay_there =
-        (HasAny(it, kStay) ||
-         (HasAny(it, {"never", "not", "dont"}) &&
-          HasAny(it, {"leave", "exit", "leaving", "exiting"}))) &&
-        HasAny(it, kAnaphora);
+        (HasAny(it, kStay) && HasAny(it, kAnaphora)) || never_leave;
     // "..., which must ...", "visit a, b and c, infinitely": the clause
     // before it goes on.
     static const WordSet kRepeat = {"infinitely", "repeatedly", "endlessly",

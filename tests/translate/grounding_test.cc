@@ -381,6 +381,10 @@ TEST(GroundingTest, ParticiplesNameTheirVerbsNouns) {
   EXPECT_EQ(
       Mentions("once the robot arrives, the alarm is acknowledged", events),
       (Strings{"arrives -> arrival", "acknowledged -> acknowledgement"}));
+  // An agent is no event of its verb: "a receiver" is not "received".
+  auto message = Props({"sent", "received"});
+  EXPECT_EQ(Mentions("if it is sent to a receiver, it is received", message),
+            (Strings{"sent -> sent", "received -> received"}));
   // A gerund is no verb's noun: "parking" does not name the park.
   auto lot = LiftGrounded("go to the parking lot", Props({"park", "lot_b"}));
   ASSERT_FALSE(lot.has_value() && !lot->groundings.empty() &&

@@ -741,6 +741,7 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
   ExpectReads("go to b, but before that go to a", kAB, "F (a & F b)");
   // A run of steps is no count of visits; a state reached is a time.
   ExpectReads("p must never happen twice in a row", {"p"}, "G !(p & X p)");
+  ExpectReads("eventually it stops p", {"p"}, "F G !p");
   ExpectReads("the system eventually reaches a state from which p always holds",
               {"p"}, "F G p");
 }

@@ -109,9 +109,18 @@ struct Lexicon {
       noun = sense.bases.front();
       nouns = Senses(noun, NOUN, kSynonymSenses);
     }
+    // An agent or instrument ("receiver", "sender", "printer", "operator",
+    // "employee") does what its verb names; it is no event of it.
+    auto agent = [&](const std::string& v) {
+      const std::string stem = v.ends_with('e') ? v.substr(0, v.size() - 1) : v;
+      for (const char* suffix : {"er", "or", "ee"}) {
+        if (noun == v + suffix || noun == stem + suffix) return true;
+      }
+      return false;
+    };
     for (long n : nouns) {
       for (std::string& v : DerivedVerbs(n, noun)) {
-        if (v != word &&
+        if (v != word && !agent(v) &&
             std::find(sense.derived_verbs.begin(), sense.derived_verbs.end(),
                       v) == sense.derived_verbs.end()) {
           sense.derived_verbs.push_back(std::move(v));

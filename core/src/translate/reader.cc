@@ -1453,8 +1453,8 @@ std::string Occurrences(const std::string& f, int n) {
 // Readings of property English that the mission reading lacks: bounded
 // next, "from some point on ... forever", "not always", "one of",
 // "at most one of", "at most once" for a state. Empty when none applies.
-// "a eventually stops", "eventually b will stop": the placeholder is what
-// stops (not "stop at a", a place to stop at).
+// "a eventually stops", "eventually b will stop", "it stops a": the
+// placeholder is what stops (not "stop at a", a place to stop at).
 // "stop at a", "stop by a": a place to stop at, a visit.
 bool StopsAtAPlace(const Item& c) {
   return HasAnyPhrase(c, {"stop at", "stop in", "stop by"});
@@ -1471,6 +1471,11 @@ bool SubjectStops(const Item& c) {
     while (k < c.words.size() && kBetween.count(c.words[k]) > 0) ++k;
     if (k >= c.words.size() || kStop.count(c.words[k]) == 0) continue;
     return k + 1 == c.words.size() || c.words[k + 1].ends_with("ing");
+  }
+  // "it will stop a" (a named by its gerund: "trying to print"): what
+  // stops is the object.
+  for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
+    if (kStop.count(c.words[i]) > 0 && c.atom[i + 1] >= 0) return true;
   }
   return false;
 }
@@ -1643,9 +1648,9 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
       HasAny(c, {"not", "isnt", "doesnt", "arent", "dont"}) &&
       !HasAny(c, {"never", "avoid", "avoiding", "no"});
   // ("a and b are not both true at any point": at no point.)
-  const bool at_any = HasAnyPhrase(
-      c, {"at any point", "at any time", "at any step", "at any moment",
-          "in any state", "at any instant"});
+  const bool at_any =
+      HasAnyPhrase(c, {"at any point", "at any time", "at any step",
+                       "at any moment", "in any state", "at any instant"});
   if (plain_not && (always || stay) && !eventual && !at_any) {
     return {formula(F(Not(all)), "not_always"),
             formula(G(Not(all)), "avoid", -1.5)};
@@ -3339,11 +3344,10 @@ bool AttachBareClauses(std::vector<Item>& items) {
     // "stay there", "never leave it": the last place for good.
     // ("and don't ever leave": a leave with no object is the place's.)
     static const WordSet kLeave = {"leave", "exit", "leaving", "exiting"};
-    const bool never_leave = HasAny(it, {"never", "not", "dont"}) &&
-                             HasAny(it, kLeave) &&
-                             (HasAny(it, kAnaphora) ||
-                              (!it.words.empty() &&
-                               kLeave.count(it.words.back()) > 0));
+    const bool never_leave =
+        HasAny(it, {"never", "not", "dont"}) && HasAny(it, kLeave) &&
+        (HasAny(it, kAnaphora) ||
+         (!it.words.empty() && kLeave.count(it.words.back()) > 0));
     const bool stay_there =
         (HasAny(it, kStay) && HasAny(it, kAnaphora)) || never_leave;
     // "..., which must ...", "visit a, b and c, infinitely": the clause

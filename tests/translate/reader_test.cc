@@ -742,6 +742,22 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
   // A run of steps is no count of visits; a state reached is a time.
   ExpectReads("p must never happen twice in a row", {"p"}, "G !(p & X p)");
   ExpectReads("eventually it stops p", {"p"}, "F G !p");
+  // "them", "they": the places of the clause before.
+  ExpectReads(
+      "a and b never occur at the same time but one of them holds in "
+      "every time step",
+      kAB, "G !(a & b) & G (a | b)");
+  // "a and b are false" denies each; "not both" the pair.
+  ExpectReads("a and b are never both false", kAB, "G (a | b)");
+  ExpectReads("a and b are false", kAB, "!a & !b");
+  // A condition that never holds is one of the whole trace.
+  ExpectReads("if a never holds, then b always holds", kAB, "G !a -> G b");
+  // Denied over the next steps, it holds in none.
+  ExpectReads("whenever a holds, b does not hold in the next two steps", kAB,
+              "G (a -> (!b & X !b))");
+  // "and never afterwards": the subject's own step comes first.
+  ExpectReads("a must hold in the first step and never afterwards", {"a"},
+              "a & X G !a");
   ExpectReads("the system eventually reaches a state from which p always holds",
               {"p"}, "F G p");
 }

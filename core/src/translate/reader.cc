@@ -2,6 +2,7 @@
 // command"): words -> clauses and connectives -> a tree with scope -> a
 // mission (a sequence of steps plus standing constraints) -> formulas.
 #include <algorithm>
+#include <cctype>
 #include <map>
 #include <optional>
 #include <set>
@@ -732,8 +733,9 @@ class Splitter {
     }
     // "b holds thereafter": from then on, an adverb closing its clause.
     // So is a closing "afterwards": later ("c becomes true afterwards").
+    // ("a holds now and never afterwards": its subject elided.)
     if ((w == "thereafter" || w == "afterwards" || w == "afterward") &&
-        cur_has_atom_ &&
+        !cur_.words.empty() &&
         (i_ + 1 >= w_.size() || next == "," || next == "and" || next == "or")) {
       return std::nullopt;
     }
@@ -1373,7 +1375,9 @@ std::string BoundedSteps(const Item& c, const std::string& f) {
          c.words[i - 3] == "over" || c.words[i - 3] == "for")) {
       std::vector<std::string> alts{f};
       for (int k = 1; k < n; ++k) alts.push_back(NextN(f, k));
-      return c.words[i - 3] == "in" ? Or(alts) : And(alts);
+      // (Denied, "b does not hold in the next two steps", it is none.)
+      const bool denied = !f.empty() && f.front() == '!';
+      return c.words[i - 3] == "in" && !denied ? Or(alts) : And(alts);
     }
     // "after four or more steps", "at least three steps later": then or
     // any time after.
@@ -1778,11 +1782,13 @@ Item WithNegatedLiterals(const Item& c) {
       "is",    "are",  "be",   "becomes", "become", "was",     "were",
       "turns", "turn", "goes", "stays",   "stay",   "remains", "remain",
       "gets",  "get",  "been", "being",   "does",   "do",      "did"};
-  static const WordSet kAux = {
-      "will",  "would", "must",    "should", "shall",      "can",
-      "may",   "might", "has",     "have",   "always",     "also",
-      "now",   "then",  "again",   "still",  "eventually", "never",
-      "later", "soon",  "finally", "surely", "indeed",     "immediately"};
+  static const WordSet kAux = {"will",       "would",  "must",   "should",
+                               "shall",      "can",    "may",    "might",
+                               "has",        "have",   "always", "also",
+                               "now",        "then",   "again",  "still",
+                               "eventually", "never",  "later",  "soon",
+                               "finally",    "surely", "indeed", "immediately",
+                               "both"};  // "a and b are never both false"
   static const WordSet kList = {"and", "or", ",", "both", "either"};
   struct Marker {
     std::size_t at;
@@ -1843,7 +1849,8 @@ Item WithNegatedLiterals(const Item& c) {
     }
   }
   // "a and b do not hold" denies the pair, !(a & b), as the experts'
-  // corpora read it; "a or b is false" is !a | !b, each atom negated.
+  // corpora read it; "a and b are false" and "a or b is false" negate each
+  // atom.
   std::vector<bool> erase(c.words.size(), false);
   std::map<std::size_t, std::pair<std::size_t, std::string>> collapsed;
   Words words = c.words;
@@ -1864,7 +1871,8 @@ Item WithNegatedLiterals(const Item& c) {
     for (std::size_t i = first; i <= last; ++i) {
       pair = pair || c.words[i] == "and" || c.words[i] == "both";
     }
-    if (pair && marker.subject.size() >= 2) {
+    // ("a and b are false" is each false: !a & !b.)
+    if (pair && marker.subject.size() >= 2 && marker.replacement != "true") {
       Words atoms;
       for (std::size_t k = marker.subject.size(); k-- > 0;) {
         atoms.push_back(c.words[marker.subject[k]]);
@@ -2495,7 +2503,7 @@ class Composer {
         from = k + 1;
       }
       n.kids.push_back(Parse(from, hi));
-      return n;
+      return AnchoredAfter(std::move(n));
     }
     if (hi - lo == 1) {
       return items_[lo].conn == Conn::kNone ? Leaf(lo, false) : Node{};
@@ -2616,8 +2624,19 @@ class Composer {
       default:
         n.type = c == Conn::kOr ? Node::Type::kOr : Node::Type::kAnd;
         n.kids = {left, Parse(lo + 2, hi)};
-        return n;
+        return AnchoredAfter(std::move(n));
     }
+  }
+
+  // "a holds now and never afterwards": a conjunct anchored at the step
+  // before it follows that step.
+  Node AnchoredAfter(Node n) const {
+    if (n.type == Node::Type::kAnd &&
+        std::any_of(n.kids.begin() + 1, n.kids.end(),
+                    [&](const Node& k) { return Anchored(k); })) {
+      n.type = Node::Type::kSeq;
+    }
+    return n;
   }
 
   // "a holds until b is false and c is true": the "and" at k joins the
@@ -3045,8 +3064,14 @@ class Composer {
       const bool stays_on = k.type == Node::Type::kLeaf &&
                             last_leaf_kind_ == Kind::kStay && IsSpecLeaf(k);
       if ((scope == 1 || Anchored(k) || stays_on) && !out.steps.empty()) {
+        Step& at = out.steps.back();
         for (std::string& c : m.constraints) {
-          out.steps.back().scoped.push_back(std::move(c));
+          // "a holds now and never afterwards": what the step reaches is
+          // denied only after it.
+          const bool denies_the_step =
+              Anchored(k) && !stays_on && c.find('!') != std::string::npos &&
+              SharesAnAtom(c, at.event);
+          at.scoped.push_back(denies_the_step ? X(c) : std::move(c));
         }
         m.constraints.clear();
       }
@@ -3056,6 +3081,31 @@ class Composer {
     }
     pattern_ += scope == 1 ? "sequence_scoped;" : "sequence;";
     return out;
+  }
+
+  // Whether two formulas of formula_text.h name a common atom.
+  static bool SharesAnAtom(const std::string& f, const std::string& g) {
+    auto atoms = [](const std::string& s) {
+      std::set<std::string> out;
+      std::string cur;
+      for (char ch : s + " ") {
+        if (std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '_') {
+          cur += ch;
+        } else if (!cur.empty()) {
+          if (cur != "F" && cur != "G" && cur != "X" && cur != "U" &&
+              cur != "W" && cur != "R" && cur != "M" && cur != "N") {
+            out.insert(cur);
+          }
+          cur.clear();
+        }
+      }
+      return out;
+    };
+    const std::set<std::string> a = atoms(f);
+    for (const std::string& x : atoms(g)) {
+      if (a.count(x) > 0) return true;
+    }
+    return false;
   }
 
   // "after which b holds forever", "and from then on b holds": a clause
@@ -3068,7 +3118,11 @@ class Composer {
                              "from that moment on", "from there on",
                              "from then onwards", "from that point onwards",
                              "for the rest of", "for the remainder of"}) ||
-           (!it.words.empty() && it.words.front() == "thereafter");
+           (!it.words.empty() && it.words.front() == "thereafter") ||
+           // "a holds now and never afterwards"
+           (!it.words.empty() && (it.words.back() == "afterwards" ||
+                                  it.words.back() == "afterward" ||
+                                  it.words.back() == "thereafter"));
   }
 
   Mission UntilMission(const Node& n, bool under_cond) {
@@ -3139,7 +3193,11 @@ class Composer {
       const Meaning& m = leaves_[n.leaf][static_cast<std::size_t>(o)];
       score_ += m.score;
       pattern_ += "trigger;";
-      if (m.kind == Kind::kAvoid) return Conj(m.atoms, true);
+      // ("if a never holds": a property of the whole trace, G !a.)
+      if (m.kind == Kind::kAvoid) {
+        const bool never = temporal && m.spec && HasAny(Clause(n), {"never"});
+        return never ? G(Conj(m.atoms, true)) : Conj(m.atoms, true);
+      }
       if (m.kind == Kind::kFormula) return m.formula;
       // "if in the next state a is false": the condition is a step ahead.
       if (m.kind == Kind::kNext && m.spec) return X(Conj(m.atoms, false));
@@ -3444,9 +3502,10 @@ void ResolvePronouns(std::vector<Item>& items) {
     }
     // "a is on for a while, and then turns off and stays off": a clause
     // that opens with its verb shares the subject of the one before it.
-    static const WordSet kVerbFirst = {"turns", "becomes",  "remains", "stays",
-                                       "holds", "switches", "changes", "goes",
-                                       "is",    "keeps",    "returns"};
+    static const WordSet kVerbFirst = {
+        "turns", "becomes",  "remains", "stays",
+        "holds", "switches", "changes", "goes",
+        "is",    "keeps",    "returns", "never"};  // "and never afterwards"
     // (The subject of a main clause: "b is false until a holds, and then
     // becomes true" speaks of b.)
     if (it.atoms.empty() && subject != nullptr && subject->atoms.size() == 1 &&
@@ -3460,6 +3519,34 @@ void ResolvePronouns(std::vector<Item>& items) {
     if (before == Conn::kNone || before == Conn::kAnd ||
         before == Conn::kThen || before == Conn::kOr) {
       subject = &it;
+    }
+    // "a and b never hold together, but one of them always holds": "them",
+    // "they" are the places of the clause before.
+    if (it.atoms.empty() && antecedent != nullptr &&
+        antecedent->atoms.size() >= 2) {
+      const auto at = std::find_if(
+          it.words.begin(), it.words.end(),
+          [](const std::string& w) { return w == "them" || w == "they"; });
+      if (at != it.words.end()) {
+        const auto pos = static_cast<std::size_t>(at - it.words.begin());
+        Words words(it.words.begin(), at);
+        std::vector<int> atom(it.atom.begin(),
+                              it.atom.begin() + static_cast<long>(pos));
+        for (std::size_t j = 0; j < antecedent->atoms.size(); ++j) {
+          if (j > 0) {
+            words.emplace_back("and");
+            atom.push_back(-1);
+          }
+          words.push_back(antecedent->atoms[j]);
+          atom.push_back(static_cast<int>(j));
+        }
+        words.insert(words.end(), at + 1, it.words.end());
+        atom.insert(atom.end(), it.atom.begin() + static_cast<long>(pos) + 1,
+                    it.atom.end());
+        it.words = std::move(words);
+        it.atom = std::move(atom);
+        it.atoms = antecedent->atoms;
+      }
     }
     // "enter a, leave it, and enter it again": the object "it" is the
     // last place reached.

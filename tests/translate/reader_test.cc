@@ -758,6 +758,10 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
   // "and never afterwards": the subject's own step comes first.
   ExpectReads("a must hold in the first step and never afterwards", {"a"},
               "a & X G !a");
+  // "never ... when b" is at b's steps; "disabled" is a value.
+  ExpectReads("the pump is never on when the tank is empty", {"pump", "empty"},
+              "G (empty -> !pump)");
+  ExpectReads("a is enabled exactly when b is disabled", kAB, "G (a <-> !b)");
   ExpectReads("the system eventually reaches a state from which p always holds",
               {"p"}, "F G p");
 }

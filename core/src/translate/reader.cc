@@ -1772,7 +1772,8 @@ std::optional<Item> WithoutPhrase(const Item& c,
 // "avoid"). Such a placeholder reads as its negation ("!b") through the
 // clause, and the negating words as a plain state ("b is true").
 Item WithNegatedLiterals(const Item& c) {
-  static const WordSet kFalse = {"false", "low", "unset", "off", "deasserted"};
+  static const WordSet kFalse = {"false",      "low",      "unset",   "off",
+                                 "deasserted", "disabled", "inactive"};
   static const WordSet kPositive = {"true",   "high",  "set",    "on",
                                     "active", "open",  "valid",  "ready",
                                     "hold",   "holds", "enabled"};
@@ -2577,7 +2578,7 @@ class Composer {
         n.kids = {Parse(lo + 2, hi), left};
         SharePredicate(left, n.kids[0]);
         SharePredicate(n.kids[0], left);
-        if (c != Conn::kIff) AlwaysAtTheConditionsSteps(left);
+        if (c != Conn::kIff) AlwaysAtTheConditionsSteps(left, c);
         return n;
       case Conn::kImplies:
         // Logic's vocabulary: bare placeholders on either side are states
@@ -2767,16 +2768,25 @@ class Composer {
 
   // "a is always true when b is true": the "always" ranges over b's steps
   // (every step where b holds, a holds), not over the rest of the trace.
-  void AlwaysAtTheConditionsSteps(const Node& response) {
+  // ("the pump is never on when the tank is empty": not at those steps.)
+  void AlwaysAtTheConditionsSteps(const Node& response, Conn c) {
     if (!IsSpecLeaf(response)) return;
     Item& item = LeafItem(response);
     if (HasAny(item, {"stays", "remains", "forever", "thereafter", "onwards",
-                      "eventually", "again", "never"}) ||
+                      "eventually", "again", "anymore", "afterwards"}) ||
         HasPhrase(item, "from then on")) {
       return;
     }
     auto at = std::find(item.words.begin(), item.words.end(), "always");
-    if (at == item.words.end()) return;
+    if (at == item.words.end() && (c == Conn::kWhen || c == Conn::kWhenever)) {
+      at = std::find(item.words.begin(), item.words.end(), "never");
+      if (at != item.words.end()) {
+        *at = "not";
+        Reread(response);
+      }
+      return;
+    }
+    if (at == item.words.end() || HasAny(item, {"never"})) return;
     item.atom.erase(item.atom.begin() + (at - item.words.begin()));
     item.words.erase(at);
     Reread(response);
@@ -3068,9 +3078,9 @@ class Composer {
         for (std::string& c : m.constraints) {
           // "a holds now and never afterwards": what the step reaches is
           // denied only after it.
-          const bool denies_the_step =
-              Anchored(k) && !stays_on && c.find('!') != std::string::npos &&
-              SharesAnAtom(c, at.event);
+          const bool denies_the_step = Anchored(k) && !stays_on &&
+                                       c.find('!') != std::string::npos &&
+                                       SharesAnAtom(c, at.event);
           at.scoped.push_back(denies_the_step ? X(c) : std::move(c));
         }
         m.constraints.clear();

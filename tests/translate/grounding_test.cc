@@ -49,6 +49,13 @@ std::vector<std::string> Mentions(std::string_view text,
 
 using Strings = std::vector<std::string>;
 
+// The lifted text of `text`, or the error reason.
+std::string Lifted(std::string_view text,
+                   const std::vector<Landmark>& landmarks) {
+  auto lifted = LiftGrounded(text, landmarks);
+  return lifted ? lifted->text : "error: " + lifted.error().reason;
+}
+
 TEST(GroundingTest, ExtraWordsAroundAName) {
   auto landmarks = Props({"marlow_theatre", "harbour_cafe", "city_hall"});
   EXPECT_EQ(
@@ -106,22 +113,15 @@ TEST(GroundingTest, CollectiveMentionsNameEveryLandmarkTheyMatch) {
   auto kitchens = Props({"kitchen_1", "kitchen_2", "hall"});
   EXPECT_EQ(Mentions("visit both kitchens", kitchens),
             (Strings{"kitchens -> kitchen_1", "kitchens -> kitchen_2"}));
-  auto both = LiftGrounded("visit both kitchens, then the hall", kitchens);
-  ASSERT_TRUE(both.has_value());
-  EXPECT_EQ(both->text, "visit both a and b, then c");
-  auto any = LiftGrounded("enter any kitchen", kitchens);
-  ASSERT_TRUE(any.has_value());
-  EXPECT_EQ(any->text, "enter a or b");
+  EXPECT_EQ(Lifted("visit both kitchens, then the hall", kitchens),
+            "visit both a and b, then c");
+  EXPECT_EQ(Lifted("enter any kitchen", kitchens), "enter a or b");
   auto rooms = Props({"blue_room", "green_room", "red_room"});
-  auto three = LiftGrounded("avoid all three rooms", rooms);
-  ASSERT_TRUE(three.has_value());
-  EXPECT_EQ(three->text, "avoid a and b and c");
+  EXPECT_EQ(Lifted("avoid all three rooms", rooms), "avoid a and b and c");
   // A count that does not fit, or a singular with no quantifier, is still
   // ambiguous.
   for (const char* text : {"visit both rooms", "visit the room"}) {
-    auto wrong = LiftGrounded(text, rooms);
-    ASSERT_FALSE(wrong.has_value()) << text;
-    EXPECT_EQ(wrong.error().reason, "translate.ambiguous_landmark");
+    EXPECT_EQ(Lifted(text, rooms), "error: translate.ambiguous_landmark");
   }
 }
 
@@ -215,10 +215,8 @@ TEST(GroundingTest, SentencesStopBetweenMentionsNotInsideANamesOwnStop) {
   EXPECT_EQ(Mentions("go to the cafe and then to Creativo! Academy", landmarks),
             (Strings{"cafe -> cafe", "Creativo! Academy -> academy"}));
   // Between two mentions a full stop stays a stop for the reader.
-  auto lifted =
-      LiftGrounded("go to the cafe. avoid Creativo! Academy", landmarks);
-  ASSERT_TRUE(lifted.has_value());
-  EXPECT_EQ(lifted->text, "go to a. avoid b");
+  EXPECT_EQ(Lifted("go to the cafe. avoid Creativo! Academy", landmarks),
+            "go to a. avoid b");
 }
 
 TEST(GroundingTest, AmbiguousMentionIsAnErrorWithTheCandidates) {
@@ -342,19 +340,14 @@ TEST(GroundingTest, TheSubjectOfAGroundedPredicateIsNoLandmark) {
 // their predicates alone: the subject goes, the proposition is stated.
 TEST(GroundingTest, ASubjectBeforeItsGroundedPredicateLiftsToAStatement) {
   auto states = Props({"open", "alarm", "closed"});
-  auto lifted = LiftGrounded(
-      "after the door opens, the alarm must not sound until the door is "
-      "closed",
-      states);
-  ASSERT_TRUE(lifted.has_value());
-  EXPECT_EQ(lifted->text, "after a holds, b must not sound until c is true");
-  auto negated = LiftGrounded("the door is never closed", states);
-  ASSERT_TRUE(negated.has_value());
-  EXPECT_EQ(negated->text, "a is never true");
+  EXPECT_EQ(Lifted("after the door opens, the alarm must not sound until the "
+                   "door is closed",
+                   states),
+            "after a holds, b must not sound until c is true");
+  EXPECT_EQ(Lifted("the door is never closed", states), "a is never true");
   // An object keeps its words: "go to the blue rooms".
-  auto object = LiftGrounded("go to the blue rooms", Props({"rooms"}));
-  ASSERT_TRUE(object.has_value());
-  EXPECT_EQ(object->text, "go to the blue a");
+  EXPECT_EQ(Lifted("go to the blue rooms", Props({"rooms"})),
+            "go to the blue a");
 }
 
 TEST(GroundingTest, ADefiniteHeadNounNamesTheOneMentionedBefore) {

@@ -762,6 +762,18 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
   ExpectReads("the pump is never on when the tank is empty", {"pump", "empty"},
               "G (empty -> !pump)");
   ExpectReads("a is enabled exactly when b is disabled", kAB, "G (a <-> !b)");
+  // Times counted from the clause before, alternatives of time, strictly
+  // later steps, and values that differ.
+  ExpectReads(
+      "whenever a holds, b holds in the next step and c holds in the "
+      "step after",
+      kABC, "G (a -> (X b & X X c))");
+  ExpectReads("if a holds, then b holds in the next step or in the step after",
+              kAB, "G (a -> (X b | X X b))");
+  ExpectReads("whenever a holds, b holds at some later step", kAB,
+              "G (a -> X F b)");
+  ExpectReads("whenever the signals a and b differ, c holds", kABC,
+              "G (!(a <-> b) -> c)");
   ExpectReads("the system eventually reaches a state from which p always holds",
               {"p"}, "F G p");
 }

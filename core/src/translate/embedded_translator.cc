@@ -1019,7 +1019,9 @@ std::optional<Readings> ParseTwo(const Command& c) {
   }
   // "b at the same time or in the next step": now or next, no prompt.
   if (c.HasAnyPhrase({"same time or", "same step or", "same state or",
-                      "at the latest", "at latest"})) {
+                      "at the latest", "at latest", "or in the step after",
+                      "or the step after", "or in the state after",
+                      "or the state after", "or the one after"})) {
     return std::nullopt;
   }
   bool prompt =

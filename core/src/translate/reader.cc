@@ -1339,12 +1339,19 @@ bool CountCue(const Item& c) {
   return false;
 }
 
+const std::initializer_list<std::string_view> kNextOrTheOneAfter = {
+    "next step or in the step after",   "next step or the step after",
+    "next state or in the state after", "next state or the state after",
+    "next step or the one after",       "next state or the one after"};
+
 // "within the next two steps" -> X f | X X f; "two steps later", "after
 // two steps", "in two steps" -> X X f. Empty when the clause has no step
 // count.
 std::string BoundedSteps(const Item& c, const std::string& f) {
   static const WordSet kLater = {"later", "afterwards", "afterward", "after",
                                  "on",    "ahead",      "thereafter"};
+  // "in the next step or in the step after": one of the next two.
+  if (HasAnyPhrase(c, kNextOrTheOneAfter)) return WithinSteps(f, 2);
   for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
     const int n = CountWord(c.words[i]);
     if (n <= 0 || n > 8 || !StepUnit(c.words[i + 1])) continue;
@@ -1583,9 +1590,14 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
        HasAny(c, {"equals", "equal", "iff"})) &&
       !HasAnyPhrase(c, {"same time", "same moment", "same step", "same instant",
                         "same state", "same time step"});
-  if (same) {
+  // "a and b differ", "a and b are different": not the same.
+  const bool differ =
+      order.size() == 2 &&
+      (HasAny(c, {"differ", "differs", "different", "disagree", "unequal"}) ||
+       HasAnyPhrase(c, {"not the same", "opposite values"}));
+  if (same || differ) {
     std::string f = Iff(order[0], order[1]);
-    if (neg) f = Not(f);
+    if (neg != (differ && !same)) f = Not(f);
     if (always || stay) {
       f = G(f);
     } else if (eventual) {
@@ -3021,6 +3033,11 @@ class Composer {
         out.constraints.push_back(m.formula);
         break;
     }
+    // "b holds at some later step": strictly after the step before.
+    if (m.spec && out.steps.size() == 1 &&
+        HasAnyPhrase(Clause(n), {"some later", "a later", "some future"})) {
+      out.steps.front().strict = true;
+    }
     delay_ = m.delay;
     if (m.delay > 0) {
       const std::string f = ToFormula(out);
@@ -3241,6 +3258,8 @@ class Composer {
       const Step& s = m.steps.front();
       if (s.immediate) {
         parts.push_back(X(s.event));
+      } else if (s.strict) {
+        parts.push_back(X(F(s.event)));
       } else if (state_leaf_) {
         parts.push_back(s.event);
       } else {
@@ -3588,22 +3607,26 @@ void ChainTimePhrases(std::vector<Item>& items) {
   for (Item& it : items) {
     if (it.conn != Conn::kNone) continue;
     Words& w = it.words;
-    for (std::size_t j = 3; j < w.size(); ++j) {
-      if ((w[j] != "that" && w[j] != "this") || w[j - 1] != "after" ||
-          !StepUnit(w[j - 2])) {
+    // ("in the step after", closing its clause, is "after that".)
+    for (std::size_t j = 2; j < w.size(); ++j) {
+      const bool that =
+          j + 1 < w.size() && (w[j + 1] == "that" || w[j + 1] == "this");
+      if (w[j] != "after" || !StepUnit(w[j - 1]) ||
+          !(that || j + 1 == w.size())) {
         continue;
       }
-      const int count = CountWord(w[j - 3]);
-      if (count == 0 && w[j - 3] != "the") continue;
+      const int count = CountWord(w[j - 2]);
+      if (count == 0 && w[j - 2] != "the") continue;
       const int steps = previous + std::max(count, 1);
       if (previous == 0 || steps > 8) break;
       Words phrase = {"the"};
       phrase.insert(phrase.end(), static_cast<std::size_t>(steps), "next");
       phrase.push_back("state");
-      const auto at = static_cast<std::ptrdiff_t>(j - 3);
-      w.erase(w.begin() + at, w.begin() + at + 4);
+      const auto at = static_cast<std::ptrdiff_t>(j - 2);
+      const std::ptrdiff_t length = that ? 4 : 3;
+      w.erase(w.begin() + at, w.begin() + at + length);
       w.insert(w.begin() + at, phrase.begin(), phrase.end());
-      it.atom.erase(it.atom.begin() + at, it.atom.begin() + at + 4);
+      it.atom.erase(it.atom.begin() + at, it.atom.begin() + at + length);
       it.atom.insert(it.atom.begin() + at, phrase.size(), -1);
       break;
     }

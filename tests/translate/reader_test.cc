@@ -739,6 +739,9 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
   ExpectReads("b holds at some point, and before that a holds", kAB,
               "F b & (!b U a)");
   ExpectReads("go to b, but before that go to a", kAB, "F (a & F b)");
+  ExpectReads("go to a. you are not allowed to go into b before that.", kAB,
+              "!b U a");
+  ExpectReads("go to a, but on your way there, stay out of b", kAB, "!b U a");
   // A run of steps is no count of visits; a state reached is a time.
   ExpectReads("p must never happen twice in a row", {"p"}, "G !(p & X p)");
   ExpectReads("eventually it stops p", {"p"}, "F G !p");

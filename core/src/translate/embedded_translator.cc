@@ -470,9 +470,16 @@ Words TemporalOrder(const Command& c) {
         kAnaphora.count(c.words[i + 1]) > 0) {
       std::size_t at = 0;
       const int r = c.PropBefore(i, &at);
-      const int l = r >= 0 ? c.PropBefore(at) : -1;
+      std::size_t l_at = 0;
+      const int l = r >= 0 ? c.PropBefore(at, &l_at) : -1;
       if (l >= 0) {
-        edge(r, l);
+        // ("go to a, but do not go to b before that": a, then b.)
+        bool denied = false;
+        for (std::size_t k = l_at + 1; k < at; ++k) {
+          denied =
+              denied || (IsNegationWord(c.words[k]) && c.words[k] != "without");
+        }
+        denied ? edge(l, r) : edge(r, l);
         continue;
       }
       // "go to b, but before that go to a (and c)": a, then b.

@@ -525,6 +525,14 @@ class Splitter {
     if (w == "," && (next == "otherwise" || next == "else")) {
       return take(2, Conn::kOtherwise);
     }
+    // "but on your way there, stay out of b": the phrase opens the clause
+    // after its comma.
+    if (w == "," && !cur_has_atom_ &&
+        HasAnyPhrase(
+            cur_, {"on your way", "on the way", "along the way", "en route"})) {
+      ++i_;
+      return std::nullopt;  // dropped
+    }
     if (w == ",") {
       // A leading condition ends at its comma: "whenever a, b ...".
       const bool list_goes_on =
@@ -1194,7 +1202,8 @@ class Splitter {
           n > 1 &&
           (kFirst.count(marked.words.back()) > 0 ||
            HasAnyPhrase(marked, {"not first", "never first", "dont first"}));
-      if ((on_the_way || marked_first) && negative) {
+      // ("go to a, but do not go to b before that": b is avoided until a.)
+      if ((on_the_way || marked_first || before_that) && negative) {
         conn.conn = Conn::kWithout;
         continue;
       }

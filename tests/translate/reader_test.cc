@@ -779,6 +779,10 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
               "G (!(a <-> b) -> c)");
   ExpectReads("the system eventually reaches a state from which p always holds",
               {"p"}, "F G p");
+  ExpectReads("the system never reaches a state where p holds and q does not",
+              {"p", "q"}, "G !(p & !q)");
+  ExpectReads("a holds until b, and b holds until c", kABC,
+              "(a U b) & (b U c)");
 }
 
 TEST(ReaderTest, EveryFormulaParsesAndNamesOnlyKnownAtoms) {

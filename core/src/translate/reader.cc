@@ -580,7 +580,9 @@ class Splitter {
       }
       // "a holds until b holds, and c holds eventually": a second property
       // beside the first (steps in order say so: "and then", "after that").
-      if (next == "and" && second_clause && StatesAProperty(cur_.words) &&
+      // (So is "a holds until b, and b holds until c".)
+      if (next == "and" && second_clause &&
+          (StatesAProperty(cur_.words) || after_until) &&
           StatesAProperty(ClauseWordsAt(i_ + 2))) {
         apart_next_ = true;
         return take(2, Conn::kAnd);
@@ -3155,10 +3157,12 @@ class Composer {
                              "from then onwards", "from that point onwards",
                              "for the rest of", "for the remainder of"}) ||
            (!it.words.empty() && it.words.front() == "thereafter") ||
-           // "a holds now and never afterwards"
+           // "a holds now and never afterwards", "b never holds after that"
            (!it.words.empty() && (it.words.back() == "afterwards" ||
                                   it.words.back() == "afterward" ||
-                                  it.words.back() == "thereafter"));
+                                  it.words.back() == "thereafter")) ||
+           (it.words.size() > 2 && it.words[it.words.size() - 2] == "after" &&
+            (it.words.back() == "that" || it.words.back() == "this"));
   }
 
   Mission UntilMission(const Node& n, bool under_cond) {
@@ -3690,8 +3694,15 @@ Words ReachedState(Words words) {
     }
     std::size_t end = at + 3;  // past "where", "from which", "such that"
     if (words[at + 2] != "where" && end < words.size()) ++end;
-    Words out(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(k));
-    out.insert(out.end(), {"at", "some", "point"});
+    // "the system never reaches a state where ...": there is no such state.
+    static const WordSet kDenial = {"never", "not", "cannot", "cant"};
+    Words out;
+    if (k > 0 && kDenial.count(words[k - 1]) > 0) {
+      out = {"there", "is", "no", "state", "where"};
+    } else {
+      out.assign(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(k));
+      out.insert(out.end(), {"at", "some", "point"});
+    }
     out.insert(out.end(), words.begin() + static_cast<std::ptrdiff_t>(end),
                words.end());
     return out;
@@ -3769,6 +3780,7 @@ Words WithoutEmphaticAlways(Words words,
 Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   Composition out;
   std::string frame;
+  words = ReachedState(std::move(words));
   // A frame before a condition scopes the whole rule ("it eventually holds
   // that if a holds then it always holds that b holds").
   static const WordSet kCondition = {"if", "whenever", "when", "once"};
@@ -3793,7 +3805,6 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   words = WithoutEmphaticAlways(std::move(words), placeholders);
   words = UntilThen(std::move(words));
   words = BeforeThat(std::move(words));
-  words = ReachedState(std::move(words));
   std::vector<Item> items = Splitter(std::move(words), placeholders).Run();
 
   ResolvePronouns(items);

@@ -783,6 +783,10 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
               {"p", "q"}, "G !(p & !q)");
   ExpectReads("a holds until b, and b holds until c", kABC,
               "(a U b) & (b U c)");
+  // An exception is no conjunction; a count after its comma is its clause's.
+  ExpectReads("you can go anywhere but a, b, and c", kABC,
+              "G !a & G !b & G !c");
+  ExpectReads("visit a, an infinite number of times", {"a"}, "G F a");
 }
 
 TEST(ReaderTest, EveryFormulaParsesAndNamesOnlyKnownAtoms) {

@@ -785,6 +785,11 @@ class Splitter {
                                        "will", "must",  "should", "can",
                                        "does", "shall", "would"};
     if (w == "also" && kAuxiliary.count(prev) > 0) return std::nullopt;
+    // "anywhere but a": an exception, not a conjunction.
+    if (w == "but" && (prev == "anywhere" || prev == "everywhere" ||
+                       prev == "anyplace" || prev == "place")) {
+      return std::nullopt;
+    }
     if (w == "but" || w == "also" || w == ";" || w == "while" ||
         w == "whilst") {
       if (w == "but" && (next == "not" || next == "never") &&
@@ -1997,6 +2002,12 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   if (c.atoms.empty()) return {{Kind::kNone, {}, false, "", 0, "none"}};
   bool route = false;
   Words order = RouteOrder(c, &route);
+  // "you can go anywhere but a and b": everywhere else, never there.
+  if (HasAnyPhrase(c, {"anywhere but", "anywhere except", "everywhere but",
+                       "everywhere except", "anyplace but", "anyplace except",
+                       "any place but", "any place except"})) {
+    return {{Kind::kAvoid, order, false, "", 0, "avoid"}};
+  }
   const bool neg = forced_negative || Negative(c);
   const bool motion = HasAny(c, MotionWords()) && !SubjectStops(c);
   const bool state = HasAny(c, StateWords()) && !motion;
@@ -3454,10 +3465,14 @@ bool AttachBareClauses(std::vector<Item>& items) {
     // before it goes on.
     static const WordSet kRepeat = {"infinitely", "repeatedly", "endlessly",
                                     "continuously", "periodically"};
+    // (So is a count after its comma: "make your way to a, at least three
+    // times", "visit a, an infinite number of times".)
+    const bool count = it.words.size() <= 6 &&
+                       (CountCue(it) || HasAny(it, {"once", "infinite"}));
     const bool relative =
         !it.words.empty() &&
         (it.words.front() == "which" || it.words.front() == "who" ||
-         (it.words.size() <= 3 && HasAny(it, kRepeat)));
+         (it.words.size() <= 3 && HasAny(it, kRepeat)) || count);
     const bool after_clause = !out.empty() && out.back().conn != Conn::kNone &&
                               out.size() >= 2 &&
                               out[out.size() - 2].conn == Conn::kNone;

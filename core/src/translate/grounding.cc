@@ -768,8 +768,7 @@ std::vector<Token> WithNamesUnbroken(std::span<const Token> tokens,
     for (const Landmark& l : landmarks) {
       const bool inside = std::any_of(
           l.phrases.begin(), l.phrases.end(), [&](const std::string& p) {
-            const std::size_t at = (" " + p + " ").find(" " + pair + " ");
-            return at != std::string::npos;
+            return (" " + p + " ").find(" " + pair + " ") != std::string::npos;
           });
       if (inside) {
         out[i].sentence_start = out[i].break_before = false;
@@ -779,8 +778,6 @@ std::vector<Token> WithNamesUnbroken(std::span<const Token> tokens,
   }
   return out;
 }
-
-}  // namespace
 
 // How a mention names several landmarks at once: "both kitchens", "all
 // three rooms", "each of the kitchens", "the kitchens" (all of them), "any
@@ -815,9 +812,10 @@ std::optional<Collective> CollectiveAt(std::span<const Token> tokens,
   if (quantifier == "both" || quantifier == "either") count = 2;
   if (count != 0 && count != landmarks) return std::nullopt;
   if (quantifier.empty() && !plural) return std::nullopt;
-  // ("every room" alone is a category, "each of the rooms" a collection.)
   return Collective{quantifier == "any" || quantifier == "either"};
 }
+
+}  // namespace
 
 Result<std::vector<Grounding>> GroundMentions(
     std::string_view text, std::span<const Token> command_tokens,

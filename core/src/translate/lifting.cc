@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -111,10 +112,13 @@ std::vector<std::string> ClauseWords(std::span<const Token> tokens,
 }
 
 // "the door is closed", "the door opens" with propositions named "closed",
-// "open": a subject no mention names before a predicate that is one. The
-// first token of the subject's article, or `at` when there is none.
-std::size_t SubjectOfPredicate(std::span<const Token> tokens, std::size_t at,
-                               std::size_t after) {
+// "open": a subject no mention names before a predicate that is one.
+struct Subject {
+  std::size_t first;  // its article
+  std::size_t chain;  // the copula and auxiliaries after it ("is never")
+};
+std::optional<Subject> SubjectOfPredicate(std::span<const Token> tokens,
+                                          std::size_t at, std::size_t after) {
   static const std::set<std::string, std::less<>> kChain{
       "will",  "would", "must",   "should", "shall", "can",   "may",
       "might", "not",   "never",  "always", "now",   "again", "eventually",
@@ -133,7 +137,7 @@ std::size_t SubjectOfPredicate(std::span<const Token> tokens, std::size_t at,
                     !internal::LookUp(tokens[at].word).verb_bases.empty() &&
                     internal::LookUp(tokens[at - 1].word).bases.empty() &&
                     !IsArticle(tokens[at - 1].word);
-  if (!copula && !verb) return at;
+  if (!copula && !verb) return std::nullopt;
   // One or two words of a noun phrase after its article.
   for (std::size_t nouns = 1; nouns <= 2 && k >= after + nouns + 1; ++nouns) {
     const std::size_t article = k - nouns - 1;
@@ -153,9 +157,9 @@ std::size_t SubjectOfPredicate(std::span<const Token> tokens, std::size_t at,
         "as",    "since",  "because",  "so",  "till",  "whereas"};
     const bool opens = article == 0 || tokens[article].break_before ||
                        kOpening.count(tokens[article - 1].word) > 0;
-    if (plain && opens) return article;
+    if (plain && opens) return Subject{article, k};
   }
-  return at;
+  return std::nullopt;
 }
 
 Result<LiftedCommand> LiftWith(std::string_view text,
@@ -238,21 +242,14 @@ Result<LiftedCommand> LiftWith(std::string_view text,
     const std::string name = placeholder(g.prop);
     std::vector<std::string> clause = ClauseWords(tokens, g, name);
     // "the door is closed" -> "b is true", "the door opens" -> "a holds".
-    if (const std::size_t subject =
-            SubjectOfPredicate(tokens, g.first, previous_end);
-        clause.empty() && subject < g.first && g.end - g.first == 1) {
-      std::size_t k = subject + 1;
-      while (k < g.first && !IsCopula(tokens[k].word) &&
-             tokens[k].word != "will" && tokens[k].word != "must" &&
-             tokens[k].word != "can" && tokens[k].word != "should" &&
-             tokens[k].word != "cannot" && tokens[k].word != "never" &&
-             tokens[k].word != "not") {
-        ++k;  // the subject's words
-      }
-      out.resize(out.size() - (g.first - subject));
+    if (const auto subject = SubjectOfPredicate(tokens, g.first, previous_end);
+        clause.empty() && subject && g.end - g.first == 1) {
+      out.resize(out.size() - (g.first - subject->first));
       clause.push_back(name);
-      for (; k < g.first; ++k) clause.push_back(tokens[k].word);
-      clause.emplace_back(clause.size() == 1 ? "holds" : "true");
+      for (std::size_t k = subject->chain; k < g.first; ++k) {
+        clause.push_back(tokens[k].word);
+      }
+      clause.emplace_back(subject->chain == g.first ? "holds" : "true");
     }
     placeholder_at.push_back(out.size());
     if (clause.empty()) clause.push_back(name);

@@ -788,10 +788,6 @@ struct Collective {
 std::optional<Collective> CollectiveAt(std::span<const Token> tokens,
                                        std::size_t first, std::size_t end,
                                        std::size_t landmarks) {
-  static const std::map<std::string, std::size_t, std::less<>> kCount = {
-      {"two", 2}, {"three", 3}, {"four", 4},  {"five", 5},
-      {"six", 6}, {"seven", 7}, {"eight", 8}, {"2", 2},
-      {"3", 3},   {"4", 4},     {"5", 5},     {"6", 6}};
   const std::string& head = tokens[end - 1].word;
   const internal::WordSense sense = internal::LookUp(head);
   const bool plural = !sense.bases.empty() && head.back() == 's';
@@ -800,8 +796,8 @@ std::optional<Collective> CollectiveAt(std::span<const Token> tokens,
   for (std::size_t i = first; i-- > 0 && first - i <= 4;) {
     const std::string& w = tokens[i].word;
     if (tokens[i + 1].break_before) break;
-    if (auto it = kCount.find(w); it != kCount.end()) {
-      count = it->second;
+    if (const std::string n = NumberValue(w); !n.empty()) {
+      count = std::stoul(n);
     } else if (w == "all" || w == "both" || w == "each" || w == "every" ||
                w == "any" || w == "either") {
       quantifier = w;

@@ -1114,8 +1114,6 @@ class Splitter {
     return out;
   }
 
-  // "head to b, but first go to a", "go to b, but visit a first": the
-  // step marked first comes before the clause it follows.
   // A clause of the given words over the given placeholders.
   static Item ClauseOf(const Words& words, const Words& atoms) {
     Item it;
@@ -1167,6 +1165,8 @@ class Splitter {
     return items;
   }
 
+  // "head to b, but first go to a", "go to b, but visit a first": the
+  // step marked first comes before the clause it follows.
   static std::vector<Item> FirstThingsFirst(std::vector<Item> items) {
     static const WordSet kFirst = {"first", "beforehand", "firstly"};
     for (std::size_t k = 1; k + 1 < items.size(); ++k) {
@@ -1355,11 +1355,6 @@ bool CountCue(const Item& c) {
   return false;
 }
 
-const std::initializer_list<std::string_view> kNextOrTheOneAfter = {
-    "next step or in the step after",   "next step or the step after",
-    "next state or in the state after", "next state or the state after",
-    "next step or the one after",       "next state or the one after"};
-
 // "within the next two steps" -> X f | X X f; "two steps later", "after
 // two steps", "in two steps" -> X X f. Empty when the clause has no step
 // count.
@@ -1367,7 +1362,13 @@ std::string BoundedSteps(const Item& c, const std::string& f) {
   static const WordSet kLater = {"later", "afterwards", "afterward", "after",
                                  "on",    "ahead",      "thereafter"};
   // "in the next step or in the step after": one of the next two.
-  if (HasAnyPhrase(c, kNextOrTheOneAfter)) return WithinSteps(f, 2);
+  if (HasAnyPhrase(
+          c,
+          {"next step or in the step after", "next step or the step after",
+           "next state or in the state after", "next state or the state after",
+           "next step or the one after", "next state or the one after"})) {
+    return WithinSteps(f, 2);
+  }
   for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
     const int n = CountWord(c.words[i]);
     if (n <= 0 || n > 8 || !StepUnit(c.words[i + 1])) continue;
@@ -1477,16 +1478,13 @@ std::string Occurrences(const std::string& f, int n) {
   return F(out);
 }
 
-// Readings of property English that the mission reading lacks: bounded
-// next, "from some point on ... forever", "not always", "one of",
-// "at most one of", "at most once" for a state. Empty when none applies.
-// "a eventually stops", "eventually b will stop", "it stops a": the
-// placeholder is what stops (not "stop at a", a place to stop at).
 // "stop at a", "stop by a": a place to stop at, a visit.
 bool StopsAtAPlace(const Item& c) {
   return HasAnyPhrase(c, {"stop at", "stop in", "stop by"});
 }
 
+// "a eventually stops", "eventually b will stop", "it stops a": the
+// placeholder is what stops (not "stop at a", a place to stop at).
 bool SubjectStops(const Item& c) {
   static const WordSet kBetween = {"eventually", "will",  "must",   "finally",
                                    "never",      "does",  "doesnt", "not",
@@ -1507,6 +1505,9 @@ bool SubjectStops(const Item& c) {
   return false;
 }
 
+// Readings of property English that the mission reading lacks: bounded
+// next, "from some point on ... forever", "not always", "one of",
+// "at most one of", "at most once" for a state. Empty when none applies.
 Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
                         bool always, bool eventual, bool stay, bool state,
                         const Words& order) {
@@ -1687,10 +1688,7 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     return {formula(F(Not(all)), "not_always"),
             formula(G(Not(all)), "avoid", -1.5)};
   }
-  if (plain_not && at_any && !eventual) {
-    return {formula(G(Not(all)), "never")};
-  }
-  if (plain_not && eventual && !always) {
+  if (plain_not && ((at_any && !eventual) || (eventual && !always))) {
     return {formula(G(Not(all)), "never")};
   }
   if (neg) return {};
@@ -3119,7 +3117,7 @@ class Composer {
           // denied only after it.
           const bool denies_the_step = Anchored(k) && !stays_on &&
                                        c.find('!') != std::string::npos &&
-                                       SharesAnAtom(c, at.event);
+                                       Names(at.event, Clause(k).atoms);
           at.scoped.push_back(denies_the_step ? X(c) : std::move(c));
         }
         m.constraints.clear();
@@ -3132,27 +3130,18 @@ class Composer {
     return out;
   }
 
-  // Whether two formulas of formula_text.h name a common atom.
-  static bool SharesAnAtom(const std::string& f, const std::string& g) {
-    auto atoms = [](const std::string& s) {
-      std::set<std::string> out;
-      std::string cur;
-      for (char ch : s + " ") {
-        if (std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '_') {
-          cur += ch;
-        } else if (!cur.empty()) {
-          if (cur != "F" && cur != "G" && cur != "X" && cur != "U" &&
-              cur != "W" && cur != "R" && cur != "M" && cur != "N") {
-            out.insert(cur);
-          }
-          cur.clear();
-        }
-      }
-      return out;
+  // Whether formula text `f` names one of `atoms` (as a whole word).
+  static bool Names(const std::string& f, const Words& atoms) {
+    auto word = [&](std::size_t k) {
+      return k < f.size() &&
+             (std::isalnum(static_cast<unsigned char>(f[k])) != 0 ||
+              f[k] == '_');
     };
-    const std::set<std::string> a = atoms(f);
-    for (const std::string& x : atoms(g)) {
-      if (a.count(x) > 0) return true;
+    for (const std::string& a : atoms) {
+      for (std::size_t at = f.find(a); at != std::string::npos;
+           at = f.find(a, at + 1)) {
+        if ((at == 0 || !word(at - 1)) && !word(at + a.size())) return true;
+      }
     }
     return false;
   }

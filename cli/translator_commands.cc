@@ -23,6 +23,7 @@ struct TranslatorFlags {
   std::uint64_t seed{1};
   int epochs{60};
   int samples{20};
+  int max_misses{50};
   bool untrained{false};
   bool both_ways{false};
   bool json_output{false};
@@ -146,6 +147,7 @@ std::optional<json> RunOne(const TranslatorFlags& flags,
   }
   eval::TranslationEvalOptions options;
   options.samples = flags.samples;
+  options.max_misses = flags.max_misses;
   options.weights = use;
   split["report"] = eval::EvaluateTranslation(*test, options);
   return split;
@@ -224,6 +226,10 @@ void AddTranslatorCommands(CLI::App& train, CLI::App& eval, int& exit_code) {
               "the readers' own scores, no learned scorer");
   e->add_option("--samples", flags->samples, "samples voted over")
       ->default_val(20);
+  e->add_option("--max-misses", flags->max_misses,
+                "how many missed commands the report lists")
+      ->default_val(50)
+      ->check(CLI::NonNegativeNumber);
   e->add_option("--seed", flags->seed, "training seed")->default_val(1);
   e->add_option("--epochs", flags->epochs, "training passes")->default_val(60);
   e->add_flag("--json", flags->json_output, "print the report as JSON");

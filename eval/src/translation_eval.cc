@@ -257,7 +257,7 @@ json EvaluateTranslation(const std::vector<TranslationRow>& rows,
       tally->single += s;
       tally->top1 += t;
     }
-    if (!v && misses.size() < 50) {
+    if (!v && std::ssize(misses) < options.max_misses) {
       misses.push_back({{"id", row.id},
                         {"utterance", row.utterance},
                         {"want", row.ltl},

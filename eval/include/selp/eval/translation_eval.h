@@ -61,6 +61,8 @@ struct CrossTraining {
 
 struct TranslationEvalOptions {
   int samples{20};
+  /// How many missed commands the report lists (in corpus order).
+  int max_misses{50};
   /// Scorer weights (the shipped ones when null).
   const translate::TranslatorWeights* weights{nullptr};
 };

@@ -130,7 +130,7 @@ TEST(ReaderTest, GeneralSpecificationEnglish) {
   ExpectReads("if a holds then eventually b, otherwise c must hold", kABC,
               "G ((a -> F b) & (!a -> c))");
   ExpectReads("if a holds then if b holds then c must hold", kABC,
-              "G (a -> (b -> c))");
+              "a -> (b -> c)");
   ExpectReads("b is always true", {"b"}, "G b");
 }
 
@@ -163,7 +163,7 @@ TEST(ReaderTest, SpecificationOperators) {
   ExpectReads("whenever a occurs, b holds within three steps", kAB,
               "G (a -> (X b | X X b | X X X b))");
   ExpectReads("if a is true, then b is true two steps later", kAB,
-              "G (a -> X X b)");
+              "a -> X X b");
   ExpectReads("from some point on, b is always true", {"b"}, "F G b");
   EXPECT_TRUE(InTop("b is true at most once", {"b"}, "!F (b & X F b)", 4));
   ExpectReads("at least one of a, b or c holds at every step", kABC,
@@ -210,8 +210,18 @@ TEST(ReaderTest, PropertiesJoinedAsWholes) {
       "often as well",
       kAB, "G F b -> G F a");
   ExpectReads("if a always holds, then b eventually holds", kAB, "G a -> F b");
-  // A present-tense condition stays a standing rule.
-  ExpectReads("if a holds then b holds", kAB, "G (a -> b)");
+  // A bare "if" between statements speaks of the first step; "ever",
+  // "whenever", an "always" of the rule, a necessary condition, the
+  // response pattern or an instruction make it a standing rule.
+  ExpectReads("if a holds then b holds", kAB, "a -> b");
+  ExpectReads("if a ever holds then b holds", kAB, "G (a -> b)");
+  ExpectReads("a always holds if b holds", kAB, "G (b -> a)");
+  ExpectReads("a cannot hold unless b holds", kAB, "G (a -> b)");
+  ExpectReads("a holds only if b holds", kAB, "G (a -> b)");
+  ExpectReads("if a holds then eventually b holds", kAB, "G (a -> F b)");
+  ExpectReads("if a holds, b holds at some later step", kAB,
+              "G (a -> X F b)");
+  ExpectReads("if you reach a then go to b", kAB, "G (a -> F b)");
   ExpectReads("whenever c holds, a and b are the same", kABC,
               "G (c -> (a <-> b))");
   ExpectReads("a is always equal to b", kAB, "G (a <-> b)");
@@ -259,7 +269,7 @@ TEST(ReaderTest, NegatedPropositionsFramesAndCountedSteps) {
   ExpectReads("whenever a holds, b holds in the next three steps", kAB,
               "G (a -> (b | X b | X X b))");
   ExpectReads("if in the next step a is true, then b is true", kAB,
-              "G (X a -> b)");
+              "X a -> b");
   ExpectReads("b never holds two steps in a row", {"b", "c"}, "G !(b & X b)");
   ExpectReads("the value of a flips at every step", kAB,
               "G ((a -> X !a) & (!a -> X a))");
@@ -408,17 +418,17 @@ TEST(ReaderTest, ElidedPredicatesAndStatedConditions) {
   // Placeholders alone beside a stated property share its predicate.
   ExpectReads("a is true if and only if b or c", kABC, "G (a <-> (b | c))");
   ExpectReads("a holds only if b does", kAB, "G (a -> b)");
-  ExpectReads("if a is true then b", kAB, "G (a -> b)");
+  ExpectReads("if a is true then b", kAB, "a -> b");
   ExpectReads("whenever a holds, b and c", kABC, "G (a -> (b & c))");
   // A mission's goal stays a goal.
   ExpectReads("if you see a, then b", kAB, "G (a -> F b)");
   // Conditions stated as "given that", "provided that", "on condition
   // that".
-  ExpectReads("a is true given that b is true", kAB, "G (b -> a)");
+  ExpectReads("a is true given that b is true", kAB, "b -> a");
   ExpectReads("given that a holds, b holds in the next step", kAB,
-              "G (a -> X b)");
-  ExpectReads("a holds on condition that b holds", kAB, "G (b -> a)");
-  ExpectReads("assuming that a holds, b holds", kAB, "G (a -> b)");
+              "a -> X b");
+  ExpectReads("a holds on condition that b holds", kAB, "b -> a");
+  ExpectReads("assuming that a holds, b holds", kAB, "a -> b");
 }
 
 TEST(ReaderTest, ValuesOverStepsFramesAndAdverbs) {
@@ -433,7 +443,7 @@ TEST(ReaderTest, ValuesOverStepsFramesAndAdverbs) {
   // "always" over the condition's steps.
   ExpectReads("a is always true when b is true", kAB, "G (b -> a)");
   ExpectReads("a always holds if b holds", kAB, "G (b -> a)");
-  ExpectReads("if b holds, a always holds from then on", kAB, "G (b -> G a)");
+  ExpectReads("if b holds, a always holds from then on", kAB, "b -> G a");
   // "always eventually" is infinitely often; "eventually always" is a
   // persistence.
   ExpectReads("b is always eventually true", kAB, "G F b");
@@ -688,7 +698,7 @@ TEST(ReaderTest, BoundedResponsesAndNestedConditions) {
   ExpectReads("whenever a holds, if b holds then c holds in the next step",
               kABC, "G (a -> (b -> X c))");
   ExpectReads("if a is true, then if b is true, c is true as well", kABC,
-              "G (a -> (b -> c))");
+              "a -> (b -> c)");
 }
 
 // Every reading of many generated sentences parses and names only the
@@ -724,12 +734,12 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
       "then eventually b is true",
       kAB, "X G (a -> F b)");
   ExpectReads("if a is false then b is true, otherwise c is true", kABC,
-              "G ((!a -> b) & (a -> c))");
+              "(!a -> b) & (a -> c)");
   // A reaction with a second time is no prompt reaction.
   ExpectReads(
       "if a is true then in the next state a is false and eventually "
       "b is true",
-      kAB, "G (a -> X (!a & F b))");
+      kAB, "a -> X (!a & F b)");
   // A clause that opens with its verb shares the main clause's subject; a
   // stay after a step holds from it on.
   ExpectReads("b is false until a holds, and then becomes true", kAB,
@@ -772,7 +782,7 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
       "step after",
       kABC, "G (a -> (X b & X X c))");
   ExpectReads("if a holds, then b holds in the next step or in the step after",
-              kAB, "G (a -> (X b | X X b))");
+              kAB, "a -> (X b | X X b)");
   ExpectReads("whenever a holds, b holds at some later step", kAB,
               "G (a -> X F b)");
   ExpectReads("whenever the signals a and b differ, c holds", kABC,

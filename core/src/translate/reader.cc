@@ -2306,6 +2306,7 @@ struct Node {
   bool immediate{false};  // "right after"
   bool weak{false};       // kUntil: "unless", a precedence (W)
   bool strict{false};     // kOnlyAfter: "strictly after", not at the same step
+  bool every_step{false};  // kCond: "unless", "only if", "a always holds if b"
   int leaf{-1};           // index into the leaves' meanings
   int steps{0};           // kDelay
   std::vector<Node> kids;
@@ -2567,6 +2568,7 @@ class Composer {
           Node held = Leaf(items_.size() - 1, false);
           n.type = Node::Type::kCond;
           n.conn = Conn::kIf;
+          n.every_step = true;
           n.kids = {held, Parse(lo + 2, hi)};
           return n;
         }
@@ -2610,7 +2612,8 @@ class Composer {
         n.kids = {Parse(lo + 2, hi), left};
         SharePredicate(left, n.kids[0]);
         SharePredicate(n.kids[0], left);
-        if (c != Conn::kIff) AlwaysAtTheConditionsSteps(left, c);
+        n.every_step =
+            c != Conn::kIff && AlwaysAtTheConditionsSteps(left, c);
         return n;
       case Conn::kImplies:
         // Logic's vocabulary: bare placeholders on either side are states
@@ -2635,6 +2638,7 @@ class Composer {
           n.type =
               IsPastLeaf(right) ? Node::Type::kOnlyAfter : Node::Type::kCond;
           n.conn = Conn::kIf;
+          n.every_step = true;
           n.kids = {left, right};
           return n;
         }
@@ -2762,6 +2766,13 @@ class Composer {
     return n.type == Node::Type::kLeaf &&
            leaves_[static_cast<std::size_t>(n.leaf)].front().spec;
   }
+  // Whether every clause under n states a property.
+  bool AllSpec(const Node& n) const {
+    if (n.type == Node::Type::kLeaf) return IsSpecLeaf(n);
+    return !n.kids.empty() &&
+           std::all_of(n.kids.begin(), n.kids.end(),
+                       [&](const Node& k) { return AllSpec(k); });
+  }
   // The clause a leaf reads, to rewrite before Reread.
   Item& LeafItem(const Node& n) {
     return items_[leaf_items_[static_cast<std::size_t>(n.leaf)]];
@@ -2801,13 +2812,14 @@ class Composer {
   // "a is always true when b is true": the "always" ranges over b's steps
   // (every step where b holds, a holds), not over the rest of the trace.
   // ("the pump is never on when the tank is empty": not at those steps.)
-  void AlwaysAtTheConditionsSteps(const Node& response, Conn c) {
-    if (!IsSpecLeaf(response)) return;
+  // Whether it took the "always" to the rule.
+  bool AlwaysAtTheConditionsSteps(const Node& response, Conn c) {
+    if (!IsSpecLeaf(response)) return false;
     Item& item = LeafItem(response);
     if (HasAny(item, {"stays", "remains", "forever", "thereafter", "onwards",
                       "eventually", "again", "anymore", "afterwards"}) ||
         HasPhrase(item, "from then on")) {
-      return;
+      return false;
     }
     auto at = std::find(item.words.begin(), item.words.end(), "always");
     if (at == item.words.end() && (c == Conn::kWhen || c == Conn::kWhenever)) {
@@ -2816,12 +2828,13 @@ class Composer {
         *at = "not";
         Reread(response);
       }
-      return;
+      return false;
     }
-    if (at == item.words.end() || HasAny(item, {"never"})) return;
+    if (at == item.words.end() || HasAny(item, {"never"})) return false;
     item.atom.erase(item.atom.begin() + (at - item.words.begin()));
     item.words.erase(at);
     Reread(response);
+    return true;
   }
 
   bool IsPastLeaf(const Node& n) const {
@@ -3384,12 +3397,27 @@ class Composer {
         HasAnyPhrase(condition,
                      {"current state", "current step", "first state",
                       "first step", "at the start", "at the beginning"});
+    // A bare "if" between two statements ("if a is true then b is true in
+    // the next step") speaks of the first step, as an LTL formula does;
+    // "ever", "whenever", an instruction after it ("if you reach a, go to
+    // b"), a necessary condition ("a cannot hold unless b does") or the
+    // response pattern ("if a then eventually b") make it a rule for every
+    // step.
+    const std::string_view eventual =
+        std::string_view(response).substr(response.rfind("X (F ", 0) == 0 ? 3 : 0);
+    const bool response_pattern =
+        eventual.rfind("F ", 0) == 0 &&
+        !Temporal(std::string(eventual.substr(2)), true);
+    const bool statement = n.conn == Conn::kIf && !n.every_step &&
+                           !response_pattern && AllSpec(n.kids[0]) &&
+                           AllSpec(n.kids[1]) && !HasAny(condition, {"ever"});
     const bool standing =
         !under_cond && !at_start && (!framed_ || EveryStep(n.conn)) &&
         (EveryStep(n.conn) || n.conn == Conn::kIff ||
-         (temporal_trigger ? o == 1
-                           : o == 0 || (spec_trigger && n.conn != Conn::kIf &&
-                                        n.conn != Conn::kWhen)));
+         (temporal_trigger || statement
+              ? o == 1
+              : o == 0 || (spec_trigger && n.conn != Conn::kIf &&
+                           n.conn != Conn::kWhen)));
     pattern_ += standing ? "reaction;" : "implication;";
     out.constraints.push_back(standing ? G(rule) : rule);
     return out;

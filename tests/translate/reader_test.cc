@@ -799,6 +799,23 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
   ExpectReads("visit a, an infinite number of times", {"a"}, "G F a");
 }
 
+TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
+  // A frame that denies the whole statement.
+  ExpectReads("it never happens that a holds and b holds", kAB,
+              "G !(a & b)");
+  ExpectReads("it is never true that a is on", {"a"}, "G !a");
+  ExpectReads("it is false that a holds in the next step", {"a"}, "!X a");
+  // Denied at one time: the pair, not each ("both" after the pair says
+  // so too; "both" before it lists them).
+  ExpectReads("a must not be true and b true in the same step", kAB,
+              "G !(a & b)");
+  ExpectReads("the arm can never c and d simultaneously", kABCD,
+              "G !(c & d)");
+  ExpectReads("a and b are never both true", kAB, "G !(a & b)");
+  ExpectReads("stay away from both a and b", kAB, "G !a & G !b");
+  ExpectReads("go to c but avoid both a and b", kABC, "F c & G !a & G !b");
+}
+
 TEST(ReaderTest, EveryFormulaParsesAndNamesOnlyKnownAtoms) {
   const std::vector<std::string> atoms = {"a", "b",       "c",    "d",
                                           "h", "request", "grant"};

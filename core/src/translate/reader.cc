@@ -190,6 +190,10 @@ const std::vector<Frame>& Frames() {
       {{"it", "is", "not", "the", "case", "that"}, "!"},
       {{"it", "is", "not", "true", "that"}, "!"},
       {{"it", "is", "never", "the", "case", "that"}, "G!"},
+      {{"it", "is", "never", "true", "that"}, "G!"},
+      {{"it", "never", "happens", "that"}, "G!"},
+      {{"it", "never", "holds", "that"}, "G!"},
+      {{"it", "is", "false", "that"}, "!"},
       {{"it", "is", "the", "case", "that"}, ""},
       {{"there", "is", "a", "state", "where"}, "F"},
       {{"there", "is", "never", "a", "state", "where"}, "G!"},
@@ -405,6 +409,24 @@ class Splitter {
   }
 
  private:
+  // Whether the current clause is denied and the rest of its sentence says
+  // "at the same time" ("in the same state", "simultaneously").
+  bool DeniedTogetherAhead() const {
+    if (!HasAny(cur_, {"never", "not", "cannot", "cant", "dont", "doesnt",
+                       "no"})) {
+      return false;
+    }
+    Item ahead;
+    for (std::size_t k = i_ + 1; k < w_.size() && w_[k] != "," &&
+                                 w_[k] != "." && w_[k] != ";" && w_[k] != "but";
+         ++k) {
+      ahead.words.push_back(w_[k]);
+    }
+    return HasAny(ahead, {"simultaneously", "together", "concurrently"}) ||
+           HasAnyPhrase(ahead, {"same time", "same state", "same step",
+                                "same moment", "same instant", "at once"});
+  }
+
   bool IsAtom(std::size_t k) const {
     return k < w_.size() &&
            std::find(ph_.begin(), ph_.end(), w_[k]) != ph_.end();
@@ -592,6 +614,11 @@ class Splitter {
       return take(1, Conn::kThen);
     }
     if (w == "and" || w == "or") {
+      // "a cannot be true and b true in the same state": one state of
+      // both, denied.
+      if (w == "and" && cur_has_atom_ && DeniedTogetherAhead()) {
+        return std::nullopt;
+      }
       // "b holds at the same time or in the next step": one deadline.
       if (w == "or" && (prev == "time" || prev == "now" || prev == "step") &&
           next == "in" && Word(i_ + 2) == "the" && Word(i_ + 3) == "next") {
@@ -2120,8 +2147,16 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   const bool leave = HasAny(c, {"leave", "leaving", "exit", "exiting", "depart",
                                 "abandon", "quit"}) ||
                      (HasAny(c, {"outside"}) && !KeepsOut(c));
+  // ("a and b are never both true" is a pair; "avoid both a and b" each.)
+  const auto both = std::find(c.words.begin(), c.words.end(), "both");
+  const auto first_atom =
+      std::find_if(c.atom.begin(), c.atom.end(), [](int k) { return k >= 0; });
+  const bool both_of_the_pair =
+      both != c.words.end() &&
+      first_atom - c.atom.begin() < both - c.words.begin();
   const bool together =
-      HasAny(c, {"together", "simultaneously", "both", "concurrently"}) ||
+      HasAny(c, {"together", "simultaneously", "concurrently"}) ||
+      both_of_the_pair ||
       HasAnyPhrase(c,
                    {"same time", "at once", "mutually exclusive", "same moment",
                     "same step", "same state", "same instant"});

@@ -814,6 +814,12 @@ TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
   ExpectReads("a and b are never both true", kAB, "G !(a & b)");
   ExpectReads("stay away from both a and b", kAB, "G !a & G !b");
   ExpectReads("go to c but avoid both a and b", kABC, "F c & G !a & G !b");
+  // "while" under a denying frame is "at once"; a leading "while" is a
+  // standing condition.
+  ExpectReads("it is never the case that a holds while b holds", kAB,
+              "G !(a & b)");
+  ExpectReads("while a is true, b is true", kAB, "G (a -> b)");
+  ExpectReads("whilst a is on, b must be off", kAB, "G (a -> !b)");
 }
 
 TEST(ReaderTest, EveryFormulaParsesAndNamesOnlyKnownAtoms) {

@@ -802,9 +802,10 @@ class Splitter {
     if (w == "once" && kAnaphora.count(next) > 0 && next != "all") {
       return take(2, Conn::kThen);  // "once that is done"
     }
-    // "a never holds while b holds": a standing condition ("go to a while
-    // avoiding b" joins two clauses).
-    if ((w == "while" || w == "whilst") && IsAtom(i_ + 1) && cur_has_atom_) {
+    // "a never holds while b holds", "while b holds, a holds": a standing
+    // condition ("go to a while avoiding b" joins two clauses).
+    if ((w == "while" || w == "whilst") && IsAtom(i_ + 1) &&
+        (cur_has_atom_ || cur_.words.empty())) {
       return take(1, Conn::kWhile);
     }
     // "it is also on", "b must also hold": an adverb.
@@ -2397,6 +2398,7 @@ class Composer {
   // A bare "always" / "at every step" qualified the whole command.
   void set_global(bool g) { global_ = g; }
   void set_framed(bool f) { framed_ = f; }
+  void set_denied(bool d) { denied_ = d; }
   int dangling() const {
     return static_cast<int>(
         std::count_if(leaves_.begin(), leaves_.end(), [](const Meanings& m) {
@@ -3369,6 +3371,13 @@ class Composer {
     }
     state_leaf_ = false;
     Mission result = MissionOf(n.kids[1], true);
+    // "it is never the case that a holds while b holds": both at once,
+    // denied by the frame.
+    if (denied_ && n.conn == Conn::kWhile) {
+      Mission out;
+      out.constraints.push_back(And({trigger, Response(result)}));
+      return out;
+    }
     // "while b holds, a never holds": at b's steps only.
     if (n.conn == Conn::kWhile) result = NextOnly(std::move(result));
     std::string response =
@@ -3472,6 +3481,7 @@ class Composer {
   Kind last_leaf_kind_{Kind::kNone};  // the meaning the last leaf read
   bool global_{false};
   bool framed_{false};
+  bool denied_{false};  // under a denying frame ("it is never the case that")
   int delay_{0};  // the last leaf's delay
 };
 
@@ -3887,6 +3897,7 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   // Under "it eventually holds that" a condition is the frame's, not a
   // standing rule.
   composer.set_framed(!frame.empty());
+  composer.set_denied(!frame.empty() && frame.back() == '!');
   std::optional<Node> root = composer.Parse();
   if (!root) return out;
   out.clauses = composer.clauses();

@@ -99,6 +99,22 @@ TEST(GroundingTest, MisspeltNames) {
             (Strings{"marlow hall -> marlow_hall"}));
 }
 
+// A misspelt keyword of property or mission English outside the mentions
+// is read in its spelling; a name no dictionary knows is still a name.
+TEST(GroundingTest, MisspeltKeywordsAreNoLandmarks) {
+  auto letters = Props({"a", "b"});
+  EXPECT_EQ(Lifted("it is always the caswe that a holds", letters),
+            "it is always the case that a holds");
+  EXPECT_EQ(Lifted("a holds and eventaully b holds", letters),
+            "a holds and eventually b holds");
+  EXPECT_EQ(Lifted("a holds untill b holds", letters), "a holds until b holds");
+  // ("than" is no "then"; a capitalised unknown word is a name.)
+  EXPECT_EQ(Lifted("a holds more often than b", letters),
+            "a holds more often than b");
+  EXPECT_EQ(Lifted("go to a, then to Stayy Hall", letters),
+            "error: translate.unmatched_landmark");
+}
+
 // "every room" names no one room; the rooms it lists are the mentions.
 TEST(GroundingTest, AQuantifiedCategoryIsNoMention) {
   auto rooms = Props({"blue_room", "green_room", "red_room"});

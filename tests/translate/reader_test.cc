@@ -219,8 +219,7 @@ TEST(ReaderTest, PropertiesJoinedAsWholes) {
   ExpectReads("a cannot hold unless b holds", kAB, "G (a -> b)");
   ExpectReads("a holds only if b holds", kAB, "G (a -> b)");
   ExpectReads("if a holds then eventually b holds", kAB, "G (a -> F b)");
-  ExpectReads("if a holds, b holds at some later step", kAB,
-              "G (a -> X F b)");
+  ExpectReads("if a holds, b holds at some later step", kAB, "G (a -> X F b)");
   ExpectReads("if you reach a then go to b", kAB, "G (a -> F b)");
   ExpectReads("whenever c holds, a and b are the same", kABC,
               "G (c -> (a <-> b))");
@@ -268,8 +267,7 @@ TEST(ReaderTest, NegatedPropositionsFramesAndCountedSteps) {
   ExpectReads("c holds after two or more steps", kABC, "X X F c");
   ExpectReads("whenever a holds, b holds in the next three steps", kAB,
               "G (a -> (b | X b | X X b))");
-  ExpectReads("if in the next step a is true, then b is true", kAB,
-              "X a -> b");
+  ExpectReads("if in the next step a is true, then b is true", kAB, "X a -> b");
   ExpectReads("b never holds two steps in a row", {"b", "c"}, "G !(b & X b)");
   ExpectReads("the value of a flips at every step", kAB,
               "G ((a -> X !a) & (!a -> X a))");
@@ -425,8 +423,7 @@ TEST(ReaderTest, ElidedPredicatesAndStatedConditions) {
   // Conditions stated as "given that", "provided that", "on condition
   // that".
   ExpectReads("a is true given that b is true", kAB, "b -> a");
-  ExpectReads("given that a holds, b holds in the next step", kAB,
-              "a -> X b");
+  ExpectReads("given that a holds, b holds in the next step", kAB, "a -> X b");
   ExpectReads("a holds on condition that b holds", kAB, "b -> a");
   ExpectReads("assuming that a holds, b holds", kAB, "a -> b");
 }
@@ -801,16 +798,14 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
 
 TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
   // A frame that denies the whole statement.
-  ExpectReads("it never happens that a holds and b holds", kAB,
-              "G !(a & b)");
+  ExpectReads("it never happens that a holds and b holds", kAB, "G !(a & b)");
   ExpectReads("it is never true that a is on", {"a"}, "G !a");
   ExpectReads("it is false that a holds in the next step", {"a"}, "!X a");
   // Denied at one time: the pair, not each ("both" after the pair says
   // so too; "both" before it lists them).
   ExpectReads("a must not be true and b true in the same step", kAB,
               "G !(a & b)");
-  ExpectReads("the arm can never c and d simultaneously", kABCD,
-              "G !(c & d)");
+  ExpectReads("the arm can never c and d simultaneously", kABCD, "G !(c & d)");
   ExpectReads("a and b are never both true", kAB, "G !(a & b)");
   ExpectReads("stay away from both a and b", kAB, "G !a & G !b");
   ExpectReads("go to c but avoid both a and b", kABC, "F c & G !a & G !b");

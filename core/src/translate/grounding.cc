@@ -237,36 +237,12 @@ bool ShareAnyId(const std::vector<long>& x, const std::vector<long>& y) {
   return false;
 }
 
-// Whether `a` becomes `b` by at most `limit` insertions, deletions,
-// substitutions or swaps of neighbouring letters.
-bool WithinEdits(const std::string& a, const std::string& b, int limit) {
-  const std::size_t n = a.size(), m = b.size();
-  if ((n > m ? n - m : m - n) > static_cast<std::size_t>(limit)) return false;
-  std::vector<int> cells((n + 1) * (m + 1));
-  auto d = [&](std::size_t i, std::size_t j) -> int& {
-    return cells[i * (m + 1) + j];
-  };
-  for (std::size_t i = 0; i <= n; ++i) d(i, 0) = static_cast<int>(i);
-  for (std::size_t j = 0; j <= m; ++j) d(0, j) = static_cast<int>(j);
-  for (std::size_t i = 1; i <= n; ++i) {
-    for (std::size_t j = 1; j <= m; ++j) {
-      const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d(i, j) =
-          std::min({d(i - 1, j) + 1, d(i, j - 1) + 1, d(i - 1, j - 1) + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
-        d(i, j) = std::min(d(i, j), d(i - 2, j - 2) + 1);
-      }
-    }
-  }
-  return d(n, m) <= limit;
-}
-
 // A word no dictionary knows, one or two edits from a name word as long as
 // itself: a misspelling (one edit from five letters, two from nine).
 bool Misspelling(const WordFacts& t, const WordFacts& n) {
   if (t.sense.known || t.word.size() < 5 || n.word.size() < 5) return false;
   const int limit = std::min(t.word.size(), n.word.size()) >= 9 ? 2 : 1;
-  return WithinEdits(t.word, n.word, limit);
+  return internal::WithinEdits(t.word, n.word, limit);
 }
 
 // How well a command word matches a name word, in [0, 1].
@@ -658,6 +634,7 @@ Error Ambiguous(std::string_view text, Span span,
 // A word that may be (part of) a landmark's name where no landmark matched.
 bool NameLike(const Token& t, const WordFacts& f) {
   if (f.function || f.number || IsGenericNoun(t.word)) return false;
+  if (!internal::KeywordSpelling(t).empty()) return false;
   if (!std::isalpha(static_cast<unsigned char>(t.word[0]))) return false;
   return f.sense.place || !f.sense.known;
 }

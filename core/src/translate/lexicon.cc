@@ -187,4 +187,62 @@ bool LexiconAvailable() {
   return lexicon.available;
 }
 
+bool WithinEdits(const std::string& a, const std::string& b, int limit) {
+  const std::size_t n = a.size(), m = b.size();
+  if ((n > m ? n - m : m - n) > static_cast<std::size_t>(limit)) return false;
+  std::vector<int> cells((n + 1) * (m + 1));
+  auto d = [&](std::size_t i, std::size_t j) -> int& {
+    return cells[i * (m + 1) + j];
+  };
+  for (std::size_t i = 0; i <= n; ++i) d(i, 0) = static_cast<int>(i);
+  for (std::size_t j = 0; j <= m; ++j) d(0, j) = static_cast<int>(j);
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d(i, j) =
+          std::min({d(i - 1, j) + 1, d(i, j - 1) + 1, d(i - 1, j - 1) + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d(i, j) = std::min(d(i, j), d(i - 2, j - 2) + 1);
+      }
+    }
+  }
+  return d(n, m) <= limit;
+}
+
+std::string KeywordSpelling(const Token& t) {
+  // The words of property and mission English the readers key on, long
+  // enough that one edit does not reach another word.
+  static const std::vector<std::string> kKeywords = {
+      "always",   "eventually",  "globally",       "finally",     "until",
+      "unless",   "whenever",    "infinitely",     "often",       "holds",
+      "true",     "false",       "case",           "state",       "states",
+      "step",     "steps",       "next",           "never",       "before",
+      "after",    "afterwards",  "then",           "forever",     "within",
+      "least",    "most",        "exactly",        "times",       "happens",
+      "occurs",   "immediately", "following",      "previous",    "between",
+      "releases", "together",    "simultaneously", "consecutive", "thereafter",
+      "sometime", "sooner",      "later",          "implies",     "only",
+      "must",     "visit",       "avoid",          "reach",       "enter",
+      "leave",    "stay",        "remain",         "remains",     "return",
+      "first",    "second",      "third",          "moment",      "point",
+      "future",   "again"};
+  const std::string& w = t.word;
+  // (Four-letter words are too often a grammar word WordNet lacks: "than"
+  // is no "then".)
+  if (w.size() < 5 || (t.capitalised && !t.sentence_start) ||
+      !std::all_of(w.begin(), w.end(),
+                   [](char c) { return c >= 'a' && c <= 'z'; })) {
+    return "";
+  }
+  std::string found;
+  for (const std::string& k : kKeywords) {
+    if (k == w) return "";
+    if (!WithinEdits(w, k, k.size() >= 9 ? 2 : 1)) continue;
+    if (!found.empty() && found != k) return "";
+    found = k;
+  }
+  if (found.empty() || LookUp(w).known) return "";
+  return found;
+}
+
 }  // namespace selp::translate::internal

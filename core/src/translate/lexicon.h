@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "selp/translate/grounding.h"
+
 namespace selp::translate::internal {
 
 /// What WordNet knows about one lower-case word.
@@ -42,5 +44,16 @@ WordSense LookUp(const std::string& word);
 
 /// True when the WordNet data could be opened.
 bool LexiconAvailable();
+
+/// Whether `a` becomes `b` by at most `limit` insertions, deletions,
+/// substitutions or swaps of neighbouring letters.
+bool WithinEdits(const std::string& a, const std::string& b, int limit);
+
+/// The reader's keyword a lower-case word no dictionary knows misspells
+/// ("eventaully" -> "eventually", "caswe" -> "case"): a word of five
+/// letters or more one edit away (two from nine letters) from exactly one
+/// keyword; "" for any other word and for a capitalised one that does not
+/// open a sentence (a name).
+std::string KeywordSpelling(const Token& t);
 
 }  // namespace selp::translate::internal

@@ -186,6 +186,11 @@ Result<LiftedCommand> LiftWith(std::string_view text,
       out.back() += mark;
     }
   };
+  // A misspelt keyword outside the mentions in its spelling.
+  auto spelled = [&](std::size_t k) {
+    std::string keyword = internal::KeywordSpelling(tokens[k]);
+    return keyword.empty() ? tokens[k].word : keyword;
+  };
   auto push = [&](std::size_t k, std::string word) {
     mark_break(k);
     out.push_back(std::move(word));
@@ -202,7 +207,7 @@ Result<LiftedCommand> LiftWith(std::string_view text,
   const std::vector<Grounding>& all = *groundings;
   for (std::size_t i = 0; i < all.size(); ++i) {
     const Grounding& g = all[i];
-    for (; next < g.first; ++next) push(next, tokens[next].word);
+    for (; next < g.first; ++next) push(next, spelled(next));
     // An article right before the mention (not a placeholder "a").
     const std::size_t previous_end =
         lifted.groundings.empty() ? 0 : lifted.groundings.back().end;
@@ -257,7 +262,7 @@ Result<LiftedCommand> LiftWith(std::string_view text,
     next = g.end;
     lifted.groundings.push_back(g);
   }
-  for (; next < tokens.size(); ++next) push(next, tokens[next].word);
+  for (; next < tokens.size(); ++next) push(next, spelled(next));
   // A word spelled like a placeholder is not one: the article in "three
   // steps in a row" would read as the landmark lifted to "a".
   std::set<std::string, std::less<>> mentions;

@@ -412,8 +412,8 @@ class Splitter {
   // Whether the current clause is denied and the rest of its sentence says
   // "at the same time" ("in the same state", "simultaneously").
   bool DeniedTogetherAhead() const {
-    if (!HasAny(cur_, {"never", "not", "cannot", "cant", "dont", "doesnt",
-                       "no"})) {
+    if (!HasAny(cur_,
+                {"never", "not", "cannot", "cant", "dont", "doesnt", "no"})) {
       return false;
     }
     Item ahead;
@@ -2339,12 +2339,12 @@ struct Node {
   };
   Type type{Type::kAnd};
   Conn conn{Conn::kNone};
-  bool immediate{false};  // "right after"
-  bool weak{false};       // kUntil: "unless", a precedence (W)
-  bool strict{false};     // kOnlyAfter: "strictly after", not at the same step
+  bool immediate{false};   // "right after"
+  bool weak{false};        // kUntil: "unless", a precedence (W)
+  bool strict{false};      // kOnlyAfter: "strictly after", not at the same step
   bool every_step{false};  // kCond: "unless", "only if", "a always holds if b"
-  int leaf{-1};           // index into the leaves' meanings
-  int steps{0};           // kDelay
+  int leaf{-1};            // index into the leaves' meanings
+  int steps{0};            // kDelay
   std::vector<Node> kids;
 };
 
@@ -2649,8 +2649,7 @@ class Composer {
         n.kids = {Parse(lo + 2, hi), left};
         SharePredicate(left, n.kids[0]);
         SharePredicate(n.kids[0], left);
-        n.every_step =
-            c != Conn::kIff && AlwaysAtTheConditionsSteps(left, c);
+        n.every_step = c != Conn::kIff && AlwaysAtTheConditionsSteps(left, c);
         return n;
       case Conn::kImplies:
         // Logic's vocabulary: bare placeholders on either side are states
@@ -3447,8 +3446,8 @@ class Composer {
     // b"), a necessary condition ("a cannot hold unless b does") or the
     // response pattern ("if a then eventually b") make it a rule for every
     // step.
-    const std::string_view eventual =
-        std::string_view(response).substr(response.rfind("X (F ", 0) == 0 ? 3 : 0);
+    const std::string_view eventual = std::string_view(response).substr(
+        response.rfind("X (F ", 0) == 0 ? 3 : 0);
     const bool response_pattern =
         eventual.rfind("F ", 0) == 0 &&
         !Temporal(std::string(eventual.substr(2)), true);
@@ -3482,7 +3481,7 @@ class Composer {
   bool global_{false};
   bool framed_{false};
   bool denied_{false};  // under a denying frame ("it is never the case that")
-  int delay_{0};  // the last leaf's delay
+  int delay_{0};        // the last leaf's delay
 };
 
 // Clauses that name no placeholder but qualify their neighbour: a bare

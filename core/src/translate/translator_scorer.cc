@@ -313,6 +313,36 @@ bool Meet(const std::set<std::string>& a, const std::set<std::string>& b) {
                      [&](const std::string& e) { return b.count(e) > 0; });
 }
 
+// The atoms met positively and negatively anywhere in f.
+void Signs(ltl::Formula f, bool negated, std::set<std::string>* pos,
+           std::set<std::string>* neg) {
+  if (f.op() == ltl::Op::kAtom) {
+    (negated ? neg : pos)->insert(f.name());
+    return;
+  }
+  const bool flip = f.op() == ltl::Op::kNot;
+  for (std::size_t i = 0; i < f.num_children(); ++i) {
+    Signs(f.child(i), negated != flip, pos, neg);
+  }
+}
+// Whether an atom has one sign only in a candidate and only the other in
+// the reader's best reading.
+bool Flipped(const std::set<std::string>& pos, const std::set<std::string>& neg,
+             const std::set<std::string>& reader_pos,
+             const std::set<std::string>& reader_neg) {
+  auto only = [](const std::set<std::string>& a, const std::set<std::string>& b,
+                 const std::string& x) {
+    return a.count(x) > 0 && b.count(x) == 0;
+  };
+  for (const std::string& x : pos) {
+    if (only(pos, neg, x) && only(reader_neg, reader_pos, x)) return true;
+  }
+  for (const std::string& x : neg) {
+    if (only(neg, pos, x) && only(reader_pos, reader_neg, x)) return true;
+  }
+  return false;
+}
+
 struct Source {
   bool present{false};
   double score{0};
@@ -454,9 +484,14 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
   // reach ("go to a but stay away from b" read as G !a & G !b), or asks
   // for a place it forbids, contradicts the clauses' own polarity.
   Polarity reader_best;
+  // The signs the reader's best reading gives each atom, guards included
+  // ("stay off a until b": a only negated, where "stay in a until b"
+  // holds it).
+  std::set<std::string> reader_pos, reader_neg;
   for (const Pooled& p : pool) {
     if (p.reader.present && p.reader.rank == 0) {
       reader_best = PolarityOf(p.parsed);
+      Signs(p.parsed, false, &reader_pos, &reader_neg);
     }
   }
   std::vector<PooledCandidate> out;
@@ -468,6 +503,11 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
     }
     if (Meet(polarity.goals, reader_best.forbidden)) {
       f.emplace_back("reaches_reader_forbidden", 1);
+    }
+    std::set<std::string> pos, neg;
+    Signs(p.parsed, false, &pos, &neg);
+    if (Flipped(pos, neg, reader_pos, reader_neg)) {
+      f.emplace_back("flips_reader_sign", 1);
     }
     const std::string src = p.grammar.present && p.reader.present ? "both"
                             : p.grammar.present                   ? "grammar"

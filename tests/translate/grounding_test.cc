@@ -320,6 +320,32 @@ TEST(GroundingTest, ClauseNamesLiftToStatedPropositions) {
             (Strings{"red room -> red_room", "red room -> red_room"}));
 }
 
+// A grammar word after a copula completes a mention's name ("moving" is a
+// command word); a whole name and a piece after it spell a longer name.
+TEST(GroundingTest, CompoundIdsAcrossACopula) {
+  auto train = Props({"train_moving", "door_open"});
+  EXPECT_EQ(Lifted("the doors are never open while the train is moving", train),
+            "a is never true while b is true");
+  EXPECT_EQ(Mentions("the train is moving", train),
+            (Strings{"train is moving -> train_moving"}));
+  auto brake = Props({"accelerate", "brake", "brake_released"});
+  EXPECT_EQ(Mentions("do not accelerate until the brake is released", brake),
+            (Strings{"accelerate -> accelerate",
+                     "brake is released -> brake_released"}));
+  EXPECT_EQ(Mentions("the brake is applied", brake),
+            (Strings{"brake -> brake"}));
+  // A preposition that leaves the name unfinished completes nothing, and a
+  // shared subject is no whole name.
+  auto process = Named(
+      {{"inside", "process in inner sanctum"}, {"at_l4", "process at l4"}});
+  EXPECT_EQ(Lifted("no process is at location l4", process),
+            "no a is at location a");
+  auto request = Named(
+      {{"made", "a request is made"}, {"granted", "the request is granted"}});
+  EXPECT_EQ(Lifted("every request will eventually be granted", request),
+            "every a will eventually be b");
+}
+
 TEST(GroundingTest, ASharedSubjectFollowsItsPredicate) {
   auto message = Named(
       {{"sent", "a message is sent"}, {"received", "the message is received"}});

@@ -1060,9 +1060,20 @@ Result<std::vector<Grounding>> GroundMentions(
                            [&](const auto& r) { return r.second == l; });
       };
       // The landmark both pieces may name; an ambiguous piece follows the
-      // other.
+      // other. A whole name and a piece that together spell all of the
+      // piece's name are it: "the brake is released" for `brake_released`
+      // beside `brake` (not "every request will be granted" for "the
+      // request is granted" beside "a request is made").
       std::size_t l = last.rivals.empty() ? last.landmark : m.landmark;
-      bool grammar = may_be(last, l) && may_be(m, l) &&
+      const bool spelled_out =
+          m.rivals.empty() && last.rivals.empty() &&
+          last.score.recall > 0.999 &&
+          matcher.Touches(last.end - 1, m.landmark) &&
+          matcher.ScoreSpan(last.first, last.end, m.landmark).recall +
+                  matcher.ScoreSpan(m.first, m.end, m.landmark).recall >
+              0.999;
+      if (spelled_out) l = m.landmark;
+      bool grammar = (may_be(last, l) || spelled_out) && may_be(m, l) &&
                      (last.rivals.empty() || m.rivals.empty()) &&
                      last.group.empty() && m.group.empty();
       for (std::size_t i = last.end; i <= m.first && grammar; ++i) {
@@ -1088,6 +1099,34 @@ Result<std::vector<Grounding>> GroundMentions(
     merged.push_back(m);
   }
   chosen = std::move(merged);
+  // A grammar word that completes a mention's name right after a copula:
+  // "the train is moving" for `train_moving` ("moving" is a command word,
+  // no mention of its own; "never", "unless" or "the" complete nothing).
+  static const std::unordered_set<std::string> kLinking = WordSet(
+      "is are was were be been being has have had will gets get becomes "
+      "become keeps stays remains");
+  for (std::size_t c = 0; c < chosen.size(); ++c) {
+    Chosen& m = chosen[c];
+    // (Only a mention of every other word of its name: "process is at"
+    // is not all of "process at l4".)
+    if (!m.rivals.empty() || !m.group.empty() || m.score.recall <= 0.999) {
+      continue;
+    }
+    const std::size_t limit = c + 1 < chosen.size() ? chosen[c + 1].first : n;
+    for (std::size_t k = m.end;
+         k < limit && k - m.end <= kMaxGrammarGap && !tokens[k].break_before &&
+         IsFunction(tokens[k].word);
+         ++k) {
+      if (kLinking.count(tokens[k].word) > 0) continue;
+      if (k > m.end && kLinking.count(tokens[k - 1].word) > 0 &&
+          matcher.Complementary(m.first, m.end, k, k + 1, m.landmark)) {
+        m.score = matcher.ScoreSpan(m.first, k + 1, m.landmark);
+        m.end = k + 1;
+        m.length = m.end - m.first;
+      }
+      break;
+    }
+  }
   for (Chosen& m : chosen) {
     if (m.rivals.empty() || !m.definite) continue;
     std::vector<std::size_t> before;

@@ -809,6 +809,13 @@ TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
   ExpectReads("a and b are never both true", kAB, "G !(a & b)");
   ExpectReads("stay away from both a and b", kAB, "G !a & G !b");
   ExpectReads("go to c but avoid both a and b", kABC, "F c & G !a & G !b");
+  // A chain of values over steps goes on past its commas.
+  ExpectReads(
+      "if a is true now, then it is true in the next state, and true in "
+      "the state after, and false in the state after that",
+      {"a"}, "a -> (X a & X X a & X X X !a)");
+  ExpectReads("b is false in the next step, and true in the step after", {"b"},
+              "X !b & X X b");
   // "while" under a denying frame is "at once"; a leading "while" is a
   // standing condition.
   ExpectReads("it is never the case that a holds while b holds", kAB,

@@ -95,6 +95,12 @@ const WordSet& MotionWords() {
       "explore",  "continue", "continuing"};
   return k;
 }
+// A value kept from a step on: "and stays true".
+const WordSet& HoldWords() {
+  static const WordSet k = {"stays", "remains", "stay", "remain"};
+  return k;
+}
+
 const WordSet& StateWords() {
   static const WordSet k = {
       "holds",    "hold",     "true",         "happens",  "happen",  "occurs",
@@ -409,6 +415,21 @@ class Splitter {
   }
 
  private:
+  // The clause's subject is "it" (resolved later) and it states a value.
+  bool ItSubject() const {
+    return cur_.atoms.empty() && !cur_.words.empty() &&
+           cur_.words.front() == "it" && HasAny(cur_, StateWords());
+  }
+  // Whether the "and" at k goes on with the current clause's one subject:
+  // "and stays true", "and false in the next state".
+  bool ValueChainGoesOnAt(std::size_t k) const {
+    static const WordSet kValue = {"true", "false", "on", "off", "high", "low"};
+    const std::string& next = Word(k + 1);
+    return ((cur_has_verb_ && cur_.atoms.size() == 1) || ItSubject()) &&
+           (HoldWords().count(next) > 0 ||
+            (kValue.count(next) > 0 && HasAny(cur_, kValue)));
+  }
+
   // Whether the current clause is denied and the rest of its sentence says
   // "at the same time" ("in the same state", "simultaneously").
   bool DeniedTogetherAhead() const {
@@ -554,6 +575,12 @@ class Splitter {
             cur_, {"on your way", "on the way", "along the way", "en route"})) {
       ++i_;
       return std::nullopt;  // dropped
+    }
+    // "a is true in the next state, and false in the state after": the
+    // value chain goes on past its comma (the "and" below).
+    if (w == "," && next == "and" && ValueChainGoesOnAt(i_ + 1)) {
+      ++i_;
+      return ConnectiveAt();
     }
     if (w == ",") {
       // A leading condition ends at its comma: "whenever a, b ...".
@@ -714,19 +741,9 @@ class Splitter {
       }
       // "a becomes true and stays true": the hold starts where the change
       // happens; "a is true now and false in the next state".
-      static const WordSet kHold = {"stays", "remains", "stay", "remain"};
-      static const WordSet kValue = {"true", "false", "on",
-                                     "off",  "high",  "low"};
-      // (The subject may be "it", resolved later.)
-      const bool it_subject = cur_.atoms.empty() && !cur_.words.empty() &&
-                              cur_.words.front() == "it" &&
-                              HasAny(cur_, StateWords());
-      if (w == "and" &&
-          ((cur_has_verb_ && cur_.atoms.size() == 1) || it_subject) &&
-          (kHold.count(next) > 0 ||
-           (kValue.count(next) > 0 && HasAny(cur_, kValue)))) {
-        pending_subject_ = it_subject ? "it" : cur_.atoms.front();
-        if (kHold.count(next) > 0) {
+      if (w == "and" && ValueChainGoesOnAt(i_)) {
+        pending_subject_ = ItSubject() ? "it" : cur_.atoms.front();
+        if (HoldWords().count(next) > 0) {
           anchor_next_ = true;
           return take(1, Conn::kThen);
         }

@@ -816,6 +816,14 @@ TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
       {"a"}, "a -> (X a & X X a & X X X !a)");
   ExpectReads("b is false in the next step, and true in the step after", {"b"},
               "X !b & X X b");
+  // Steps counted from now end a fronted time's scope.
+  ExpectReads("b holds three steps from now", {"b"}, "X X X b");
+  ExpectReads("in the next step a holds, and two steps from now b holds", kAB,
+              "X a & X X b");
+  ExpectReads("in the next step a holds, and b holds two steps later", kAB,
+              "X (a & X X b)");
+  ExpectReads("a holds after exactly two steps", {"a"}, "X X a");
+  ExpectReads("a is true in exactly one state", {"a"}, "F a & G (a -> X G !a)");
   // "while" under a denying frame is "at once"; a leading "while" is a
   // standing condition.
   ExpectReads("it is never the case that a holds while b holds", kAB,

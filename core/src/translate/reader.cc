@@ -914,12 +914,14 @@ class Splitter {
     static const WordSet kClauseEnd = {",", "and",   "then", "but", "or",
                                        ";", "every", "each", "any", "all"};
     const bool trailing = i_ + 1 >= w_.size() || kClauseEnd.count(next) > 0;
-    // "a holds after three (or more) steps": a count of steps, no clause.
-    // So is "the state after the next state".
+    // "a holds after (exactly) three (or more) steps": a count of steps,
+    // no clause. So is "the state after the next state".
+    const std::size_t count =
+        next == "exactly" || next == "precisely" ? i_ + 2 : i_ + 1;
     if ((w == "after" || w == "before") &&
-        ((CountWord(next) > 0 &&
-          (StepUnit(Word(i_ + 2)) ||
-           (Word(i_ + 2) == "or" && StepUnit(Word(i_ + 4))))) ||
+        ((CountWord(Word(count)) > 0 &&
+          (StepUnit(Word(count + 1)) ||
+           (Word(count + 1) == "or" && StepUnit(Word(count + 3))))) ||
          (i_ > 0 && StepUnit(prev)))) {
       return std::nullopt;
     }
@@ -1452,11 +1454,19 @@ std::string BoundedSteps(const Item& c, const std::string& f) {
     // any time after.
     const bool or_more =
         HasAnyPhrase(c, {"or more", "at least", "or later", "or after"});
+    // ("two steps from now", "after exactly two steps".)
     const std::size_t unit = i + 1;
     const bool later =
-        unit + 1 < c.words.size() && kLater.count(c.words[unit + 1]) > 0;
+        unit + 1 < c.words.size() &&
+        (kLater.count(c.words[unit + 1]) > 0 ||
+         (c.words[unit + 1] == "from" && unit + 2 < c.words.size() &&
+          c.words[unit + 2] == "now"));
+    // ("in exactly one state" is a count of states.)
+    const bool exactly =
+        i > 1 && (c.words[i - 1] == "exactly" || c.words[i - 1] == "precisely");
     const bool before =
-        i > 0 && (c.words[i - 1] == "after" || c.words[i - 1] == "in");
+        i > 0 && (c.words[i - 1] == "after" || c.words[i - 1] == "in" ||
+                  (exactly && c.words[i - 2] == "after"));
     if (later || before) return NextN(or_more ? F(f) : f, n);
   }
   // "or more" between the count and its unit: "after 4 or more steps".
@@ -2528,13 +2538,15 @@ class Composer {
     if (IsPrefixable(items_[lo].conn)) return ParseLeading(lo, hi);
     // "in the next step, c holds until a holds or always c holds": the
     // fronted time scopes the rest, up to the next fronted time ("…, and
-    // in the state after the next state c is false").
+    // in the state after the next state c is false") or a time counted
+    // from now ("…, and two steps from now c holds").
     if (const int steps = TimeClauseSteps(lo);
         steps > 0 && lo + 2 < hi && items_[lo + 1].conn != Conn::kNone &&
         !IsPrefixable(items_[lo + 1].conn)) {
       std::size_t end = lo + 2;
       while (end + 1 < hi && !(items_[end].conn != Conn::kNone &&
-                               TimeClauseSteps(end + 1) > 0)) {
+                               (TimeClauseSteps(end + 1) > 0 ||
+                                HasPhrase(items_[end + 1], "from now")))) {
         ++end;
       }
       if (end + 1 >= hi) end = hi;

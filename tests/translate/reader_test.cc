@@ -824,6 +824,11 @@ TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
               "X (a & X X b)");
   ExpectReads("a holds after exactly two steps", {"a"}, "X X a");
   ExpectReads("a is true in exactly one state", {"a"}, "F a & G (a -> X G !a)");
+  ExpectReads("b holds in one of the next three steps", {"b"},
+              "X b | X X b | X X X b");
+  // "but never both" after its comma is the clause's.
+  ExpectReads("a or b is always true, but never both", kAB,
+              "G ((a | b) & !(a & b))");
   // "while" under a denying frame is "at once"; a leading "while" is a
   // standing condition.
   ExpectReads("it is never the case that a holds while b holds", kAB,

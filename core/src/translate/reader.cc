@@ -851,7 +851,8 @@ class Splitter {
         return take(3, Conn::kWithout);
       }
       // "either a or b holds, but not both": one clause.
-      if (w == "but" && next == "not" && Word(i_ + 2) == "both") {
+      if (w == "but" && (next == "not" || next == "never") &&
+          Word(i_ + 2) == "both") {
         return std::nullopt;
       }
       if (w == "but" && next == "not" && AtomAhead(i_ + 2)) {
@@ -1424,6 +1425,13 @@ std::string BoundedSteps(const Item& c, const std::string& f) {
       within = within || c.words[k] == "within" || c.words[k] == "by";
     }
     if (within) return WithinSteps(f, n);
+    // "in one of the next two steps": X f | X X f.
+    if (i >= 4 && c.words[i - 1] == "next" && c.words[i - 2] == "the" &&
+        c.words[i - 3] == "of" &&
+        (c.words[i - 4] == "one" || c.words[i - 4] == "any" ||
+         c.words[i - 4] == "some")) {
+      return WithinSteps(f, n);
+    }
     // "in each of the next two steps": X f & X X f.
     if (i >= 4 && c.words[i - 1] == "next" && c.words[i - 2] == "the" &&
         c.words[i - 3] == "of" &&
@@ -1606,8 +1614,8 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     return {formula(G(And({Or(order), Pairwise(order)})), "exactly_one")};
   }
   if (forced_negative) return {};
-  // "either a or b holds, but not both": exactly one.
-  if (order.size() >= 2 && HasPhrase(c, "not both") &&
+  // "either a or b holds, but not both (never both)": exactly one.
+  if (order.size() >= 2 && HasAnyPhrase(c, {"not both", "never both"}) &&
       HasAny(c, {"either", "or"})) {
     const std::string one = And({Or(order), Pairwise(order)});
     return {formula(always || stay ? G(one) : one, "exactly_one")};
@@ -3559,10 +3567,13 @@ bool AttachBareClauses(std::vector<Item>& items) {
     // times", "visit a, an infinite number of times".)
     const bool count = it.words.size() <= 6 &&
                        (CountCue(it) || HasAny(it, {"once", "infinite"}));
+    // (So is "..., but never both".)
+    const bool not_both =
+        it.words.size() <= 6 && HasAnyPhrase(it, {"not both", "never both"});
     const bool relative =
         !it.words.empty() &&
         (it.words.front() == "which" || it.words.front() == "who" ||
-         (it.words.size() <= 3 && HasAny(it, kRepeat)) || count);
+         (it.words.size() <= 3 && HasAny(it, kRepeat)) || count || not_both);
     const bool after_clause = !out.empty() && out.back().conn != Conn::kNone &&
                               out.size() >= 2 &&
                               out[out.size() - 2].conn == Conn::kNone;

@@ -47,6 +47,7 @@ void ExpectReads(std::string_view text, std::vector<std::string> atoms,
 
 const std::vector<std::string> kAB = {"a", "b"};
 const std::vector<std::string> kABC = {"a", "b", "c"};
+const std::vector<std::string> kBC = {"b", "c"};
 const std::vector<std::string> kABCD = {"a", "b", "c", "d"};
 
 TEST(ReaderTest, RoutesAreSequences) {
@@ -829,6 +830,15 @@ TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
   // "but never both" after its comma is the clause's.
   ExpectReads("a or b is always true, but never both", kAB,
               "G ((a | b) & !(a & b))");
+  // A consequent that ends before the condition's own place: the before
+  // scope of the condition at some point.
+  ExpectReads("if a ever holds, b does not hold before a", kAB,
+              "F a -> (!b U a)");
+  ExpectReads("in case b eventually happens, c never happens before b", kBC,
+              "F b -> (!c U b)");
+  ExpectReads("if a holds at some point, b holds at some point before a", kAB,
+              "F a -> (!a U (b & !a))");
+  ExpectReads("b is false at every step before a", kAB, "!b W a");
   // "while" under a denying frame is "at once"; a leading "while" is a
   // standing condition.
   ExpectReads("it is never the case that a holds while b holds", kAB,

@@ -923,7 +923,7 @@ class Splitter {
         ((CountWord(Word(count)) > 0 &&
           (StepUnit(Word(count + 1)) ||
            (Word(count + 1) == "or" && StepUnit(Word(count + 3))))) ||
-         (i_ > 0 && StepUnit(prev)))) {
+         (i_ > 0 && StepUnit(prev) && !IsAtom(i_ + 1)))) {
       return std::nullopt;
     }
     // "b can only occur after a has occurred": "only" earlier in the clause.
@@ -2654,7 +2654,11 @@ class Composer {
         n.kids = {left, Parse(lo + 2, hi)};
         return n;
       case Conn::kBefore:
-        if (left_negative) {
+        // ("b is false at every step before a": universality before a.)
+        if (left_negative ||
+            (IsSpecLeaf(left) &&
+             HasAnyPhrase(items_[lo], {"every step", "every state", "all steps",
+                                       "all states", "at all times"}))) {
           // "b never occurs before a" states a property: b need not occur.
           n.type = Node::Type::kUntil;
           n.weak = leaves_[static_cast<std::size_t>(left.leaf)].front().spec;
@@ -2664,6 +2668,7 @@ class Composer {
           // before a, which need not come; a mission's "visit b before a"
           // is a sequence.
           Node right = Parse(lo + 2, hi);
+          SharePredicate(left, right);
           n.type = IsSpecLeaf(left) && IsSpecLeaf(right) ? Node::Type::kPrecedes
                                                          : Node::Type::kSeq;
           n.kids = {left, right};
@@ -3380,13 +3385,31 @@ class Composer {
     return m;
   }
 
+  // Whether a condition's consequent ends before the condition's own
+  // place: "if a ever holds, b does not hold before a".
+  bool BeforeTheCondition(const Node& n) const {
+    if (n.kids.size() != 2 || n.kids[0].type != Node::Type::kLeaf) return false;
+    const Node& r = n.kids[1];
+    if (!(r.type == Node::Type::kUntil && r.weak) &&
+        r.type != Node::Type::kPrecedes) {
+      return false;
+    }
+    const Node& scope = r.kids[1];
+    return scope.type == Node::Type::kLeaf &&
+           Clause(scope).atoms == Clause(n.kids[0]).atoms;
+  }
+
   Mission CondMission(const Node& n, bool under_cond) {
     const int o = Choose();
     const bool spec_trigger = IsSpecLeaf(n.kids[0]);
     // "if b happens (at some point), a must have happened before" orders
     // the steps: the trigger is b at its step.
     const bool precedence = IsPastLeaf(n.kids[1]) && n.kids.size() == 2;
-    const std::string trigger = Trigger(n.kids[0], true, !precedence);
+    std::string trigger = Trigger(n.kids[0], true, !precedence);
+    // "if a ever holds, b does not hold before a" scopes the consequent by
+    // the condition's step: F a -> (!b W a).
+    const bool before_scope = BeforeTheCondition(n);
+    if (before_scope && !Temporal(trigger, false)) trigger = F(trigger);
     // "if a holds infinitely often, then b does too" relates two
     // properties of the whole trace: one implication, not a standing rule
     // (which is the alternative); so does a literal "a implies b".

@@ -839,6 +839,10 @@ TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
   ExpectReads("if a holds at some point, b holds at some point before a", kAB,
               "F a -> (!a U (b & !a))");
   ExpectReads("b is false at every step before a", kAB, "!b W a");
+  // "b succeeds only after a" states a property of its subject: b need
+  // not come ("go to b only after a" must).
+  ExpectReads("b succeeds only after a is true", kAB, "!b W a");
+  ExpectReads("go to b only after a", kAB, "F b & (!b U a)");
   // "while" under a denying frame is "at once"; a leading "while" is a
   // standing condition.
   ExpectReads("it is never the case that a holds while b holds", kAB,

@@ -3013,8 +3013,13 @@ class Composer {
         return UntilMission(n, under_cond);
       case Node::Type::kOnlyAfter: {
         Choose();
-        // "b can only occur after a" (a property): no b before a.
-        if (IsSpecLeaf(n.kids[0]) && n.kids[1].type == Node::Type::kLeaf) {
+        // "b can only occur after a", "b succeeds only after a" (a
+        // property, its subject first): no b before a.
+        const bool statement =
+            n.kids[0].type == Node::Type::kLeaf &&
+            (IsSpecLeaf(n.kids[0]) || (!Clause(n.kids[0]).atom.empty() &&
+                                       Clause(n.kids[0]).atom.front() >= 0));
+        if (statement && n.kids[1].type == Node::Type::kLeaf) {
           const std::string b = Trigger(n.kids[0], under_cond);
           const std::string a = Trigger(n.kids[1], under_cond);
           pattern_ += "precedence;";

@@ -59,6 +59,9 @@ TEST(ReaderTest, RoutesAreSequences) {
   ExpectReads("get to b by first visiting a", kAB, "F (a & F b)");
   ExpectReads("keep going until you reach b", {"b"}, "F b");
   ExpectReads("go past a and b to c", kABC, "F (a & F (b & F c))");
+  // "take a to b": the way in text order, as a route.
+  ExpectReads("take a to b", kAB, "F (a & F b)");
+  ExpectReads("go to c and take a to b", kABC, "F (c & F (a & F b))");
 }
 
 TEST(ReaderTest, EmphaticAlwaysAndRoutesByVisiting) {

@@ -92,7 +92,8 @@ const WordSet& MotionWords() {
       "entering", "arrive",   "arriving",   "get",     "drive",     "fly",
       "walk",     "find",     "come",       "pass",    "passing",   "touch",
       "touching", "approach", "return",     "proceed", "way",       "stop",
-      "explore",  "continue", "continuing"};
+      "explore",  "continue", "continuing", "take",    "taking",    "ride",
+      "riding",   "use",      "using"};
   return k;
 }
 // A value kept from a step on: "and stays true".
@@ -1329,8 +1330,7 @@ using Meanings = std::vector<Meaning>;
 // to b", "past a to b") the text order stands.
 Words RouteOrder(const Item& c, bool* route) {
   static const WordSet kRoute = {"through", "via",    "past", "passing",
-                                 "from",    "across", "thru", "first",
-                                 "take",    "taking"};
+                                 "from",    "across", "thru", "first"};
   static const WordSet kTo = {"to",    "into",  "toward", "towards",
                               "reach", "until", "then"};
   Words before, moved, after;
@@ -1353,6 +1353,11 @@ Words RouteOrder(const Item& c, bool* route) {
     if (cue) {
       *route = true;
       if (!before.empty() && state == 0) state = 1;
+      continue;
+    }
+    // "take a to b", "go to a and take b to c": the way in text order.
+    if (w == "take" || w == "taking") {
+      *route = true;
       continue;
     }
     if (state == 1 && kTo.count(w) > 0) state = 2;

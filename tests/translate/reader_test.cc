@@ -225,6 +225,13 @@ TEST(ReaderTest, PropertiesJoinedAsWholes) {
   ExpectReads("if a holds then eventually b holds", kAB, "G (a -> F b)");
   ExpectReads("if a holds, b holds at some later step", kAB, "G (a -> X F b)");
   ExpectReads("if you reach a then go to b", kAB, "G (a -> F b)");
+  // So is "if and only if"; "exactly when" and a relation to the previous
+  // step are rules for every step.
+  ExpectReads("a holds if and only if b holds in the next step", kAB,
+              "a <-> X b");
+  ExpectReads("a is true exactly when b is false", kAB, "G (a <-> !b)");
+  ExpectReads("a holds if and only if b held in the previous step", kAB,
+              "G (X a <-> b)");
   ExpectReads("whenever c holds, a and b are the same", kABC,
               "G (c -> (a <-> b))");
   ExpectReads("a is always equal to b", kAB, "G (a <-> b)");
@@ -418,7 +425,7 @@ TEST(ReaderTest, PersistenceTurnsOneOffsAndExistenceBefore) {
 
 TEST(ReaderTest, ElidedPredicatesAndStatedConditions) {
   // Placeholders alone beside a stated property share its predicate.
-  ExpectReads("a is true if and only if b or c", kABC, "G (a <-> (b | c))");
+  ExpectReads("a is true if and only if b or c", kABC, "a <-> (b | c)");
   ExpectReads("a holds only if b does", kAB, "G (a -> b)");
   ExpectReads("if a is true then b", kAB, "a -> b");
   ExpectReads("whenever a holds, b and c", kABC, "G (a -> (b & c))");

@@ -63,6 +63,7 @@ struct Item {
   bool anchored{false};   // "after which ...": from the previous step on
   bool strict{false};     // "strictly after"
   bool apart{false};      // ", and" between two properties, side by side
+  bool exact{false};      // kIff of "exactly when": at every step
 };
 
 const WordSet& NegationWords() {
@@ -870,6 +871,7 @@ class Splitter {
     if ((w == "exactly" || w == "precisely" || w == "just") &&
         (next == "when" || next == "if" || next == "whenever") &&
         cur_has_atom_ && AtomAhead(i_ + 2)) {
+      exact_next_ = true;
       return take(2, Conn::kIff);
     }
     if (w == "if" && next == "and" && Word(i_ + 2) == "only" &&
@@ -887,6 +889,7 @@ class Splitter {
         StepUnit(Word(i_ + 3)) &&
         (Word(i_ + 4) == "where" || Word(i_ + 4) == "when" ||
          Word(i_ + 4) == "in")) {
+      exact_next_ = true;
       return take(Word(i_ + 4) == "in" && Word(i_ + 5) == "which" ? 6 : 5,
                   Conn::kIff);
     }
@@ -1093,6 +1096,8 @@ class Splitter {
     item.implicit = implicit;
     item.strict = strict_next_;
     strict_next_ = false;
+    item.exact = exact_next_;
+    exact_next_ = false;
     item.apart = apart_next_;
     apart_next_ = false;
     item.immediate = cur_immediate_;
@@ -1291,6 +1296,7 @@ class Splitter {
   bool anchor_next_{false};      // the next clause follows "after which"
   bool pending_copula_{false};   // ... and its elided "is"
   bool strict_next_{false};      // the connective just taken is strict
+  bool exact_next_{false};       // ... is an "exactly when"
   bool apart_next_{false};       // the connective just taken is apart
 };
 
@@ -2696,7 +2702,8 @@ class Composer {
         n.kids = {Parse(lo + 2, hi), left};
         SharePredicate(left, n.kids[0]);
         SharePredicate(n.kids[0], left);
-        n.every_step = c != Conn::kIff && AlwaysAtTheConditionsSteps(left, c);
+        n.every_step = c == Conn::kIff ? items_[lo + 1].exact
+                                       : AlwaysAtTheConditionsSteps(left, c);
         return n;
       case Conn::kImplies:
         // Logic's vocabulary: bare placeholders on either side are states
@@ -3521,12 +3528,15 @@ class Composer {
     const bool response_pattern =
         eventual.rfind("F ", 0) == 0 &&
         !Temporal(std::string(eventual.substr(2)), true);
-    const bool statement = n.conn == Conn::kIf && !n.every_step &&
-                           !response_pattern && AllSpec(n.kids[0]) &&
-                           AllSpec(n.kids[1]) && !HasAny(condition, {"ever"});
+    // (A relation to the previous step is one of every step but the first.)
+    const bool statement = (n.conn == Conn::kIf || n.conn == Conn::kIff) &&
+                           !n.every_step && !earlier_result &&
+                           !previous(n.kids[0]) && !response_pattern &&
+                           AllSpec(n.kids[0]) && AllSpec(n.kids[1]) &&
+                           !HasAny(condition, {"ever"});
     const bool standing =
         !under_cond && !at_start && (!framed_ || EveryStep(n.conn)) &&
-        (EveryStep(n.conn) || n.conn == Conn::kIff ||
+        (EveryStep(n.conn) || (n.conn == Conn::kIff && !statement) ||
          (temporal_trigger || statement
               ? o == 1
               : o == 0 || (spec_trigger && n.conn != Conn::kIf &&

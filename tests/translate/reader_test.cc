@@ -48,6 +48,7 @@ void ExpectReads(std::string_view text, std::vector<std::string> atoms,
 const std::vector<std::string> kAB = {"a", "b"};
 const std::vector<std::string> kABC = {"a", "b", "c"};
 const std::vector<std::string> kBC = {"b", "c"};
+const std::vector<std::string> kAC = {"a", "c"};
 const std::vector<std::string> kABCD = {"a", "b", "c", "d"};
 
 TEST(ReaderTest, RoutesAreSequences) {
@@ -853,6 +854,23 @@ TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
   // not come ("go to b only after a" must).
   ExpectReads("b succeeds only after a is true", kAB, "!b W a");
   ExpectReads("go to b only after a", kAB, "F b & (!b U a)");
+  // A trailing "before that", denied; "strictly later" as an adverb;
+  // timing in "followed by"; "from some point on, never"; "every later
+  // step"; an "infinitely often" frame; "only while".
+  ExpectReads("eventually b holds, and a does not hold before that", kAB,
+              "!a U b");
+  ExpectReads("c holds, and a holds at some strictly later step", kAC,
+              "c & X F a");
+  ExpectReads("each b is followed by a in the next step or the step after", kAB,
+              "G (b -> (X a | X X a))");
+  ExpectReads("each b is followed by a at some strictly later step", kAB,
+              "G (b -> X F a)");
+  ExpectReads("from some point on, c never holds", {"c"}, "F G !c");
+  ExpectReads("once a has held, b is true at every subsequent step", kAB,
+              "G (a -> X G b)");
+  ExpectReads("infinitely often, b holds and a holds in the following step",
+              kAB, "G F (b & X a)");
+  ExpectReads("b can only hold while a holds", kAB, "G (b -> a)");
   // "while" under a denying frame is "at once"; a leading "while" is a
   // standing condition.
   ExpectReads("it is never the case that a holds while b holds", kAB,

@@ -199,6 +199,7 @@ const std::vector<Frame>& Frames() {
       {{"it", "is", "not", "true", "that"}, "!"},
       {{"it", "is", "never", "the", "case", "that"}, "G!"},
       {{"it", "is", "never", "true", "that"}, "G!"},
+      {{"infinitely", "often", ","}, "GF"},
       {{"it", "never", "happens", "that"}, "G!"},
       {{"it", "never", "holds", "that"}, "G!"},
       {{"it", "is", "false", "that"}, "!"},
@@ -823,6 +824,11 @@ class Splitter {
     }
     // "a never holds while b holds", "while b holds, a holds": a standing
     // condition ("go to a while avoiding b" joins two clauses).
+    if ((w == "while" || w == "whilst") && IsAtom(i_ + 1) && cur_has_atom_ &&
+        std::find(cur_.words.begin(), cur_.words.end(), "only") !=
+            cur_.words.end()) {
+      return take(1, Conn::kOnlyIf);  // "a can only occur while b holds"
+    }
     if ((w == "while" || w == "whilst") && IsAtom(i_ + 1) &&
         (cur_has_atom_ || cur_.words.empty())) {
       return take(1, Conn::kWhile);
@@ -909,7 +915,9 @@ class Splitter {
       return take(2, Conn::kOnlyAfter);
     }
     // "b becomes true strictly after a does": no b up to and including a.
-    if (w == "strictly" && (next == "after" || next == "later")) {
+    // ("at some strictly later step" is an adverb.)
+    if (w == "strictly" &&
+        (next == "after" || (next == "later" && Word(i_ + 2) == "than"))) {
       strict_next_ = true;
       return take(2, Conn::kOnlyAfter);
     }
@@ -1639,8 +1647,17 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
       HasAny(c, {"is", "are", "be", "always"})) {
     const Words rest(order.begin() + 1, order.end());
     const std::string effect = HasAny(c, {"or"}) ? Or(rest) : And(rest);
-    return {formula(G(Implies(order[0], at_once ? X(effect) : F(effect))),
-                    "response")};
+    // ("followed by b in the next step or the step after", "... at some
+    // (strictly) later step".)
+    const std::string bounded = BoundedSteps(c, effect);
+    const std::string response =
+        !bounded.empty() ? bounded
+        : at_once        ? X(effect)
+        : HasAnyPhrase(c, {"later step", "later state", "later point",
+                           "later time", "strictly later"})
+            ? X(F(effect))
+            : F(effect);
+    return {formula(G(Implies(order[0], response)), "response")};
   }
   if (order.size() == 2 && !neg) {
     const std::string& a = order[0];
@@ -1720,6 +1737,19 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   // "a never stops holding": it holds from here on.
   if (neg && stops) {
     return {formula(G(all), "never_stops")};
+  }
+  // "a is false at every later step": from the next step on.
+  if (state && HasAnyPhrase(c, {"every later", "all later", "each later",
+                                "every subsequent", "all subsequent",
+                                "each subsequent"})) {
+    return {formula(X(G(neg ? Not(all) : all)), "always_later")};
+  }
+  // "from some point on, b never holds": finitely often.
+  if (neg && !forced_negative &&
+      HasAnyPhrase(c,
+                   {"from some point", "from a certain point", "from some time",
+                    "after some point", "from some moment"})) {
+    return {formula(F(G(Not(all))), "finitely_often")};
   }
   // "a and b hold in turn", "a and b alternate".
   if (order.size() == 2 && !neg &&
@@ -2670,10 +2700,13 @@ class Composer {
             (IsSpecLeaf(left) &&
              HasAnyPhrase(items_[lo], {"every step", "every state", "all steps",
                                        "all states", "at all times"}))) {
-          // "b never occurs before a" states a property: b need not occur.
+          // "b never occurs before a" states a property: a need not occur
+          // ("... before a eventually holds": it must).
           n.type = Node::Type::kUntil;
-          n.weak = leaves_[static_cast<std::size_t>(left.leaf)].front().spec;
           n.kids = {left, Parse(lo + 2, hi)};
+          n.weak = leaves_[static_cast<std::size_t>(left.leaf)].front().spec &&
+                   !(n.kids[1].type == Node::Type::kLeaf &&
+                     HasAny(Clause(n.kids[1]), {"eventually", "finally"}));
         } else {
           // "b holds at least once before a holds": a property's existence
           // before a, which need not come; a mission's "visit b before a"
@@ -3869,13 +3902,25 @@ Words ReachedState(Words words) {
   return words;
 }
 
-// "b holds at some point, and before that a holds": a before b.
+// "b holds at some point, and before that a holds", "b eventually holds,
+// and a does not hold before that": a before b.
 Words BeforeThat(Words words) {
   static const WordSet kThat = {"that", "this", "it", "then"};
   for (std::size_t k = 1; k + 3 < words.size(); ++k) {
     if (words[k - 1] != ",") continue;
     std::size_t at = k;
     if (words[at] == "and" || words[at] == "but") ++at;
+    const std::size_t n = words.size();
+    if (n >= at + 4 && words[n - 2] == "before" &&
+        kThat.count(words[n - 1]) > 0 &&
+        std::find(words.begin() + static_cast<std::ptrdiff_t>(at),
+                  words.end() - 2, ",") == words.end() - 2) {
+      Words out(words.begin() + static_cast<std::ptrdiff_t>(at),
+                words.end() - 1);
+      out.insert(out.end(), words.begin(),
+                 words.begin() + static_cast<std::ptrdiff_t>(k - 1));
+      return out;
+    }
     if (at + 2 >= words.size() || words[at] != "before" ||
         kThat.count(words[at + 1]) == 0) {
       continue;

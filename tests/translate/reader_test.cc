@@ -871,6 +871,11 @@ TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
   ExpectReads("infinitely often, b holds and a holds in the following step",
               kAB, "G F (b & X a)");
   ExpectReads("b can only hold while a holds", kAB, "G (b -> a)");
+  // A state's count is of its steps; a place's of its visits.
+  ExpectReads("c holds at least three times", {"c"}, "F (c & X F (c & X F c))");
+  ExpectReads("b holds no more than twice", {"b"}, "!F (b & X F (b & X F b))");
+  ExpectReads("a is true exactly once", {"a"}, "F a & !F (a & X F a)");
+  ExpectReads("b holds at least once before a holds", kAB, "!a W (b & !a)");
   // "while" under a denying frame is "at once"; a leading "while" is a
   // standing condition.
   ExpectReads("it is never the case that a holds while b holds", kAB,

@@ -1587,6 +1587,48 @@ bool SubjectStops(const Item& c) {
   return false;
 }
 
+// "a holds at least three times" of a state: three steps where it holds,
+// F (a & X F (a & X F a)) ("visit a three times" counts visits instead).
+std::string AtLeastSteps(const std::string& f, int n) {
+  std::string out = F(f);
+  for (int k = 1; k < n; ++k) out = F(And({f, X(out)}));
+  return out;
+}
+// The count a clause states of its steps ("at least three times", "at
+// most once", "exactly twice", "more than two times"), as "at least n and
+// at most m" (m < 0: no bound); nullopt when it states none.
+std::optional<std::pair<int, int>> StepCount(const Item& c) {
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    const std::string& w = c.words[i];
+    int n = w == "once" ? 1 : w == "twice" ? 2 : w == "thrice" ? 3 : 0;
+    if (n == 0 && i + 1 < c.words.size() &&
+        (c.words[i + 1] == "times" || c.words[i + 1] == "time")) {
+      n = CountWord(w);
+    }
+    if (n <= 0 || n > 6) continue;
+    auto before = [&](std::string_view a, std::string_view b) {
+      return i >= 2 && c.words[i - 2] == a && c.words[i - 1] == b;
+    };
+    const bool no_more = before("more", "than") && i >= 3 &&
+                         c.words[i - 3] == "no";  // "no more than twice"
+    // ("at least once" asks for one step: the plain eventually.)
+    if (before("at", "least")) {
+      return n > 1 ? std::optional(std::pair{n, -1}) : std::nullopt;
+    }
+    if (before("at", "most") || no_more) return std::pair{0, n};
+    if (before("more", "than")) return std::pair{n + 1, -1};
+    if (before("fewer", "than") || before("less", "than")) {
+      return std::pair{0, n - 1};
+    }
+    if (i >= 1 &&
+        (c.words[i - 1] == "exactly" || c.words[i - 1] == "precisely")) {
+      return std::pair{n, n};
+    }
+    return std::nullopt;
+  }
+  return std::nullopt;
+}
+
 // Readings of property English that the mission reading lacks: bounded
 // next, "from some point on ... forever", "not always", "one of",
 // "at most one of", "at most once" for a state. Empty when none applies.
@@ -1598,6 +1640,20 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     return Meaning{Kind::kFormula, order, false,
                    std::move(f),   score, std::move(pattern)};
   };
+  // "c holds at least three times", "a is true at most once": steps of a
+  // state, counted ("a happens twice" counts events, as visits are).
+  if (state && (!neg || HasPhrase(c, "no more than")) && !forced_negative &&
+      order.size() == 1 &&
+      !HasAny(c, {"happens", "happen", "occurs", "occur", "happened",
+                  "occurred"})) {
+    if (const auto count = StepCount(c)) {
+      const auto [least, most] = *count;
+      std::vector<std::string> parts;
+      if (least > 0) parts.push_back(AtLeastSteps(all, least));
+      if (most >= 0) parts.push_back(Not(AtLeastSteps(all, most + 1)));
+      return {formula(And(parts), "step_count")};
+    }
+  }
   // "b holds in the next step at the latest": now or in the next step.
   // So is "at the same time or in the next step".
   if (!neg &&

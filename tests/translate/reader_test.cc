@@ -871,6 +871,10 @@ TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
   ExpectReads("infinitely often, b holds and a holds in the following step",
               kAB, "G F (b & X a)");
   ExpectReads("b can only hold while a holds", kAB, "G (b -> a)");
+  // A closing "never again" denies the rest of the trace.
+  ExpectReads("b holds now and never again", {"b"}, "b & X G !b");
+  ExpectReads("it is not true that every b is eventually followed by a", kAB,
+              "!G (b -> F a)");
   // A state's count is of its steps; a place's of its visits.
   ExpectReads("c holds at least three times", {"c"}, "F (c & X F (c & X F c))");
   ExpectReads("b holds no more than twice", {"b"}, "!F (b & X F (b & X F b))");

@@ -3958,6 +3958,20 @@ Words ReachedState(Words words) {
   return words;
 }
 
+// "a holds now and never again", "... and is never true again": a closing
+// "again" after a denial is "afterwards" (not a second visit to count).
+Words NeverAgain(Words words) {
+  const std::size_t n = words.size();
+  if (n < 4 || words[n - 1] != "again") return words;
+  const auto join = std::find(words.rbegin(), words.rend(), "and");
+  if (join == words.rend() ||
+      std::find(words.rbegin(), join, "never") == join) {
+    return words;
+  }
+  words[n - 1] = "afterwards";
+  return words;
+}
+
 // "b holds at some point, and before that a holds", "b eventually holds,
 // and a does not hold before that": a before b.
 Words BeforeThat(Words words) {
@@ -4065,6 +4079,7 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   words = WithoutEmphaticAlways(std::move(words), placeholders);
   words = UntilThen(std::move(words));
   words = BeforeThat(std::move(words));
+  words = NeverAgain(std::move(words));
   std::vector<Item> items = Splitter(std::move(words), placeholders).Run();
 
   ResolvePronouns(items);
@@ -4081,6 +4096,7 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   // standing rule.
   composer.set_framed(!frame.empty());
   composer.set_denied(!frame.empty() && frame.back() == '!');
+  out.denied_frame = frame.find('!') != std::string::npos;
   std::optional<Node> root = composer.Parse();
   if (!root) return out;
   out.clauses = composer.clauses();

@@ -38,6 +38,9 @@ struct Composition {
   int clauses{0};
   int dangling{0};
   bool spec{false};
+  /// Opened by a denying frame ("it is not true that …"), which the
+  /// grammar's patterns do not read.
+  bool denied_frame{false};
 };
 Composition ReadClauses(std::string_view lifted_text,
                         std::span<const std::string> placeholders);

@@ -557,6 +557,7 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
     const bool reader_top = p.reader.present && p.reader.rank == 0;
     // Property English ("a holds infinitely often or b holds next") is
     // outside the mission patterns of the grammar.
+    if (comp.denied_frame) f.emplace_back("denied_frame*src:" + src, 1);
     if (comp.spec) {
       f.emplace_back("spec*src:" + src, 1);
       if (grammar_top) f.emplace_back("spec*grammar_top", 1);

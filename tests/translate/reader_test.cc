@@ -871,6 +871,9 @@ TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
   ExpectReads("infinitely often, b holds and a holds in the following step",
               kAB, "G F (b & X a)");
   ExpectReads("b can only hold while a holds", kAB, "G (b -> a)");
+  // "never move away from a" stays in a; "stay away from a" avoids it.
+  ExpectReads("do not navigate away from a and go to b", kAB, "F b & G a");
+  ExpectReads("stay away from a and go to b", kAB, "F b & G !a");
   // A closing "never again" denies the rest of the trace.
   ExpectReads("b holds now and never again", {"b"}, "b & X G !b");
   ExpectReads("it is not true that every b is eventually followed by a", kAB,

@@ -2277,9 +2277,14 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
     }
   }
   // "never move outside of b" stays in b; "stay outside of b" avoids it.
-  const bool leave = HasAny(c, {"leave", "leaving", "exit", "exiting", "depart",
-                                "abandon", "quit"}) ||
-                     (HasAny(c, {"outside"}) && !KeepsOut(c));
+  // ("never move away from b" stays there too; "stay away from b" avoids
+  // it.)
+  const bool leave =
+      HasAny(c, {"leave", "leaving", "exit", "exiting", "depart", "abandon",
+                 "quit"}) ||
+      (HasAny(c, {"outside"}) && !KeepsOut(c)) ||
+      (HasPhrase(c, "away from") && HasAny(c, MotionWords()) &&
+       !HasAny(c, {"stay", "stays", "keep", "keeps", "remain", "remains"}));
   // ("a and b are never both true" is a pair; "avoid both a and b" each.)
   const auto both = std::find(c.words.begin(), c.words.end(), "both");
   const auto first_atom =

@@ -436,10 +436,7 @@ class Splitter {
   // Whether the current clause is denied and the rest of its sentence says
   // "at the same time" ("in the same state", "simultaneously").
   bool DeniedTogetherAhead() const {
-    if (!HasAny(cur_,
-                {"never", "not", "cannot", "cant", "dont", "doesnt", "no"})) {
-      return false;
-    }
+    if (!Negative(cur_)) return false;
     Item ahead;
     for (std::size_t k = i_ + 1; k < w_.size() && w_[k] != "," &&
                                  w_[k] != "." && w_[k] != ";" && w_[k] != "but";

@@ -874,6 +874,12 @@ TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
   // "never move away from a" stays in a; "stay away from a" avoids it.
   ExpectReads("do not navigate away from a and go to b", kAB, "F b & G a");
   ExpectReads("stay away from a and go to b", kAB, "F b & G !a");
+  // "so does b" takes the whole predicate; an ordinal's unit may be
+  // elided after the first.
+  ExpectReads("if b holds infinitely often, then so does a", kAB,
+              "G F b -> G F a");
+  ExpectReads("a holds in the second step and b holds in the third", kAB,
+              "X a & X X b");
   // A closing "never again" denies the rest of the trace.
   ExpectReads("b holds now and never again", {"b"}, "b & X G !b");
   ExpectReads("it is not true that every b is eventually followed by a", kAB,

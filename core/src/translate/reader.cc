@@ -1507,10 +1507,16 @@ std::string BoundedSteps(const Item& c, const std::string& f) {
   static const std::map<std::string, int, std::less<>> kOrdinal = {
       {"first", 1}, {"second", 2}, {"third", 3},   {"fourth", 4},
       {"fifth", 5}, {"sixth", 6},  {"seventh", 7}, {"eighth", 8}};
-  for (std::size_t i = 1; i + 1 < c.words.size(); ++i) {
+  // ("b holds in the second step and c in the fourth": the unit elided at
+  // the clause's end.)
+  for (std::size_t i = 1; i < c.words.size(); ++i) {
     const auto ord = kOrdinal.find(c.words[i]);
-    if (ord != kOrdinal.end() && c.words[i - 1] == "the" &&
-        StepUnit(c.words[i + 1]) && ord->second >= 2) {
+    const bool unit =
+        i + 1 < c.words.size()
+            ? StepUnit(c.words[i + 1])
+            : i >= 2 && (c.words[i - 2] == "in" || c.words[i - 2] == "at");
+    if (ord != kOrdinal.end() && c.words[i - 1] == "the" && unit &&
+        ord->second >= 2) {
       return NextN(f, ord->second - 1);
     }
   }
@@ -2967,7 +2973,7 @@ class Composer {
   // a stated property shares its predicate, so it is a state, not a goal.
   void SharePredicate(const Node& stated, const Node& bare) {
     if (!IsSpecLeaf(stated) || bare.type != Node::Type::kLeaf) return;
-    static const WordSet kList = {"and",  "or",   "both", "either", "too",
+    static const WordSet kList = {"and",  "or",   "both", "either", "too", "so",
                                   "also", "does", "do",   "is",     "are"};
     Item& item = LeafItem(bare);
     bool placeholders = false;
@@ -2979,6 +2985,20 @@ class Composer {
       }
     }
     if (!placeholders) return;
+    // "if a holds infinitely often, then so does b" (too, as well): the
+    // whole predicate, its adverbs with it.
+    const Item& said = LeafItem(stated);
+    if (HasAny(item, {"so", "too"}) && item.atoms.size() == 1 &&
+        said.atoms.size() == 1) {
+      Item copy = said;
+      for (std::size_t i = 0; i < copy.words.size(); ++i) {
+        if (copy.atom[i] >= 0) copy.words[i] = item.atoms.front();
+      }
+      copy.atoms = item.atoms;
+      item = std::move(copy);
+      Reread(bare);
+      return;
+    }
     while (!item.words.empty() && item.atom.back() < 0 &&
            kList.count(item.words.back()) > 0 && item.words.back() != "and" &&
            item.words.back() != "or") {

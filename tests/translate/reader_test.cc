@@ -880,6 +880,8 @@ TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
               "G F b -> G F a");
   ExpectReads("a holds in the second step and b holds in the third", kAB,
               "X a & X X b");
+  // "then" before a fronted time adds nothing to the time's order.
+  ExpectReads("b holds, then in the next step a holds", kAB, "b & X a");
   // A closing "never again" denies the rest of the trace.
   ExpectReads("b holds now and never again", {"b"}, "b & X G !b");
   ExpectReads("it is not true that every b is eventually followed by a", kAB,

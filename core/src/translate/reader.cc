@@ -2701,7 +2701,14 @@ class Composer {
     for (Conn split : {Conn::kOr, Conn::kAnd, Conn::kThen}) {
       std::vector<std::size_t> at;
       for (std::size_t k = lo; k < end; ++k) {
-        if (items_[k].conn == split && !UntilsStates(k)) at.push_back(k);
+        // (A time phrase's own break, "then in the next step | b holds",
+        // stays with its clause: the fronted time below.)
+        const bool time_break = split == Conn::kThen && items_[k].implicit &&
+                                k > lo + 1 && TimeClauseSteps(k - 1) > 0 &&
+                                items_[k - 2].conn != Conn::kNone;
+        if (items_[k].conn == split && !UntilsStates(k) && !time_break) {
+          at.push_back(k);
+        }
       }
       // Before a leading condition only the connective right before it
       // splits ("go to a and if ...").
@@ -2716,6 +2723,13 @@ class Composer {
         from = k + 1;
       }
       n.kids.push_back(Parse(from, hi));
+      // "a holds, then in the next step b holds": the time phrase orders
+      // the properties; "then" adds nothing.
+      if (n.type == Node::Type::kSeq && n.kids.size() == 2 &&
+          n.kids[1].type == Node::Type::kDelay && AllSpec(n.kids[0]) &&
+          AllSpec(n.kids[1].kids[0])) {
+        n.type = Node::Type::kAnd;
+      }
       return AnchoredAfter(std::move(n));
     }
     if (hi - lo == 1) {

@@ -808,6 +808,17 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
   ExpectReads("visit a, an infinite number of times", {"a"}, "G F a");
 }
 
+// A speaker's self-correction is carried out before reading.
+TEST(ReaderTest, SelfCorrections) {
+  ExpectReads("go to c, no wait, a first", kAC, "F (a & F c)");
+  ExpectReads("head to a, sorry, I meant b", kAB, "F b");
+  ExpectReads("visit a, or rather b, and avoid c", kABC, "F b & G !c");
+  ExpectReads("go to a, then b, no wait, b first, then a", kAB, "F (b & F a)");
+  // No marker, no change; a correction that names nothing is left alone.
+  ExpectReads("go to a, then b", kAB, "F (a & F b)");
+  ExpectReads("go to a, no wait, hurry", {"a"}, "F a");
+}
+
 TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
   // A frame that denies the whole statement.
   ExpectReads("it never happens that a holds and b holds", kAB, "G !(a & b)");

@@ -1531,10 +1531,12 @@ Result<std::vector<Candidate>> TranslateStatement(
 Result<std::vector<Candidate>> TranslateLifted(
     std::string_view lifted_text, std::span<const std::string> placeholders,
     const TranslatorWeights& weights) {
+  const std::string text =
+      internal::WithoutSelfCorrections(lifted_text, placeholders);
   const std::vector<std::string> statements =
-      internal::SplitStatements(lifted_text, placeholders);
+      internal::SplitStatements(text, placeholders);
   if (statements.size() == 1) {
-    return TranslateStatement(lifted_text, placeholders, weights);
+    return TranslateStatement(text, placeholders, weights);
   }
   // Statements are conjoined: every statement's best reading, then each
   // statement in turn at each of its other readings.

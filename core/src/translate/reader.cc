@@ -4259,18 +4259,92 @@ Composition ReadStatement(Words words,
 
 }  // namespace
 
+namespace {
+
+std::string Joined(const Words& words) {
+  std::string text;
+  for (const std::string& w : words) {
+    if (!text.empty() && w != "," && w != ";" && w != ".") text += ' ';
+    text += w;
+  }
+  return text;
+}
+
+}  // namespace
+
 std::vector<std::string> SplitStatements(
     std::string_view lifted_text, std::span<const std::string> placeholders) {
   std::vector<std::string> out;
   for (const Words& st : Statements(Tokenize(lifted_text), placeholders)) {
-    std::string text;
-    for (const std::string& w : st) {
-      if (!text.empty() && w != "," && w != ";") text += ' ';
-      text += w;
-    }
-    out.push_back(std::move(text));
+    out.push_back(Joined(st));
   }
   return out;
+}
+
+std::string WithoutSelfCorrections(std::string_view lifted_text,
+                                   std::span<const std::string> placeholders) {
+  const Words words = Tokenize(lifted_text);
+  auto is_atom = [&](const std::string& w) {
+    return std::find(placeholders.begin(), placeholders.end(), w) !=
+           placeholders.end();
+  };
+  // The first ", no wait," / ", sorry, I meant" / ", or rather".
+  static const std::vector<Words> kMarkers = {
+      {"no", "wait"}, {"no", "sorry"}, {"wait", "no"},  {"sorry"},
+      {"i", "meant"}, {"i", "mean"},   {"or", "rather"}};
+  std::size_t at = words.size(), len = 0;
+  for (std::size_t k = 1; k < words.size(); ++k) {
+    if (words[k - 1] != ",") continue;
+    for (const Words& m : kMarkers) {
+      if (k + m.size() <= words.size() &&
+          std::equal(m.begin(), m.end(), words.begin() + k)) {
+        at = k;
+        len = m.size();
+        break;
+      }
+    }
+    if (at < words.size()) break;
+  }
+  if (at == words.size()) return std::string(lifted_text);
+  Words before(words.begin(), words.begin() + at - 1);
+  std::size_t from = at + len;
+  // (", no sorry, I meant b": the rest after every marker word.)
+  static const WordSet kFiller = {",",  "i",     "meant", "mean",
+                                  "no", "sorry", "wait"};
+  while (from < words.size() && kFiller.count(words[from]) > 0) ++from;
+  const Words rest(words.begin() + from, words.end());
+  Words said, corrected;
+  for (const std::string& w : before) {
+    if (is_atom(w)) said.push_back(w);
+  }
+  for (const std::string& w : rest) {
+    if (is_atom(w)) corrected.push_back(w);
+  }
+  if (said.empty() || corrected.empty()) return std::string(lifted_text);
+  Words out;
+  const bool restated = std::all_of(said.begin(), said.end(), [&](auto& w) {
+    return std::find(corrected.begin(), corrected.end(), w) != corrected.end();
+  });
+  if (restated) {
+    // "go to a, then b, no wait, b first, then a": the rest is the
+    // command, after the words that led to the first place.
+    const auto first = std::find_if(before.begin(), before.end(), is_atom);
+    out.assign(before.begin(), first);
+    out.insert(out.end(), rest.begin(), rest.end());
+  } else if (std::find(rest.begin(), rest.end(), "first") != rest.end()) {
+    // "go to a, no wait, b first": a step before the rest.
+    out = before;
+    out.emplace_back(",");
+    out.emplace_back("but");
+    out.insert(out.end(), rest.begin(), rest.end());
+  } else {
+    // "go to a, sorry, I meant b": b in a's place.
+    const auto last = std::find_if(before.rbegin(), before.rend(), is_atom);
+    out.assign(before.begin(), last.base() - 1);
+    out.insert(out.end(), rest.begin(), rest.end());
+    out.insert(out.end(), last.base(), before.end());
+  }
+  return Joined(out);
 }
 
 Composition ReadClauses(std::string_view lifted_text,

@@ -54,6 +54,13 @@ Composition ReadClauses(std::string_view lifted_text,
 std::vector<std::string> SplitStatements(
     std::string_view lifted_text, std::span<const std::string> placeholders);
 
+/// A command with its speaker's self-correction carried out: "go to a, no
+/// wait, b first" -> "go to a, but b first"; "go to a, sorry, I meant b"
+/// -> "go to b"; "go to a, then b, no wait, b first, then a" -> "go to b
+/// first, then a". The text itself when it has none.
+std::string WithoutSelfCorrections(std::string_view lifted_text,
+                                   std::span<const std::string> placeholders);
+
 /// A scope of the property specification patterns (scopes.cc): the part
 /// of the trace a property speaks of. `q` opens it, `r` closes it.
 struct Scope {

@@ -234,14 +234,16 @@ std::string KeywordSpelling(const Token& t) {
                    [](char c) { return c >= 'a' && c <= 'z'; })) {
     return "";
   }
+  // (A word the dictionary knows is spelled: most are, and the lookup is
+  // cached where the edit distances are not.)
+  if (LookUp(w).known) return "";
   std::string found;
   for (const std::string& k : kKeywords) {
     if (k == w) return "";
     if (!WithinEdits(w, k, k.size() >= 9 ? 2 : 1)) continue;
-    if (!found.empty() && found != k) return "";
+    if (!found.empty()) return "";
     found = k;
   }
-  if (found.empty() || LookUp(w).known) return "";
   return found;
 }
 

@@ -155,6 +155,13 @@ bool HasAnyPhrase(const Item& c, std::initializer_list<std::string_view> ps) {
                      [&](std::string_view p) { return HasPhrase(c, p); });
 }
 
+// "at some later step", "at a later point", "at some strictly later
+// step": strictly after the step before.
+bool StrictlyLater(const Item& c) {
+  return HasAnyPhrase(
+      c, {"some later", "a later", "some future", "strictly later"});
+}
+
 // A count word or digit: "two" -> 2 (0 when it is none).
 int CountWord(const std::string& w) {
   static const std::map<std::string, int, std::less<>> kNumbers = {
@@ -821,14 +828,11 @@ class Splitter {
     }
     // "a never holds while b holds", "while b holds, a holds": a standing
     // condition ("go to a while avoiding b" joins two clauses).
-    if ((w == "while" || w == "whilst") && IsAtom(i_ + 1) && cur_has_atom_ &&
-        std::find(cur_.words.begin(), cur_.words.end(), "only") !=
-            cur_.words.end()) {
-      return take(1, Conn::kOnlyIf);  // "a can only occur while b holds"
-    }
+    // ("a can only occur while b holds": a necessary condition.)
     if ((w == "while" || w == "whilst") && IsAtom(i_ + 1) &&
         (cur_has_atom_ || cur_.words.empty())) {
-      return take(1, Conn::kWhile);
+      return take(1, cur_has_atom_ && HasAny(cur_, {"only"}) ? Conn::kOnlyIf
+                                                             : Conn::kWhile);
     }
     // "it is also on", "b must also hold": an adverb.
     static const WordSet kAuxiliary = {"is",   "are",   "was",    "were",
@@ -1709,13 +1713,10 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     // ("followed by b in the next step or the step after", "... at some
     // (strictly) later step".)
     const std::string bounded = BoundedSteps(c, effect);
-    const std::string response =
-        !bounded.empty() ? bounded
-        : at_once        ? X(effect)
-        : HasAnyPhrase(c, {"later step", "later state", "later point",
-                           "later time", "strictly later"})
-            ? X(F(effect))
-            : F(effect);
+    const std::string response = !bounded.empty()   ? bounded
+                                 : at_once          ? X(effect)
+                                 : StrictlyLater(c) ? X(F(effect))
+                                                    : F(effect);
     return {formula(G(Implies(order[0], response)), "response")};
   }
   if (order.size() == 2 && !neg) {
@@ -3287,8 +3288,7 @@ class Composer {
         break;
     }
     // "b holds at some later step": strictly after the step before.
-    if (m.spec && out.steps.size() == 1 &&
-        HasAnyPhrase(Clause(n), {"some later", "a later", "some future"})) {
+    if (m.spec && out.steps.size() == 1 && StrictlyLater(Clause(n))) {
       out.steps.front().strict = true;
     }
     delay_ = m.delay;

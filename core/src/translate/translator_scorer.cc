@@ -263,13 +263,14 @@ struct Polarity {
   std::set<std::string> forbidden;
 };
 // An until's guard ("!b U a") only delays b: its negated atoms count for
-// neither sign.
+// neither sign, unless `with_guards`.
 void AtomsBySign(ltl::Formula f, bool negated, std::set<std::string>* pos,
-                 std::set<std::string>* neg, bool guard = false) {
+                 std::set<std::string>* neg, bool with_guards = false,
+                 bool guard = false) {
   if (f.op() == ltl::Op::kAtom) {
     if (!negated) {
       pos->insert(f.name());
-    } else if (!guard) {
+    } else if (!guard || with_guards) {
       neg->insert(f.name());
     }
     return;
@@ -277,7 +278,7 @@ void AtomsBySign(ltl::Formula f, bool negated, std::set<std::string>* pos,
   const bool flip = f.op() == ltl::Op::kNot;
   const bool until = f.op() == ltl::Op::kUntil || f.op() == ltl::Op::kWeakUntil;
   for (std::size_t i = 0; i < f.num_children(); ++i) {
-    AtomsBySign(f.child(i), negated != flip, pos, neg,
+    AtomsBySign(f.child(i), negated != flip, pos, neg, with_guards,
                 guard || (until && i == 0));
   }
 }
@@ -314,34 +315,20 @@ bool Meet(const std::set<std::string>& a, const std::set<std::string>& b) {
                      [&](const std::string& e) { return b.count(e) > 0; });
 }
 
-// The atoms met positively and negatively anywhere in f.
-void Signs(ltl::Formula f, bool negated, std::set<std::string>* pos,
-           std::set<std::string>* neg) {
-  if (f.op() == ltl::Op::kAtom) {
-    (negated ? neg : pos)->insert(f.name());
-    return;
-  }
-  const bool flip = f.op() == ltl::Op::kNot;
-  for (std::size_t i = 0; i < f.num_children(); ++i) {
-    Signs(f.child(i), negated != flip, pos, neg);
-  }
-}
-// Whether an atom has one sign only in a candidate and only the other in
-// the reader's best reading.
+// Whether an atom has one sign only in a candidate (pos / neg) and only
+// the other in the reader's best reading.
 bool Flipped(const std::set<std::string>& pos, const std::set<std::string>& neg,
              const std::set<std::string>& reader_pos,
              const std::set<std::string>& reader_neg) {
-  auto only = [](const std::set<std::string>& a, const std::set<std::string>& b,
-                 const std::string& x) {
-    return a.count(x) > 0 && b.count(x) == 0;
-  };
-  for (const std::string& x : pos) {
-    if (only(pos, neg, x) && only(reader_neg, reader_pos, x)) return true;
-  }
-  for (const std::string& x : neg) {
-    if (only(neg, pos, x) && only(reader_pos, reader_neg, x)) return true;
-  }
-  return false;
+  auto one_way =
+      [](const std::set<std::string>& a, const std::set<std::string>& not_a,
+         const std::set<std::string>& b, const std::set<std::string>& not_b) {
+        return std::any_of(a.begin(), a.end(), [&](const std::string& x) {
+          return not_a.count(x) == 0 && b.count(x) > 0 && not_b.count(x) == 0;
+        });
+      };
+  return one_way(pos, neg, reader_neg, reader_pos) ||
+         one_way(neg, pos, reader_pos, reader_neg);
 }
 
 struct Source {
@@ -492,7 +479,7 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
   for (const Pooled& p : pool) {
     if (p.reader.present && p.reader.rank == 0) {
       reader_best = PolarityOf(p.parsed);
-      Signs(p.parsed, false, &reader_pos, &reader_neg);
+      AtomsBySign(p.parsed, false, &reader_pos, &reader_neg, true);
     }
   }
   std::vector<PooledCandidate> out;
@@ -506,7 +493,7 @@ Result<std::vector<PooledCandidate>> PoolCandidates(
       f.emplace_back("reaches_reader_forbidden", 1);
     }
     std::set<std::string> pos, neg;
-    Signs(p.parsed, false, &pos, &neg);
+    AtomsBySign(p.parsed, false, &pos, &neg, true);
     if (Flipped(pos, neg, reader_pos, reader_neg)) {
       f.emplace_back("flips_reader_sign", 1);
     }

@@ -14,7 +14,14 @@ inline std::string Par(const std::string& f) { return "(" + f + ")"; }
 inline std::string F(const std::string& f) { return "F " + Par(f); }
 inline std::string G(const std::string& f) { return "G " + Par(f); }
 inline std::string X(const std::string& f) { return "X " + Par(f); }
-inline std::string Not(const std::string& f) { return "!" + Par(f); }
+// (Built by appending: GCC 12 warns falsely (-Wrestrict) on an inlined
+// "!" + std::string.)
+inline std::string Not(const std::string& f) {
+  std::string out = "!(";
+  out += f;
+  out += ')';
+  return out;
+}
 inline std::string U(const std::string& a, const std::string& b) {
   return Par(a) + " U " + Par(b);
 }

@@ -24,6 +24,7 @@ struct TranslatorFlags {
   int epochs{60};
   int samples{20};
   int max_misses{50};
+  std::string semantics{"ltlf"};
   bool untrained{false};
   bool both_ways{false};
   bool json_output{false};
@@ -148,6 +149,8 @@ std::optional<json> RunOne(const TranslatorFlags& flags,
   eval::TranslationEvalOptions options;
   options.samples = flags.samples;
   options.max_misses = flags.max_misses;
+  options.semantics = flags.semantics == "ltl" ? voting::Semantics::kLtl
+                                               : voting::Semantics::kLtlf;
   options.weights = use;
   split["report"] = eval::EvaluateTranslation(*test, options);
   return split;
@@ -230,6 +233,12 @@ void AddTranslatorCommands(CLI::App& train, CLI::App& eval, int& exit_code) {
                 "how many missed commands the report lists")
       ->default_val(50)
       ->check(CLI::NonNegativeNumber);
+  e->add_option("--semantics", flags->semantics,
+                "the equivalence a translation is judged and voted by: ltlf "
+                "(finite traces) or ltl (infinite traces, for corpora "
+                "written in classic LTL)")
+      ->default_val("ltlf")
+      ->check(CLI::IsMember({"ltlf", "ltl"}));
   e->add_option("--seed", flags->seed, "training seed")->default_val(1);
   e->add_option("--epochs", flags->epochs, "training passes")->default_val(60);
   e->add_flag("--json", flags->json_output, "print the report as JSON");

@@ -7,9 +7,11 @@
 #include <set>
 #include <sstream>
 
+#include "selp/automata/buchi.h"
 #include "selp/automata/equivalence.h"
 #include "selp/ltl/parser.h"
 #include "selp/ltl/printer.h"
+#include "selp/service/ltl_service.h"
 #include "selp/service/translate_service.h"
 #include "selp/translate/lifting.h"
 
@@ -52,10 +54,14 @@ std::vector<translate::Landmark> LandmarksOf(const json& props) {
 }
 
 bool Equivalent(ltl::FormulaFactory& factory, const std::string& a,
-                const std::string& b) {
+                const std::string& b, voting::Semantics semantics) {
   auto fa = ltl::ParseFormula(factory, a);
   auto fb = ltl::ParseFormula(factory, b);
   if (!fa || !fb) return false;
+  if (semantics == voting::Semantics::kLtl) {
+    auto eq = automata::CheckLtlEquivalence(*fa, *fb);
+    return eq && eq->equivalent;
+  }
   auto eq = automata::CheckLtlfEquivalence(*fa, *fb);
   return eq && eq->equivalent;
 }
@@ -233,7 +239,8 @@ json EvaluateTranslation(const std::vector<TranslationRow>& rows,
     json body = {{"text", row.utterance},
                  {"props", row.props},
                  {"samples", options.samples},
-                 {"seed", ++index}};
+                 {"seed", ++index},
+                 {"semantics", service::SemanticsName(options.semantics)}};
     const auto start = std::chrono::steady_clock::now();
     auto voted = service::TranslateJson(body, limits);
     voted_ms += std::chrono::duration<double, std::milli>(
@@ -245,7 +252,8 @@ json EvaluateTranslation(const std::vector<TranslationRow>& rows,
     auto top1 = service::TranslateJson(body, limits);
     auto ok = [&](const Result<json>& r) {
       return r.has_value() &&
-             Equivalent(factory, (*r)["formula"].get<std::string>(), row.ltl);
+             Equivalent(factory, (*r)["formula"].get<std::string>(), row.ltl,
+                        options.semantics);
     };
     const bool v = ok(voted);
     const bool s = ok(single);
@@ -268,6 +276,7 @@ json EvaluateTranslation(const std::vector<TranslationRow>& rows,
   json report = total.ToJson();
   report["ms_per_command"] = total.n == 0 ? 0.0 : voted_ms / total.n;
   report["samples"] = options.samples;
+  report["semantics"] = service::SemanticsName(options.semantics);
   report["by_pattern"] = json::object();
   for (const auto& [k, t] : by_pattern) report["by_pattern"][k] = t.ToJson();
   report["by_class"] = json::object();

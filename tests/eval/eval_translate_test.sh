@@ -35,6 +35,23 @@ printf '%s\n' '{"utterance": "go to the red door then the lab", "ltl": "F (red_d
 "$selp" eval translate --test "$work/tiny.jsonl" --json > "$work/tiny.json"
 python3 -c "import json,sys; r=json.load(open(sys.argv[1]))['report']; assert r['n']==1 and r['voted']==100, r" "$work/tiny.json"
 
+# The semantics a translation is judged by: G a & G (a -> X a) is G a on
+# infinite traces, unsatisfiable on finite ones (a strong X at the end).
+printf '%s\n' '{"utterance": "a holds forever", "ltl": "G a & G (a -> X a)", "props": ["a"]}' > "$work/forever.jsonl"
+for sem in ltlf ltl; do
+  "$selp" eval translate --test "$work/forever.jsonl" --semantics "$sem" --json > "$work/forever_$sem.json"
+done
+python3 - "$work/forever_ltlf.json" "$work/forever_ltl.json" <<'PY'
+import json, sys
+f, l = (json.load(open(p))["report"] for p in sys.argv[1:])
+assert f["semantics"] == "ltlf" and f["voted"] == 0, f
+assert l["semantics"] == "ltl" and l["voted"] == 100, l
+PY
+if "$selp" eval translate --test "$work/forever.jsonl" --semantics ctl 2> /dev/null; then
+  echo "an unknown semantics was accepted" >&2
+  exit 1
+fi
+
 printf '%s\n' '{"utterance": "go to a"}' > "$work/bad.jsonl"
 if "$selp" eval translate --test "$work/bad.jsonl" 2> "$work/bad.err"; then
   echo "a row without ltl/props was accepted" >&2

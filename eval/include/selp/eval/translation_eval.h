@@ -15,6 +15,7 @@
 
 #include "selp/common/error.h"
 #include "selp/translate/translator_scorer.h"
+#include "selp/voting/equivalence_vote.h"
 
 namespace selp::eval {
 
@@ -65,10 +66,14 @@ struct TranslationEvalOptions {
   int max_misses{50};
   /// Scorer weights (the shipped ones when null).
   const translate::TranslatorWeights* weights{nullptr};
+  /// The equivalence a translation is judged (and voted) by: LTLf, or LTL
+  /// over infinite traces for corpora written in classic LTL.
+  voting::Semantics semantics{voting::Semantics::kLtlf};
 };
 
 /// Accuracy of the voted formula (`samples` samples), of one sample and of
-/// the best-ranked candidate, each LTLf-equivalent to the ground truth;
+/// the best-ranked candidate, each equivalent to the ground truth under
+/// `options.semantics`;
 /// overall, by pattern and by failure class; plus time per command.
 nlohmann::json EvaluateTranslation(const std::vector<TranslationRow>& rows,
                                    const TranslationEvalOptions& options);

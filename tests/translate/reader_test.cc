@@ -910,6 +910,36 @@ TEST(ReaderTest, DeniedPairsAndNegatedFrames) {
   ExpectReads("whilst a is on, b must be off", kAB, "G (a -> !b)");
 }
 
+TEST(ReaderTest, OwnTimesSubjectsAndSteps) {
+  // A clause with a time of its own is no goal the until waits for.
+  ExpectReads("a holds until b holds, or c holds at every step", kABC,
+              "(a U b) | G c");
+  // "from the moment a holds": once a holds; "for good" is forever.
+  ExpectReads("from the moment a holds, b is false forever", kAB,
+              "G (a -> G !b)");
+  ExpectReads("eventually a becomes false for good", {"a"}, "F G !a");
+  // An until whose goal is said not to be required is weak.
+  ExpectReads("b stays true until c occurs, although c is not required to "
+              "ever occur",
+              kBC, "b W c");
+  // An event denied at that same step is a state then, not an avoidance;
+  // a clause opening with its verb shares the consequent's subject.
+  ExpectReads("whenever a is asserted, b is not asserted in that same step, "
+              "and c holds until b is asserted",
+              kABC, "G (a -> (!b & (c U b)))");
+  ExpectReads("whenever a occurs, b does not occur in that same step but "
+              "occurs at some later step",
+              kAB, "G (a -> (!b & X F b))");
+  // Robot steps: a patrol repeats; staying at the place just reached is
+  // for good from then on; a trailing "afterwards" orders the steps.
+  ExpectReads("patrol a, b and c continuously", kABC, "G F a & G F b & G F c");
+  ExpectReads("head to b through a, then stay at b", kAB, "F (a & F G b)");
+  ExpectReads("go to a, then b, and then stay at b", kAB, "F (a & F G b)");
+  ExpectReads("go to a and come back to b afterwards, staying off c the "
+              "whole time",
+              kABC, "F (a & F b) & G !c");
+}
+
 TEST(ReaderTest, EveryFormulaParsesAndNamesOnlyKnownAtoms) {
   const std::vector<std::string> atoms = {"a", "b",       "c",    "d",
                                           "h", "request", "grant"};

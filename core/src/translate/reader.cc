@@ -94,7 +94,7 @@ const WordSet& MotionWords() {
       "walk",     "find",     "come",       "pass",    "passing",   "touch",
       "touching", "approach", "return",     "proceed", "way",       "stop",
       "explore",  "continue", "continuing", "take",    "taking",    "ride",
-      "riding",   "use",      "using"};
+      "riding",   "use",      "using",      "patrol",  "patrolling"};
   return k;
 }
 // A value kept from a step on: "and stays true".
@@ -676,6 +676,18 @@ class Splitter {
         anchor_next_ = next == "afterwards";
         return take(2, Conn::kThen);
       }
+      // "go to a and come back to b afterwards": a step after the one
+      // before, said at its end.
+      if (w == "and" && cur_has_atom_) {
+        const Words ahead = ClauseWordsAt(i_ + 1);
+        if (!ahead.empty() && (ahead.back() == "afterwards" ||
+                               ahead.back() == "afterward") &&
+            std::any_of(ahead.begin(), ahead.end(), [](const std::string& x) {
+              return MotionWords().count(x) > 0;
+            })) {
+          return take(1, Conn::kThen);
+        }
+      }
       // "a, and after that never b": b avoided from a's step on.
       if (w == "and" && next == "after" && kAnaphora.count(Word(i_ + 2))) {
         anchor_next_ = true;
@@ -1013,6 +1025,17 @@ class Splitter {
     if (w == "as" && next == "soon" && Word(i_ + 2) == "as") {
       return take(3, Conn::kWhen);
     }
+    // "from the moment (that) a holds", "starting from the time when a
+    // holds": once a holds.
+    if (w == "from" && next == "the" &&
+        (Word(i_ + 2) == "moment" || Word(i_ + 2) == "time" ||
+         Word(i_ + 2) == "point" || Word(i_ + 2) == "instant" ||
+         Word(i_ + 2) == "step")) {
+      const std::string& rel = Word(i_ + 3);
+      const std::size_t n =
+          rel == "that" || rel == "when" || rel == "where" ? 4 : 3;
+      if (IsAtom(i_ + n)) return take(n, Conn::kOnce);
+    }
     if (w == "once") {
       static const WordSet kCount = {"least", "most",  "exactly", "only",
                                      "just",  "than",  "more",    "one",
@@ -1215,7 +1238,9 @@ class Splitter {
     if (last.conn != Conn::kNone || last.atoms.size() != 1 ||
         !HasAnyPhrase(last, {"need not", "neednt", "does not have to",
                              "doesnt have to", "does not need to",
-                             "doesnt need to", "may never", "might never"})) {
+                             "doesnt need to", "may never", "might never",
+                             "not required to", "never required to",
+                             "not obliged to", "not guaranteed to"})) {
       return items;
     }
     for (std::size_t k = n - 2; k-- > 1;) {
@@ -1964,9 +1989,10 @@ std::optional<Item> WithoutPhrase(const Item& c,
 Item WithNegatedLiterals(const Item& c) {
   static const WordSet kFalse = {"false",      "low",      "unset",   "off",
                                  "deasserted", "disabled", "inactive"};
-  static const WordSet kPositive = {"true",   "high",  "set",    "on",
-                                    "active", "open",  "valid",  "ready",
-                                    "hold",   "holds", "enabled"};
+  static const WordSet kPositive = {
+      "true",  "high",  "set",     "on",       "active",   "open",
+      "valid", "ready", "hold",    "holds",    "enabled",  "asserted",
+      "occur", "occurs", "happen", "happens", "present", "raised"};
   static const WordSet kNegatedCopula = {"isnt", "arent", "wasnt", "doesnt",
                                          "dont"};
   static const WordSet kCopula = {
@@ -2201,7 +2227,7 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
                     "from then onwards", "ever since",        "at any point",
                     "at any moment",     "at any given time", "all future",
                     "every future",      "throughout",        "all states",
-                    "all steps"});
+                    "all steps",         "for good",          "for ever"});
   const bool next =
       HasAny(c, {"next", "immediately", "instantly"}) ||
       // ("go directly to a": no detour, not the next step.)
@@ -2885,8 +2911,13 @@ class Composer {
       return it.conn == Conn::kNone && !it.atoms.empty() &&
              HasAny(it, StateWords()) && !HasAny(it, MotionWords()) &&
              !HasAny(it, {"eventually", "always", "never", "finally", "later",
-                          "forever", "next", "not"});
+                          "forever", "next", "not", "every", "each", "all",
+                          "some", "infinitely", "thereafter", "afterwards",
+                          "again", "ever", "permanently", "continuously",
+                          "constantly", "globally", "sometime"});
     };
+    // (A clause of its own time is no goal state: "a holds until b holds,
+    // or c holds at every step".)
     // (Or waiting for one of them: "a holds until b is true or c is true".)
     // (Not a condition's consequent: "a holds until b holds and b holds if
     // c holds" states two properties.)
@@ -3707,6 +3738,25 @@ bool AttachBareClauses(std::vector<Item>& items) {
   std::vector<Item> out;
   for (std::size_t k = 0; k < items.size(); ++k) {
     Item& it = items[k];
+    // "head to b through a, then stay at b": the place just reached, for
+    // good (not b at every step from the start).
+    const Conn after = k + 1 < items.size() ? items[k + 1].conn : Conn::kThen;
+    if (it.conn == Conn::kNone && it.atoms.size() == 1 && HasAny(it, kStay) &&
+        !Negative(it) && out.size() >= 2 &&
+        (after == Conn::kThen || after == Conn::kAnd) &&
+        (out.back().conn == Conn::kThen || out.back().conn == Conn::kAnd) &&
+        out[out.size() - 2].conn == Conn::kNone &&
+        !Negative(out[out.size() - 2]) &&
+        (HasAny(out[out.size() - 2], MotionWords()) ||
+         !HasAny(out[out.size() - 2], StateWords()))) {
+      bool route = false;
+      const Words order = RouteOrder(out[out.size() - 2], &route);
+      if (!order.empty() && order.back() == it.atoms.front()) {
+        out.pop_back();
+        out.back().persist = true;
+        continue;
+      }
+    }
     const bool bare = it.conn == Conn::kNone && it.atoms.empty();
     if (!bare) {
       out.push_back(std::move(it));
@@ -3829,9 +3879,10 @@ void ResolvePronouns(std::vector<Item>& items) {
     // "a is on for a while, and then turns off and stays off": a clause
     // that opens with its verb shares the subject of the one before it.
     static const WordSet kVerbFirst = {
-        "turns", "becomes",  "remains", "stays",
-        "holds", "switches", "changes", "goes",
-        "is",    "keeps",    "returns", "never"};  // "and never afterwards"
+        "turns",  "becomes", "remains", "stays",   "holds",
+        "switches", "changes", "goes",  "is",      "keeps",
+        "returns", "occurs", "happens", "will",    "must",
+        "never"};  // "and never afterwards"
     // (The subject of a main clause: "b is false until a holds, and then
     // becomes true" speaks of b.)
     if (it.atoms.empty() && subject != nullptr && subject->atoms.size() == 1 &&
@@ -3842,8 +3893,11 @@ void ResolvePronouns(std::vector<Item>& items) {
       it.atoms = subject->atoms;
     }
     const Conn before = k > 0 ? items[k - 1].conn : Conn::kNone;
+    // (So is a condition's consequent: "whenever a holds, b is false
+    // then but holds later".)
     if (before == Conn::kNone || before == Conn::kAnd ||
-        before == Conn::kThen || before == Conn::kOr) {
+        before == Conn::kThen || before == Conn::kOr ||
+        before == Conn::kResult) {
       subject = &it;
     }
     // "a and b never hold together, but one of them always holds": "them",

@@ -940,6 +940,19 @@ TEST(ReaderTest, OwnTimesSubjectsAndSteps) {
               kABC, "F (a & F b) & G !c");
 }
 
+TEST(ReaderTest, NegatedConditionsAreConditions) {
+  // A condition that denies its placeholder is no avoidance pattern
+  // ("if you visit a, do not visit b" negates the consequent).
+  ExpectReads("if a is not true, go to b", kAB, "G (!a -> F b)");
+  ExpectReads("if a is not true go to b", kAB, "G (!a -> F b)");
+  ExpectReads("if a does not hold, go to b", kAB, "G (!a -> F b)");
+  ExpectReads("whenever a isnt sounding, return to b", kAB, "G (!a -> F b)");
+  ExpectReads("if a is not true, do not enter b", kAB, "G (!a -> G !b)");
+  // The consequent's negation is still the avoidance.
+  ExpectReads("if you go to a you can never go to b after that", kAB,
+              "G (a -> X G !b)");
+}
+
 TEST(ReaderTest, EveryFormulaParsesAndNamesOnlyKnownAtoms) {
   const std::vector<std::string> atoms = {"a", "b",       "c",    "d",
                                           "h", "request", "grant"};

@@ -1,6 +1,7 @@
 #include "selp/translate/embedded_translator.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <initializer_list>
 #include <map>
@@ -1447,12 +1448,66 @@ std::optional<Readings> ParseButClause(const Command& c) {
                    a->front().pattern + "+" + b->front().pattern}};
 }
 
+// "if a is not true, go to b", "when a is false, then ...": a condition that
+// denies its placeholder. The Lang2LTL patterns negate consequents only
+// ("if you visit a, do not visit b"), so none of them reads such a command.
+bool NegatedCondition(std::string_view lifted_text,
+                      std::span<const std::string> placeholders) {
+  std::vector<std::string> words;
+  std::string w;
+  for (char ch : lifted_text) {
+    const bool mark = ch == ',' || ch == ';' || ch == '.';
+    if (std::isspace(static_cast<unsigned char>(ch)) || mark) {
+      if (!w.empty()) words.push_back(std::move(w));
+      w.clear();
+      if (mark) words.emplace_back(",");
+    } else {
+      w.push_back(static_cast<char>(
+          std::tolower(static_cast<unsigned char>(ch))));
+    }
+  }
+  if (!w.empty()) words.push_back(std::move(w));
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    if (words[i] != "if" && words[i] != "when" && words[i] != "whenever") {
+      continue;
+    }
+    // (Only a condition that visibly ends, at a comma, "then" or an order
+    // right after the condition's last word ("if a is not true go to b"):
+    // "if you go to a you can never go to b" runs on into its consequent.)
+    static const std::set<std::string, std::less<>> kOrder = {
+        "go", "head", "return", "fly", "move", "navigate", "drive", "walk",
+        "proceed"};
+    static const std::set<std::string, std::less<>> kClauseEnd = {
+        "true", "false", "hold", "holds", "on", "off", "open", "closed"};
+    auto ends = [&](std::size_t k) {
+      if (words[k] == "," || words[k] == "then") return true;
+      const std::string& prev = words[k - 1];
+      return kOrder.count(words[k]) > 0 &&
+             (kClauseEnd.count(prev) > 0 ||
+              std::find(placeholders.begin(), placeholders.end(), prev) !=
+                  placeholders.end());
+    };
+    bool negation = false;
+    bool placeholder = false;
+    std::size_t k = i + 1;
+    for (; k < words.size() && !ends(k); ++k) {
+      negation = negation || IsNegationWord(words[k]) || words[k] == "false";
+      placeholder =
+          placeholder || std::find(placeholders.begin(), placeholders.end(),
+                                   words[k]) != placeholders.end();
+    }
+    return negation && placeholder && k + 1 < words.size();
+  }
+  return false;
+}
+
 }  // namespace
 
 namespace internal {
 
 Readings ReadPatterns(std::string_view lifted_text,
                       std::span<const std::string> placeholders) {
+  if (NegatedCondition(lifted_text, placeholders)) return {};
   Command c;
   // Lifted text has no punctuation; a caller's commas and stops separate
   // words like spaces.

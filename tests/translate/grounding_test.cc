@@ -113,6 +113,12 @@ TEST(GroundingTest, MisspeltKeywordsAreNoLandmarks) {
             "a holds more often than b");
   EXPECT_EQ(Lifted("go to a, then to Stayy Hall", letters),
             "error: translate.unmatched_landmark");
+  // Short grammar words with two letters swapped; a real word stays.
+  auto rooms = Props({"kitchen", "lobby"});
+  EXPECT_EQ(Lifted("go to teh kitchen adn tehn hte lobby", rooms),
+            "go to the a and then the b");
+  EXPECT_EQ(Lifted("go to the kitchen form the lobby", rooms),
+            "go to a form b");
 }
 
 // "every room" names no one room; the rooms it lists are the mentions.

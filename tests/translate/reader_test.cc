@@ -935,6 +935,7 @@ TEST(ReaderTest, OwnTimesSubjectsAndSteps) {
   ExpectReads("patrol a, b and c continuously", kABC, "G F a & G F b & G F c");
   ExpectReads("head to b through a, then stay at b", kAB, "F (a & F G b)");
   ExpectReads("go to a, then b, and then stay at b", kAB, "F (a & F G b)");
+  ExpectReads("walk along a to b", kAB, "F (a & F b)");
   ExpectReads("go to a and come back to b afterwards, staying off c the "
               "whole time",
               kABC, "F (a & F b) & G !c");

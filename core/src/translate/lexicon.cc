@@ -209,6 +209,19 @@ bool WithinEdits(const std::string& a, const std::string& b, int limit) {
   return d(n, m) <= limit;
 }
 
+namespace {
+
+// `a` is `b` with two neighbouring letters swapped ("teh", "the").
+bool Transposed(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  std::size_t i = 0;
+  while (i < a.size() && a[i] == b[i]) ++i;
+  return i + 1 < a.size() && a[i] == b[i + 1] && a[i + 1] == b[i] &&
+         a.compare(i + 2, std::string::npos, b, i + 2) == 0;
+}
+
+}  // namespace
+
 std::string KeywordSpelling(const Token& t) {
   // The words of property and mission English the readers key on, long
   // enough that one edit does not reach another word.
@@ -226,14 +239,24 @@ std::string KeywordSpelling(const Token& t) {
       "leave",    "stay",        "remain",         "remains",     "return",
       "first",    "second",      "third",          "moment",      "point",
       "future",   "again"};
+  // Short grammar words, typed with two letters swapped ("teh", "adn",
+  // "tehn"): no other edit of a short word is safe.
+  static const std::vector<std::string> kShort = {
+      "the", "and", "then", "when", "with", "into", "from", "that", "there"};
   const std::string& w = t.word;
-  // (Four-letter words are too often a grammar word WordNet lacks: "than"
-  // is no "then".)
-  if (w.size() < 5 || (t.capitalised && !t.sentence_start) ||
+  if ((t.capitalised && !t.sentence_start) ||
       !std::all_of(w.begin(), w.end(),
                    [](char c) { return c >= 'a' && c <= 'z'; })) {
     return "";
   }
+  if (w.size() <= 5) {
+    for (const std::string& k : kShort) {
+      if (Transposed(w, k) && !LookUp(w).known) return k;
+    }
+  }
+  // (Four-letter words are too often a grammar word WordNet lacks: "than"
+  // is no "then".)
+  if (w.size() < 5) return "";
   // (A word the dictionary knows is spelled: most are, and the lookup is
   // cached where the edit distances are not.)
   if (LookUp(w).known) return "";

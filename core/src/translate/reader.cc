@@ -1371,6 +1371,9 @@ using Meanings = std::vector<Meaning>;
 Words RouteOrder(const Item& c, bool* route) {
   static const WordSet kRoute = {"through", "via",    "past", "passing",
                                  "from",    "across", "thru", "first"};
+  // Cues only right before a place: "fly over a to b", "walk along a",
+  // "go down a" (not "sometime along the way", "go over to b").
+  static const WordSet kRouteBeforePlace = {"over", "along", "down"};
   static const WordSet kTo = {"to",    "into",  "toward", "towards",
                               "reach", "until", "then"};
   Words before, moved, after;
@@ -1388,6 +1391,8 @@ Words RouteOrder(const Item& c, bool* route) {
                                    "visiting", "passing",  "going",
                                    "crossing", "entering", "stopping"};
     const bool cue = kRoute.count(w) > 0 || on_the_way ||
+                     (kRouteBeforePlace.count(w) > 0 &&
+                      i + 1 < c.words.size() && c.atom[i + 1] >= 0) ||
                      (w == "by" && i + 1 < c.words.size() &&
                       kByVia.count(c.words[i + 1]) > 0);
     if (cue) {

@@ -121,6 +121,18 @@ TEST(GroundingTest, MisspeltKeywordsAreNoLandmarks) {
             "go to a form b");
 }
 
+// The article before a unit or an adjective and its noun is no
+// proposition `a`; "visit a later" names it.
+TEST(GroundingTest, TheArticleIsNoPropositionA) {
+  auto letters = Props({"a", "b"});
+  EXPECT_EQ(Lifted("a holds, and at a later step b holds", letters),
+            "a holds, and at an later step b holds");
+  EXPECT_EQ(Lifted("make a single visit to a", letters),
+            "make an single visit to a");
+  EXPECT_EQ(Lifted("visit b and visit a later", letters),
+            "visit a and visit b later");
+}
+
 // "every room" names no one room; the rooms it lists are the mentions.
 TEST(GroundingTest, AQuantifiedCategoryIsNoMention) {
   auto rooms = Props({"blue_room", "green_room", "red_room"});

@@ -941,6 +941,24 @@ TEST(ReaderTest, OwnTimesSubjectsAndSteps) {
               kABC, "F (a & F b) & G !c");
 }
 
+TEST(ReaderTest, EverConditionsAndLaterSteps) {
+  // "ever" in a condition whose consequent speaks of no step of its own
+  // is a property of the trace; one that refers back is a rule.
+  ExpectReads("if a ever holds, then b holds at some point", kAB,
+              "F a -> F b");
+  ExpectReads("if a ever holds, b holds at the same time", kAB, "G (a -> b)");
+  ExpectReads("if a is ever true, b becomes true afterwards", kAB,
+              "G (a -> F b)");
+  // A later step after a comma is strictly later, as after "and".
+  ExpectReads("eventually a holds, at some later step b holds", kAB,
+              "F (a & X F b)");
+  ExpectReads("eventually a holds and at some later step b holds", kAB,
+              "F (a & X F b)");
+  ExpectReads("eventually a holds, at some later step b holds, and at some "
+              "later step c holds",
+              kABC, "F (a & X F (b & X F c))");
+}
+
 TEST(ReaderTest, NegatedConditionsAreConditions) {
   // A condition that denies its placeholder is no avoidance pattern
   // ("if you visit a, do not visit b" negates the consequent).

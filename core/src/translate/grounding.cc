@@ -806,7 +806,25 @@ Result<std::vector<Grounding>> GroundMentions(
     std::vector<Matcher::Score> details;                 // same order
   };
   std::vector<SpanScores> spans;
+  // "at a later step", "in a row", "a single visit": the article, not a
+  // proposition `a` ("visit a later" is one).
+  static const std::unordered_set<std::string> kUnit =
+      WordSet("step state point time moment instant row");
+  static const std::unordered_set<std::string> kAdjective =
+      WordSet("later certain future subsequent single given");
+  static const std::unordered_set<std::string> kClauseEnd =
+      WordSet("and or then but");
+  const auto article = [&](std::size_t k) {
+    if (tokens[k].word != "a" || tokens[k].capitalised || k + 1 >= n) {
+      return false;
+    }
+    if (kUnit.count(tokens[k + 1].word) > 0) return true;
+    return kAdjective.count(tokens[k + 1].word) > 0 && k + 2 < n &&
+           !tokens[k + 2].break_before &&
+           kClauseEnd.count(tokens[k + 2].word) == 0;
+  };
   for (std::size_t first = 0; first < n; ++first) {
+    if (article(first)) continue;
     std::vector<std::size_t> touched;
     for (std::size_t l = 0; l < matcher.num_landmarks(); ++l) {
       if (matcher.Touches(first, l)) touched.push_back(l);

@@ -589,6 +589,28 @@ class Splitter {
       ++i_;
       return ConnectiveAt();
     }
+    // "and at some time after that", "and eventually after that", "and
+    // some time later", ", at a later step": a later step, the time phrase
+    // the sequence's. ("and after that" is anchored, below.)
+    if ((w == "and" && next != "after") || w == ",") {
+      static const WordSet kLater = {
+          "at",     "some",    "a",     "time",       "point",
+          "moment", "step",    "state", "eventually", "sometime",
+          "later",  "instant", "future"};
+      std::size_t k = i_ + 1;
+      while (k < w_.size() && k - i_ <= 5 && kLater.count(w_[k]) > 0 &&
+             w_[k] != "later") {
+        ++k;
+      }
+      const bool after_that =
+          k + 1 < w_.size() && w_[k] == "after" && kAnaphora.count(w_[k + 1]);
+      const bool later = k < w_.size() && k > i_ + 1 && w_[k] == "later" &&
+                         (w_[i_ + 1] == "some" || w_[i_ + 1] == "at");
+      // (A "later" stays with its clause: "at some later step" is strictly
+      // after the step before.)
+      if (cur_has_atom_ && after_that) return take(k + 2 - i_, Conn::kThen);
+      if (cur_has_atom_ && later) return take(1, Conn::kThen);
+    }
     if (w == ",") {
       // A leading condition ends at its comma: "whenever a, b ...".
       const bool list_goes_on =
@@ -692,26 +714,6 @@ class Splitter {
       if (w == "and" && next == "after" && kAnaphora.count(Word(i_ + 2))) {
         anchor_next_ = true;
         return take(3, Conn::kThen);
-      }
-      // "and at some time after that", "and eventually after that", "and
-      // some time later": a later step, the time phrase the sequence's.
-      if (w == "and" || w == ",") {
-        static const WordSet kLater = {
-            "at",     "some",    "a",     "time",       "point",
-            "moment", "step",    "state", "eventually", "sometime",
-            "later",  "instant", "future"};
-        std::size_t k = i_ + 1;
-        while (k < w_.size() && k - i_ <= 5 && kLater.count(w_[k]) > 0 &&
-               w_[k] != "later") {
-          ++k;
-        }
-        const bool after_that =
-            k + 1 < w_.size() && w_[k] == "after" && kAnaphora.count(w_[k + 1]);
-        const bool later = k < w_.size() && k > i_ + 1 && w_[k] == "later" &&
-                           (w_[i_ + 1] == "some" || w_[i_ + 1] == "at");
-        if (cur_has_atom_ && (after_that || later)) {
-          return take(k + (after_that ? 2 : 1) - i_, Conn::kThen);
-        }
       }
       // "a holds and from then on b holds": from a's step on.
       if (w == "and" && (next == "thereafter" ||
@@ -3577,6 +3579,39 @@ class Composer {
            Clause(scope).atoms == Clause(n.kids[0]).atoms;
   }
 
+  // "if a ever holds, then b holds at some point": a property of the whole
+  // trace, F a -> F b, when the consequent speaks of no step of a's ("if
+  // a ever holds, b holds at the same time", "… afterwards" is a rule; so
+  // is a consequent without its own time, "… then b holds": CondMission
+  // asks for an eventual one).
+  bool EverOnce(const Node& n) const {
+    if (n.conn != Conn::kIf || n.kids.size() != 2 ||
+        n.kids[0].type != Node::Type::kLeaf ||
+        !HasAny(Clause(n.kids[0]), {"ever"}) || !AllSpec(n.kids[1])) {
+      return false;
+    }
+    static const WordSet kRelative = {
+        "same",      "after",     "afterwards", "afterward",    "later",
+        "then",      "thereafter", "before",    "beforehand",   "earlier",
+        "next",      "following", "again",      "subsequently", "immediately",
+        "it",        "previous",  "preceding",  "until",        "unless"};
+    std::vector<const Node*> todo = {&n.kids[1]};
+    while (!todo.empty()) {
+      const Node* k = todo.back();
+      todo.pop_back();
+      if (k->type == Node::Type::kLeaf) {
+        if (HasAny(Clause(*k), kRelative)) return false;
+        continue;
+      }
+      // (An until or an order in the consequent relates its own steps.)
+      if (k->type != Node::Type::kAnd && k->type != Node::Type::kOr) {
+        return false;
+      }
+      for (const Node& kid : k->kids) todo.push_back(&kid);
+    }
+    return true;
+  }
+
   Mission CondMission(const Node& n, bool under_cond) {
     const int o = Choose();
     const bool spec_trigger = IsSpecLeaf(n.kids[0]);
@@ -3593,7 +3628,7 @@ class Composer {
     // (which is the alternative); so does a literal "a implies b".
     // A condition one step ahead ("if in the next step a holds") is still
     // read at every step.
-    const bool temporal_trigger =
+    bool temporal_trigger =
         Temporal(trigger, /*with_next=*/false) || n.conn == Conn::kImplies;
     if (precedence) {
       // No b before a; "beforehand", "earlier": a at a step before b's.
@@ -3631,6 +3666,11 @@ class Composer {
     }
     Mission out;
     if (response.empty()) return out;
+    if (EverOnce(n) && response.rfind("F ", 0) == 0 &&
+        !Temporal(trigger, false)) {
+      trigger = F(trigger);
+      temporal_trigger = true;
+    }
     if ((n.conn == Conn::kAfter || n.conn == Conn::kOnce) && !spec_trigger) {
       if (!result.steps.empty() && o == 0) {
         // "after a, go to b": a sequence.

@@ -959,6 +959,21 @@ TEST(ReaderTest, EverConditionsAndLaterSteps) {
               kABC, "F (a & X F (b & X F c))");
 }
 
+TEST(ReaderTest, PropertiesBesideAConditionsConsequent) {
+  // A property opening with "always" after a consequent stands beside the
+  // rule; "eventually" may be the response's.
+  ExpectReads("if a holds then b holds, and always c holds", kABC,
+              "(a -> b) & G c");
+  ExpectReads("whenever a holds, b holds, and eventually c holds", kABC,
+              "G (a -> (b & F c))");
+  // A sentence opening with "and" and a time of its own is a property of
+  // the trace; an opening "eventually" before a list of states is one
+  // state of all ("a and b are eventually true" may be each).
+  ExpectReads("if a holds then b holds. and eventually a and b are true", kAB,
+              "(a -> b) & F (a & b)");
+  ExpectReads("a and b are eventually true", kAB, "F a & F b");
+}
+
 TEST(ReaderTest, NegatedConditionsAreConditions) {
   // A condition that denies its placeholder is no avoidance pattern
   // ("if you visit a, do not visit b" negates the consequent).

@@ -131,6 +131,19 @@ const WordSet& PermissionWords() {
   return k;
 }
 
+// A clause stating a property of states ("b is true", "c holds
+// eventually"), no motion and no later step.
+bool StatesAProperty(const Words& words) {
+  static const WordSet kLater = {"then",      "later",   "afterwards",
+                                 "afterward", "finally", "next"};
+  bool state = false;
+  for (const std::string& w : words) {
+    if (MotionWords().count(w) > 0 || kLater.count(w) > 0) return false;
+    state = state || StateWords().count(w) > 0;
+  }
+  return state;
+}
+
 bool HasAny(const Item& c, const WordSet& ws) {
   return std::any_of(c.words.begin(), c.words.end(),
                      [&](const std::string& w) { return ws.count(w) > 0; });
@@ -523,19 +536,6 @@ class Splitter {
     Words out;
     for (; k < w_.size() && kEnd.count(w_[k]) == 0; ++k) out.push_back(w_[k]);
     return out;
-  }
-
-  // A clause stating a property of states ("b is true", "c holds
-  // eventually"), no motion and no later step.
-  static bool StatesAProperty(const Words& words) {
-    static const WordSet kLater = {"then",      "later",   "afterwards",
-                                   "afterward", "finally", "next"};
-    bool state = false;
-    for (const std::string& w : words) {
-      if (MotionWords().count(w) > 0 || kLater.count(w) > 0) return false;
-      state = state || StateWords().count(w) > 0;
-    }
-    return state;
   }
 
   // The length of "after you are done there" / "once finished" at k: a
@@ -2337,12 +2337,20 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
                     "same step", "same state", "same instant"});
 
   // "eventually a and b hold together": one state of both ("both" alone
-  // does not say at once: "both a and b hold eventually").
+  // does not say at once: "both a and b hold eventually"). So is a list
+  // of states after an opening "eventually" ("eventually a and b are
+  // true": there is a point where they are; "a and b are eventually true"
+  // may be each).
+  const bool eventually_the_list =
+      c.words.size() > 3 && c.words.front() == "eventually" && c.atom[1] >= 0 &&
+      c.words[2] == "and" && state && !motion &&
+      !HasAny(c, {"or", "each", "both", "either"});
   const bool at_once =
-      together &&
-      (!HasAny(c, {"both"}) ||
-       HasAny(c, {"together", "simultaneously", "concurrently"}) ||
-       HasAnyPhrase(c, {"same time", "at once", "same moment", "same step"}));
+      eventually_the_list ||
+      (together &&
+       (!HasAny(c, {"both"}) ||
+        HasAny(c, {"together", "simultaneously", "concurrently"}) ||
+        HasAnyPhrase(c, {"same time", "at once", "same moment", "same step"})));
   if (at_once && !neg && !forced_negative && c.atoms.size() >= 2 &&
       !HasAny(c, {"all"})) {
     const std::string both = Conj(order, false);
@@ -2947,13 +2955,25 @@ class Composer {
     if (lo + 2 >= hi || items_[lo + 2].conn != Conn::kResult) {
       return Leaf(lo + 1, false);  // a dangling condition
     }
-    // "whenever a, b; and whenever b, c": the next condition is a sibling.
+    // "whenever a, b; and whenever b, c": the next condition is a sibling;
+    // so is a property that opens with "always" after a stated one ("if a
+    // holds then b holds, and always c holds": "eventually c" may be the
+    // response's).
+    static const WordSet kAlways = {"always", "globally", "invariably"};
     for (std::size_t k = lo + 3; k + 1 < hi; ++k) {
       const Conn j = items_[k].conn;
       const Conn nxt = items_[k + 1].conn;
-      if ((j == Conn::kAnd || j == Conn::kThen) &&
-          (nxt == Conn::kIf || nxt == Conn::kWhenever || nxt == Conn::kWhile ||
-           nxt == Conn::kWhen)) {
+      const Words& after = items_[k + 1].words;
+      const std::size_t opening = !after.empty() && after[0] == "and" ? 1 : 0;
+      const bool own_time =
+          (j == Conn::kAnd || j == Conn::kThen) && nxt == Conn::kNone &&
+          items_[k - 1].conn == Conn::kNone &&
+          StatesAProperty(items_[k - 1].words) && opening < after.size() &&
+          kAlways.count(after[opening]) > 0 && StatesAProperty(after);
+      if (own_time ||
+          ((j == Conn::kAnd || j == Conn::kThen) &&
+           (nxt == Conn::kIf || nxt == Conn::kWhenever ||
+            nxt == Conn::kWhile || nxt == Conn::kWhen))) {
         Node n;
         n.type = Node::Type::kAnd;
         n.kids = {ParseLeading(lo, k), Parse(k + 1, hi)};
@@ -4275,6 +4295,14 @@ bool ContinuesTheSentenceBefore(const Words& sentence) {
       "reaching", "visit",  "visiting", "at"};
   static const WordSet kExistential = {
       "is", "are", "was", "were", "will", "must", "should", "exists", "exist"};
+  // ". And eventually a and b hold", ". And it is always the case that
+  // ...": a new property of the whole trace, joined to the one before.
+  static const WordSet kOwnTime = {"eventually", "always",     "globally",
+                                   "infinitely", "invariably", "never"};
+  if (sentence.size() > 2 && sentence.front() == "and" &&
+      (kOwnTime.count(sentence[1]) > 0 || FrameAt(sentence, 1) != nullptr)) {
+    return false;
+  }
   Words w = sentence;
   std::string frame;
   w = WithoutFraming(std::move(w), &frame);

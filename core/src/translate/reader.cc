@@ -2341,10 +2341,11 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   // of states after an opening "eventually" ("eventually a and b are
   // true": there is a point where they are; "a and b are eventually true"
   // may be each).
+  const std::size_t lead = !c.words.empty() && c.words[0] == "and" ? 1 : 0;
   const bool eventually_the_list =
-      c.words.size() > 3 && c.words.front() == "eventually" && c.atom[1] >= 0 &&
-      c.words[2] == "and" && state && !motion &&
-      !HasAny(c, {"or", "each", "both", "either"});
+      c.words.size() > lead + 3 && c.words[lead] == "eventually" &&
+      c.atom[lead + 1] >= 0 && c.words[lead + 2] == "and" && state &&
+      !motion && !HasAny(c, {"or", "each", "both", "either"});
   const bool at_once =
       eventually_the_list ||
       (together &&

@@ -974,6 +974,30 @@ TEST(ReaderTest, PropertiesBesideAConditionsConsequent) {
   ExpectReads("a and b are eventually true", kAB, "F a & F b");
 }
 
+TEST(ReaderTest, UntilsOfPropertiesAndChainedSteps) {
+  // An until waits for a property of its own time, or for another until;
+  // "until a point from which" is "until".
+  ExpectReads("a holds until b holds forever", kAB, "a U G b");
+  ExpectReads("a holds until b holds until c holds", kABC, "a U (b U c)");
+  ExpectReads("a holds until a point from which b holds until c holds", kABC,
+              "a U (b U c)");
+  // A counted step of "exactly one of".
+  ExpectReads("each time a holds, exactly one of b and c holds in the next "
+              "step",
+              kABC, "G (a -> X ((b | c) & !(b & c)))");
+  ExpectReads("exactly one of a and b is true at all times", kAB,
+              "G ((a | b) & !(a & b))");
+  // "the step after that" counts from a fronted time phrase too, and
+  // within an opening one's scope from there.
+  ExpectReads("a holds, then in the next step b holds, and in the step after "
+              "that c holds",
+              kABC, "a & X b & X X c");
+  ExpectReads("in the next step b holds, and in the step after that c holds",
+              kBC, "X b & X X c");
+  // A place avoided until another, then a third.
+  ExpectReads("avoid a until b, then go to c", kABC, "!a U (b & F c)");
+}
+
 TEST(ReaderTest, NegatedConditionsAreConditions) {
   // A condition that denies its placeholder is no avoidance pattern
   // ("if you visit a, do not visit b" negates the consequent).

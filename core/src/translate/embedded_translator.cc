@@ -859,6 +859,19 @@ Readings ParseSequence(const Command& c) {
               {ordered, -2, "ordered_visit"}};
     }
   }
+  // "avoid a until b, then go to c": a place only avoided before the
+  // until is no step of an ordered visit when a step after it follows (the
+  // readers' clauses read such a command; "do not visit c until b" alone
+  // keeps the datasets' ordered visit, c last).
+  const auto until = std::find(c.words.begin(), c.words.end(), "until");
+  if (HasOrderedCue(c) && order.size() >= 3 && until != c.words.end() &&
+      std::find(until, c.words.end(), "then") != c.words.end()) {
+    const std::vector<bool> negated_only = NegatedOnly(c);
+    for (auto w = c.words.begin(); w != until; ++w) {
+      const int p = c.prop[static_cast<std::size_t>(w - c.words.begin())];
+      if (p >= 0 && negated_only[static_cast<std::size_t>(p)]) return {};
+    }
+  }
   if (HasOrderedCue(c)) {
     return {{ordered, 0, "ordered_visit"},
             {seq, -2, "sequenced_visit"},

@@ -1715,17 +1715,26 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
       order.size() >= 2 &&
       HasAnyPhrase(c, {"at most one", "no two", "only one of", "never two",
                        "not two", "at most 1", "no more than one"});
+  // (At every step, unless the clause counts its steps: "exactly one of
+  // b and c holds in the next step".)
+  auto at_its_steps = [&](const std::string& f) {
+    const std::string step = BoundedSteps(c, f);
+    if (!step.empty()) return step;
+    const int next = always ? 0 : CountedSteps(c.words);
+    return next > 0 ? NextN(f, next) : G(f);
+  };
   if (at_most_one && !HasAnyPhrase(c, {"at most once"})) {
     const std::string pw = Pairwise(order);
     if (HasAnyPhrase(c, {"exactly one", "precisely one"})) {
-      return {formula(G(And({Or(order), pw})), "exactly_one")};
+      return {formula(at_its_steps(And({Or(order), pw})), "exactly_one")};
     }
-    return {formula(G(pw), "at_most_one_of"),
+    return {formula(at_its_steps(pw), "at_most_one_of"),
             formula(G(Not(all)), "mutual_exclusion", -1.5)};
   }
   if (HasAnyPhrase(c, {"exactly one of", "precisely one of"}) &&
       order.size() >= 2) {
-    return {formula(G(And({Or(order), Pairwise(order)})), "exactly_one")};
+    return {formula(at_its_steps(And({Or(order), Pairwise(order)})),
+                    "exactly_one")};
   }
   if (forced_negative) return {};
   // "either a or b holds, but not both (never both)": exactly one.
@@ -3486,10 +3495,24 @@ class Composer {
       right.steps.push_back({And(right.constraints), "", false, {}});
       right.constraints.clear();
     }
-    if (right.steps.empty()) return Conjoin({left, right});
     std::string guard;
     if (!avoided.empty()) guard = Conj(avoided, true);
     if (!held.empty()) guard = Conj(held, false);
+    // "a holds until b holds forever", "a holds until b holds until c
+    // holds": the state until a property of its own time.
+    const bool property =
+        (right.steps.empty() && right.constraints.size() == 1 &&
+         Temporal(right.constraints[0])) ||
+        (!right.steps.empty() && !right.steps.front().guard.empty());
+    if (property && left.constraints.empty() && !guard.empty() &&
+        AllSpec(n.kids[0]) && AllSpec(n.kids[1]) && o == 0 && delay == 0) {
+      pattern_ += "until_property;";
+      const std::string goal = ToFormula(right);
+      Mission m;
+      m.constraints.push_back(n.weak ? W(guard, goal) : U(guard, goal));
+      return m;
+    }
+    if (right.steps.empty()) return Conjoin({left, right});
     if (guard.empty() || o == 1) {
       pattern_ += "until_goal;";
       // "keep going until you reach b": b is the goal.
@@ -4021,6 +4044,11 @@ void ResolvePronouns(std::vector<Item>& items) {
 // the start, "in the next next state".
 void ChainTimePhrases(std::vector<Item>& items) {
   int previous = 0;  // the steps of the last clause
+  bool fronted = false;
+  // An opening time phrase scopes the rest of the command (Parse): a step
+  // after it is counted from there ("in the next step b holds, and in the
+  // step after that c holds": X (b & X c)).
+  bool scoped = false;
   for (Item& it : items) {
     if (it.conn != Conn::kNone) continue;
     Words& w = it.words;
@@ -4034,7 +4062,7 @@ void ChainTimePhrases(std::vector<Item>& items) {
       }
       const int count = CountWord(w[j - 2]);
       if (count == 0 && w[j - 2] != "the") continue;
-      const int steps = previous + std::max(count, 1);
+      const int steps = (scoped ? 0 : previous) + std::max(count, 1);
       if (previous == 0 || steps > 8) break;
       Words phrase = {"the"};
       phrase.insert(phrase.end(), static_cast<std::size_t>(steps), "next");
@@ -4047,7 +4075,12 @@ void ChainTimePhrases(std::vector<Item>& items) {
       it.atom.insert(it.atom.begin() + at, phrase.size(), -1);
       break;
     }
-    previous = CountedSteps(w);
+    // A fronted time phrase ("then in the next step, b holds") counts for
+    // the clause it opens.
+    const int own = CountedSteps(w);
+    previous = own > 0 || !fronted ? own : previous;
+    fronted = it.atoms.empty() && own > 0;
+    scoped = scoped || (fronted && &it == &items.front());
   }
 }
 
@@ -4085,19 +4118,31 @@ Words ReachedState(Words words) {
   static const WordSet kReach = {"reach",  "reaches", "reached", "enter",
                                  "enters", "arrive",  "arrives"};
   static const WordSet kTime = {"state", "point", "moment", "step", "time"};
-  static const WordSet kRelative = {"where", "from",  "in",
-                                    "at",    "after", "such"};
+  static const WordSet kRelative = {"where", "from",  "in",  "at",
+                                    "after", "such",  "when"};
   for (std::size_t k = 0; k + 4 < words.size(); ++k) {
     std::size_t at = k + 1;
     if (words[at] == "at") ++at;  // "arrive at a state"
-    if (kReach.count(words[k]) == 0 ||
-        (words[at] != "a" && words[at] != "an" && words[at] != "some") ||
+    // "a holds until a point from which b holds": until b holds.
+    const bool until = words[k] == "until" || words[k] == "till";
+    if ((kReach.count(words[k]) == 0 && !until) ||
+        (words[at] != "a" && words[at] != "an" && words[at] != "some" &&
+         (!until || words[at] != "the")) ||
         kTime.count(words[at + 1]) == 0 || at + 2 >= words.size() ||
         kRelative.count(words[at + 2]) == 0) {
       continue;
     }
     std::size_t end = at + 3;  // past "where", "from which", "such that"
-    if (words[at + 2] != "where" && end < words.size()) ++end;
+    if (words[at + 2] != "where" && words[at + 2] != "when" &&
+        end < words.size()) {
+      ++end;
+    }
+    if (until) {
+      Words out(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+      out.insert(out.end(), words.begin() + static_cast<std::ptrdiff_t>(end),
+                 words.end());
+      return out;
+    }
     // "the system never reaches a state where ...": there is no such state.
     static const WordSet kDenial = {"never", "not", "cannot", "cant"};
     Words out;

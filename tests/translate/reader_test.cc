@@ -998,6 +998,16 @@ TEST(ReaderTest, UntilsOfPropertiesAndChainedSteps) {
   ExpectReads("avoid a until b, then go to c", kABC, "!a U (b & F c)");
 }
 
+TEST(ReaderTest, ReturnsAndAvoidancesOfTheirOwnTime) {
+  // A return is a later step by its verb.
+  ExpectReads("go to a and come back to b", kAB, "F (a & F b)");
+  ExpectReads("please go to a, grab something, and return to b", kAB,
+              "F (a & F b)");
+  // The time of an avoidance is its own: b is reached once.
+  ExpectReads("avoid a at all times and reach b", kAB, "G !a & F b");
+  ExpectReads("avoid a all the time and go to b", kAB, "G !a & F b");
+}
+
 TEST(ReaderTest, NegatedConditionsAreConditions) {
   // A condition that denies its placeholder is no avoidance pattern
   // ("if you visit a, do not visit b" negates the consequent).

@@ -767,7 +767,8 @@ bool HasSequenceCue(const Command& c) {
                    "second",       "third",         "thereafter",   "via",
                    "through",      "consecutively", "successively", "from",
                    "sequential",   "past"}) ||
-         c.HasPhrase("by way of");
+         c.HasAnyPhrase({"by way of", "come back", "go back", "get back",
+                         "head back", "and return", "then return"});
 }
 
 // For consecutive landmarks of `order`, whether the later one is reached
@@ -1377,6 +1378,10 @@ std::optional<Readings> ParseCommand(const Command& c, bool allow_split) {
       Command main = Restrict(c, keep);
       // The avoidance clause is read separately; its negation must not
       // colour the main clause ("go to a then b but never c").
+      // (Nor must its time: "avoid a at all times and reach b" reaches b
+      // once.)
+      static const std::set<std::string, std::less<>> kTime = {
+          "always", "forever", "ever", "constantly", "all", "times", "time"};
       for (std::size_t i = 0; i < main.words.size(); ++i) {
         if (!IsNegationWord(main.words[i])) continue;
         main.words[i] = "~";
@@ -1384,6 +1389,11 @@ std::optional<Readings> ParseCommand(const Command& c, bool allow_split) {
             (main.words[i - 1] == "always" || main.words[i - 1] == "ever" ||
              main.words[i - 1] == "also")) {
           main.words[i - 1] = "~";
+        }
+        for (std::size_t j = i + 1; j < main.words.size() && j <= i + 6; ++j) {
+          const std::string& w = main.words[j];
+          if (w == "and" || w == "then" || w == "but" || w == "or") break;
+          if (kTime.count(w) > 0) main.words[j] = "~";
         }
       }
       // The main clause must itself be a positive mission.

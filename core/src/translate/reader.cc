@@ -698,15 +698,26 @@ class Splitter {
         anchor_next_ = next == "afterwards";
         return take(2, Conn::kThen);
       }
-      // "go to a and come back to b afterwards": a step after the one
-      // before, said at its end.
+      // "go to a and come back to b afterwards", "go to a and return to
+      // b": a step after the one before (a return is one by its verb).
       if (w == "and" && cur_has_atom_) {
         const Words ahead = ClauseWordsAt(i_ + 1);
-        if (!ahead.empty() && (ahead.back() == "afterwards" ||
-                               ahead.back() == "afterward") &&
+        const auto has = [&](std::initializer_list<std::string_view> ws) {
+          return std::any_of(ahead.begin(), ahead.end(),
+                             [&](const std::string& x) {
+                               return std::find(ws.begin(), ws.end(), x) !=
+                                      ws.end();
+                             });
+        };
+        const bool motion =
             std::any_of(ahead.begin(), ahead.end(), [](const std::string& x) {
               return MotionWords().count(x) > 0;
-            })) {
+            });
+        const bool afterwards =
+            !ahead.empty() &&
+            (ahead.back() == "afterwards" || ahead.back() == "afterward");
+        if (motion && !Negative(cur_) &&
+            (afterwards || has({"back", "return", "returns", "returning"}))) {
           return take(1, Conn::kThen);
         }
       }

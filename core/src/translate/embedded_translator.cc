@@ -767,8 +767,11 @@ bool HasSequenceCue(const Command& c) {
                    "second",       "third",         "thereafter",   "via",
                    "through",      "consecutively", "successively", "from",
                    "sequential",   "past"}) ||
-         c.HasAnyPhrase({"by way of", "come back", "go back", "get back",
-                         "head back", "and return", "then return"});
+         c.HasPhrase("by way of") ||
+         // ("go back and forth" repeats.)
+         (c.HasAnyPhrase({"come back", "go back", "get back", "head back",
+                          "and return", "then return"}) &&
+          !c.HasPhrase("back and forth"));
 }
 
 // For consecutive landmarks of `order`, whether the later one is reached

@@ -121,6 +121,19 @@ TEST(GroundingTest, MisspeltKeywordsAreNoLandmarks) {
             "go to a form b");
 }
 
+// An aside that restates ("i.e.", "e.g.") is no part of the command; a
+// requirement's "shall" stays with its lifted predicate.
+TEST(GroundingTest, AsidesGoAndShallStays) {
+  auto props = Props({"level_rises", "reactor_tripped"});
+  EXPECT_EQ(Lifted("if the level rises, the reactor shall be tripped (i.e., "
+                   "shut down) in the next step",
+                   props),
+            "if a, b shall be true in the next step");
+  auto rooms = Props({"kitchen", "lobby"});
+  EXPECT_EQ(Lifted("go to the kitchen (e.g. to eat), then the lobby", rooms),
+            "go to a, then b");
+}
+
 // The article before a unit or an adjective and its noun is no
 // proposition `a`; "visit a later" names it.
 TEST(GroundingTest, TheArticleIsNoPropositionA) {

@@ -998,6 +998,20 @@ TEST(ReaderTest, UntilsOfPropertiesAndChainedSteps) {
   ExpectReads("avoid a until b, then go to c", kABC, "!a U (b & F c)");
 }
 
+TEST(ReaderTest, RequirementsAndFairness) {
+  // A requirement's "shall" makes the bare "if" a standing rule; "must not
+  // be true" is false then ("must never" avoids for good).
+  ExpectReads("if a is true, b shall be true in the next step", kAB,
+              "G (a -> X b)");
+  ExpectReads("if a holds then b must not be true", kAB, "a -> !b");
+  ExpectReads("whenever a holds, b shall not be true", kAB, "G (a -> !b)");
+  ExpectReads("b must never be true", {"b"}, "G !b");
+  // "every process that is a infinitely often gets b infinitely often".
+  ExpectReads("every process that is a infinitely often gets its b "
+              "infinitely often",
+              kAB, "G F a -> G F b");
+}
+
 TEST(ReaderTest, ReturnsAndAvoidancesOfTheirOwnTime) {
   // A return is a later step by its verb.
   ExpectReads("go to a and come back to b", kAB, "F (a & F b)");

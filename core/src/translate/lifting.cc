@@ -98,7 +98,14 @@ std::vector<std::string> ClauseWords(std::span<const Token> tokens,
     }
   }
   if (predicate == g.end) return {};
+  // A requirement's "shall" stays ("the reactor shall be tripped" -> "b
+  // shall be true"): it makes a condition a standing rule.
+  const bool shall = std::any_of(
+      tokens.begin() + static_cast<std::ptrdiff_t>(predicate),
+      tokens.begin() + static_cast<std::ptrdiff_t>(g.end),
+      [](const Token& t) { return t.word == "shall"; });
   std::vector<std::string> out{placeholder, "is"};
+  if (shall) out = {placeholder, "shall", "be"};
   for (std::size_t i = predicate; i < g.end; ++i) {
     const std::string& w = word(i);
     if (w.ends_with("nt") && (IsCopula(w) || kAuxiliaries.count(w) > 0)) {
@@ -162,10 +169,45 @@ std::optional<Subject> SubjectOfPredicate(std::span<const Token> tokens,
   return std::nullopt;
 }
 
+// "... shall be tripped (i.e., shut down) on the next cycle": an aside in
+// parentheses that restates ("i.e.", "e.g.", "that is", "namely") is no
+// part of the command.
+std::vector<Token> WithoutAsides(std::string_view text,
+                                 std::vector<Token> tokens) {
+  auto opens = [&](std::size_t k) {
+    std::size_t at = tokens[k].span.begin;
+    while (at > 0 && text[at - 1] == ' ') --at;
+    return at > 0 && text[at - 1] == '(';
+  };
+  auto word = [&](std::size_t k) -> std::string_view {
+    return k < tokens.size() ? std::string_view(tokens[k].word) : "";
+  };
+  std::vector<Token> out;
+  for (std::size_t k = 0; k < tokens.size(); ++k) {
+    const bool aside =
+        opens(k) && ((word(k) == "i" && word(k + 1) == "e") ||
+                     (word(k) == "e" && word(k + 1) == "g") ||
+                     word(k) == "ie" || word(k) == "eg" ||
+                     word(k) == "namely" ||
+                     (word(k) == "that" && word(k + 1) == "is"));
+    if (!aside) {
+      out.push_back(std::move(tokens[k]));
+      continue;
+    }
+    const std::size_t close = text.find(')', tokens[k].span.begin);
+    if (close == std::string_view::npos) {
+      out.push_back(std::move(tokens[k]));
+      continue;
+    }
+    while (k + 1 < tokens.size() && tokens[k + 1].span.begin < close) ++k;
+  }
+  return out;
+}
+
 Result<LiftedCommand> LiftWith(std::string_view text,
                                std::span<const Landmark> landmarks,
                                const GroundingOptions& options) {
-  const std::vector<Token> tokens = Tokenize(text);
+  const std::vector<Token> tokens = WithoutAsides(text, Tokenize(text));
   auto groundings = GroundMentions(text, tokens, landmarks, options);
   if (!groundings) return Unexpected(groundings.error());
   LiftedCommand lifted;

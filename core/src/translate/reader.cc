@@ -2041,6 +2041,9 @@ Item WithNegatedLiterals(const Item& c) {
   };
   std::vector<Marker> markers;
   std::vector<bool> negated(c.words.size(), false);
+  // ("a must not be true and b true in the same step" denies the pair.)
+  const bool pair_denied =
+      HasAny(c, {"same", "simultaneously", "together", "both", "once"});
   for (std::size_t m = 1; m < c.words.size(); ++m) {
     const std::string& w = c.words[m];
     const std::string& next = m + 1 < c.words.size() ? c.words[m + 1] : "";
@@ -2048,8 +2051,11 @@ Item WithNegatedLiterals(const Item& c) {
     std::size_t verb_end = m;  // the verb chain ends before it
     if (kFalse.count(w) > 0) {
       marker.replacement = "true";
-    } else if (w == "not" && kPositive.count(next) > 0) {
-      // "not" goes
+    } else if (w == "not" &&
+               (kPositive.count(next) > 0 ||
+                (next == "be" && !pair_denied && m + 2 < c.words.size() &&
+                 kPositive.count(c.words[m + 2]) > 0))) {
+      // "not" goes ("b must not be true": b is false then)
     } else if (kNegatedCopula.count(w) > 0 && kPositive.count(next) > 0) {
       marker.replacement = w == "doesnt" || w == "dont" ? "does" : "is";
       verb_end = m + 1;
@@ -2063,7 +2069,7 @@ Item WithNegatedLiterals(const Item& c) {
     // The verb chain back to the subject: "x1 will always be false".
     // A time phrase may stand between: "x2 in the next state is false".
     std::size_t k = verb_end;
-    bool copula = false;
+    bool copula = w == "not" && next == "be" && !pair_denied;
     while (k-- > 0 && verb_end - k <= 8 && c.atom[k] < 0) {
       const std::string& v = c.words[k];
       if (kCopula.count(v) > 0 || kNegatedCopula.count(v) > 0) {
@@ -2422,6 +2428,12 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
       const Words trig(c.atoms.begin(), c.atoms.end() - 1);
       const std::string& resp = c.atoms.back();
       const std::string t = Conj(trig, false);
+      // "every process that is a infinitely often gets b infinitely
+      // often": a fairness, G F a -> G F b.
+      if (std::count(c.words.begin(), c.words.end(), "infinitely") == 2) {
+        return {{Kind::kFormula, c.atoms, false,
+                 Implies(G(F(t)), G(F(resp))), 0, "fairness"}};
+      }
       if (next) {
         return {{Kind::kFormula, c.atoms, false, G(Implies(t, X(resp))), 0,
                  "response_next"}};
@@ -3650,21 +3662,22 @@ class Composer {
         "then",      "thereafter", "before",    "beforehand",   "earlier",
         "next",      "following", "again",      "subsequently", "immediately",
         "it",        "previous",  "preceding",  "until",        "unless"};
-    std::vector<const Node*> todo = {&n.kids[1]};
-    while (!todo.empty()) {
-      const Node* k = todo.back();
-      todo.pop_back();
-      if (k->type == Node::Type::kLeaf) {
-        if (HasAny(Clause(*k), kRelative)) return false;
-        continue;
-      }
-      // (An until or an order in the consequent relates its own steps.)
-      if (k->type != Node::Type::kAnd && k->type != Node::Type::kOr) {
-        return false;
-      }
-      for (const Node& kid : k->kids) todo.push_back(&kid);
-    }
-    return true;
+    // (An until or an order in the consequent relates its own steps.)
+    return OnlyAndOr(n.kids[1]) && !AnyClauseHas(n.kids[1], kRelative);
+  }
+  // Whether n is a leaf or conjunctions and disjunctions of leaves.
+  static bool OnlyAndOr(const Node& n) {
+    return n.type == Node::Type::kLeaf ||
+           ((n.type == Node::Type::kAnd || n.type == Node::Type::kOr) &&
+            std::all_of(n.kids.begin(), n.kids.end(),
+                        [](const Node& k) { return OnlyAndOr(k); }));
+  }
+  // Whether a clause under n has one of `words`.
+  bool AnyClauseHas(const Node& n, const WordSet& words) const {
+    if (n.type == Node::Type::kLeaf) return HasAny(Clause(n), words);
+    return std::any_of(n.kids.begin(), n.kids.end(), [&](const Node& k) {
+      return AnyClauseHas(k, words);
+    });
   }
 
   Mission CondMission(const Node& n, bool under_cond) {
@@ -3785,11 +3798,14 @@ class Composer {
         eventual.rfind("F ", 0) == 0 &&
         !Temporal(std::string(eventual.substr(2)), true);
     // (A relation to the previous step is one of every step but the first.)
+    // (A requirement's "shall" holds at every step: "if the level rises,
+    // the reactor shall be tripped".)
     const bool statement = (n.conn == Conn::kIf || n.conn == Conn::kIff) &&
                            !n.every_step && !earlier_result &&
                            !previous(n.kids[0]) && !response_pattern &&
                            AllSpec(n.kids[0]) && AllSpec(n.kids[1]) &&
-                           !HasAny(condition, {"ever"});
+                           !HasAny(condition, {"ever"}) &&
+                           !AnyClauseHas(n.kids[1], {"shall"});
     const bool standing =
         !under_cond && !at_start && (!framed_ || EveryStep(n.conn)) &&
         (EveryStep(n.conn) || (n.conn == Conn::kIff && !statement) ||

@@ -1030,6 +1030,8 @@ TEST(ReaderTest, NegatedConditionsAreConditions) {
   ExpectReads("if a does not hold, go to b", kAB, "G (!a -> F b)");
   ExpectReads("whenever a isnt sounding, return to b", kAB, "G (!a -> F b)");
   ExpectReads("if a is not true, do not enter b", kAB, "G (!a -> G !b)");
+  // A consequent that states a value is no mission reaction (no "F").
+  ExpectReads("if you a then you are b", kAB, "G (a -> b)");
   // The consequent's negation is still the avoidance.
   ExpectReads("if you go to a you can never go to b after that", kAB,
               "G (a -> X G !b)");

@@ -1477,8 +1477,8 @@ std::optional<Readings> ParseButClause(const Command& c) {
 // "if a is not true, go to b", "when a is false, then ...": a condition that
 // denies its placeholder. The Lang2LTL patterns negate consequents only
 // ("if you visit a, do not visit b"), so none of them reads such a command.
-bool NegatedCondition(std::string_view lifted_text,
-                      std::span<const std::string> placeholders) {
+// The lifted words, lower case, with ",", ";" and "." as "," tokens.
+std::vector<std::string> WordsAndBreaks(std::string_view lifted_text) {
   std::vector<std::string> words;
   std::string w;
   for (char ch : lifted_text) {
@@ -1493,6 +1493,40 @@ bool NegatedCondition(std::string_view lifted_text,
     }
   }
   if (!w.empty()) words.push_back(std::move(w));
+  return words;
+}
+
+// "if you win a then you are b", "if a holds then b is true": a condition
+// whose consequent states a value and moves nowhere. The Lang2LTL
+// reactions are missions ("if you visit a then go to b").
+bool ConditionalStatement(std::string_view lifted_text) {
+  static const std::set<std::string, std::less<>> kMotion = {
+      "go",    "visit", "reach",  "head",  "move",   "navigate", "return",
+      "come",  "travel", "fly",   "drive", "walk",   "enter",    "leave",
+      "stay",  "avoid", "proceed", "get",  "find",   "explore",  "patrol",
+      "wait",  "remain", "keep",  "pass",  "visited", "reached", "visiting"};
+  static const std::set<std::string, std::less<>> kState = {
+      "is", "are", "be", "was", "were", "becomes", "become", "holds", "hold",
+      "true", "false"};
+  const std::vector<std::string> words = WordsAndBreaks(lifted_text);
+  if (words.empty() || (words[0] != "if" && words[0] != "when")) return false;
+  const auto then = std::find(words.begin(), words.end(), "then");
+  if (then == words.end()) return false;
+  // ("if a happens only and only then is b allowed to happen next" is the
+  // grammar's equivalence.)
+  bool state = false;
+  for (const std::string& w : words) {
+    if (kMotion.count(w) > 0 || w == "only" || w == "allowed") return false;
+  }
+  for (auto it = then + 1; it != words.end(); ++it) {
+    state = state || kState.count(*it) > 0;
+  }
+  return state;
+}
+
+bool NegatedCondition(std::string_view lifted_text,
+                      std::span<const std::string> placeholders) {
+  const std::vector<std::string> words = WordsAndBreaks(lifted_text);
   for (std::size_t i = 0; i < words.size(); ++i) {
     if (words[i] != "if" && words[i] != "when" && words[i] != "whenever") {
       continue;
@@ -1533,7 +1567,10 @@ namespace internal {
 
 Readings ReadPatterns(std::string_view lifted_text,
                       std::span<const std::string> placeholders) {
-  if (NegatedCondition(lifted_text, placeholders)) return {};
+  if (NegatedCondition(lifted_text, placeholders) ||
+      ConditionalStatement(lifted_text)) {
+    return {};
+  }
   Command c;
   // Lifted text has no punctuation; a caller's commas and stops separate
   // words like spaces.

@@ -1012,6 +1012,19 @@ TEST(ReaderTest, RequirementsAndFairness) {
               kAB, "G F a -> G F b");
 }
 
+TEST(ReaderTest, QuantifiedListsAndBaseFormHolds) {
+  // "any of" a list is one of them, its commas included.
+  ExpectReads("if any of a, b and c is true, d is true", kABCD,
+              "(a | b | c) -> d");
+  ExpectReads("if any of a, b, c is true, d will be true at some point and "
+              "stay true thereafter",
+              kABCD, "(a | b | c) -> F (d & G d)");
+  ExpectReads("never visit any of a and b", kAB, "G !a & G !b");
+  // A hold in its base form after a modal goes on from the change.
+  ExpectReads("d will become true and remain true", {"d"}, "F (d & G d)");
+  ExpectReads("go to a and stay in a", kAB, "F G a");
+}
+
 TEST(ReaderTest, ReturnsAndAvoidancesOfTheirOwnTime) {
   // A return is a later step by its verb.
   ExpectReads("go to a and come back to b", kAB, "F (a & F b)");

@@ -613,9 +613,14 @@ class Splitter {
     }
     if (w == ",") {
       // A leading condition ends at its comma: "whenever a, b ...".
+      // ("if any of a, b, c is true": a quantified list goes on.)
       const bool list_goes_on =
-          IsAtom(i_ + 1) && (Word(i_ + 2) == "," || Word(i_ + 2) == "and" ||
-                             Word(i_ + 2) == "or");
+          IsAtom(i_ + 1) &&
+          (Word(i_ + 2) == "," || Word(i_ + 2) == "and" ||
+           Word(i_ + 2) == "or" ||
+           (!cur_has_verb_ &&
+            HasAnyPhrase(cur_, {"any of", "one of", "all of", "each of",
+                                "none of", "both of"})));
       if (in_condition_ && cur_has_atom_ && IsAtom(i_ + 1) && !list_goes_on) {
         return take(1, Conn::kThen);
       }
@@ -757,6 +762,23 @@ class Splitter {
         }
         return take(1, later ? Conn::kThen : Conn::kAnd);
       }
+      // "a becomes true and stays true": the hold starts where the change
+      // happens; "a is true now and false in the next state". (Before the
+      // imperative "and stay in b" below: a state's subject goes on.)
+      if (w == "and" && ValueChainGoesOnAt(i_)) {
+        pending_subject_ = ItSubject() ? "it" : cur_.atoms.front();
+        if (HoldWords().count(next) > 0) {
+          // ("a will become true and remain true": the subject's verb.)
+          if (next == "stay" || next == "remain") w_[i_ + 1] = next + "s";
+          anchor_next_ = true;
+          return take(1, Conn::kThen);
+        }
+        if (IsTimeWord(Word(i_ + 2)) || Word(i_ + 2) == "again") {
+          pending_copula_ = true;
+          return take(1, Conn::kAnd);
+        }
+        pending_subject_.clear();
+      }
       if (w == "and" && cur_has_atom_ && OnsetWords().count(next) > 0 &&
           next != "you") {
         return take(1, Conn::kAnd);
@@ -770,20 +792,6 @@ class Splitter {
           kCopula.count(next) > 0) {
         pending_subject_ = cur_.atoms.front();
         return take(1, Conn::kAnd);
-      }
-      // "a becomes true and stays true": the hold starts where the change
-      // happens; "a is true now and false in the next state".
-      if (w == "and" && ValueChainGoesOnAt(i_)) {
-        pending_subject_ = ItSubject() ? "it" : cur_.atoms.front();
-        if (HoldWords().count(next) > 0) {
-          anchor_next_ = true;
-          return take(1, Conn::kThen);
-        }
-        if (IsTimeWord(Word(i_ + 2)) || Word(i_ + 2) == "again") {
-          pending_copula_ = true;
-          return take(1, Conn::kAnd);
-        }
-        pending_subject_.clear();
       }
       return std::nullopt;
     }
@@ -1719,9 +1727,12 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     listed_or = listed_or ||
                 (c.words[i] == "or" && (i == 0 || c.words[i - 1] != "sooner"));
   }
+  // ("if any of a, b and c is true": one of them; "avoid any of a and b"
+  // avoids each.)
   const bool one_of =
       order.size() >= 2 &&
-      (HasAnyPhrase(c, {"one of", "either"}) || (listed_or && !neg));
+      (HasAnyPhrase(c, {"one of", "either"}) ||
+       ((listed_or || HasPhrase(c, "any of")) && !neg));
   const bool at_most_one =
       order.size() >= 2 &&
       HasAnyPhrase(c, {"at most one", "no two", "only one of", "never two",
@@ -3998,7 +4009,10 @@ void ResolvePronouns(std::vector<Item>& items) {
         "turns",  "becomes", "remains", "stays",   "holds",
         "switches", "changes", "goes",  "is",      "keeps",
         "returns", "occurs", "happens", "will",    "must",
+        "stay",   "remain",  "become",  "turn",    "hold",
         "never"};  // "and never afterwards"
+    // (The base forms after a modal: "b will be true at some point and
+    // stay true thereafter".)
     // (The subject of a main clause: "b is false until a holds, and then
     // becomes true" speaks of b.)
     if (it.atoms.empty() && subject != nullptr && subject->atoms.size() == 1 &&

@@ -1025,6 +1025,18 @@ TEST(ReaderTest, QuantifiedListsAndBaseFormHolds) {
   ExpectReads("go to a and stay in a", kAB, "F G a");
 }
 
+TEST(ReaderTest, ValuesNowAndAfterwards) {
+  // A value now and the other one afterwards: from the next step on (it
+  // was read as a visit, or as both values at once).
+  ExpectReads("a is true now and false afterwards", {"a"}, "a & X G !a");
+  ExpectReads("a is false initially and true thereafter", {"a"},
+              "!a & X G a");
+  ExpectReads("a is true, after which a is false forever", {"a"},
+              "a & X G !a");
+  // The same value from the step on.
+  ExpectReads("a becomes true and stays true forever", {"a"}, "F G a");
+}
+
 TEST(ReaderTest, ReturnsAndAvoidancesOfTheirOwnTime) {
   // A return is a later step by its verb.
   ExpectReads("go to a and come back to b", kAB, "F (a & F b)");

@@ -777,6 +777,18 @@ class Splitter {
           pending_copula_ = true;
           return take(1, Conn::kAnd);
         }
+        // "a is true now and false afterwards": from the next step on.
+        static const WordSet kFromThen = {"afterwards", "afterward",
+                                          "thereafter", "forever", "from"};
+        if (kFromThen.count(Word(i_ + 2)) > 0) {
+          // (Its "afterwards" is every later step, not some later one.)
+          if (Word(i_ + 2).starts_with("afterward")) {
+            w_[i_ + 2] = "thereafter";
+          }
+          pending_copula_ = true;
+          anchor_next_ = true;
+          return take(1, Conn::kThen);
+        }
         pending_subject_.clear();
       }
       if (w == "and" && cur_has_atom_ && OnsetWords().count(next) > 0 &&
@@ -3448,11 +3460,13 @@ class Composer {
       if ((scope == 1 || Anchored(k) || stays_on) && !out.steps.empty()) {
         Step& at = out.steps.back();
         for (std::string& c : m.constraints) {
-          // "a holds now and never afterwards": what the step reaches is
-          // denied only after it.
-          const bool denies_the_step = Anchored(k) && !stays_on &&
-                                       c.find('!') != std::string::npos &&
-                                       Names(at.event, Clause(k).atoms);
+          // "a holds now and never afterwards", "a is false initially and
+          // true thereafter": the other value of the step's own atom holds
+          // only after it (the same value holds from the step on).
+          const bool denies_the_step =
+              Names(at.event, Clause(k).atoms) &&
+              (c.find('!') != std::string::npos) !=
+                  (at.event.find('!') != std::string::npos);
           at.scoped.push_back(denies_the_step ? X(c) : std::move(c));
         }
         m.constraints.clear();

@@ -1035,6 +1035,9 @@ TEST(ReaderTest, ValuesNowAndAfterwards) {
               "a & X G !a");
   // The same value from the step on.
   ExpectReads("a becomes true and stays true forever", {"a"}, "F G a");
+  // "there is a step after which": from some point on.
+  ExpectReads("there is a step after which a never holds", {"a"}, "F G !a");
+  ExpectReads("there is a point from which a holds forever", {"a"}, "F G a");
 }
 
 TEST(ReaderTest, ReturnsAndAvoidancesOfTheirOwnTime) {

@@ -4180,7 +4180,8 @@ Words ReachedState(Words words) {
     if (words[at] == "at") ++at;  // "arrive at a state"
     // "a holds until a point from which b holds": until b holds.
     const bool until = words[k] == "until" || words[k] == "till";
-    if ((kReach.count(words[k]) == 0 && !until) ||
+    const bool there_is = k > 0 && words[k - 1] == "there" && words[k] == "is";
+    if ((kReach.count(words[k]) == 0 && !until && !there_is) ||
         (words[at] != "a" && words[at] != "an" && words[at] != "some" &&
          (!until || words[at] != "the")) ||
         kTime.count(words[at + 1]) == 0 || at + 2 >= words.size() ||
@@ -4191,6 +4192,18 @@ Words ReachedState(Words words) {
     if (words[at + 2] != "where" && words[at + 2] != "when" &&
         end < words.size()) {
       ++end;
+    }
+    // "there is a step after which a never holds": from some point on
+    // ("there is a state where ..." reads as it is).
+    if (there_is && words[at + 2] != "after" && words[at + 2] != "from") {
+      continue;
+    }
+    if (there_is) {
+      Words out(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(k) - 1);
+      out.insert(out.end(), {"from", "some", "point", "on", ","});
+      out.insert(out.end(), words.begin() + static_cast<std::ptrdiff_t>(end),
+                 words.end());
+      return out;
     }
     if (until) {
       Words out(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(k) + 1);

@@ -919,33 +919,36 @@ TEST(ReaderTest, OwnTimesSubjectsAndSteps) {
               "G (a -> G !b)");
   ExpectReads("eventually a becomes false for good", {"a"}, "F G !a");
   // An until whose goal is said not to be required is weak.
-  ExpectReads("b stays true until c occurs, although c is not required to "
-              "ever occur",
-              kBC, "b W c");
+  ExpectReads(
+      "b stays true until c occurs, although c is not required to "
+      "ever occur",
+      kBC, "b W c");
   // An event denied at that same step is a state then, not an avoidance;
   // a clause opening with its verb shares the consequent's subject.
-  ExpectReads("whenever a is asserted, b is not asserted in that same step, "
-              "and c holds until b is asserted",
-              kABC, "G (a -> (!b & (c U b)))");
-  ExpectReads("whenever a occurs, b does not occur in that same step but "
-              "occurs at some later step",
-              kAB, "G (a -> (!b & X F b))");
+  ExpectReads(
+      "whenever a is asserted, b is not asserted in that same step, "
+      "and c holds until b is asserted",
+      kABC, "G (a -> (!b & (c U b)))");
+  ExpectReads(
+      "whenever a occurs, b does not occur in that same step but "
+      "occurs at some later step",
+      kAB, "G (a -> (!b & X F b))");
   // Robot steps: a patrol repeats; staying at the place just reached is
   // for good from then on; a trailing "afterwards" orders the steps.
   ExpectReads("patrol a, b and c continuously", kABC, "G F a & G F b & G F c");
   ExpectReads("head to b through a, then stay at b", kAB, "F (a & F G b)");
   ExpectReads("go to a, then b, and then stay at b", kAB, "F (a & F G b)");
   ExpectReads("walk along a to b", kAB, "F (a & F b)");
-  ExpectReads("go to a and come back to b afterwards, staying off c the "
-              "whole time",
-              kABC, "F (a & F b) & G !c");
+  ExpectReads(
+      "go to a and come back to b afterwards, staying off c the "
+      "whole time",
+      kABC, "F (a & F b) & G !c");
 }
 
 TEST(ReaderTest, EverConditionsAndLaterSteps) {
   // "ever" in a condition whose consequent speaks of no step of its own
   // is a property of the trace; one that refers back is a rule.
-  ExpectReads("if a ever holds, then b holds at some point", kAB,
-              "F a -> F b");
+  ExpectReads("if a ever holds, then b holds at some point", kAB, "F a -> F b");
   ExpectReads("if a ever holds, b holds at the same time", kAB, "G (a -> b)");
   ExpectReads("if a is ever true, b becomes true afterwards", kAB,
               "G (a -> F b)");
@@ -954,9 +957,10 @@ TEST(ReaderTest, EverConditionsAndLaterSteps) {
               "F (a & X F b)");
   ExpectReads("eventually a holds and at some later step b holds", kAB,
               "F (a & X F b)");
-  ExpectReads("eventually a holds, at some later step b holds, and at some "
-              "later step c holds",
-              kABC, "F (a & X F (b & X F c))");
+  ExpectReads(
+      "eventually a holds, at some later step b holds, and at some "
+      "later step c holds",
+      kABC, "F (a & X F (b & X F c))");
 }
 
 TEST(ReaderTest, PropertiesBesideAConditionsConsequent) {
@@ -982,16 +986,18 @@ TEST(ReaderTest, UntilsOfPropertiesAndChainedSteps) {
   ExpectReads("a holds until a point from which b holds until c holds", kABC,
               "a U (b U c)");
   // A counted step of "exactly one of".
-  ExpectReads("each time a holds, exactly one of b and c holds in the next "
-              "step",
-              kABC, "G (a -> X ((b | c) & !(b & c)))");
+  ExpectReads(
+      "each time a holds, exactly one of b and c holds in the next "
+      "step",
+      kABC, "G (a -> X ((b | c) & !(b & c)))");
   ExpectReads("exactly one of a and b is true at all times", kAB,
               "G ((a | b) & !(a & b))");
   // "the step after that" counts from a fronted time phrase too, and
   // within an opening one's scope from there.
-  ExpectReads("a holds, then in the next step b holds, and in the step after "
-              "that c holds",
-              kABC, "a & X b & X X c");
+  ExpectReads(
+      "a holds, then in the next step b holds, and in the step after "
+      "that c holds",
+      kABC, "a & X b & X X c");
   ExpectReads("in the next step b holds, and in the step after that c holds",
               kBC, "X b & X X c");
   // A place avoided until another, then a third.
@@ -1007,18 +1013,20 @@ TEST(ReaderTest, RequirementsAndFairness) {
   ExpectReads("whenever a holds, b shall not be true", kAB, "G (a -> !b)");
   ExpectReads("b must never be true", {"b"}, "G !b");
   // "every process that is a infinitely often gets b infinitely often".
-  ExpectReads("every process that is a infinitely often gets its b "
-              "infinitely often",
-              kAB, "G F a -> G F b");
+  ExpectReads(
+      "every process that is a infinitely often gets its b "
+      "infinitely often",
+      kAB, "G F a -> G F b");
 }
 
 TEST(ReaderTest, QuantifiedListsAndBaseFormHolds) {
   // "any of" a list is one of them, its commas included.
   ExpectReads("if any of a, b and c is true, d is true", kABCD,
               "(a | b | c) -> d");
-  ExpectReads("if any of a, b, c is true, d will be true at some point and "
-              "stay true thereafter",
-              kABCD, "(a | b | c) -> F (d & G d)");
+  ExpectReads(
+      "if any of a, b, c is true, d will be true at some point and "
+      "stay true thereafter",
+      kABCD, "(a | b | c) -> F (d & G d)");
   ExpectReads("never visit any of a and b", kAB, "G !a & G !b");
   // A hold in its base form after a modal goes on from the change.
   ExpectReads("d will become true and remain true", {"d"}, "F (d & G d)");
@@ -1029,10 +1037,8 @@ TEST(ReaderTest, ValuesNowAndAfterwards) {
   // A value now and the other one afterwards: from the next step on (it
   // was read as a visit, or as both values at once).
   ExpectReads("a is true now and false afterwards", {"a"}, "a & X G !a");
-  ExpectReads("a is false initially and true thereafter", {"a"},
-              "!a & X G a");
-  ExpectReads("a is true, after which a is false forever", {"a"},
-              "a & X G !a");
+  ExpectReads("a is false initially and true thereafter", {"a"}, "!a & X G a");
+  ExpectReads("a is true, after which a is false forever", {"a"}, "a & X G !a");
   // The same value from the step on.
   ExpectReads("a becomes true and stays true forever", {"a"}, "F G a");
   // "there is a step after which": from some point on.

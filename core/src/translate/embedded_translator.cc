@@ -1488,8 +1488,8 @@ std::vector<std::string> WordsAndBreaks(std::string_view lifted_text) {
       w.clear();
       if (mark) words.emplace_back(",");
     } else {
-      w.push_back(static_cast<char>(
-          std::tolower(static_cast<unsigned char>(ch))));
+      w.push_back(
+          static_cast<char>(std::tolower(static_cast<unsigned char>(ch))));
     }
   }
   if (!w.empty()) words.push_back(std::move(w));
@@ -1501,13 +1501,13 @@ std::vector<std::string> WordsAndBreaks(std::string_view lifted_text) {
 // reactions are missions ("if you visit a then go to b").
 bool ConditionalStatement(std::string_view lifted_text) {
   static const std::set<std::string, std::less<>> kMotion = {
-      "go",    "visit", "reach",  "head",  "move",   "navigate", "return",
-      "come",  "travel", "fly",   "drive", "walk",   "enter",    "leave",
-      "stay",  "avoid", "proceed", "get",  "find",   "explore",  "patrol",
-      "wait",  "remain", "keep",  "pass",  "visited", "reached", "visiting"};
+      "go",   "visit",  "reach",   "head",  "move",    "navigate", "return",
+      "come", "travel", "fly",     "drive", "walk",    "enter",    "leave",
+      "stay", "avoid",  "proceed", "get",   "find",    "explore",  "patrol",
+      "wait", "remain", "keep",    "pass",  "visited", "reached",  "visiting"};
   static const std::set<std::string, std::less<>> kState = {
-      "is", "are", "be", "was", "were", "becomes", "become", "holds", "hold",
-      "true", "false"};
+      "is",     "are",   "be",   "was",  "were", "becomes",
+      "become", "holds", "hold", "true", "false"};
   const std::vector<std::string> words = WordsAndBreaks(lifted_text);
   if (words.empty() || (words[0] != "if" && words[0] != "when")) return false;
   const auto then = std::find(words.begin(), words.end(), "then");
@@ -1535,8 +1535,8 @@ bool NegatedCondition(std::string_view lifted_text,
     // right after the condition's last word ("if a is not true go to b"):
     // "if you go to a you can never go to b" runs on into its consequent.)
     static const std::set<std::string, std::less<>> kOrder = {
-        "go", "head", "return", "fly", "move", "navigate", "drive", "walk",
-        "proceed"};
+        "go",       "head",  "return", "fly",    "move",
+        "navigate", "drive", "walk",   "proceed"};
     static const std::set<std::string, std::less<>> kClauseEnd = {
         "true", "false", "hold", "holds", "on", "off", "open", "closed"};
     auto ends = [&](std::size_t k) {

@@ -100,10 +100,10 @@ std::vector<std::string> ClauseWords(std::span<const Token> tokens,
   if (predicate == g.end) return {};
   // A requirement's "shall" stays ("the reactor shall be tripped" -> "b
   // shall be true"): it makes a condition a standing rule.
-  const bool shall = std::any_of(
-      tokens.begin() + static_cast<std::ptrdiff_t>(predicate),
-      tokens.begin() + static_cast<std::ptrdiff_t>(g.end),
-      [](const Token& t) { return t.word == "shall"; });
+  const bool shall =
+      std::any_of(tokens.begin() + static_cast<std::ptrdiff_t>(predicate),
+                  tokens.begin() + static_cast<std::ptrdiff_t>(g.end),
+                  [](const Token& t) { return t.word == "shall"; });
   std::vector<std::string> out{placeholder, "is"};
   if (shall) out = {placeholder, "shall", "be"};
   for (std::size_t i = predicate; i < g.end; ++i) {
@@ -184,12 +184,11 @@ std::vector<Token> WithoutAsides(std::string_view text,
   };
   std::vector<Token> out;
   for (std::size_t k = 0; k < tokens.size(); ++k) {
-    const bool aside =
-        opens(k) && ((word(k) == "i" && word(k + 1) == "e") ||
-                     (word(k) == "e" && word(k + 1) == "g") ||
-                     word(k) == "ie" || word(k) == "eg" ||
-                     word(k) == "namely" ||
-                     (word(k) == "that" && word(k + 1) == "is"));
+    const bool aside = opens(k) && ((word(k) == "i" && word(k + 1) == "e") ||
+                                    (word(k) == "e" && word(k + 1) == "g") ||
+                                    word(k) == "ie" || word(k) == "eg" ||
+                                    word(k) == "namely" ||
+                                    (word(k) == "that" && word(k + 1) == "is"));
     if (!aside) {
       out.push_back(std::move(tokens[k]));
       continue;

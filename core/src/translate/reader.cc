@@ -708,16 +708,14 @@ class Splitter {
       if (w == "and" && cur_has_atom_) {
         const Words ahead = ClauseWordsAt(i_ + 1);
         const auto has = [&](std::initializer_list<std::string_view> ws) {
-          return std::any_of(ahead.begin(), ahead.end(),
-                             [&](const std::string& x) {
-                               return std::find(ws.begin(), ws.end(), x) !=
-                                      ws.end();
-                             });
+          return std::any_of(
+              ahead.begin(), ahead.end(), [&](const std::string& x) {
+                return std::find(ws.begin(), ws.end(), x) != ws.end();
+              });
         };
-        const bool motion =
-            std::any_of(ahead.begin(), ahead.end(), [](const std::string& x) {
-              return MotionWords().count(x) > 0;
-            });
+        const bool motion = std::any_of(
+            ahead.begin(), ahead.end(),
+            [](const std::string& x) { return MotionWords().count(x) > 0; });
         const bool afterwards =
             !ahead.empty() &&
             (ahead.back() == "afterwards" || ahead.back() == "afterward");
@@ -1269,11 +1267,11 @@ class Splitter {
     if (n < 5 || items[n - 2].conn == Conn::kNone) return items;
     const Item& last = items[n - 1];
     if (last.conn != Conn::kNone || last.atoms.size() != 1 ||
-        !HasAnyPhrase(last, {"need not", "neednt", "does not have to",
-                             "doesnt have to", "does not need to",
-                             "doesnt need to", "may never", "might never",
-                             "not required to", "never required to",
-                             "not obliged to", "not guaranteed to"})) {
+        !HasAnyPhrase(
+            last, {"need not", "neednt", "does not have to", "doesnt have to",
+                   "does not need to", "doesnt need to", "may never",
+                   "might never", "not required to", "never required to",
+                   "not obliged to", "not guaranteed to"})) {
       return items;
     }
     for (std::size_t k = n - 2; k-- > 1;) {
@@ -1742,9 +1740,8 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   // ("if any of a, b and c is true": one of them; "avoid any of a and b"
   // avoids each.)
   const bool one_of =
-      order.size() >= 2 &&
-      (HasAnyPhrase(c, {"one of", "either"}) ||
-       ((listed_or || HasPhrase(c, "any of")) && !neg));
+      order.size() >= 2 && (HasAnyPhrase(c, {"one of", "either"}) ||
+                            ((listed_or || HasPhrase(c, "any of")) && !neg));
   const bool at_most_one =
       order.size() >= 2 &&
       HasAnyPhrase(c, {"at most one", "no two", "only one of", "never two",
@@ -2040,8 +2037,8 @@ Item WithNegatedLiterals(const Item& c) {
   static const WordSet kFalse = {"false",      "low",      "unset",   "off",
                                  "deasserted", "disabled", "inactive"};
   static const WordSet kPositive = {
-      "true",  "high",  "set",     "on",       "active",   "open",
-      "valid", "ready", "hold",    "holds",    "enabled",  "asserted",
+      "true",  "high",   "set",    "on",      "active",  "open",
+      "valid", "ready",  "hold",   "holds",   "enabled", "asserted",
       "occur", "occurs", "happen", "happens", "present", "raised"};
   static const WordSet kNegatedCopula = {"isnt", "arent", "wasnt", "doesnt",
                                          "dont"};
@@ -2393,8 +2390,8 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   const std::size_t lead = !c.words.empty() && c.words[0] == "and" ? 1 : 0;
   const bool eventually_the_list =
       c.words.size() > lead + 3 && c.words[lead] == "eventually" &&
-      c.atom[lead + 1] >= 0 && c.words[lead + 2] == "and" && state &&
-      !motion && !HasAny(c, {"or", "each", "both", "either"});
+      c.atom[lead + 1] >= 0 && c.words[lead + 2] == "and" && state && !motion &&
+      !HasAny(c, {"or", "each", "both", "either"});
   const bool at_once =
       eventually_the_list ||
       (together &&
@@ -2454,8 +2451,8 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
       // "every process that is a infinitely often gets b infinitely
       // often": a fairness, G F a -> G F b.
       if (std::count(c.words.begin(), c.words.end(), "infinitely") == 2) {
-        return {{Kind::kFormula, c.atoms, false,
-                 Implies(G(F(t)), G(F(resp))), 0, "fairness"}};
+        return {{Kind::kFormula, c.atoms, false, Implies(G(F(t)), G(F(resp))),
+                 0, "fairness"}};
       }
       if (next) {
         return {{Kind::kFormula, c.atoms, false, G(Implies(t, X(resp))), 0,
@@ -2981,11 +2978,13 @@ class Composer {
     auto plain_state = [&](const Item& it) {
       return it.conn == Conn::kNone && !it.atoms.empty() &&
              HasAny(it, StateWords()) && !HasAny(it, MotionWords()) &&
-             !HasAny(it, {"eventually", "always", "never", "finally", "later",
-                          "forever", "next", "not", "every", "each", "all",
-                          "some", "infinitely", "thereafter", "afterwards",
-                          "again", "ever", "permanently", "continuously",
-                          "constantly", "globally", "sometime"});
+             !HasAny(it,
+                     {"eventually", "always",      "never",        "finally",
+                      "later",      "forever",     "next",         "not",
+                      "every",      "each",        "all",          "some",
+                      "infinitely", "thereafter",  "afterwards",   "again",
+                      "ever",       "permanently", "continuously", "constantly",
+                      "globally",   "sometime"});
     };
     // (A clause of its own time is no goal state: "a holds until b holds,
     // or c holds at every step".)
@@ -3026,10 +3025,9 @@ class Composer {
           items_[k - 1].conn == Conn::kNone &&
           StatesAProperty(items_[k - 1].words) && opening < after.size() &&
           kAlways.count(after[opening]) > 0 && StatesAProperty(after);
-      if (own_time ||
-          ((j == Conn::kAnd || j == Conn::kThen) &&
-           (nxt == Conn::kIf || nxt == Conn::kWhenever ||
-            nxt == Conn::kWhile || nxt == Conn::kWhen))) {
+      if (own_time || ((j == Conn::kAnd || j == Conn::kThen) &&
+                       (nxt == Conn::kIf || nxt == Conn::kWhenever ||
+                        nxt == Conn::kWhile || nxt == Conn::kWhen))) {
         Node n;
         n.type = Node::Type::kAnd;
         n.kids = {ParseLeading(lo, k), Parse(k + 1, hi)};
@@ -3683,10 +3681,10 @@ class Composer {
       return false;
     }
     static const WordSet kRelative = {
-        "same",      "after",     "afterwards", "afterward",    "later",
-        "then",      "thereafter", "before",    "beforehand",   "earlier",
-        "next",      "following", "again",      "subsequently", "immediately",
-        "it",        "previous",  "preceding",  "until",        "unless"};
+        "same", "after",      "afterwards", "afterward",    "later",
+        "then", "thereafter", "before",     "beforehand",   "earlier",
+        "next", "following",  "again",      "subsequently", "immediately",
+        "it",   "previous",   "preceding",  "until",        "unless"};
     // (An until or an order in the consequent relates its own steps.)
     return OnlyAndOr(n.kids[1]) && !AnyClauseHas(n.kids[1], kRelative);
   }
@@ -3700,9 +3698,8 @@ class Composer {
   // Whether a clause under n has one of `words`.
   bool AnyClauseHas(const Node& n, const WordSet& words) const {
     if (n.type == Node::Type::kLeaf) return HasAny(Clause(n), words);
-    return std::any_of(n.kids.begin(), n.kids.end(), [&](const Node& k) {
-      return AnyClauseHas(k, words);
-    });
+    return std::any_of(n.kids.begin(), n.kids.end(),
+                       [&](const Node& k) { return AnyClauseHas(k, words); });
   }
 
   Mission CondMission(const Node& n, bool under_cond) {
@@ -3825,12 +3822,11 @@ class Composer {
     // (A relation to the previous step is one of every step but the first.)
     // (A requirement's "shall" holds at every step: "if the level rises,
     // the reactor shall be tripped".)
-    const bool statement = (n.conn == Conn::kIf || n.conn == Conn::kIff) &&
-                           !n.every_step && !earlier_result &&
-                           !previous(n.kids[0]) && !response_pattern &&
-                           AllSpec(n.kids[0]) && AllSpec(n.kids[1]) &&
-                           !HasAny(condition, {"ever"}) &&
-                           !AnyClauseHas(n.kids[1], {"shall"});
+    const bool statement =
+        (n.conn == Conn::kIf || n.conn == Conn::kIff) && !n.every_step &&
+        !earlier_result && !previous(n.kids[0]) && !response_pattern &&
+        AllSpec(n.kids[0]) && AllSpec(n.kids[1]) &&
+        !HasAny(condition, {"ever"}) && !AnyClauseHas(n.kids[1], {"shall"});
     const bool standing =
         !under_cond && !at_start && (!framed_ || EveryStep(n.conn)) &&
         (EveryStep(n.conn) || (n.conn == Conn::kIff && !statement) ||
@@ -4020,11 +4016,10 @@ void ResolvePronouns(std::vector<Item>& items) {
     // "a is on for a while, and then turns off and stays off": a clause
     // that opens with its verb shares the subject of the one before it.
     static const WordSet kVerbFirst = {
-        "turns",  "becomes", "remains", "stays",   "holds",
-        "switches", "changes", "goes",  "is",      "keeps",
-        "returns", "occurs", "happens", "will",    "must",
-        "stay",   "remain",  "become",  "turn",    "hold",
-        "never"};  // "and never afterwards"
+        "turns",   "becomes", "remains", "stays", "holds",   "switches",
+        "changes", "goes",    "is",      "keeps", "returns", "occurs",
+        "happens", "will",    "must",    "stay",  "remain",  "become",
+        "turn",    "hold",    "never"};  // "and never afterwards"
     // (The base forms after a modal: "b will be true at some point and
     // stay true thereafter".)
     // (The subject of a main clause: "b is false until a holds, and then
@@ -4173,8 +4168,8 @@ Words ReachedState(Words words) {
   static const WordSet kReach = {"reach",  "reaches", "reached", "enter",
                                  "enters", "arrive",  "arrives"};
   static const WordSet kTime = {"state", "point", "moment", "step", "time"};
-  static const WordSet kRelative = {"where", "from",  "in",  "at",
-                                    "after", "such",  "when"};
+  static const WordSet kRelative = {"where", "from", "in",  "at",
+                                    "after", "such", "when"};
   for (std::size_t k = 0; k + 4 < words.size(); ++k) {
     std::size_t at = k + 1;
     if (words[at] == "at") ++at;  // "arrive at a state"
@@ -4199,14 +4194,16 @@ Words ReachedState(Words words) {
       continue;
     }
     if (there_is) {
-      Words out(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(k) - 1);
+      Words out(words.begin(),
+                words.begin() + static_cast<std::ptrdiff_t>(k) - 1);
       out.insert(out.end(), {"from", "some", "point", "on", ","});
       out.insert(out.end(), words.begin() + static_cast<std::ptrdiff_t>(end),
                  words.end());
       return out;
     }
     if (until) {
-      Words out(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+      Words out(words.begin(),
+                words.begin() + static_cast<std::ptrdiff_t>(k) + 1);
       out.insert(out.end(), words.begin() + static_cast<std::ptrdiff_t>(end),
                  words.end());
       return out;

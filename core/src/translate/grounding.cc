@@ -591,7 +591,11 @@ class Matcher {
 };
 
 std::string Quote(std::string_view text) {
-  return "\"" + std::string(text) + "\"";
+  // (Appended: GCC 12 warns falsely, -Wrestrict, on an inlined "\"" + s.)
+  std::string out = "\"";
+  out.append(text);
+  out.push_back('"');
+  return out;
 }
 
 std::string ScoreText(double score) {

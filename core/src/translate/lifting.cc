@@ -358,7 +358,10 @@ std::vector<std::string> LiftedCommand::placeholders() const {
 std::string PlaceholderName(std::size_t i) {
   static constexpr std::string_view kLetters = "abcdhjklmnopqrstuvwxyz";
   if (i < kLetters.size()) return std::string(1, kLetters[i]);
-  return "p" + std::to_string(i);
+  // (Appended: GCC 12 warns falsely, -Wrestrict, on an inlined "p" + s.)
+  std::string out = "p";
+  out += std::to_string(i);
+  return out;
 }
 
 Landmark MakeLandmark(const std::string& id,

@@ -1474,9 +1474,6 @@ std::optional<Readings> ParseButClause(const Command& c) {
                    a->front().pattern + "+" + b->front().pattern}};
 }
 
-// "if a is not true, go to b", "when a is false, then ...": a condition that
-// denies its placeholder. The Lang2LTL patterns negate consequents only
-// ("if you visit a, do not visit b"), so none of them reads such a command.
 // The lifted words, lower case, with ",", ";" and "." as "," tokens.
 std::vector<std::string> WordsAndBreaks(std::string_view lifted_text) {
   std::vector<std::string> words;
@@ -1524,6 +1521,9 @@ bool ConditionalStatement(std::string_view lifted_text) {
   return state;
 }
 
+// "if a is not true, go to b", "when a is false, then ...": a condition that
+// denies its placeholder. The Lang2LTL patterns negate consequents only
+// ("if you visit a, do not visit b"), so none of them reads such a command.
 bool NegatedCondition(std::string_view lifted_text,
                       std::span<const std::string> placeholders) {
   const std::vector<std::string> words = WordsAndBreaks(lifted_text);

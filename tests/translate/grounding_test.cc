@@ -134,6 +134,14 @@ TEST(GroundingTest, AsidesGoAndShallStays) {
             "go to a, then b");
 }
 
+// A short id word no dictionary knows names the words it cuts short
+// ("ack" for "acknowledged"); a known short word does not.
+TEST(GroundingTest, CutShortIdWords) {
+  auto props = Props({"req", "ack"});
+  EXPECT_EQ(Mentions("every request is eventually acknowledged", props),
+            (Strings{"request -> req", "acknowledged -> ack"}));
+}
+
 // The article before a unit or an adjective and its noun is no
 // proposition `a`; "visit a later" names it.
 TEST(GroundingTest, TheArticleIsNoPropositionA) {

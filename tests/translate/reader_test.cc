@@ -1046,6 +1046,19 @@ TEST(ReaderTest, ValuesNowAndAfterwards) {
   ExpectReads("there is a point from which a holds forever", {"a"}, "F G a");
 }
 
+TEST(ReaderTest, PlainDenialsAlternationAndRepeatedTogether) {
+  // A plain denial after "when" / "whenever" / "if" is at that step; a
+  // motion and "never" keep the avoidance from then on.
+  ExpectReads("when a is true, b shall not sound", kAB, "G (a -> !b)");
+  ExpectReads("whenever a holds, b must not occur", kAB, "G (a -> !b)");
+  ExpectReads("if you visit a, you can not visit b", kAB, "G (a -> X G !b)");
+  // "in alternation"; "simultaneously infinitely often".
+  ExpectReads("a and b hold in alternation", kAB,
+              "G ((a -> X b) & (b -> X a))");
+  ExpectReads("a and b are true simultaneously infinitely often", kAB,
+              "G F (a & b)");
+}
+
 TEST(ReaderTest, ReturnsAndAvoidancesOfTheirOwnTime) {
   // A return is a later step by its verb.
   ExpectReads("go to a and come back to b", kAB, "F (a & F b)");

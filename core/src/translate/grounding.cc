@@ -27,6 +27,9 @@ constexpr double kCategoryQuality = 0.6;
 // A misspelt name word ("Outfiters" for "Outfitters") counts as spelled,
 // a little less.
 constexpr double kMisspellingQuality = 0.85;
+// A name word cut short that no dictionary knows ("ack" for
+// "acknowledged", "req" for "request").
+constexpr double kTruncationQuality = 0.8;
 // A mention of a name's head noun alone ("the bakery") scores at least
 // this (times the match quality) when it misses the rest of the name.
 constexpr double kHeadScore = 0.55;
@@ -399,8 +402,14 @@ class Matcher {
           std::any_of(tf.quality.begin(), tf.quality.end(),
                       [](const auto& wq) { return wq.second >= 1.0; });
       for (std::size_t w = 0; w < vocab_.words.size() && !spelled; ++w) {
-        if (Misspelling(tf.facts, vocab_.words[w])) {
+        const WordFacts& n = vocab_.words[w];
+        if (Misspelling(tf.facts, n)) {
           tf.quality[static_cast<int>(w)] = kMisspellingQuality;
+        } else if (n.word.size() >= 3 && n.word.size() <= 4 && !n.sense.known &&
+                   !n.function && !n.number && tf.facts.sense.known &&
+                   t.word.size() >= n.word.size() + 2 &&
+                   t.word.starts_with(n.word)) {
+          tf.quality[static_cast<int>(w)] = kTruncationQuality;
         }
       }
       const bool alpha = std::all_of(t.word.begin(), t.word.end(), [](char c) {

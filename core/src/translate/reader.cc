@@ -1886,7 +1886,7 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   // "a and b hold in turn", "a and b alternate".
   if (order.size() == 2 && !neg &&
       (HasAnyPhrase(c, {"in turn", "take turns", "by turns"}) ||
-       HasAny(c, {"alternate", "alternately"}))) {
+       HasAny(c, {"alternate", "alternately", "alternation"}))) {
     const std::string& a = order[0];
     const std::string& b = order[1];
     return {
@@ -2401,9 +2401,11 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   if (at_once && !neg && !forced_negative && c.atoms.size() >= 2 &&
       !HasAny(c, {"all"})) {
     const std::string both = Conj(order, false);
-    const std::string f = always || stay       ? G(both)
-                          : eventual || !state ? F(both)
-                                               : both;
+    // ("a and b are true simultaneously infinitely often": G F.)
+    const std::string f = HasAny(c, {"infinitely"}) ? G(F(both))
+                          : always || stay          ? G(both)
+                          : eventual || !state      ? F(both)
+                                                    : both;
     return {{Kind::kFormula, order, false, f, 0, "together"},
             {Kind::kVisit, order, false, "", -1.5, "visit"}};
   }
@@ -3740,8 +3742,22 @@ class Composer {
       out.constraints.push_back(And({trigger, Response(result)}));
       return out;
     }
-    // "while b holds, a never holds": at b's steps only.
-    if (n.conn == Conn::kWhile) result = NextOnly(std::move(result));
+    // "while b holds, a never holds": at b's steps only. So is a plain
+    // denial after "when", "whenever" or "if" ("when the pump is on, the
+    // alarm shall not sound"; "never", "again" and a motion keep theirs).
+    const bool plain_denial =
+        (n.conn == Conn::kWhen || n.conn == Conn::kWhenever ||
+         n.conn == Conn::kIf) &&
+        n.kids[1].type == Node::Type::kLeaf &&
+        HasAny(Clause(n.kids[1]), {"not", "dont", "doesnt", "wont", "cannot",
+                                   "cant", "shouldnt", "mustnt"}) &&
+        !HasAny(Clause(n.kids[1]),
+                {"never", "ever", "again", "anymore", "longer", "avoid",
+                 "forever", "always", "until", "after", "afterwards"}) &&
+        !HasAny(Clause(n.kids[1]), MotionWords());
+    if (n.conn == Conn::kWhile || plain_denial) {
+      result = NextOnly(std::move(result));
+    }
     std::string response =
         n.conn == Conn::kImplies && BareLeaf(n.kids[1])
             ? Conj(leaves_[static_cast<std::size_t>(n.kids[1].leaf)]

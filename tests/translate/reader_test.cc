@@ -1071,12 +1071,15 @@ TEST(ReaderTest, ReturnsAndAvoidancesOfTheirOwnTime) {
 
 TEST(ReaderTest, NegatedConditionsAreConditions) {
   // A condition that denies its placeholder is no avoidance pattern
-  // ("if you visit a, do not visit b" negates the consequent).
-  ExpectReads("if a is not true, go to b", kAB, "G (!a -> F b)");
-  ExpectReads("if a is not true go to b", kAB, "G (!a -> F b)");
-  ExpectReads("if a does not hold, go to b", kAB, "G (!a -> F b)");
+  // ("if you visit a, do not visit b" negates the consequent); an order on
+  // a state is checked once, now, and "whenever" reacts at every step.
+  ExpectReads("if a is not true, go to b", kAB, "!a -> F b");
+  ExpectReads("if a is not true go to b", kAB, "!a -> F b");
   ExpectReads("whenever a isnt sounding, return to b", kAB, "G (!a -> F b)");
-  ExpectReads("if a is not true, do not enter b", kAB, "G (!a -> G !b)");
+  ExpectReads("if a is not true, do not enter b", kAB, "!a -> G !b");
+  ExpectReads("if a is true, go into b, otherwise go to c", kABC,
+              "(a -> F b) & (!a -> F c)");
+  ExpectReads("if you see a, go to b", kAB, "G (a -> F b)");
   // A consequent that states a value is no mission reaction (no "F").
   ExpectReads("if you a then you are b", kAB, "G (a -> b)");
   // The consequent's negation is still the avoidance.

@@ -1421,7 +1421,13 @@ Words RouteOrder(const Item& c, bool* route) {
     static const WordSet kByVia = {"way",      "first",    "touching",
                                    "visiting", "passing",  "going",
                                    "crossing", "entering", "stopping"};
-    const bool cue = kRoute.count(w) > 0 || on_the_way ||
+    // ("every a from that moment on": a time, no route from a place.)
+    const bool from_a_time =
+        w == "from" && i + 1 < c.words.size() && c.atom[i + 1] < 0 &&
+        (c.words[i + 1] == "that" || c.words[i + 1] == "this" ||
+         c.words[i + 1] == "then" || c.words[i + 1] == "now" ||
+         c.words[i + 1] == "there");
+    const bool cue = (kRoute.count(w) > 0 && !from_a_time) || on_the_way ||
                      (kRouteBeforePlace.count(w) > 0 &&
                       i + 1 < c.words.size() && c.atom[i + 1] >= 0) ||
                      (w == "by" && i + 1 < c.words.size() &&
@@ -3843,10 +3849,19 @@ class Composer {
         !earlier_result && !previous(n.kids[0]) && !response_pattern &&
         AllSpec(n.kids[0]) && AllSpec(n.kids[1]) &&
         !HasAny(condition, {"ever"}) && !AnyClauseHas(n.kids[1], {"shall"});
+    // "if the door is not open, go to the lobby": an order on a state is
+    // checked once, now ("if you see a, go to b" reacts to every a).
+    const bool state_check =
+        n.conn == Conn::kIf && !n.every_step && n.kids[0].type ==
+            Node::Type::kLeaf && IsSpecLeaf(n.kids[0]) &&
+        HasAny(condition, {"is", "are", "true", "false", "holds"}) &&
+        !HasAny(condition, {"ever", "happens", "occurs", "becomes", "turns"}) &&
+        AnyClauseHas(n.kids[1], MotionWords()) &&
+        !AnyClauseHas(n.kids[1], {"shall"});
     const bool standing =
         !under_cond && !at_start && (!framed_ || EveryStep(n.conn)) &&
         (EveryStep(n.conn) || (n.conn == Conn::kIff && !statement) ||
-         (temporal_trigger || statement
+         (temporal_trigger || statement || state_check
               ? o == 1
               : o == 0 || (spec_trigger && n.conn != Conn::kIf &&
                            n.conn != Conn::kWhen)));

@@ -1031,6 +1031,11 @@ TEST(ReaderTest, QuantifiedListsAndBaseFormHolds) {
   // A hold in its base form after a modal goes on from the change.
   ExpectReads("d will become true and remain true", {"d"}, "F (d & G d)");
   ExpectReads("go to a and stay in a", kAB, "F G a");
+  ExpectReads("fly to a and hover there", kAB, "F G a");
+  ExpectReads("drive to a and park there", kAB, "F G a");
+  // "at the very start" is the first step.
+  ExpectReads("if a holds at the very start then b holds in the next state",
+              kAB, "a -> X b");
 }
 
 TEST(ReaderTest, ValuesNowAndAfterwards) {

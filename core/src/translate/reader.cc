@@ -82,6 +82,7 @@ const WordSet& OnsetWords() {
       "dont",     "stay",   "keep",   "always", "make",      "head",   "move",
       "navigate", "travel", "return", "come",   "enter",     "remain", "wait",
       "patrol",   "drive",  "fly",    "walk",   "proceed",   "ensure", "find",
+      "hover",    "park",   "land",
       "you",      "please", "must",   "should", "eventually"};
   return k;
 }
@@ -3829,7 +3830,9 @@ class Composer {
         HasAny(condition, {"now", "currently", "initially"}) ||
         HasAnyPhrase(condition,
                      {"current state", "current step", "first state",
-                      "first step", "at the start", "at the beginning"});
+                      "first step", "at the start", "at the beginning",
+                      "very start", "very beginning", "the outset",
+                      "initial state", "initial step"});
     // A bare "if" between two statements ("if a is true then b is true in
     // the next step") speaks of the first step, as an LTL formula does;
     // "ever", "whenever", an instruction after it ("if you reach a, go to
@@ -3901,7 +3904,7 @@ bool AttachBareClauses(std::vector<Item>& items) {
   static const WordSet kAnaphora = {"there", "here",  "put",
                                     "in",    "place", "it"};
   static const WordSet kStay = {"stay",    "remain", "wait", "stays",
-                                "remains", "hover",  "keep"};
+                                "remains", "hover",  "keep", "park"};
   bool global = false;
   std::vector<Item> out;
   for (std::size_t k = 0; k < items.size(); ++k) {

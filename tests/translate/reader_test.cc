@@ -1064,6 +1064,17 @@ TEST(ReaderTest, PlainDenialsAlternationAndRepeatedTogether) {
               "G F (a & b)");
 }
 
+TEST(ReaderTest, APlaceholdersOwnVerb) {
+  // "the alarm sounds" lifted to "a sounds": the placeholder holds; the
+  // verbs the reader reads for themselves keep their meaning.
+  ExpectReads("a sounds at least twice, and b is never true", kAB,
+              "F (a & X F a) & G !b");
+  ExpectReads("a rings infinitely often", {"a"}, "G F a");
+  ExpectReads("a eventually stops", {"a"}, "F G !a");
+  ExpectReads("whenever a holds and b does not hold, c holds", kABC,
+              "G ((a & !b) -> c)");
+}
+
 TEST(ReaderTest, ReturnsAndAvoidancesOfTheirOwnTime) {
   // A return is a later step by its verb.
   ExpectReads("go to a and come back to b", kAB, "F (a & F b)");

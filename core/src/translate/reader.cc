@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "formula_text.h"
+#include "lexicon.h"
 #include "readers.h"
 
 namespace selp::translate::internal {
@@ -78,12 +79,12 @@ const WordSet& NegationWords() {
 }
 const WordSet& OnsetWords() {
   static const WordSet k = {
-      "go",       "visit",  "reach",  "avoid",  "avoiding",  "never",  "do",
-      "dont",     "stay",   "keep",   "always", "make",      "head",   "move",
-      "navigate", "travel", "return", "come",   "enter",     "remain", "wait",
-      "patrol",   "drive",  "fly",    "walk",   "proceed",   "ensure", "find",
-      "hover",    "park",   "land",
-      "you",      "please", "must",   "should", "eventually"};
+      "go",    "visit",   "reach",    "avoid",  "avoiding", "never",
+      "do",    "dont",    "stay",     "keep",   "always",   "make",
+      "head",  "move",    "navigate", "travel", "return",   "come",
+      "enter", "remain",  "wait",     "patrol", "drive",    "fly",
+      "walk",  "proceed", "ensure",   "find",   "hover",    "park",
+      "land",  "you",     "please",   "must",   "should",   "eventually"};
   return k;
 }
 const WordSet& MotionWords() {
@@ -3828,11 +3829,11 @@ class Composer {
     const Item& condition = Clause(n.kids[0]);
     const bool at_start =
         HasAny(condition, {"now", "currently", "initially"}) ||
-        HasAnyPhrase(condition,
-                     {"current state", "current step", "first state",
-                      "first step", "at the start", "at the beginning",
-                      "very start", "very beginning", "the outset",
-                      "initial state", "initial step"});
+        HasAnyPhrase(
+            condition,
+            {"current state", "current step", "first state", "first step",
+             "at the start", "at the beginning", "very start", "very beginning",
+             "the outset", "initial state", "initial step"});
     // A bare "if" between two statements ("if a is true then b is true in
     // the next step") speaks of the first step, as an LTL formula does;
     // "ever", "whenever", an instruction after it ("if you reach a, go to
@@ -3855,8 +3856,8 @@ class Composer {
     // "if the door is not open, go to the lobby": an order on a state is
     // checked once, now ("if you see a, go to b" reacts to every a).
     const bool state_check =
-        n.conn == Conn::kIf && !n.every_step && n.kids[0].type ==
-            Node::Type::kLeaf && IsSpecLeaf(n.kids[0]) &&
+        n.conn == Conn::kIf && !n.every_step &&
+        n.kids[0].type == Node::Type::kLeaf && IsSpecLeaf(n.kids[0]) &&
         HasAny(condition, {"is", "are", "true", "false", "holds"}) &&
         !HasAny(condition, {"ever", "happens", "occurs", "becomes", "turns"}) &&
         AnyClauseHas(n.kids[1], MotionWords()) &&
@@ -4351,9 +4352,42 @@ Words WithoutEmphaticAlways(Words words,
   return words;
 }
 
+// "the alarm sounds" lifted to "a sounds", "a rings": a placeholder's own
+// verb (one WordNet knows, in its -s form, no motion, relation or
+// negation) says that it holds.
+Words OwnVerbsAsHolds(Words words, std::span<const std::string> placeholders) {
+  // The verbs the reader reads for themselves.
+  static const WordSet kRead = {
+      "stops",    "releases", "entails",  "equals",  "alternates", "differs",
+      "changes",  "switches", "starts",   "ends",    "begins",     "continues",
+      "persists", "flips",    "toggles",  "keeps",   "lasts",      "repeats",
+      "implies",  "means",    "requires", "needs",   "waits",      "visits",
+      "enters",   "leaves",   "reaches",  "returns", "exits",      "passes",
+      "succeeds", "fails",    "ceases",   "remains", "stays",      "matches",
+      "does",     "has",      "gets",     "lets",    "makes",      "takes",
+      "uses",     "goes",     "comes",    "says",    "seems",      "appears"};
+  for (std::size_t k = 1; k < words.size(); ++k) {
+    const std::string& w = words[k];
+    if (std::find(placeholders.begin(), placeholders.end(), words[k - 1]) ==
+            placeholders.end() ||
+        std::find(placeholders.begin(), placeholders.end(), w) !=
+            placeholders.end() ||
+        w.size() <= 3 || w.back() != 's' || StateWords().count(w) > 0 ||
+        MotionWords().count(w) > 0 || RelationWords().count(w) > 0 ||
+        NegationWords().count(w) > 0 || HoldWords().count(w) > 0 ||
+        OnsetWords().count(w) > 0 || kRead.count(w) > 0 ||
+        internal::LookUp(w).verb_bases.empty()) {
+      continue;
+    }
+    words[k] = "holds";
+  }
+  return words;
+}
+
 Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   Composition out;
   std::string frame;
+  words = OwnVerbsAsHolds(std::move(words), placeholders);
   words = ReachedState(std::move(words));
   // A frame before a condition scopes the whole rule ("it eventually holds
   // that if a holds then it always holds that b holds").

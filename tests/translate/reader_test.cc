@@ -1096,8 +1096,12 @@ TEST(ReaderTest, NegatedConditionsAreConditions) {
   ExpectReads("if a is true, go into b, otherwise go to c", kABC,
               "(a -> F b) & (!a -> F c)");
   ExpectReads("if you see a, go to b", kAB, "G (a -> F b)");
-  // A consequent that states a value is no mission reaction (no "F").
+  // A statement about values is no mission pattern (no "F", no future
+  // avoidance).
   ExpectReads("if you a then you are b", kAB, "G (a -> b)");
+  ExpectReads("at some point a is true and from that point on b is never "
+              "true",
+              kAB, "F (a & G !b)");
   // The consequent's negation is still the avoidance.
   ExpectReads("if you go to a you can never go to b after that", kAB,
               "G (a -> X G !b)");

@@ -1493,32 +1493,44 @@ std::vector<std::string> WordsAndBreaks(std::string_view lifted_text) {
   return words;
 }
 
-// "if you win a then you are b", "if a holds then b is true": a condition
-// whose consequent states a value and moves nowhere. The Lang2LTL
-// reactions are missions ("if you visit a then go to b").
-bool ConditionalStatement(std::string_view lifted_text) {
-  static const std::set<std::string, std::less<>> kMotion = {
-      "go",   "visit",  "reach",   "head",  "move",    "navigate", "return",
-      "come", "travel", "fly",     "drive", "walk",    "enter",    "leave",
-      "stay", "avoid",  "proceed", "get",   "find",    "explore",  "patrol",
-      "wait", "remain", "keep",    "pass",  "visited", "reached",  "visiting"};
-  static const std::set<std::string, std::less<>> kState = {
-      "is",     "are",   "be",   "was",  "were", "becomes",
-      "become", "holds", "hold", "true", "false"};
+// Words of a mission or of the Lang2LTL templates: a move, an event met,
+// a count of visits.
+bool MissionWords(const std::vector<std::string>& words) {
+  static const std::set<std::string, std::less<>> kMission = {
+      "go",     "visit",   "reach",    "head",     "move",    "navigate",
+      "return", "come",    "travel",   "fly",      "drive",   "walk",
+      "enter",  "leave",   "stay",     "avoid",    "proceed", "get",
+      "find",   "explore", "patrol",   "wait",     "remain",  "keep",
+      "pass",   "visited", "reached",  "visiting", "visits",  "passes",
+      "see",    "seeing",  "observe",  "happens",  "happen",  "occurs",
+      "occur",  "locks",   "prevents", "response", "only",    "allowed"};
+  return std::any_of(words.begin(), words.end(), [](const std::string& w) {
+    return kMission.count(w) > 0;
+  });
+}
+
+// "a holds until b is true", "if you win a then you are b", "if a holds
+// then b is true": a statement about values, no mission. The Lang2LTL
+// patterns are missions ("if you visit a then go to b"; "if a happens only
+// and only then is b allowed to happen next" is one of them), so none of
+// them reads such a command.
+bool StatesValues(std::string_view lifted_text) {
   const std::vector<std::string> words = WordsAndBreaks(lifted_text);
-  if (words.empty() || (words[0] != "if" && words[0] != "when")) return false;
+  if (words.empty() || MissionWords(words)) return false;
+  static const std::set<std::string, std::less<>> kValue = {"true", "false",
+                                                            "holds", "hold"};
+  static const std::set<std::string, std::less<>> kCopula = {
+      "is", "are", "be", "was", "were", "becomes", "become"};
+  const auto has = [&](auto first, const auto& set) {
+    return std::any_of(first, words.end(),
+                       [&](const std::string& w) { return set.count(w) > 0; });
+  };
+  if (has(words.begin(), kValue)) return true;
+  // (A condition's consequent may state its value with a copula alone:
+  // "if you win a then you are b".)
   const auto then = std::find(words.begin(), words.end(), "then");
-  if (then == words.end()) return false;
-  // ("if a happens only and only then is b allowed to happen next" is the
-  // grammar's equivalence.)
-  bool state = false;
-  for (const std::string& w : words) {
-    if (kMotion.count(w) > 0 || w == "only" || w == "allowed") return false;
-  }
-  for (auto it = then + 1; it != words.end(); ++it) {
-    state = state || kState.count(*it) > 0;
-  }
-  return state;
+  return (words[0] == "if" || words[0] == "when") && then != words.end() &&
+         has(then + 1, kCopula);
 }
 
 // "if a is not true, go to b", "when a is false, then ...": a condition that
@@ -1568,7 +1580,7 @@ namespace internal {
 Readings ReadPatterns(std::string_view lifted_text,
                       std::span<const std::string> placeholders) {
   if (NegatedCondition(lifted_text, placeholders) ||
-      ConditionalStatement(lifted_text)) {
+      StatesValues(lifted_text)) {
     return {};
   }
   Command c;

@@ -1071,6 +1071,9 @@ TEST(ReaderTest, APlaceholdersOwnVerb) {
               "F (a & X F a) & G !b");
   ExpectReads("a rings infinitely often", {"a"}, "G F a");
   ExpectReads("a eventually stops", {"a"}, "F G !a");
+  // "it keeps sounding": the pronoun is the condition's placeholder.
+  ExpectReads("each time a sounds, it keeps sounding until b is pressed", kAB,
+              "G (a -> (a U b))");
   ExpectReads("whenever a holds and b does not hold, c holds", kABC,
               "G ((a & !b) -> c)");
 }
@@ -1099,9 +1102,10 @@ TEST(ReaderTest, NegatedConditionsAreConditions) {
   // A statement about values is no mission pattern (no "F", no future
   // avoidance).
   ExpectReads("if you a then you are b", kAB, "G (a -> b)");
-  ExpectReads("at some point a is true and from that point on b is never "
-              "true",
-              kAB, "F (a & G !b)");
+  ExpectReads(
+      "at some point a is true and from that point on b is never "
+      "true",
+      kAB, "F (a & G !b)");
   // The consequent's negation is still the avoidance.
   ExpectReads("if you go to a you can never go to b after that", kAB,
               "G (a -> X G !b)");

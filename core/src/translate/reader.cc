@@ -4036,10 +4036,11 @@ void ResolvePronouns(std::vector<Item>& items) {
     if (it.atoms.empty() && antecedent != nullptr &&
         antecedent->atoms.size() == 1) {
       static const WordSet kPredicate = {
-          "is",    "was",     "will",   "must",  "should",    "shall",
-          "may",   "can",     "cannot", "cant",  "does",      "doesnt",
-          "has",   "never",   "always", "holds", "stays",     "remains",
-          "turns", "becomes", "isnt",   "wont",  "eventually"};
+          "is",    "was",    "will",       "must",   "should",
+          "shall", "may",    "can",        "cannot", "cant",
+          "does",  "doesnt", "has",        "never",  "always",
+          "holds", "stays",  "remains",    "turns",  "becomes",
+          "isnt",  "wont",   "eventually", "keeps",  "continues"};
       const auto at = std::find(it.words.begin(), it.words.end(), "it");
       // The subject "it" ("it must hold"), not "make it to b" or "it is
       // the case that".

@@ -1012,6 +1012,9 @@ TEST(ReaderTest, RequirementsAndFairness) {
   ExpectReads("if a holds then b must not be true", kAB, "a -> !b");
   ExpectReads("whenever a holds, b shall not be true", kAB, "G (a -> !b)");
   ExpectReads("b must never be true", {"b"}, "G !b");
+  // A requirement's response is a state then; a motion is a goal.
+  ExpectReads("the system shall raise a whenever b holds", kAB, "G (b -> a)");
+  ExpectReads("the robot shall go to a", {"a"}, "F a");
   // "every process that is a infinitely often gets b infinitely often".
   ExpectReads(
       "every process that is a infinitely often gets its b "

@@ -2228,6 +2228,7 @@ Meanings ReadClause(const Item& item, bool forced_negative) {
   const bool spec =
       !motion && !HasAny(c, {"you", "your", "robot", "drone", "we"}) &&
       (HasAny(c, StateWords()) || HasAny(c, RelationWords()) ||
+       HasAny(c, {"shall"}) ||
        HasAny(c, {"occur", "occurs", "happen", "happens"}) || SubjectStops(c) ||
        // "if a infinitely often, then b infinitely often"
        (c.conn == Conn::kNone && HasPhrase(c, "infinitely often") &&
@@ -2259,7 +2260,9 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   }
   const bool neg = forced_negative || Negative(c);
   const bool motion = HasAny(c, MotionWords()) && !SubjectStops(c);
-  const bool state = HasAny(c, StateWords()) && !motion;
+  // (A requirement's "shall raise a": its response, a state then.)
+  const bool state =
+      (HasAny(c, StateWords()) || HasAny(c, {"shall"})) && !motion;
   // ("at all future times" is every step.)
   const bool all_future = HasAnyPhrase(c, {"all future", "every future"});
   const bool eventual =

@@ -1102,6 +1102,10 @@ TEST(ReaderTest, NegatedConditionsAreConditions) {
   ExpectReads("if a is true, go into b, otherwise go to c", kABC,
               "(a -> F b) & (!a -> F c)");
   ExpectReads("if you see a, go to b", kAB, "G (a -> F b)");
+  // An order unless a state holds: if it does not, now; "do not go to a
+  // unless you have visited b" still orders the visits.
+  ExpectReads("go to a unless b is true", kAB, "!b -> F a");
+  ExpectReads("do not go to a unless you have visited b", kAB, "!a U b");
   // A statement about values is no mission pattern (no "F", no future
   // avoidance).
   ExpectReads("if you a then you are b", kAB, "G (a -> b)");

@@ -2873,6 +2873,27 @@ class Composer {
           n.kids = {held, Parse(lo + 2, hi)};
           return n;
         }
+        // "go to a unless b is true": an order unless a state holds, "if b
+        // is not true, go to a" (a mission's "do not go to b unless ..."
+        // orders the visits, below).
+        if (c == Conn::kUnless && !left_negative && !IsSpecLeaf(left) &&
+            HasAny(items_[lo], MotionWords()) && lo + 3 == hi &&
+            items_[lo + 2].conn == Conn::kNone &&
+            HasAny(items_[lo + 2], {"is", "are"}) &&
+            !Negative(items_[lo + 2])) {
+          Item denied = items_[lo + 2];
+          const auto copula = std::find_if(
+              denied.words.begin(), denied.words.end(),
+              [](const std::string& w) { return w == "is" || w == "are"; });
+          const auto at = copula - denied.words.begin() + 1;
+          denied.words.insert(denied.words.begin() + at, "not");
+          denied.atom.insert(denied.atom.begin() + at, -1);
+          items_.push_back(std::move(denied));
+          n.type = Node::Type::kCond;
+          n.conn = Conn::kIf;
+          n.kids = {Leaf(items_.size() - 1, false), left};
+          return n;
+        }
         n.type = Node::Type::kUntil;
         // "a holds unless b" (a property) is W; a mission's "do not go to b
         // unless you have visited a" keeps the datasets' U.

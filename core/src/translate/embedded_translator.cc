@@ -1474,12 +1474,14 @@ std::optional<Readings> ParseButClause(const Command& c) {
                    a->front().pattern + "+" + b->front().pattern}};
 }
 
-// The lifted words, lower case, with ",", ";" and "." as "," tokens.
+// The lifted words, lower case, with a caller's punctuation (",", ";",
+// ".", ":", "!", "?") as "," tokens.
 std::vector<std::string> WordsAndBreaks(std::string_view lifted_text) {
   std::vector<std::string> words;
   std::string w;
   for (char ch : lifted_text) {
-    const bool mark = ch == ',' || ch == ';' || ch == '.';
+    const bool mark = ch == ',' || ch == ';' || ch == '.' || ch == ':' ||
+                      ch == '!' || ch == '?';
     if (std::isspace(static_cast<unsigned char>(ch)) || mark) {
       if (!w.empty()) words.push_back(std::move(w));
       w.clear();
@@ -1514,8 +1516,7 @@ bool MissionWords(const std::vector<std::string>& words) {
 // patterns are missions ("if you visit a then go to b"; "if a happens only
 // and only then is b allowed to happen next" is one of them), so none of
 // them reads such a command.
-bool StatesValues(std::string_view lifted_text) {
-  const std::vector<std::string> words = WordsAndBreaks(lifted_text);
+bool StatesValues(const std::vector<std::string>& words) {
   if (words.empty() || MissionWords(words)) return false;
   static const std::set<std::string, std::less<>> kValue = {"true", "false",
                                                             "holds", "hold"};
@@ -1536,9 +1537,8 @@ bool StatesValues(std::string_view lifted_text) {
 // "if a is not true, go to b", "when a is false, then ...": a condition that
 // denies its placeholder. The Lang2LTL patterns negate consequents only
 // ("if you visit a, do not visit b"), so none of them reads such a command.
-bool NegatedCondition(std::string_view lifted_text,
+bool NegatedCondition(const std::vector<std::string>& words,
                       std::span<const std::string> placeholders) {
-  const std::vector<std::string> words = WordsAndBreaks(lifted_text);
   for (std::size_t i = 0; i < words.size(); ++i) {
     if (words[i] != "if" && words[i] != "when" && words[i] != "whenever") {
       continue;
@@ -1579,27 +1579,13 @@ namespace internal {
 
 Readings ReadPatterns(std::string_view lifted_text,
                       std::span<const std::string> placeholders) {
-  if (NegatedCondition(lifted_text, placeholders) ||
-      StatesValues(lifted_text)) {
-    return {};
-  }
+  const std::vector<std::string> words = WordsAndBreaks(lifted_text);
+  if (NegatedCondition(words, placeholders) || StatesValues(words)) return {};
+  // The patterns read the words alone: a caller's commas and stops
+  // separate words like spaces.
   Command c;
-  // Lifted text has no punctuation; a caller's commas and stops separate
-  // words like spaces.
-  std::string text(lifted_text);
-  for (char& ch : text) {
-    if (ch == ',' || ch == ';' || ch == '.' || ch == ':' || ch == '!' ||
-        ch == '?') {
-      ch = ' ';
-    }
-  }
-  std::istringstream in{text};
-  for (std::string w; in >> w;) {
-    for (char& ch : w) {
-      if (ch >= 'A' && ch <= 'Z') ch = static_cast<char>(ch - 'A' + 'a');
-    }
-    c.words.push_back(w);
-  }
+  std::copy_if(words.begin(), words.end(), std::back_inserter(c.words),
+               [](const std::string& w) { return w != ","; });
   // The phrasal verb "put (a) away" stores a thing; its "away" is no
   // avoidance ("stay away from a").
   for (std::size_t i = 1; i < c.words.size(); ++i) {

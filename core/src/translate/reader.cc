@@ -708,21 +708,14 @@ class Splitter {
       // "go to a and come back to b afterwards", "go to a and return to
       // b": a step after the one before (a return is one by its verb).
       if (w == "and" && cur_has_atom_) {
-        const Words ahead = ClauseWordsAt(i_ + 1);
-        const auto has = [&](std::initializer_list<std::string_view> ws) {
-          return std::any_of(
-              ahead.begin(), ahead.end(), [&](const std::string& x) {
-                return std::find(ws.begin(), ws.end(), x) != ws.end();
-              });
-        };
-        const bool motion = std::any_of(
-            ahead.begin(), ahead.end(),
-            [](const std::string& x) { return MotionWords().count(x) > 0; });
+        Item ahead;
+        ahead.words = ClauseWordsAt(i_ + 1);
         const bool afterwards =
-            !ahead.empty() &&
-            (ahead.back() == "afterwards" || ahead.back() == "afterward");
-        if (motion && !Negative(cur_) &&
-            (afterwards || has({"back", "return", "returns", "returning"}))) {
+            !ahead.words.empty() && (ahead.words.back() == "afterwards" ||
+                                     ahead.words.back() == "afterward");
+        if (HasAny(ahead, MotionWords()) && !Negative(cur_) &&
+            (afterwards ||
+             HasAny(ahead, {"back", "return", "returns", "returning"}))) {
           return take(1, Conn::kThen);
         }
       }
@@ -4388,9 +4381,9 @@ Words OwnVerbsAsHolds(Words words, std::span<const std::string> placeholders) {
       "persists", "flips",    "toggles",  "keeps",   "lasts",      "repeats",
       "implies",  "means",    "requires", "needs",   "waits",      "visits",
       "enters",   "leaves",   "reaches",  "returns", "exits",      "passes",
-      "succeeds", "fails",    "ceases",   "remains", "stays",      "matches",
-      "does",     "has",      "gets",     "lets",    "makes",      "takes",
-      "uses",     "goes",     "comes",    "says",    "seems",      "appears"};
+      "succeeds", "fails",    "ceases",   "matches", "does",       "has",
+      "gets",     "lets",     "makes",    "takes",   "uses",       "goes",
+      "comes",    "says",     "seems",    "appears"};
   for (std::size_t k = 1; k < words.size(); ++k) {
     const std::string& w = words[k];
     if (std::find(placeholders.begin(), placeholders.end(), words[k - 1]) ==

@@ -353,6 +353,17 @@ TEST(GroundingTest, ClauseNamesLiftToStatedPropositions) {
                         Props({"yellow_rooms", "blue_room"}));
   ASSERT_TRUE(lifted.has_value());
   EXPECT_EQ(lifted->text, "go to a");
+  // Any auxiliary's negation stays, however its apostrophe is typed.
+  auto deeds =
+      Named({{"p", "the guard locked the gate"}, {"q", "the alarm is armed"}});
+  lifted = LiftGrounded(
+      "if the guard didn't lock the gate, the alarm won't be armed", deeds);
+  ASSERT_TRUE(lifted.has_value());
+  EXPECT_EQ(lifted->text, "if a is not true, b is not true");
+  lifted = LiftGrounded(
+      "the alarm isn\u2019t armed until the guard locked the gate", deeds);
+  ASSERT_TRUE(lifted.has_value());
+  EXPECT_EQ(lifted->text, "a is not true until b is true");
   // The same name twice is two mentions.
   EXPECT_EQ(Mentions("visit the red room only after the red room",
                      Props({"red_room", "blue_room"})),

@@ -711,9 +711,15 @@ std::vector<Token> Tokenize(std::string_view text) {
     t.possessive =
         EndsWith(raw, "'s") || EndsWith(raw, "s'") || EndsWith(raw, "\u2019s");
     bool any_lower = false, any_alpha = false;
-    for (char ch : raw) {
+    for (std::size_t k = 0; k < raw.size(); ++k) {
+      const char ch = raw[k];
       const auto u = static_cast<unsigned char>(ch);
       if (ch == '\'') continue;
+      // A typographic apostrophe ("don\u2019t") is the plain one.
+      if (raw.compare(k, 3, "\u2019") == 0) {
+        k += 2;
+        continue;
+      }
       if (std::isalpha(u) != 0) {
         any_alpha = true;
         any_lower = any_lower || std::islower(u) != 0;

@@ -66,8 +66,10 @@ std::vector<std::string> ClauseWords(std::span<const Token> tokens,
   static const std::set<std::string, std::less<>> kKept{
       "not", "never", "no", "always", "eventually", "still", "also"};
   static const std::set<std::string, std::less<>> kAuxiliaries{
-      "can", "cannot", "cant",   "will", "must", "shall", "should",
-      "may", "does",   "doesnt", "has",  "have", "had"};
+      "can",      "cannot",  "cant",  "will", "wont",   "would",  "wouldnt",
+      "could",    "couldnt", "might", "must", "mustnt", "shall",  "should",
+      "shouldnt", "may",     "do",    "dont", "does",   "doesnt", "did",
+      "didnt",    "has",     "hasnt", "have", "havent", "had",    "hadnt"};
   static const std::set<std::string, std::less<>> kObjectOpeners{
       "a",     "an", "the",  "off", "on",   "up",   "down", "out", "above",
       "below", "to", "into", "for", "from", "with", "by",   "at",  "over"};

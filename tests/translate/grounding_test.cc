@@ -140,6 +140,12 @@ TEST(GroundingTest, CutShortIdWords) {
   auto props = Props({"req", "ack"});
   EXPECT_EQ(Mentions("every request is eventually acknowledged", props),
             (Strings{"request -> req", "acknowledged -> ack"}));
+  // And the other way round, keeping some letters: "recv", "rcv".
+  auto names = Props({"receive_flag", "send_flag"});
+  EXPECT_EQ(Mentions("the recv flag is set after the send flag", names),
+            (Strings{"recv flag -> receive_flag", "send flag -> send_flag"}));
+  EXPECT_EQ(Mentions("the rcv flag is set", names),
+            (Strings{"rcv flag -> receive_flag"}));
 }
 
 // The article before a unit or an adjective and its noun is no

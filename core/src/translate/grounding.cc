@@ -248,6 +248,24 @@ bool Misspelling(const WordFacts& t, const WordFacts& n) {
   return internal::WithinEdits(t.word, n.word, limit);
 }
 
+// A short word no dictionary knows that cuts a known word short, or keeps
+// its first letter and some of the rest in order: "ack" for "acknowledged",
+// "req" for "request", "recv" for "receive".
+bool Abbreviates(const WordFacts& s, const WordFacts& l) {
+  if (s.word.size() < 3 || s.word.size() > 4 || s.sense.known || s.function ||
+      s.number || !l.sense.known || l.word.size() < s.word.size() + 2 ||
+      s.word[0] != l.word[0]) {
+    return false;
+  }
+  std::size_t at = 0;
+  for (char c : s.word) {
+    at = l.word.find(c, at);
+    if (at == std::string::npos) return false;
+    ++at;
+  }
+  return true;
+}
+
 // How well a command word matches a name word, in [0, 1].
 double Quality(const WordFacts& t, const WordFacts& n) {
   if (t.word == n.word) return 1.0;
@@ -405,10 +423,7 @@ class Matcher {
         const WordFacts& n = vocab_.words[w];
         if (Misspelling(tf.facts, n)) {
           tf.quality[static_cast<int>(w)] = kMisspellingQuality;
-        } else if (n.word.size() >= 3 && n.word.size() <= 4 && !n.sense.known &&
-                   !n.function && !n.number && tf.facts.sense.known &&
-                   t.word.size() >= n.word.size() + 2 &&
-                   t.word.starts_with(n.word)) {
+        } else if (Abbreviates(n, tf.facts) || Abbreviates(tf.facts, n)) {
           tf.quality[static_cast<int>(w)] = kTruncationQuality;
         }
       }

@@ -3550,6 +3550,7 @@ class Composer {
     Mission left = MissionOf(n.kids[0], under_cond);
     const Words avoided = avoided_;
     const Words held = held_;
+    const Kind left_kind = last_leaf_kind_;
     // "a cannot hold again until b": the until starts a step later.
     const int delay = n.kids[0].type == Node::Type::kLeaf ? delay_ : 0;
     Mission right = MissionOf(n.kids[1], under_cond);
@@ -3586,6 +3587,20 @@ class Composer {
       return m;
     }
     if (right.steps.empty()) return Conjoin({left, right});
+    // "eventually a is false until b holds": from some step on, F (!a U b).
+    const bool eventual =
+        n.kids[0].type == Node::Type::kLeaf && left_kind == Kind::kVisit &&
+        IsSpecLeaf(n.kids[0]) && left.steps.size() == 1 &&
+        left.steps[0].guard.empty() && left.constraints.empty() && delay == 0;
+    if (guard.empty() && eventual && o == 0) {
+      pattern_ += "eventual_until;";
+      Mission until = right;
+      until.steps.front().guard = left.steps[0].event;
+      until.steps.front().weak = n.weak;
+      Mission m;
+      m.constraints.push_back(F(ToFormula(until)));
+      return m;
+    }
     if (guard.empty() || o == 1) {
       pattern_ += "until_goal;";
       // "keep going until you reach b": b is the goal.

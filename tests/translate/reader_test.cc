@@ -383,6 +383,11 @@ TEST(ReaderTest, ConditionsOfStatesAndOrdinalSteps) {
   ExpectReads("b never holds twice in a row", {"b"}, "G !(b & X b)");
   ExpectReads("it is impossible for a and b to be true at the same time", kAB,
               "G !(a & b)");
+  // A condition of clauses joined by "or" or "until" before its "then".
+  ExpectReads("if a holds or b holds then c holds", kABC, "(a | b) -> c");
+  ExpectReads("if a is false until b is true, then c is true", kABC,
+              "(!a U b) -> c");
+  ExpectReads("if a holds, b holds or c holds", kABC, "a -> (b | c)");
 }
 
 // Commas and qualifiers of template-like commands with names.

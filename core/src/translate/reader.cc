@@ -52,6 +52,12 @@ bool IsPrefixable(Conn c) {
          c == Conn::kOnlyAfter;
 }
 
+// What joins a leading condition's own clauses ("if a holds or b holds,
+// then ...", "if a holds until b holds, then ...").
+bool ConditionJoin(Conn c) {
+  return c == Conn::kOr || c == Conn::kUntil || c == Conn::kUnless;
+}
+
 // One clause (conn == kNone) or one connective.
 struct Item {
   Conn conn{Conn::kNone};
@@ -1214,14 +1220,23 @@ class Splitter {
              out[1].conn == Conn::kNone)) {
       out.erase(out.begin());
     }
-    // A leading condition's clause is followed by what it conditions.
+    // A leading condition's clause is followed by what it conditions; so
+    // are its clauses joined by "or" or "until" before a "then" ("if a
+    // holds or b holds then c holds").
     for (std::size_t k = 0; k + 2 < out.size(); ++k) {
       const bool leading = IsPrefixable(out[k].conn) &&
                            (k == 0 || out[k - 1].conn != Conn::kNone) &&
                            out[k + 1].conn == Conn::kNone;
       if (!leading) continue;
-      Conn& c = out[k + 2].conn;
-      if (c == Conn::kAnd || c == Conn::kThen) c = Conn::kResult;
+      std::size_t r = k + 2;
+      while (r + 2 < out.size() && ConditionJoin(out[r].conn) &&
+             out[r + 1].conn == Conn::kNone) {
+        r += 2;
+      }
+      Conn& c = out[r].conn;
+      if (c == Conn::kThen || (c == Conn::kAnd && r == k + 2)) {
+        c = Conn::kResult;
+      }
     }
     return out;
   }
@@ -3034,7 +3049,13 @@ class Composer {
   Node ParseLeading(std::size_t lo, std::size_t hi) {
     const Conn c = items_[lo].conn;
     if (lo + 1 >= hi || items_[lo + 1].conn != Conn::kNone) return Node{};
-    if (lo + 2 >= hi || items_[lo + 2].conn != Conn::kResult) {
+    // The condition's clauses, up to what it conditions.
+    std::size_t r = lo + 2;
+    while (r + 1 < hi && ConditionJoin(items_[r].conn) &&
+           items_[r + 1].conn == Conn::kNone) {
+      r += 2;
+    }
+    if (r >= hi || items_[r].conn != Conn::kResult) {
       return Leaf(lo + 1, false);  // a dangling condition
     }
     // "whenever a, b; and whenever b, c": the next condition is a sibling;
@@ -3042,7 +3063,7 @@ class Composer {
     // holds then b holds, and always c holds": "eventually c" may be the
     // response's).
     static const WordSet kAlways = {"always", "globally", "invariably"};
-    for (std::size_t k = lo + 3; k + 1 < hi; ++k) {
+    for (std::size_t k = r + 1; k + 1 < hi; ++k) {
       const Conn j = items_[k].conn;
       const Conn nxt = items_[k + 1].conn;
       const Words& after = items_[k + 1].words;
@@ -3061,15 +3082,15 @@ class Composer {
         return n;
       }
     }
-    Node cond = Leaf(lo + 1, false);
+    Node cond = r == lo + 2 ? Leaf(lo + 1, false) : Parse(lo + 1, r);
     std::size_t otherwise = hi;
-    for (std::size_t k = lo + 3; k < hi; ++k) {
+    for (std::size_t k = r + 1; k < hi; ++k) {
       if (items_[k].conn == Conn::kOtherwise) {
         otherwise = k;
         break;
       }
     }
-    Node result = Parse(lo + 3, otherwise);
+    Node result = Parse(r + 1, otherwise);
     Node n;
     switch (c) {
       case Conn::kBefore:

@@ -388,6 +388,8 @@ TEST(ReaderTest, ConditionsOfStatesAndOrdinalSteps) {
   ExpectReads("if a is false until b is true, then c is true", kABC,
               "(!a U b) -> c");
   ExpectReads("if a holds, b holds or c holds", kABC, "a -> (b | c)");
+  // A condition without its consequent is no reading of its first clause.
+  EXPECT_FALSE(TranslateLifted("if a holds or b holds", kAB).has_value());
 }
 
 // Commas and qualifiers of template-like commands with names.

@@ -3056,7 +3056,8 @@ class Composer {
       r += 2;
     }
     if (r >= hi || items_[r].conn != Conn::kResult) {
-      return Leaf(lo + 1, false);  // a dangling condition
+      // A dangling condition; what follows it would be lost.
+      return lo + 2 >= hi ? Leaf(lo + 1, false) : Node{};
     }
     // "whenever a, b; and whenever b, c": the next condition is a sibling;
     // so is a property that opens with "always" after a stated one ("if a

@@ -370,6 +370,15 @@ TEST(GroundingTest, ClauseNamesLiftToStatedPropositions) {
       "the alarm isn\u2019t armed until the guard locked the gate", deeds);
   ASSERT_TRUE(lifted.has_value());
   EXPECT_EQ(lifted->text, "a is not true until b is true");
+  // So do its adverbs, inside the name's words too.
+  auto stop = Named({{"p", "the emergency button is pressed"},
+                     {"q", "the system shuts down"}});
+  lifted = LiftGrounded(
+      "if the emergency button is ever pressed, the system eventually shuts "
+      "down",
+      stop);
+  ASSERT_TRUE(lifted.has_value());
+  EXPECT_EQ(lifted->text, "if a is ever true, b is eventually true");
   // The same name twice is two mentions.
   EXPECT_EQ(Mentions("visit the red room only after the red room",
                      Props({"red_room", "blue_room"})),

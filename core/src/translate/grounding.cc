@@ -41,6 +41,13 @@ std::unordered_set<std::string> WordSet(std::string_view words) {
   return out;
 }
 
+// Adverbs a clause-like name may have inside it in a command.
+const std::unordered_set<std::string>& ClauseAdverbs() {
+  static const auto kWords =
+      WordSet("eventually ever never always not still also finally");
+  return kWords;
+}
+
 // Words that do not name landmarks on their own: articles, prepositions,
 // conjunctions, pronouns, auxiliaries and the command words of robot
 // missions. They match a name's word only when spelled the same.
@@ -545,8 +552,11 @@ class Matcher {
         if (a == len) continue;
         const std::size_t i = first + a;
         const TokenFacts& t = facts_[i];
-        // An extra word; of function words only an "&".
-        if (!t.facts.function || text_[tokens_[i].span.begin] == '&') {
+        // An extra word; of function words only an "&" and an adverb
+        // inside a clause ("the system eventually shuts down").
+        if (!t.facts.function || text_[tokens_[i].span.begin] == '&' ||
+            (a > 0 && b > 0 && b < m &&
+             ClauseAdverbs().count(t.facts.word) > 0)) {
           relax(a + 1, b, cur);
         }
         const bool content = !t.facts.function && !t.facts.number;

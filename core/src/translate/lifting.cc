@@ -64,7 +64,7 @@ std::vector<std::string> ClauseWords(std::span<const Token> tokens,
                                      const Grounding& g,
                                      const std::string& placeholder) {
   static const std::set<std::string, std::less<>> kKept{
-      "not", "never", "no", "always", "eventually", "still", "also"};
+      "not", "never", "no", "always", "eventually", "ever", "still", "also"};
   static const std::set<std::string, std::less<>> kAuxiliaries{
       "can",      "cannot",  "cant",  "will", "wont",   "would",  "wouldnt",
       "could",    "couldnt", "might", "must", "mustnt", "shall",  "should",
@@ -87,7 +87,10 @@ std::vector<std::string> ClauseWords(std::span<const Token> tokens,
                           (g.first > 0 && IsArticle(word(g.first - 1)));
   std::size_t predicate = g.end;
   for (std::size_t i = g.first + 1; i < g.end && predicate == g.end; ++i) {
-    const bool subject = content(i - 1) || kPronouns.count(word(i - 1)) > 0;
+    // (An adverb may stand between: "the system eventually shuts down".)
+    std::size_t s = i - 1;
+    while (s > g.first && kKept.count(word(s)) > 0) --s;
+    const bool subject = content(s) || kPronouns.count(word(s)) > 0;
     if (!subject) continue;
     if ((IsCopula(word(i)) && i + 1 < g.end && content(g.end - 1)) ||
         (kAuxiliaries.count(word(i)) > 0 && i + 1 < g.end) ||
@@ -96,7 +99,7 @@ std::vector<std::string> ClauseWords(std::span<const Token> tokens,
           // "makes a request", "goes off": a verb before its object
           (i + 1 < g.end && !internal::LookUp(word(i)).verb_bases.empty() &&
            kObjectOpeners.count(word(i + 1)) > 0)))) {
-      predicate = i;
+      predicate = s + 1;
     }
   }
   if (predicate == g.end) return {};

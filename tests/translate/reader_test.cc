@@ -515,6 +515,9 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
   ExpectReads("a must hold until b holds, but b need not ever hold", kAB,
               "a W b");
   ExpectReads("a holds until b, though b may never hold", kAB, "a W b");
+  ExpectReads("a remains false until b holds, and b need not ever hold", kAB,
+              "!a W b");
+  ExpectReads("a holds until b holds, and b might never hold", kAB, "a W b");
   // An until that starts at some step.
   ExpectReads("eventually a is false until b holds", kAB, "F (!a U b)");
   ExpectReads("if c holds, then at some point a holds until b holds", kABC,

@@ -176,6 +176,21 @@ bool HasAnyPhrase(const Item& c, std::initializer_list<std::string_view> ps) {
                      [&](std::string_view p) { return HasPhrase(c, p); });
 }
 
+// Whether a clause says its state comes at some step ("eventually",
+// "at some point", "sooner or later"; "at all future times" is every step).
+bool SaysEventually(const Item& c) {
+  const bool all_future = HasAnyPhrase(c, {"all future", "every future"});
+  return HasAny(c,
+                {"eventually", "later", "ultimately", "finally", "afterwards",
+                 "afterward", "sometime", "sometimes", "someday"}) ||
+         (HasAny(c, {"future"}) && !all_future) ||
+         HasAnyPhrase(
+             c, {"sooner or later", "at some point", "some time", "in the end",
+                 "at some time", "some point", "some later", "at a later",
+                 "at least once", "at least one time", "some state",
+                 "some step", "some moment", "some instant", "a future state"});
+}
+
 // "at some later step", "at a later point", "at some strictly later
 // step": strictly after the step before.
 bool StrictlyLater(const Item& c) {
@@ -529,7 +544,8 @@ class Splitter {
         "must",       "should", "will",    "shall",    "may",        "can",
         "has",        "have",   "does",    "do",       "eventually", "always",
         "never",      "stays",  "remains", "persists", "occurs",     "follows",
-        "infinitely", "often",  "also",    "too",      "keeps"};
+        "infinitely", "often",  "also",    "too",      "keeps",      "need",
+        "needs",      "might",  "could",   "would",    "cannot"};
     return kModal.count(w) > 0 || StateWords().count(w) > 0;
   }
   bool SubjectVerbAt(std::size_t k) const {
@@ -2271,17 +2287,7 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   // (A requirement's "shall raise a": its response, a state then.)
   const bool state =
       (HasAny(c, StateWords()) || HasAny(c, {"shall"})) && !motion;
-  // ("at all future times" is every step.)
-  const bool all_future = HasAnyPhrase(c, {"all future", "every future"});
-  const bool eventual =
-      HasAny(c, {"eventually", "later", "ultimately", "finally", "afterwards",
-                 "afterward", "sometime", "sometimes", "someday"}) ||
-      (HasAny(c, {"future"}) && !all_future) ||
-      HasAnyPhrase(
-          c, {"sooner or later", "at some point", "some time", "in the end",
-              "at some time", "some point", "some later", "at a later",
-              "at least once", "at least one time", "some state", "some step",
-              "some moment", "some instant", "a future state"});
+  const bool eventual = SaysEventually(c);
   // "a holds continuously": at every step (a motion's "continuously"
   // repeats it).
   const bool steady = !motion && HasAny(c, {"continuously", "continually"});
@@ -3612,8 +3618,9 @@ class Composer {
     // "eventually a is false until b holds": from some step on, F (!a U b).
     const bool eventual =
         n.kids[0].type == Node::Type::kLeaf && left_kind == Kind::kVisit &&
-        IsSpecLeaf(n.kids[0]) && left.steps.size() == 1 &&
-        left.steps[0].guard.empty() && left.constraints.empty() && delay == 0;
+        IsSpecLeaf(n.kids[0]) && SaysEventually(Clause(n.kids[0])) &&
+        left.steps.size() == 1 && left.steps[0].guard.empty() &&
+        left.constraints.empty() && delay == 0;
     if (guard.empty() && eventual && o == 0) {
       pattern_ += "eventual_until;";
       Mission until = right;

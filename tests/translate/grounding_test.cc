@@ -379,6 +379,10 @@ TEST(GroundingTest, ClauseNamesLiftToStatedPropositions) {
       stop);
   ASSERT_TRUE(lifted.has_value());
   EXPECT_EQ(lifted->text, "if a is ever true, b is eventually true");
+  // A contraction written together is its words.
+  EXPECT_EQ(Lifted("once you're done at the pharmacy, head to the bank",
+                   Props({"pharmacy", "bank"})),
+            "once you are done at a, head to b");
   // The same name twice is two mentions.
   EXPECT_EQ(Mentions("visit the red room only after the red room",
                      Props({"red_room", "blue_room"})),

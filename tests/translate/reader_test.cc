@@ -518,6 +518,15 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
   ExpectReads("a remains false until b holds, and b need not ever hold", kAB,
               "!a W b");
   ExpectReads("a holds until b holds, and b might never hold", kAB, "a W b");
+  ExpectReads("a holds until b holds, even if b never holds", kAB, "a W b");
+  ExpectReads("a may occur only after b, and b is not required to ever happen",
+              kAB, "!a W b");
+  // Talk before a condition; "ever" under a denying frame; "its" for "it's".
+  ExpectReads("so basically if a is true then b is true", kAB, "a -> b");
+  ExpectReads("it is not the case that a and b are ever true together", kAB,
+              "!F (a & b)");
+  ExpectReads("its not true that a holds infinitely often", {"a"}, "!G F a");
+  ExpectReads("fly to a, then land on b and stay there", kAB, "F (a & F G b)");
   // An until that starts at some step.
   ExpectReads("eventually a is false until b holds", kAB, "F (!a U b)");
   ExpectReads("if c holds, then at some point a holds until b holds", kABC,

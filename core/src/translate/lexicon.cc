@@ -3,6 +3,7 @@
 #include <wn.h>
 
 #include <algorithm>
+#include <map>
 #include <mutex>
 #include <unordered_map>
 
@@ -244,6 +245,16 @@ std::string KeywordSpelling(const Token& t) {
   static const std::vector<std::string> kShort = {
       "the", "and", "then", "when", "with", "into", "from", "that", "there"};
   const std::string& w = t.word;
+  // Contractions written together that no other word spells ("it's",
+  // "we're", "I'll" do: "its", "were", "ill").
+  static const std::map<std::string, std::string, std::less<>> kContracted = {
+      {"youre", "you are"},    {"theyre", "they are"}, {"im", "i am"},
+      {"ive", "i have"},       {"youve", "you have"},  {"weve", "we have"},
+      {"theyve", "they have"}, {"youll", "you will"},  {"itll", "it will"},
+      {"theyll", "they will"}, {"thats", "that is"},   {"theres", "there is"}};
+  if (auto it = kContracted.find(w); it != kContracted.end()) {
+    return it->second;
+  }
   if ((t.capitalised && !t.sentence_start) ||
       !std::all_of(w.begin(), w.end(),
                    [](char c) { return c >= 'a' && c <= 'z'; })) {

@@ -53,7 +53,8 @@ bool WithinEdits(const std::string& a, const std::string& b, int limit);
 /// ("eventaully" -> "eventually", "caswe" -> "case"): a word of five
 /// letters or more one edit away (two from nine letters) from exactly one
 /// keyword; "" for any other word and for a capitalised one that does not
-/// open a sentence (a name).
+/// open a sentence (a name). A contraction written together that no other
+/// word spells is its words ("youre" -> "you are").
 std::string KeywordSpelling(const Token& t);
 
 }  // namespace selp::translate::internal

@@ -95,14 +95,15 @@ const WordSet& OnsetWords() {
 }
 const WordSet& MotionWords() {
   static const WordSet k = {
-      "go",       "goes",     "going",      "visit",   "visiting",  "visited",
-      "reach",    "reached",  "reaching",   "move",    "moving",    "head",
-      "heading",  "navigate", "navigating", "travel",  "traveling", "enter",
-      "entering", "arrive",   "arriving",   "get",     "drive",     "fly",
-      "walk",     "find",     "come",       "pass",    "passing",   "touch",
-      "touching", "approach", "return",     "proceed", "way",       "stop",
-      "explore",  "continue", "continuing", "take",    "taking",    "ride",
-      "riding",   "use",      "using",      "patrol",  "patrolling"};
+      "go",       "goes",     "going",      "visit",   "visiting",   "visited",
+      "reach",    "reached",  "reaching",   "move",    "moving",     "head",
+      "heading",  "navigate", "navigating", "travel",  "traveling",  "enter",
+      "entering", "arrive",   "arriving",   "get",     "drive",      "fly",
+      "walk",     "find",     "come",       "pass",    "passing",    "touch",
+      "touching", "approach", "return",     "proceed", "way",        "stop",
+      "explore",  "continue", "continuing", "take",    "taking",     "ride",
+      "riding",   "use",      "using",      "patrol",  "patrolling", "land",
+      "landing",  "cross"};
   return k;
 }
 // A value kept from a step on: "and stays true".
@@ -317,11 +318,30 @@ Words WithoutFraming(Words words, std::string* frame) {
       words.erase(words.begin());
       continue;
     }
+    // ("its not true that": "it's" typed without its apostrophe.)
+    if (!words.empty() && words[0] == "its") {
+      Words spelled = words;
+      spelled[0] = "is";
+      spelled.insert(spelled.begin(), "it");
+      if (FrameAt(spelled, 0) != nullptr) words = std::move(spelled);
+    }
     const Frame* f = FrameAt(words, 0);
     if (f == nullptr) break;
     *frame += f->ops;
     words.erase(words.begin(),
                 words.begin() + static_cast<std::ptrdiff_t>(f->words.size()));
+    // "it is not the case that a and b are ever true together": denied
+    // at every step, !F (a & b) (an "ever" of a condition stays its own).
+    static const WordSet kCondition = {"if",    "when",   "whenever", "once",
+                                       "after", "before", "until"};
+    auto ever = std::find(words.begin(), words.end(), "ever");
+    if (f->ops.ends_with('!') && ever != words.end() &&
+        std::none_of(words.begin(), words.end(), [](const std::string& w) {
+          return kCondition.count(w) > 0;
+        })) {
+      words.erase(ever);
+      *frame += 'F';
+    }
   }
   return words;
 }
@@ -549,6 +569,7 @@ class Splitter {
     return kModal.count(w) > 0 || StateWords().count(w) > 0;
   }
   bool SubjectVerbAt(std::size_t k) const {
+    if (k < w_.size() && (w_[k] == "itself" || w_[k] == "themselves")) ++k;
     return k < w_.size() && IsPredicateWord(w_[k]);
   }
 
@@ -674,9 +695,11 @@ class Splitter {
       // "a, b and c" is a list ("c holds infinitely often, and a is true
       // only finitely often" is not: a second subject with its verb).
       const std::size_t subject = IsAtom(i_ + 1) ? i_ + 1 : i_ + 2;
-      // (So is "a holds until b, and b holds until c".)
+      // (So is "a holds until b, and b holds until c", "a holds only after
+      // b, and b is not required to happen".)
       const bool after_until =
-          !items_.empty() && items_.back().conn == Conn::kUntil;
+          !items_.empty() && (items_.back().conn == Conn::kUntil ||
+                              items_.back().conn == Conn::kOnlyAfter);
       const bool second_clause =
           (cur_has_verb_ || after_until) && SubjectVerbAt(subject + 1);
       if (!second_clause &&
@@ -1230,6 +1253,17 @@ class Splitter {
       out.push_back(std::move(it));
     }
     while (!out.empty() && out.back().conn != Conn::kNone) out.pop_back();
+    // "so basically if a ...": talk before a leading condition says nothing.
+    static const WordSet kTalk = {
+        "so",      "basically", "ok",   "okay",       "um",  "uh",
+        "alright", "anyway",    "like", "well",       "and", "also",
+        "simply",  "honestly",  "just", "essentially"};
+    if (out.size() >= 2 && out[0].conn == Conn::kNone && out[0].atoms.empty() &&
+        IsPrefixable(out[1].conn) &&
+        std::all_of(out[0].words.begin(), out[0].words.end(),
+                    [](const std::string& w) { return kTalk.count(w) > 0; })) {
+      out.erase(out.begin());
+    }
     while (!out.empty() && out.front().conn != Conn::kNone &&
            !IsPrefixable(out.front().conn) &&
            !(out.front().conn == Conn::kWithout && out.size() > 1 &&
@@ -1292,17 +1326,24 @@ class Splitter {
     const std::size_t n = items.size();
     if (n < 5 || items[n - 2].conn == Conn::kNone) return items;
     const Item& last = items[n - 1];
+    // (Or "…, even if b never holds".)
+    const bool even_if_never = HasAnyPhrase(last, {"even if"}) &&
+                               HasAny(last, {"never", "not", "doesnt"});
     if (last.conn != Conn::kNone || last.atoms.size() != 1 ||
-        !HasAnyPhrase(
-            last, {"need not", "neednt", "does not have to", "doesnt have to",
-                   "does not need to", "doesnt need to", "may never",
-                   "might never", "not required to", "never required to",
-                   "not obliged to", "not guaranteed to"})) {
+        !(even_if_never ||
+          HasAnyPhrase(
+              last, {"need not", "neednt", "does not have to", "doesnt have to",
+                     "does not need to", "doesnt need to", "may never",
+                     "might never", "not required to", "never required to",
+                     "not obliged to", "not guaranteed to"}))) {
       return items;
     }
     for (std::size_t k = n - 2; k-- > 1;) {
-      if (items[k].conn == Conn::kUntil && items[k + 1].atoms == last.atoms) {
-        items[k].conn = Conn::kUnless;
+      // (A precedence, "a only after b", is weak already.)
+      const Conn c = items[k].conn;
+      if ((c == Conn::kUntil || c == Conn::kOnlyAfter) &&
+          items[k + 1].atoms == last.atoms) {
+        if (c == Conn::kUntil) items[k].conn = Conn::kUnless;
         items.resize(n - 2);
         break;
       }

@@ -527,6 +527,13 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
               "!F (a & b)");
   ExpectReads("its not true that a holds infinitely often", {"a"}, "!G F a");
   ExpectReads("fly to a, then land on b and stay there", kAB, "F (a & F G b)");
+  // A restated statement is read as its restatement.
+  ExpectReads(
+      "a is never immediately followed by b; that is, whenever a holds, b "
+      "is false in the next state",
+      kAB, "G (a -> X !b)");
+  ExpectReads("a is rarely true, i. e. a holds only finitely often. b holds",
+              kAB, "F G !a & b");
   // An until that starts at some step.
   ExpectReads("eventually a is false until b holds", kAB, "F (!a U b)");
   ExpectReads("if c holds, then at some point a holds until b holds", kABC,

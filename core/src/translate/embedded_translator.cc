@@ -1647,8 +1647,9 @@ Result<std::vector<Candidate>> TranslateStatement(
 Result<std::vector<Candidate>> TranslateLifted(
     std::string_view lifted_text, std::span<const std::string> placeholders,
     const TranslatorWeights& weights) {
-  const std::string text =
-      internal::WithoutSelfCorrections(lifted_text, placeholders);
+  const std::string text = internal::WithoutRestatedClauses(
+      internal::WithoutSelfCorrections(lifted_text, placeholders),
+      placeholders);
   const std::vector<std::string> statements =
       internal::SplitStatements(text, placeholders);
   if (statements.size() == 1) {

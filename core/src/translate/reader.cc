@@ -4756,6 +4756,55 @@ std::string WithoutSelfCorrections(std::string_view lifted_text,
   return Joined(out);
 }
 
+std::string WithoutRestatedClauses(std::string_view lifted_text,
+                                   std::span<const std::string> placeholders) {
+  Words words = Tokenize(lifted_text);
+  auto is_atom = [&](const std::string& w) {
+    return std::find(placeholders.begin(), placeholders.end(), w) !=
+           placeholders.end();
+  };
+  static const std::vector<Words> kMarkers = {{"that", "is"},
+                                              {"i", ".", "e"},
+                                              {"i", "e"},
+                                              {"ie"},
+                                              {"in", "other", "words"}};
+  for (std::size_t k = 1; k < words.size(); ++k) {
+    if (words[k - 1] != "," && words[k - 1] != ";") continue;
+    const auto marker =
+        std::find_if(kMarkers.begin(), kMarkers.end(), [&](const Words& m) {
+          return k + m.size() < words.size() &&
+                 std::equal(m.begin(), m.end(), words.begin() + k);
+        });
+    if (marker == kMarkers.end()) continue;
+    std::size_t from = k + marker->size();
+    while (from < words.size() && (words[from] == "," || words[from] == ".")) {
+      ++from;
+    }
+    // The statement restated, and the restatement, up to their stops.
+    std::size_t start = k - 1;
+    while (start > 0 && words[start - 1] != ".") --start;
+    std::size_t end = from;
+    while (end < words.size() && words[end] != ".") ++end;
+    Words said, restated;
+    for (std::size_t i = start; i < k; ++i) {
+      if (is_atom(words[i])) said.push_back(words[i]);
+    }
+    for (std::size_t i = from; i < end; ++i) {
+      if (is_atom(words[i])) restated.push_back(words[i]);
+    }
+    const bool all = !restated.empty() &&
+                     std::all_of(said.begin(), said.end(), [&](auto& w) {
+                       return std::find(restated.begin(), restated.end(), w) !=
+                              restated.end();
+                     });
+    if (!all) continue;
+    words.erase(words.begin() + static_cast<std::ptrdiff_t>(start),
+                words.begin() + static_cast<std::ptrdiff_t>(from));
+    return Joined(words);
+  }
+  return std::string(lifted_text);
+}
+
 Composition ReadClauses(std::string_view lifted_text,
                         std::span<const std::string> placeholders) {
   return ReadStatement(Tokenize(lifted_text), placeholders);

@@ -61,6 +61,13 @@ std::vector<std::string> SplitStatements(
 std::string WithoutSelfCorrections(std::string_view lifted_text,
                                    std::span<const std::string> placeholders);
 
+/// A command with a statement its speaker restates ("a is never followed
+/// by b; that is, whenever a holds, b is false in the next state", ", i.e.
+/// …", ", in other words …") read as the restatement, which names every
+/// placeholder the statement did. The text itself when it has none.
+std::string WithoutRestatedClauses(std::string_view lifted_text,
+                                   std::span<const std::string> placeholders);
+
 /// A scope of the property specification patterns (scopes.cc): the part
 /// of the trace a property speaks of. `q` opens it, `r` closes it.
 struct Scope {

@@ -527,6 +527,17 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
               "!F (a & b)");
   ExpectReads("its not true that a holds infinitely often", {"a"}, "!G F a");
   ExpectReads("fly to a, then land on b and stay there", kAB, "F (a & F G b)");
+  // "including that one" keeps the step; "if it isn't," is the else
+  // branch (after its comma too); "and just stay there".
+  ExpectReads(
+      "once a has occurred, b holds at every subsequent step, "
+      "including that one",
+      kAB, "G (a -> G b)");
+  ExpectReads("if a is true, go to b; if it isn't, go to c", kABC,
+              "(a -> F b) & (!a -> F c)");
+  ExpectReads("if a is true, go to b, otherwise, go to c", kABC,
+              "(a -> F b) & (!a -> F c)");
+  ExpectReads("go to a and just stay there", {"a"}, "F G a");
   // A restated statement is read as its restatement.
   ExpectReads(
       "a is never immediately followed by b; that is, whenever a holds, b "

@@ -829,8 +829,11 @@ class Splitter {
         }
         pending_subject_.clear();
       }
-      if (w == "and" && cur_has_atom_ && OnsetWords().count(next) > 0 &&
-          next != "you") {
+      // ("and just stay there": an adverb before the imperative.)
+      const bool adverb = next == "just" || next == "simply";
+      const std::string& onset = adverb ? Word(i_ + 2) : next;
+      if (w == "and" && cur_has_atom_ && OnsetWords().count(onset) > 0 &&
+          onset != "you") {
         return take(1, Conn::kAnd);
       }
       // "c starts true and is false in the next step": a second predicate
@@ -1065,6 +1068,23 @@ class Splitter {
     }
     if (w == "unless") return take(1, Conn::kUnless);
     if (w == "if" && next == "not") return take(2, Conn::kOtherwise);
+    // "if it isn't,", "if that is not the case,": the condition before
+    // denied, its else branch.
+    if (w == "if") {
+      static const WordSet kDenied = {"it",   "that", "this", "its",    "is",
+                                      "not",  "isnt", "does", "doesnt", "the",
+                                      "case", "so",   "true"};
+      std::size_t end = i_ + 1;
+      bool denied = false;
+      while (end < w_.size() && kDenied.count(w_[end]) > 0) {
+        denied = denied || w_[end] == "not" || w_[end] == "isnt" ||
+                 w_[end] == "doesnt";
+        ++end;
+      }
+      if (denied && end < w_.size() && w_[end] == ",") {
+        return take(end - i_, Conn::kOtherwise);
+      }
+    }
     if (w == "otherwise" || w == "else") return take(1, Conn::kOtherwise);
     if (w == "or" && next == "else") return take(2, Conn::kOtherwise);
     // "a is only true when b is": "only" earlier in the clause.
@@ -1216,8 +1236,14 @@ class Splitter {
     std::vector<Item> out;
     for (std::size_t k = 0; k < items.size(); ++k) {
       Item& it = items[k];
+      // (And ", including that one": the clause before it goes on.)
+      const bool including = !it.words.empty() &&
+                             it.words.front() == "including" &&
+                             (out.empty() || out.back().conn == Conn::kThen ||
+                              out.back().conn == Conn::kAnd);
       if (it.conn == Conn::kNone && it.atoms.empty() && !out.empty() &&
-          out.back().conn == Conn::kAnd && out.back().implicit &&
+          ((out.back().conn == Conn::kAnd && out.back().implicit) ||
+           including) &&
           out.size() >= 2) {
         out.pop_back();
         Item& prev = out.back();
@@ -1242,9 +1268,12 @@ class Splitter {
         }
         // ", then" / "then, " -> then; "and if" keeps both.
         if (!IsPrefixable(it.conn) && it.conn != Conn::kOtherwise) {
+          // ("otherwise, go to c": the else branch stays.)
           if (it.conn == Conn::kThen || it.conn == Conn::kOr ||
               last == Conn::kAnd) {
-            if (!IsPrefixable(last)) last = it.conn;
+            if (!IsPrefixable(last) && last != Conn::kOtherwise) {
+              last = it.conn;
+            }
           }
           continue;
         }
@@ -1943,11 +1972,15 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   if (neg && stops) {
     return {formula(G(all), "never_stops")};
   }
-  // "a is false at every later step": from the next step on.
+  // "a is false at every later step": from the next step on ("…,
+  // including that one": from this step on).
   if (state && HasAnyPhrase(c, {"every later", "all later", "each later",
                                 "every subsequent", "all subsequent",
                                 "each subsequent"})) {
-    return {formula(X(G(neg ? Not(all) : all)), "always_later")};
+    const std::string from_here = G(neg ? Not(all) : all);
+    const bool including = HasAnyPhrase(
+        c, {"including that", "including this", "including the current"});
+    return {formula(including ? from_here : X(from_here), "always_later")};
   }
   // "from some point on, b never holds": finitely often.
   if (neg && !forced_negative &&

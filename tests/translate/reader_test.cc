@@ -538,6 +538,11 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
   ExpectReads("if a is true, go to b, otherwise, go to c", kABC,
               "(a -> F b) & (!a -> F c)");
   ExpectReads("go to a and just stay there", {"a"}, "F G a");
+  // A response counted in steps after its cause; "followed by b exactly
+  // two steps later" is no "within".
+  ExpectReads("a holds exactly two steps after each b", kAB, "G (b -> X X a)");
+  ExpectReads("every a is followed by b exactly two steps later", kAB,
+              "G (a -> X X b)");
   // A restated statement is read as its restatement.
   ExpectReads(
       "a is never immediately followed by b; that is, whenever a holds, b "

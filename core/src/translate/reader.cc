@@ -1603,9 +1603,11 @@ std::string BoundedSteps(const Item& c, const std::string& f) {
   for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
     const int n = CountWord(c.words[i]);
     if (n <= 0 || n > 8 || !StepUnit(c.words[i + 1])) continue;
-    bool within = false;
+    // ("within two steps", "by two steps"; not "followed by b exactly
+    // two steps later".)
+    bool within = i > 0 && c.words[i - 1] == "by";
     for (std::size_t k = i; k-- > 0 && i - k <= 3;) {
-      within = within || c.words[k] == "within" || c.words[k] == "by";
+      within = within || c.words[k] == "within";
     }
     if (within) return WithinSteps(f, n);
     // "in one of the next two steps": X f | X X f.
@@ -4520,11 +4522,56 @@ Words OwnVerbsAsHolds(Words words, std::span<const std::string> placeholders) {
   return words;
 }
 
+// "b holds (exactly) two steps after each a": a response counted in
+// steps, "whenever a holds, b holds two steps later".
+Words DelayedAfter(Words words, std::span<const std::string> placeholders) {
+  auto atom_in = [&](auto from, auto to) {
+    return std::any_of(from, to, [&](const std::string& w) {
+      return std::find(placeholders.begin(), placeholders.end(), w) !=
+             placeholders.end();
+    });
+  };
+  for (std::size_t k = 2; k + 1 < words.size(); ++k) {
+    if (words[k] != "after" || !StepUnit(words[k - 1]) ||
+        CountWord(words[k - 2]) == 0) {
+      continue;
+    }
+    std::size_t begin = k - 2;
+    if (begin > 0 && words[begin - 1] == "exactly") --begin;
+    std::size_t cause = k + 1;
+    static const WordSet kEvery = {"each", "every", "any", "a", "an", "the"};
+    if (kEvery.count(words[cause]) > 0 && cause + 1 < words.size()) ++cause;
+    const auto stop = std::find_if(
+        words.begin() + static_cast<std::ptrdiff_t>(cause), words.end(),
+        [](const std::string& w) { return w == "," || w == "."; });
+    if (stop != words.end() || !atom_in(words.begin(), words.begin() + begin) ||
+        !atom_in(words.begin() + static_cast<std::ptrdiff_t>(cause),
+                 words.end())) {
+      return words;
+    }
+    Words out{"whenever"};
+    out.insert(out.end(), words.begin() + static_cast<std::ptrdiff_t>(cause),
+               words.end());
+    // ("after each request": the request happens.)
+    if (words.end() - (words.begin() + static_cast<std::ptrdiff_t>(cause)) ==
+        1) {
+      out.emplace_back("holds");
+    }
+    out.emplace_back(",");
+    out.insert(out.end(), words.begin(),
+               words.begin() + static_cast<std::ptrdiff_t>(begin));
+    out.insert(out.end(), {words[k - 2], words[k - 1], "later"});
+    return out;
+  }
+  return words;
+}
+
 Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   Composition out;
   std::string frame;
   words = OwnVerbsAsHolds(std::move(words), placeholders);
   words = ReachedState(std::move(words));
+  words = DelayedAfter(std::move(words), placeholders);
   // A frame before a condition scopes the whole rule ("it eventually holds
   // that if a holds then it always holds that b holds").
   static const WordSet kCondition = {"if", "whenever", "when", "once"};

@@ -130,7 +130,9 @@ TEST(ReaderTest, GeneralSpecificationEnglish) {
   ExpectReads("keep a until b", kAB, "a U b");
   ExpectReads("a holds until b holds", kAB, "a U b");
   ExpectReads("a happens infinitely often", {"a"}, "G F a");
-  ExpectReads("a happens at most once", {"a"},
+  // (Steps where a happens, as the experts' collections count them.)
+  ExpectReads("a happens at most once", {"a"}, "!F (a & X F a)");
+  ExpectReads("visit a at most once", {"a"},
               "!F (a & (a U (!a & (!a U F a))))");
   ExpectReads("if a holds then eventually b, otherwise c must hold", kABC,
               "G ((a -> F b) & (!a -> c))");

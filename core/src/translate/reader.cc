@@ -1812,12 +1812,10 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
     return Meaning{Kind::kFormula, order, false,
                    std::move(f),   score, std::move(pattern)};
   };
-  // "c holds at least three times", "a is true at most once": steps of a
-  // state, counted ("a happens twice" counts events, as visits are).
+  // "c holds at least three times", "a occurs at most once": steps of a
+  // state or an event, counted (a visit's count is of arrivals).
   if (state && (!neg || HasPhrase(c, "no more than")) && !forced_negative &&
-      order.size() == 1 &&
-      !HasAny(c, {"happens", "happen", "occurs", "occur", "happened",
-                  "occurred"})) {
+      order.size() == 1) {
     if (const auto count = StepCount(c)) {
       const auto [least, most] = *count;
       std::vector<std::string> parts;

@@ -403,6 +403,15 @@ TEST(GroundingTest, CompoundIdsAcrossACopula) {
                      "brake is released -> brake_released"}));
   EXPECT_EQ(Mentions("the brake is applied", brake),
             (Strings{"brake -> brake"}));
+  // A modal or a negation links too, and a whole name side by side with
+  // the rest of a longer one spells it out.
+  EXPECT_EQ(Lifted("the train is not moving", train), "a is not true");
+  EXPECT_EQ(Lifted("the landing gear must be down", Props({"gear_down"})),
+            "the landing a is true");
+  auto door = Props({"kitchen_door_closed", "kitchen"});
+  EXPECT_EQ(Mentions("if the kitchen door is closed go to the kitchen", door),
+            (Strings{"kitchen door is closed -> kitchen_door_closed",
+                     "kitchen -> kitchen"}));
   // A preposition that leaves the name unfinished completes nothing, and a
   // shared subject is no whole name.
   auto process = Named(

@@ -1111,62 +1111,78 @@ Result<std::vector<Grounding>> GroundMentions(
   // open" for `door_open` ("room_a only after room_a" is two), "the message
   // will be received" for "the message is received" (the shared subject
   // alone matched "a message is sent" as well).
-  std::vector<Chosen> merged;
-  for (const Chosen& m : chosen) {
-    if (!merged.empty() && m.first > merged.back().end &&
-        m.first - merged.back().end <= kMaxGrammarGap) {
-      Chosen& last = merged.back();
-      auto may_be = [](const Chosen& c, std::size_t l) {
-        return c.landmark == l ||
-               std::any_of(c.rivals.begin(), c.rivals.end(),
-                           [&](const auto& r) { return r.second == l; });
-      };
-      // The landmark both pieces may name; an ambiguous piece follows the
-      // other. A whole name and a piece that together spell all of the
-      // piece's name are it: "the brake is released" for `brake_released`
-      // beside `brake` (not "every request will be granted" for "the
-      // request is granted" beside "a request is made").
-      std::size_t l = last.rivals.empty() ? last.landmark : m.landmark;
-      const bool spelled_out =
-          m.rivals.empty() && last.rivals.empty() &&
-          last.score.recall > 0.999 &&
-          matcher.Touches(last.end - 1, m.landmark) &&
-          matcher.ScoreSpan(last.first, last.end, m.landmark).recall +
-                  matcher.ScoreSpan(m.first, m.end, m.landmark).recall >
-              0.999;
-      if (spelled_out) l = m.landmark;
-      bool grammar = (may_be(last, l) || spelled_out) && may_be(m, l) &&
-                     (last.rivals.empty() || m.rivals.empty()) &&
-                     last.group.empty() && m.group.empty();
-      for (std::size_t i = last.end; i <= m.first && grammar; ++i) {
-        const std::string& w = tokens[i].word;
-        grammar = !tokens[i].break_before &&
-                  (i == m.first || (IsFunction(w) && w != "and" && w != "or" &&
-                                    w != "then" && w != "but"));
+  // (Until no two join: "the kitchen door is closed" joins "door is
+  // closed" first, then "kitchen".)
+  for (std::size_t before = 0; before != chosen.size();) {
+    before = chosen.size();
+    std::vector<Chosen> merged;
+    for (const Chosen& m : chosen) {
+      if (!merged.empty() && m.first >= merged.back().end &&
+          m.first - merged.back().end <= kMaxGrammarGap) {
+        Chosen& last = merged.back();
+        auto may_be = [](const Chosen& c, std::size_t l) {
+          return c.landmark == l ||
+                 std::any_of(c.rivals.begin(), c.rivals.end(),
+                             [&](const auto& r) { return r.second == l; });
+        };
+        // The landmark both pieces may name; an ambiguous piece follows the
+        // other. A whole name and a piece that together spell all of the
+        // piece's name are it: "the brake is released" for `brake_released`
+        // beside `brake` (not "every request will be granted" for "the
+        // request is granted" beside "a request is made").
+        std::size_t l = last.rivals.empty() ? last.landmark : m.landmark;
+        // (A piece joined before spans grammar no alignment reads: its own
+        // share.)
+        auto share = [&](const Chosen& c, std::size_t landmark) {
+          return c.landmark == landmark
+                     ? c.score
+                     : matcher.ScoreSpan(c.first, c.end, landmark);
+        };
+        const bool spelled_out =
+            m.rivals.empty() && last.rivals.empty() &&
+            last.score.recall > 0.999 &&
+            matcher.Touches(last.end - 1, m.landmark) &&
+            share(last, m.landmark).recall + share(m, m.landmark).recall >
+                0.999;
+        if (spelled_out) l = m.landmark;
+        // (Side by side, only a whole name that spells the next one out:
+        // "the kitchen door is closed" for `kitchen_door_closed` beside
+        // `kitchen`.)
+        bool grammar = (m.first > last.end || spelled_out) &&
+                       (may_be(last, l) || spelled_out) && may_be(m, l) &&
+                       (last.rivals.empty() || m.rivals.empty()) &&
+                       last.group.empty() && m.group.empty();
+        for (std::size_t i = last.end; i <= m.first && grammar; ++i) {
+          const std::string& w = tokens[i].word;
+          grammar = !tokens[i].break_before &&
+                    (i == m.first || (IsFunction(w) && w != "and" &&
+                                      w != "or" && w != "then" && w != "but"));
+        }
+        if (grammar &&
+            matcher.Complementary(last.first, last.end, m.first, m.end, l)) {
+          // Disjoint words of one name: their shares of it add up.
+          const Matcher::Score a = share(last, l);
+          const Matcher::Score b = share(m, l);
+          last.landmark = l;
+          last.rivals.clear();
+          last.score.score = std::min(1.0, a.score + b.score);
+          last.score.recall = std::min(1.0, a.recall + b.recall);
+          last.end = m.end;
+          last.length = last.end - last.first;  // the grammar costs nothing
+          continue;
+        }
       }
-      if (grammar &&
-          matcher.Complementary(last.first, last.end, m.first, m.end, l)) {
-        // Disjoint words of one name: their shares of it add up.
-        const Matcher::Score a = matcher.ScoreSpan(last.first, last.end, l);
-        const Matcher::Score b = matcher.ScoreSpan(m.first, m.end, l);
-        last.landmark = l;
-        last.rivals.clear();
-        last.score.score = std::min(1.0, a.score + b.score);
-        last.score.recall = std::min(1.0, a.recall + b.recall);
-        last.end = m.end;
-        last.length = last.end - last.first;  // the grammar costs nothing
-        continue;
-      }
+      merged.push_back(m);
     }
-    merged.push_back(m);
+    chosen = std::move(merged);
   }
-  chosen = std::move(merged);
   // A grammar word that completes a mention's name right after a copula:
   // "the train is moving" for `train_moving` ("moving" is a command word,
   // no mention of its own; "never", "unless" or "the" complete nothing).
   static const std::unordered_set<std::string> kLinking = WordSet(
       "is are was were be been being has have had will gets get becomes "
-      "become keeps stays remains");
+      "become keeps stays remains must should shall can may might could "
+      "would not never");
   for (std::size_t c = 0; c < chosen.size(); ++c) {
     Chosen& m = chosen[c];
     // (Only a mention of every other word of its name: "process is at"

@@ -379,6 +379,12 @@ TEST(GroundingTest, ClauseNamesLiftToStatedPropositions) {
       stop);
   ASSERT_TRUE(lifted.has_value());
   EXPECT_EQ(lifted->text, "if a is ever true, b is eventually true");
+  // An aside in parentheses of three words or more is a clause of its
+  // own; a name's parentheses are its own.
+  EXPECT_EQ(Lifted("no grant before a request (a request may never come)",
+                   Props({"grant", "request"})),
+            "no a before b, b may never come");
+  EXPECT_EQ(Lifted("go to Rsp(p) twice", Props({"rsp_p"})), "go to a twice");
   // A contraction written together is its words.
   EXPECT_EQ(Lifted("once you're done at the pharmacy, head to the bank",
                    Props({"pharmacy", "bank"})),

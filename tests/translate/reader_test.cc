@@ -545,6 +545,13 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
   ExpectReads("a holds exactly two steps after each b", kAB, "G (b -> X X a)");
   ExpectReads("every a is followed by b exactly two steps later", kAB,
               "G (a -> X X b)");
+  // "each of" lists; "in the next cycle" is a step, not a repetition; a
+  // precedence's end need not come after "before" too.
+  ExpectReads("each of a and b is true infinitely often", kAB, "G F a & G F b");
+  ExpectReads("whenever b holds, a holds in the next cycle", kAB,
+              "G (b -> X a)");
+  ExpectReads("a is never true before b holds, and b need not ever hold", kAB,
+              "!a W b");
   // A restated statement is read as its restatement.
   ExpectReads(
       "a is never immediately followed by b; that is, whenever a holds, b "

@@ -721,6 +721,17 @@ std::vector<Token> Tokenize(std::string_view text) {
       } else if (c == ',' || c == ';' || c == ':' || c == '"') {
         // Names keep "-", "/", "@", "(...)": "Kneeland St @ Washington St".
         pending_break = true;
+      } else if (c == '(' || c == ')') {
+        // An aside of three words or more is a clause of its own: "... (a
+        // request need not ever be made)"; "Rsp(p)", "(North)" stay names.
+        const std::size_t open = c == '(' ? i : text.rfind('(', i);
+        const std::size_t close = c == ')' ? i : text.find(')', i);
+        if (open != std::string_view::npos && close != std::string_view::npos &&
+            open < close) {
+          const std::string_view inside = text.substr(open, close - open);
+          pending_break = pending_break ||
+                          std::count(inside.begin(), inside.end(), ' ') >= 2;
+        }
       }
       ++i;
       continue;

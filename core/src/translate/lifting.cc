@@ -204,6 +204,14 @@ std::vector<Token> WithoutAsides(std::string_view text,
       continue;
     }
     while (k + 1 < tokens.size() && tokens[k + 1].span.begin < close) ++k;
+    // (The parenthesis breaks nothing once its aside is gone.)
+    if (k + 1 < tokens.size()) {
+      const std::string_view gap =
+          text.substr(close + 1, tokens[k + 1].span.begin - close - 1);
+      if (gap.find_first_of(",;:.!?") == std::string_view::npos) {
+        tokens[k + 1].break_before = false;
+      }
+    }
   }
   return out;
 }

@@ -1368,9 +1368,10 @@ class Splitter {
       return items;
     }
     for (std::size_t k = n - 2; k-- > 1;) {
-      // (A precedence, "a only after b", is weak already.)
+      // (A precedence, "a only after b", "a never holds before b", is
+      // weak already.)
       const Conn c = items[k].conn;
-      if ((c == Conn::kUntil || c == Conn::kOnlyAfter) &&
+      if ((c == Conn::kUntil || c == Conn::kOnlyAfter || c == Conn::kBefore) &&
           items[k + 1].atoms == last.atoms) {
         if (c == Conn::kUntil) items[k].conn = Conn::kUnless;
         items.resize(n - 2);
@@ -2390,12 +2391,15 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
               "subsequent state", "subsequent step", "following instant"});
   const bool repeat =
       !steady &&
-      (HasAny(c, {"infinitely",  "repeatedly",   "patrol",       "patrolling",
-                  "endlessly",   "perpetually",  "continuously", "continually",
-                  "regularly",   "periodically", "recurrently",  "cyclically",
-                  "circling",    "circle",       "loop",         "looping",
-                  "alternating", "cycle",        "cycling",      "shuttle",
-                  "shuttling"}) ||
+      (HasAny(c,
+              {"infinitely",  "repeatedly",   "patrol",       "patrolling",
+               "endlessly",   "perpetually",  "continuously", "continually",
+               "regularly",   "periodically", "recurrently",  "cyclically",
+               "circling",    "circle",       "loop",         "looping",
+               "alternating", "cycling",      "shuttle",      "shuttling"}) ||
+       // ("in cycles"; "in the next cycle" is a step.)
+       (HasAny(c, {"cycle", "cycles"}) &&
+        !HasAny(c, {"next", "each", "every", "same", "per", "following"})) ||
        HasAnyPhrase(c, {"again and again", "over and over", "keep visiting",
                         "keep going", "keep returning", "keep coming",
                         "always eventually", "without end", "back and forth",
@@ -2539,11 +2543,13 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   if (c.atoms.size() >= 2 && !neg && !motion && c.atom[0] < 0) {
     std::size_t first = 0;
     while (first < c.words.size() && c.atom[first] < 0) ++first;
+    // ("each of a and b holds infinitely often" lists them.)
     bool quantified = false;
     for (std::size_t i = 0; i < first; ++i) {
-      quantified = quantified || c.words[i] == "each" ||
-                   c.words[i] == "every" || c.words[i] == "any" ||
-                   c.words[i] == "all";
+      quantified =
+          quantified || ((c.words[i] == "each" || c.words[i] == "every" ||
+                          c.words[i] == "any" || c.words[i] == "all") &&
+                         c.words[i + 1] != "of" && c.words[i + 1] != "one");
     }
     if (quantified) {
       const Words trig(c.atoms.begin(), c.atoms.end() - 1);

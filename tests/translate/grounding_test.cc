@@ -385,6 +385,16 @@ TEST(GroundingTest, ClauseNamesLiftToStatedPropositions) {
                    Props({"grant", "request"})),
             "no a before b, b may never come");
   EXPECT_EQ(Lifted("go to Rsp(p) twice", Props({"rsp_p"})), "go to a twice");
+  // A short label before the first colon names the requirement; "LTL"
+  // is no landmark.
+  EXPECT_EQ(
+      Lifted("REQ-12: the pump shall stop", Named({{"p", "the pump stops"}})),
+      "a shall be true");
+  EXPECT_EQ(
+      Lifted("Lab note, property P3: sooner or later p holds", Props({"p"})),
+      "sooner or later a holds");
+  EXPECT_EQ(Lifted("how do I write in LTL that p holds", Props({"p"})),
+            "how do i write in ltl that a holds");
   // A contraction written together is its words.
   EXPECT_EQ(Lifted("once you're done at the pharmacy, head to the bank",
                    Props({"pharmacy", "bank"})),

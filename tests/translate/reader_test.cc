@@ -552,6 +552,15 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
               "G (b -> X a)");
   ExpectReads("a is never true before b holds, and b need not ever hold", kAB,
               "!a W b");
+  // A request to write the property down says nothing; a remark that a
+  // precedence's end need not come, in a sentence of its own, is the
+  // precedence's.
+  ExpectReads("how do i write in ltl that a always holds", {"a"}, "G a");
+  ExpectReads("i need to express that a is eventually true", {"a"}, "F a");
+  ExpectReads(
+      "a never becomes true before b has been true. note that b might never "
+      "happen at all",
+      kAB, "!a W b");
   // A restated statement is read as its restatement.
   ExpectReads(
       "a is never immediately followed by b; that is, whenever a holds, b "

@@ -72,7 +72,7 @@ const std::unordered_set<std::string>& FunctionWords() {
       "leaving avoid avoiding stay staying remain keep make sure "
       "ensure get come return pass find arrive touch put pick place "
       "there here only just even very too least most more less same "
-      "whole way times time order end");
+      "whole way times time order end ltl ltlf ctl");
   return kWords;
 }
 

@@ -216,10 +216,30 @@ std::vector<Token> WithoutAsides(std::string_view text,
   return out;
 }
 
+// "REQ-12: the pump shall …", "Lab note, property P3: …": a short label
+// before the command's first colon names the requirement, no landmark.
+std::vector<Token> WithoutLabel(std::string_view text,
+                                std::vector<Token> tokens) {
+  constexpr std::size_t kMaxLabelWords = 5;
+  for (std::size_t k = 0; k < tokens.size() && k < kMaxLabelWords; ++k) {
+    if (tokens[k].sentence_start && k > 0) break;
+    const std::size_t after = text.find_first_not_of(' ', tokens[k].span.end);
+    if (after == std::string_view::npos || text[after] != ':') continue;
+    if (k + 1 >= tokens.size()) break;
+    tokens.erase(tokens.begin(),
+                 tokens.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+    tokens.front().sentence_start = true;
+    tokens.front().break_before = false;
+    break;
+  }
+  return tokens;
+}
+
 Result<LiftedCommand> LiftWith(std::string_view text,
                                std::span<const Landmark> landmarks,
                                const GroundingOptions& options) {
-  const std::vector<Token> tokens = WithoutAsides(text, Tokenize(text));
+  const std::vector<Token> tokens =
+      WithoutAsides(text, WithoutLabel(text, Tokenize(text)));
   auto groundings = GroundMentions(text, tokens, landmarks, options);
   if (!groundings) return Unexpected(groundings.error());
   LiftedCommand lifted;

@@ -177,6 +177,19 @@ bool HasAnyPhrase(const Item& c, std::initializer_list<std::string_view> ps) {
                      [&](std::string_view p) { return HasPhrase(c, p); });
 }
 
+// "b need not ever hold", "b may never happen", "even if b never holds":
+// a remark that what it names is not required to come.
+bool SaysNotNeeded(const Item& c) {
+  return (HasAnyPhrase(c, {"even if"}) &&
+          HasAny(c, {"never", "not", "doesnt"})) ||
+         HasAnyPhrase(
+             c,
+             {"need not", "neednt", "does not have to", "doesnt have to",
+              "does not need to", "doesnt need to", "may never", "might never",
+              "not required to", "never required to", "not obliged to",
+              "not guaranteed to", "is not guaranteed", "need never"});
+}
+
 // Whether a clause says its state comes at some step ("eventually",
 // "at some point", "sooner or later"; "at all future times" is every step).
 bool SaysEventually(const Item& c) {
@@ -307,8 +320,48 @@ bool InlineFrames(const Words& w) {
   return false;
 }
 
+// The words of a request to write the property down that opens it: "how
+// do I write in LTL that", "I need to express that", "note that" (0 when
+// none).
+std::size_t MetaFrameLength(const Words& w) {
+  static const WordSet kAsk = {"do", "can", "would", "should", "could"};
+  static const WordSet kWho = {"i", "we", "you", "one"};
+  static const WordSet kWant = {"need", "want", "have", "would", "like"};
+  static const WordSet kSay = {"write",   "express",   "say",       "state",
+                               "specify", "formalize", "formalise", "encode",
+                               "capture", "model"};
+  auto at = [&](std::size_t k) -> const std::string& {
+    static const std::string kNone;
+    return k < w.size() ? w[k] : kNone;
+  };
+  std::size_t k = 0;
+  if (at(0) == "how" && kAsk.count(at(1)) > 0 && kWho.count(at(2)) > 0) {
+    k = 3;
+  } else if (kWho.count(at(0)) > 0 && kWant.count(at(1)) > 0) {
+    k = 2;
+    while (kWant.count(at(k)) > 0) ++k;
+    if (at(k) != "to") return 0;
+    ++k;
+  } else if ((at(0) == "note" || at(0) == "remember") && at(1) == "that") {
+    return 2;
+  }
+  if (kSay.count(at(k)) == 0) return 0;
+  ++k;
+  // ("in LTL", "as a formula", "formally")
+  while (at(k) == "in" || at(k) == "ltl" || at(k) == "ltlf" || at(k) == "as" ||
+         at(k) == "a" || at(k) == "an" || at(k) == "formula" ||
+         at(k) == "formally" || at(k) == "property") {
+    ++k;
+  }
+  if (at(k) != "that") return 0;
+  return k + 1;
+}
+
 // Strips the opening frames of a command and returns their operators.
 Words WithoutFraming(Words words, std::string* frame) {
+  if (const std::size_t n = MetaFrameLength(words); n > 0 && n < words.size()) {
+    words.erase(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(n));
+  }
   for (;;) {
     // "eventually it is always the case that ...": an adverb before a frame.
     if (words.size() > 1 &&
@@ -1355,16 +1408,8 @@ class Splitter {
     const std::size_t n = items.size();
     if (n < 5 || items[n - 2].conn == Conn::kNone) return items;
     const Item& last = items[n - 1];
-    // (Or "…, even if b never holds".)
-    const bool even_if_never = HasAnyPhrase(last, {"even if"}) &&
-                               HasAny(last, {"never", "not", "doesnt"});
     if (last.conn != Conn::kNone || last.atoms.size() != 1 ||
-        !(even_if_never ||
-          HasAnyPhrase(
-              last, {"need not", "neednt", "does not have to", "doesnt have to",
-                     "does not need to", "doesnt need to", "may never",
-                     "might never", "not required to", "never required to",
-                     "not obliged to", "not guaranteed to"}))) {
+        !SaysNotNeeded(last)) {
       return items;
     }
     for (std::size_t k = n - 2; k-- > 1;) {
@@ -4727,9 +4772,13 @@ std::vector<Words> Statements(const Words& words,
   std::vector<Words> out;
   for (Piece& piece : pieces) {
     if (piece.words.empty()) continue;
-    const bool own = piece.framed ||
-                     (!ContinuesTheSentenceBefore(piece.words) &&
-                      names(piece.words) && !out.empty() && names(out.back()));
+    // ("…. Note that b might never happen": a remark on the one before.)
+    Item remark;
+    remark.words = piece.words;
+    const bool own =
+        piece.framed ||
+        (!ContinuesTheSentenceBefore(piece.words) && !SaysNotNeeded(remark) &&
+         names(piece.words) && !out.empty() && names(out.back()));
     if (own || out.empty()) {
       out.push_back(std::move(piece.words));
     } else {

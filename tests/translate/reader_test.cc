@@ -561,6 +561,13 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
       "a never becomes true before b has been true. note that b might never "
       "happen at all",
       kAB, "!a W b");
+  // Robot English: a motion kept up, "either order", "doesn't matter
+  // which first", "steering clear of".
+  ExpectReads("keep swinging by a every so often", {"a"}, "G F a");
+  EXPECT_TRUE(InTop("visit a and b in either order while steering clear of c",
+                    kABC, "F a & F b & G !c", 1));
+  ExpectReads("go to a b and c doesnt matter which first", kABC,
+              "F a & F b & F c");
   // A restated statement is read as its restatement.
   ExpectReads(
       "a is never immediately followed by b; that is, whenever a holds, b "

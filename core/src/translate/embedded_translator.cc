@@ -145,14 +145,15 @@ bool IsNegationWord(const std::string& w) {
       "mustnt",  "wont",   "nowhere",  "forbidden", "prohibited", "banned",
       "without", "except", "neither",  "nor",       "away",       "shun",
       "evade",   "skip",   "bypass",   "refrain",   "locks",      "prevents",
-      "isnt",    "arent",  "none"};
+      "isnt",    "arent",  "none",     "clear"};
   return kNeg.count(w) > 0;
 }
 
 bool Negated(const Command& c) {
   if (c.HasAnyPhrase({"anywhere but", "anywhere except", "anything but",
-                      "stay out", "keep out", "steer clear", "stay outside",
-                      "keep outside", "remain outside"})) {
+                      "stay out", "keep out", "steer clear", "steering clear",
+                      "stay clear", "keep clear", "keeping clear",
+                      "stay outside", "keep outside", "remain outside"})) {
     return true;
   }
   static const std::set<std::string, std::less<>> kNotNegating = {
@@ -707,6 +708,8 @@ bool HasStrictCue(const Command& c) {
 
 bool HasAnyOrderCue(const Command& c) {
   return c.HasAnyPhrase({"any order",
+                         "either order",
+                         "which first",
                          "arbitrary order",
                          "whatever order",
                          "no specific order",

@@ -103,7 +103,7 @@ const WordSet& MotionWords() {
       "touching", "approach", "return",     "proceed", "way",        "stop",
       "explore",  "continue", "continuing", "take",    "taking",     "ride",
       "riding",   "use",      "using",      "patrol",  "patrolling", "land",
-      "landing",  "cross"};
+      "landing",  "cross",    "swing",      "swinging"};
   return k;
 }
 // A value kept from a step on: "and stays true".
@@ -399,6 +399,18 @@ Words WithoutFraming(Words words, std::string* frame) {
   return words;
 }
 
+// "keep swinging by a", "keeps flying over b": a motion kept up repeats.
+bool KeepsMoving(const Item& c) {
+  for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
+    const std::string& w = c.words[i + 1];
+    if ((c.words[i] == "keep" || c.words[i] == "keeps") && w.ends_with("ing") &&
+        MotionWords().count(w) > 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
 // "stay out of b", "steering clear of b": an avoidance without a negation.
 bool KeepsOut(const Item& c) {
   static const WordSet kVerb = {"stay",      "stays",   "staying", "keep",
@@ -422,7 +434,11 @@ bool Negative(const Item& c) {
         c.words[i] == "away" && i > 0 &&
         (c.words[i - 1] == "put" || c.words[i - 1] == "puts" ||
          c.words[i - 1] == "putting");
-    if (!put_away) return true;
+    // ("it doesnt matter which first": the order, not a place, is denied.)
+    const bool no_matter =
+        (i + 1 < c.words.size() && c.words[i + 1] == "matter") ||
+        (i + 2 < c.words.size() && c.words[i + 2] == "matter");
+    if (!put_away && !no_matter) return true;
   }
   return KeepsOut(c);
 }
@@ -2445,10 +2461,13 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
        // ("in cycles"; "in the next cycle" is a step.)
        (HasAny(c, {"cycle", "cycles"}) &&
         !HasAny(c, {"next", "each", "every", "same", "per", "following"})) ||
-       HasAnyPhrase(c, {"again and again", "over and over", "keep visiting",
+       HasAnyPhrase(c, {"again and again", "over and over", "every so often",
+                        "from time to time", "now and then", "keep visiting",
                         "keep going", "keep returning", "keep coming",
                         "always eventually", "without end", "back and forth",
                         "to and fro"}) ||
+       // ("keep swinging by a": a motion kept up)
+       KeepsMoving(c) ||
        // ("never stop at b" is no visit at all)
        (HasAnyPhrase(c, {"never stop", "not stop", "dont stop"}) &&
         !StopsAtAPlace(c)));
@@ -2698,7 +2717,8 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
     return {{Kind::kVisit, order, false, "", 0, "visit"}};
   const bool any_order =
       HasAnyPhrase(c, {"any order", "no order", "no particular", "no specific",
-                       "whatever order"});
+                       "whatever order", "either order", "whichever order",
+                       "not matter", "doesnt matter", "which first"});
   if (ordered && !any_order) {
     return {{Kind::kVisit, order, true, "", 0, "route"},
             {Kind::kVisit, order, false, "", -1.5, "visit"}};

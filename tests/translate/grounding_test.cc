@@ -419,6 +419,17 @@ TEST(GroundingTest, CompoundIdsAcrossACopula) {
                      "brake is released -> brake_released"}));
   EXPECT_EQ(Mentions("the brake is applied", brake),
             (Strings{"brake -> brake"}));
+  // A noun modifying the next mention's head is its word when its own
+  // landmark is named more fully elsewhere; "a b c" lists three.
+  EXPECT_EQ(
+      Lifted("the train doors are never open while the train is moving", train),
+      "a is never true while b is true");
+  EXPECT_EQ(Lifted("a train may enter the block only after the block signal "
+                   "has turned green",
+                   Props({"train_enters_block", "signal_green"})),
+            "a is true only after b is true");
+  EXPECT_EQ(Mentions("visit a b c", Props({"a", "b", "c"})),
+            (Strings{"a -> a", "b -> b", "c -> c"}));
   // A modal or a negation links too, and a whole name side by side with
   // the rest of a longer one spells it out.
   EXPECT_EQ(Lifted("the train is not moving", train), "a is not true");

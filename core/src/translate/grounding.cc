@@ -72,7 +72,8 @@ const std::unordered_set<std::string>& FunctionWords() {
       "leaving avoid avoiding stay staying remain keep make sure "
       "ensure get come return pass find arrive touch put pick place "
       "there here only just even very too least most more less same "
-      "whole way times time order end ltl ltlf ctl");
+      "whole way times time order end ltl ltlf ctl turns turned turning "
+      "becomes became become");
   return kWords;
 }
 
@@ -1214,6 +1215,32 @@ Result<std::vector<Grounding>> GroundMentions(
         m.length = m.end - m.first;
       }
       break;
+    }
+  }
+  // A noun that modifies the next mention's head ("the train doors are
+  // never open", "the block signal has turned green") is that mention's
+  // word, not a piece of another name it shares a word with: of a
+  // landmark the command names more fully elsewhere ("a b c" lists three).
+  auto elsewhere = [&](std::size_t c) {
+    for (std::size_t o = 0; o < chosen.size(); ++o) {
+      if (o != c && chosen[o].landmark == chosen[c].landmark &&
+          chosen[o].end - chosen[o].first > 1) {
+        return true;
+      }
+    }
+    return false;
+  };
+  for (std::size_t c = 0; c + 1 < chosen.size(); ++c) {
+    Chosen& modifier = chosen[c];
+    Chosen& head = chosen[c + 1];
+    if (modifier.end - modifier.first == 1 && head.first == modifier.end &&
+        !tokens[head.first].break_before && modifier.rivals.empty() &&
+        modifier.group.empty() && head.group.empty() &&
+        modifier.landmark != head.landmark && head.score.recall > 0.999 &&
+        !matcher.Touches(modifier.first, head.landmark) && elsewhere(c)) {
+      head.first = modifier.first;
+      chosen.erase(chosen.begin() + static_cast<std::ptrdiff_t>(c));
+      --c;
     }
   }
   for (Chosen& m : chosen) {

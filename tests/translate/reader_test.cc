@@ -568,6 +568,10 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
                     kABC, "F a & F b & G !c", 1));
   ExpectReads("go to a b and c doesnt matter which first", kABC,
               "F a & F b & F c");
+  // A condition on where the system starts is one of the first step.
+  ExpectReads("if the system starts in a, b eventually holds", kAB, "a -> F b");
+  ExpectReads("if the elevator starts on a, it eventually reaches b", kAB,
+              "a -> F b");
   // A restated statement is read as its restatement.
   ExpectReads(
       "a is never immediately followed by b; that is, whenever a holds, b "

@@ -1576,6 +1576,20 @@ bool NegatedCondition(const std::vector<std::string>& words,
   return false;
 }
 
+// "if the system starts in a, …", "if initially a holds, …": a condition
+// on the first step. The Lang2LTL patterns' conditions react at every
+// step, so none of them reads such a command.
+bool StartsInAState(const std::vector<std::string>& words) {
+  if (words.empty() || (words[0] != "if" && words[0] != "when")) return false;
+  static const std::set<std::string, std::less<>> kStart = {
+      "starts", "start", "initially", "initial"};
+  for (const std::string& w : words) {
+    if (w == "," || w == "then") return false;
+    if (kStart.count(w) > 0) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 namespace internal {
@@ -1583,7 +1597,10 @@ namespace internal {
 Readings ReadPatterns(std::string_view lifted_text,
                       std::span<const std::string> placeholders) {
   const std::vector<std::string> words = WordsAndBreaks(lifted_text);
-  if (NegatedCondition(words, placeholders) || StatesValues(words)) return {};
+  if (NegatedCondition(words, placeholders) || StatesValues(words) ||
+      StartsInAState(words)) {
+    return {};
+  }
   // The patterns read the words alone: a caller's commas and stops
   // separate words like spaces.
   Command c;

@@ -103,7 +103,7 @@ const WordSet& MotionWords() {
       "touching", "approach", "return",     "proceed", "way",        "stop",
       "explore",  "continue", "continuing", "take",    "taking",     "ride",
       "riding",   "use",      "using",      "patrol",  "patrolling", "land",
-      "landing",  "cross",    "swing",      "swinging"};
+      "cross",    "swing",    "swinging"};  // ("the landing gear": a noun)
   return k;
 }
 // A value kept from a step on: "and stays true".
@@ -3821,7 +3821,11 @@ class Composer {
       if (temporal && m.spec) {
         if (m.kind == Kind::kRepeat) return Patrolling(m.atoms);
         if (m.kind == Kind::kStay) return G(Conj(m.atoms, false));
-        if (m.kind == Kind::kVisit && !BareLeaf(n)) {
+        // ("if the system starts in a": a state of the first step.)
+        if (m.kind == Kind::kVisit && !BareLeaf(n) &&
+            !HasAnyPhrase(Clause(n), {"starts in", "starts on", "starts at",
+                                      "start in", "start on", "start at"}) &&
+            !HasAny(Clause(n), {"initially", "initial"})) {
           return F(Conj(m.atoms, false));
         }
       }
@@ -4039,7 +4043,12 @@ class Composer {
             condition,
             {"current state", "current step", "first state", "first step",
              "at the start", "at the beginning", "very start", "very beginning",
-             "the outset", "initial state", "initial step"});
+             "the outset", "initial state", "initial step"}) ||
+        // ("if the system starts in a": its first step.)
+        (n.conn == Conn::kIf &&
+         HasAnyPhrase(condition,
+                      {"starts in", "starts on", "starts at", "starts out",
+                       "starts off", "start in", "start on", "start at"}));
     // A bare "if" between two statements ("if a is true then b is true in
     // the next step") speaks of the first step, as an LTL formula does;
     // "ever", "whenever", an instruction after it ("if you reach a, go to

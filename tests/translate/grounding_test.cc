@@ -419,6 +419,13 @@ TEST(GroundingTest, CompoundIdsAcrossACopula) {
                      "brake is released -> brake_released"}));
   EXPECT_EQ(Mentions("the brake is applied", brake),
             (Strings{"brake -> brake"}));
+  // A word no name has whose antonym a name has is that word, denied.
+  EXPECT_EQ(Lifted("the door is closed", Props({"door_open"})),
+            "a is not true");
+  EXPECT_EQ(Lifted("the autopilot is disengaged", Props({"autopilot_engaged"})),
+            "a is not true");
+  EXPECT_EQ(Mentions("the door is closed", Props({"door_open", "door_closed"})),
+            (Strings{"door is closed -> door_closed"}));
   // A noun modifying the next mention's head is its word when its own
   // landmark is named more fully elsewhere; "a b c" lists three.
   EXPECT_EQ(

@@ -80,6 +80,31 @@ struct Lexicon {
     return out;
   }
 
+  // The direct antonyms of `word` in an adjective synset.
+  static std::vector<std::string> Antonyms(long offset,
+                                           const std::string& word) {
+    std::vector<std::string> out;
+    std::string empty;
+    SynsetPtr synset = read_synset(ADJ, offset, empty.data());
+    if (synset == nullptr) return out;
+    for (int i = 0; i < synset->ptrcount; ++i) {
+      const int from = synset->pfrm[i];
+      if (synset->ptrtyp[i] != ANTPTR || from <= 0 || from > synset->wcount ||
+          word != synset->words[from - 1] || synset->pto[i] <= 0) {
+        continue;
+      }
+      SynsetPtr other =
+          read_synset(synset->ppos[i], synset->ptroff[i], empty.data());
+      if (other == nullptr) continue;
+      if (synset->pto[i] <= other->wcount) {
+        out.emplace_back(other->words[synset->pto[i] - 1]);
+      }
+      free_synset(other);
+    }
+    free_synset(synset);
+    return out;
+  }
+
   // The hypernyms (and instance hypernyms) of a noun synset.
   static std::vector<long> Parents(long offset) {
     std::vector<long> out;
@@ -130,7 +155,12 @@ struct Lexicon {
     }
     std::vector<long> adjectives = Senses(word, ADJ, kSynonymSenses);
     sense.synsets = nouns;
-    for (long a : adjectives) sense.synsets.push_back(-a);  // own namespace
+    for (long a : adjectives) {
+      sense.synsets.push_back(-a);  // own namespace
+      for (std::string& o : Antonyms(a, word)) {
+        sense.antonyms.push_back(std::move(o));
+      }
+    }
     std::vector<std::string> verb_bases;
     for (char* base = morphstr(buffer.data(), VERB); base != nullptr;
          base = morphstr(nullptr, VERB)) {

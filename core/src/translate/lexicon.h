@@ -34,6 +34,10 @@ struct WordSense {
   /// Verbs WordNet derives the word's two most common noun senses from
   /// ("acknowledgement" -> "acknowledge", "arrival" -> "arrive").
   std::vector<std::string> derived_verbs;
+  /// Direct antonyms of the word's two most common adjective senses
+  /// ("closed" -> "open", "disengaged" -> "engaged", "inactive" ->
+  /// "active").
+  std::vector<std::string> antonyms;
 };
 
 /// Looks `word` up (lower case, ASCII letters/digits). Answers are cached

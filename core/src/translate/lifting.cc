@@ -235,11 +235,57 @@ std::vector<Token> WithoutLabel(std::string_view text,
   return tokens;
 }
 
+// "the door is closed" with a proposition named "door open", "the autopilot
+// is disengaged" for "autopilot engaged": a word no name has whose antonym
+// (WordNet's, or the word without its "dis-", "un-", "in-", "non-") a
+// name has is that word, denied.
+std::vector<Token> WithAntonymsDenied(std::vector<Token> tokens,
+                                      std::span<const Landmark> landmarks) {
+  std::set<std::string, std::less<>> named;
+  for (const Landmark& l : landmarks) {
+    for (const std::string& phrase : l.phrases) {
+      for (std::string& w : SplitSpaces(phrase)) named.insert(std::move(w));
+    }
+  }
+  std::vector<Token> out;
+  for (Token& t : tokens) {
+    std::string antonym;
+    const internal::WordSense sense =
+        t.word.size() >= 4 && named.count(t.word) == 0
+            ? internal::LookUp(t.word)
+            : internal::WordSense{};
+    for (const std::string& a : sense.antonyms) {
+      if (named.count(a) > 0) antonym = a;
+    }
+    for (std::string_view prefix : {"dis", "un", "in", "non"}) {
+      const std::string rest =
+          t.word.substr(std::min(t.word.size(), prefix.size()));
+      const bool known = sense.known || !sense.verb_bases.empty();
+      if (antonym.empty() && known && t.word.starts_with(prefix) &&
+          rest.size() >= 4 && named.count(rest) > 0) {
+        antonym = rest;
+      }
+    }
+    if (antonym.empty()) {
+      out.push_back(std::move(t));
+      continue;
+    }
+    Token denial = t;
+    denial.word = "not";
+    t.word = antonym;
+    t.break_before = t.sentence_start = false;
+    t.capitalised = t.all_caps = false;
+    out.push_back(std::move(denial));
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
 Result<LiftedCommand> LiftWith(std::string_view text,
                                std::span<const Landmark> landmarks,
                                const GroundingOptions& options) {
-  const std::vector<Token> tokens =
-      WithoutAsides(text, WithoutLabel(text, Tokenize(text)));
+  const std::vector<Token> tokens = WithAntonymsDenied(
+      WithoutAsides(text, WithoutLabel(text, Tokenize(text))), landmarks);
   auto groundings = GroundMentions(text, tokens, landmarks, options);
   if (!groundings) return Unexpected(groundings.error());
   LiftedCommand lifted;

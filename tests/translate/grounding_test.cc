@@ -235,6 +235,11 @@ TEST(GroundingTest, CompoundsWrittenApartOrTogether) {
   ASSERT_TRUE(lifted.has_value());
   EXPECT_EQ(lifted->groundings.at(0).text, "gold leaf bakery");
   EXPECT_EQ(lifted->groundings.at(0).score, 1.0);
+  // A verb and its particle written together, the verb inflected.
+  EXPECT_EQ(Mentions("before the plane takes off, check the flaps",
+                     Props({"takeoff", "flaps"})),
+            (Strings{"takes off -> takeoff", "flaps -> flaps"}));
+  EXPECT_EQ(Lifted("the plane takes off", Props({"takeoff"})), "a holds");
 }
 
 TEST(GroundingTest, PluralsPossessivesAndAmpersands) {

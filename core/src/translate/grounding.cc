@@ -447,12 +447,20 @@ class Matcher {
     }
     // Joined neighbours ("gold leaf" -> goldleaf).
     joined_.resize(tokens.size());
+    // (And an inflected verb's base with its particle: "takes off" ->
+    // takeoff.)
     for (std::size_t i = 0; i + 1 < tokens.size(); ++i) {
       if (tokens[i + 1].break_before) continue;
-      WordFacts joined = FactsOf(tokens[i].word + tokens[i + 1].word, false);
-      for (const std::string& k : joined.keys) {
-        if (auto it = by_key.find(k); it != by_key.end()) {
-          joined_[i].insert(it->second.begin(), it->second.end());
+      std::vector<std::string> firsts{tokens[i].word};
+      for (const std::string& base : facts_[i].facts.sense.verb_bases) {
+        firsts.push_back(base);
+      }
+      for (const std::string& first : firsts) {
+        WordFacts joined = FactsOf(first + tokens[i + 1].word, false);
+        for (const std::string& k : joined.keys) {
+          if (auto it = by_key.find(k); it != by_key.end()) {
+            joined_[i].insert(it->second.begin(), it->second.end());
+          }
         }
       }
     }
@@ -461,6 +469,16 @@ class Matcher {
   std::size_t num_landmarks() const { return vocab_.names.size(); }
 
   // Does token `i` match any word of landmark `l`?
+  // Does token `i` with the token after it spell a word of landmark `l`?
+  bool JoinsNext(std::size_t i, std::size_t l) const {
+    for (const Name& name : vocab_.names[l]) {
+      for (int w : name.words) {
+        if (joined_[i].count(w) > 0) return true;
+      }
+    }
+    return false;
+  }
+
   bool Touches(std::size_t i, std::size_t l) const {
     for (const Name& name : vocab_.names[l]) {
       for (int w : name.words) {
@@ -892,7 +910,12 @@ Result<std::vector<Grounding>> GroundMentions(
       SpanScores s{first, end, {}, {}};
       std::vector<std::pair<Matcher::Score, std::size_t>> found;
       for (std::size_t l : touched) {
-        if (!matcher.Touches(end - 1, l)) continue;
+        // (The span may end on the second word of a joined pair: "takes
+        // off" for takeoff.)
+        if (!matcher.Touches(end - 1, l) &&
+            !(end - 1 > first && matcher.JoinsNext(end - 2, l))) {
+          continue;
+        }
         Matcher::Score score = matcher.ScoreSpan(first, end, l);
         if (score.score > 0) found.push_back({score, l});
       }

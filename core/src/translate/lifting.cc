@@ -368,7 +368,7 @@ Result<LiftedCommand> LiftWith(std::string_view text,
     std::vector<std::string> clause = ClauseWords(tokens, g, name);
     // "the door is closed" -> "b is true", "the door opens" -> "a holds".
     if (const auto subject = SubjectOfPredicate(tokens, g.first, previous_end);
-        clause.empty() && subject && g.end - g.first == 1) {
+        clause.empty() && subject && g.end - g.first <= 2) {
       out.resize(out.size() - (g.first - subject->first));
       clause.push_back(name);
       for (std::size_t k = subject->chain; k < g.first; ++k) {

@@ -424,6 +424,15 @@ TEST(GroundingTest, CompoundIdsAcrossACopula) {
                      "brake is released -> brake_released"}));
   EXPECT_EQ(Mentions("the brake is applied", brake),
             (Strings{"brake -> brake"}));
+  // A kept value: "stays", "remains", "must remain" ("Extended Stay" is a
+  // name).
+  EXPECT_EQ(Lifted("the door stays closed", Props({"door_closed"})),
+            "a stays true");
+  EXPECT_EQ(Lifted("the valve must remain closed", Props({"valve_closed"})),
+            "a stays true");
+  EXPECT_EQ(
+      Lifted("go to Extended Stay America", Props({"extended_stay_america"})),
+      "go to a");
   // A word no name has whose antonym a name has is that word, denied.
   EXPECT_EQ(Lifted("the door is closed", Props({"door_open"})),
             "a is not true");

@@ -572,6 +572,15 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
   ExpectReads("if the system starts in a, b eventually holds", kAB, "a -> F b");
   ExpectReads("if the elevator starts on a, it eventually reaches b", kAB,
               "a -> F b");
+  // Remarks on what the property says already.
+  ExpectReads(
+      "whenever a holds, b holds within the next two steps, not "
+      "counting the step in which a holds",
+      kAB, "G (a -> (X b | X X b))");
+  ExpectReads(
+      "a stays true until b holds, b is not required to ever hold, "
+      "in which case a stays true forever",
+      kAB, "a W b");
   // A restated statement is read as its restatement.
   ExpectReads(
       "a is never immediately followed by b; that is, whenever a holds, b "

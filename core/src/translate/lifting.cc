@@ -78,6 +78,13 @@ std::vector<std::string> ClauseWords(std::span<const Token> tokens,
   auto word = [&](std::size_t i) -> const std::string& {
     return tokens[i].word;
   };
+  // "the door stays closed", "the valve must remain closed": the value
+  // kept ("a stays true"; "Extended Stay America" is a name).
+  auto holds = [&](std::size_t i) {
+    return word(i) == "stays" || word(i) == "remains" ||
+           ((word(i) == "stay" || word(i) == "remain") && i > g.first &&
+            kAuxiliaries.count(word(i - 1)) > 0);
+  };
   auto content = [&](std::size_t i) {
     return !IsCopula(word(i)) && !IsArticle(word(i)) &&
            kKept.count(word(i)) == 0 && kAuxiliaries.count(word(i)) == 0;
@@ -92,7 +99,8 @@ std::vector<std::string> ClauseWords(std::span<const Token> tokens,
     while (s > g.first && kKept.count(word(s)) > 0) --s;
     const bool subject = content(s) || kPronouns.count(word(s)) > 0;
     if (!subject) continue;
-    if ((IsCopula(word(i)) && i + 1 < g.end && content(g.end - 1)) ||
+    if (((IsCopula(word(i)) || holds(i)) && i + 1 < g.end &&
+         content(g.end - 1)) ||
         (kAuxiliaries.count(word(i)) > 0 && i + 1 < g.end) ||
         (determined && !word(i).ends_with("ing") &&
          (Inflected(word(i)) ||
@@ -111,6 +119,13 @@ std::vector<std::string> ClauseWords(std::span<const Token> tokens,
                   [](const Token& t) { return t.word == "shall"; });
   std::vector<std::string> out{placeholder, "is"};
   if (shall) out = {placeholder, "shall", "be"};
+  for (std::size_t i = predicate; i < g.end; ++i) {
+    if (!holds(i)) continue;
+    // ("the valve shall stay closed": "b shall stay true".)
+    out = shall ? std::vector<std::string>{placeholder, "shall", "stay"}
+                : std::vector<std::string>{placeholder, "stays"};
+    break;
+  }
   for (std::size_t i = predicate; i < g.end; ++i) {
     const std::string& w = word(i);
     if (w.ends_with("nt") && (IsCopula(w) || kAuxiliaries.count(w) > 0)) {

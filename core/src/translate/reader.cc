@@ -1303,8 +1303,24 @@ class Splitter {
   // collapses runs of connectives and marks the end of leading conditions.
   static std::vector<Item> Tidy(std::vector<Item> items) {
     std::vector<Item> out;
+    Words named;  // the placeholders of the clauses so far
     for (std::size_t k = 0; k < items.size(); ++k) {
       Item& it = items[k];
+      // ", not counting the step in which a is sent": a remark on the time
+      // window before it, of what it names already.
+      const bool remark =
+          it.conn == Conn::kNone && !out.empty() && out.size() >= 2 &&
+          (out.back().conn == Conn::kThen || out.back().conn == Conn::kAnd) &&
+          (HasAnyPhrase(it, {"not counting", "not including"}) ||
+           (!it.words.empty() && it.words.front() == "excluding")) &&
+          std::all_of(it.atoms.begin(), it.atoms.end(), [&](auto& a) {
+            return std::find(named.begin(), named.end(), a) != named.end();
+          });
+      if (remark) {
+        out.pop_back();
+        continue;
+      }
+      named.insert(named.end(), it.atoms.begin(), it.atoms.end());
       // (And ", including that one": the clause before it goes on.)
       const bool including = !it.words.empty() &&
                              it.words.front() == "including" &&
@@ -1421,6 +1437,13 @@ class Splitter {
   // "a holds until b holds, but b need not ever hold": the until is weak,
   // and the last clause says only that.
   static std::vector<Item> UntilNotNeeded(std::vector<Item> items) {
+    // ("…, b need not ever hold, in which case a holds forever": what
+    // the weak until says already.)
+    if (items.size() >= 7 && HasPhrase(items.back(), "in which case") &&
+        items[items.size() - 3].conn == Conn::kNone &&
+        SaysNotNeeded(items[items.size() - 3])) {
+      items.resize(items.size() - 2);
+    }
     const std::size_t n = items.size();
     if (n < 5 || items[n - 2].conn == Conn::kNone) return items;
     const Item& last = items[n - 1];

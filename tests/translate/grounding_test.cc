@@ -424,6 +424,9 @@ TEST(GroundingTest, CompoundIdsAcrossACopula) {
                      "brake is released -> brake_released"}));
   EXPECT_EQ(Mentions("the brake is applied", brake),
             (Strings{"brake -> brake"}));
+  // An arrow is "implies".
+  EXPECT_EQ(Lifted("req -> ack next step, always", Props({"req", "ack"})),
+            "a implies b next step, always");
   // A kept value: "stays", "remains", "must remain" ("Extended Stay" is a
   // name).
   EXPECT_EQ(Lifted("the door stays closed", Props({"door_closed"})),

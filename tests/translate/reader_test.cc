@@ -581,6 +581,19 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
       "a stays true until b holds, b is not required to ever hold, "
       "in which case a stays true forever",
       kAB, "a W b");
+  // "a forever" states a value; a release holds a state, not its G; a
+  // request to check; self-corrections without commas; "->" implies.
+  ExpectReads("a forever. never b.", kAB, "G a & G !b");
+  ExpectReads("a stays true up to and including the moment b holds", kAB,
+              "b R a");
+  ExpectReads("check that a is eventually true and that b is never true", kAB,
+              "F a & G !b");
+  ExpectReads(
+      "the property is saying a must hold in all the states after b "
+      "becomes true",
+      kAB, "G (b -> G a)");
+  ExpectReads("go to a no wait go to b first and then a", kAB, "F (b & F a)");
+  ExpectReads("fly to a, actually scratch that, go to b instead", kAB, "F b");
   // A restated statement is read as its restatement.
   ExpectReads(
       "a is never immediately followed by b; that is, whenever a holds, b "

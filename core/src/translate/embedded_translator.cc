@@ -1521,8 +1521,8 @@ bool MissionWords(const std::vector<std::string>& words) {
 // them reads such a command.
 bool StatesValues(const std::vector<std::string>& words) {
   if (words.empty() || MissionWords(words)) return false;
-  static const std::set<std::string, std::less<>> kValue = {"true", "false",
-                                                            "holds", "hold"};
+  static const std::set<std::string, std::less<>> kValue = {
+      "true", "false", "holds", "hold", "forever"};
   static const std::set<std::string, std::less<>> kCopula = {
       "is", "are", "be", "was", "were", "becomes", "become"};
   const auto has = [&](auto first, const auto& set) {

@@ -716,16 +716,20 @@ std::vector<Token> Tokenize(std::string_view text) {
   };
   while (i < text.size()) {
     const auto c = static_cast<unsigned char>(text[i]);
-    if (c == '&') {
-      tokens.push_back({"and",
-                        {i, i + 1},
+    // "&" is "and"; an arrow, "->" or "=>", "implies" ("req -> ack").
+    const bool arrow =
+        (c == '-' || c == '=') && i + 1 < text.size() && text[i + 1] == '>';
+    if (c == '&' || arrow) {
+      const std::size_t end = i + (arrow ? 2 : 1);
+      tokens.push_back({arrow ? "implies" : "and",
+                        {i, end},
                         false,
                         false,
                         false,
                         sentence_end,
                         pending_break});
       pending_break = sentence_end = false;
-      ++i;
+      i = end;
       continue;
     }
     if (!is_word_byte(c) || c == '\'') {

@@ -342,8 +342,19 @@ std::size_t MetaFrameLength(const Words& w) {
     while (kWant.count(at(k)) > 0) ++k;
     if (at(k) != "to") return 0;
     ++k;
-  } else if ((at(0) == "note" || at(0) == "remember") && at(1) == "that") {
+  } else if ((at(0) == "note" || at(0) == "remember" || at(0) == "check" ||
+              at(0) == "verify" || at(0) == "prove" || at(0) == "show") &&
+             at(1) == "that") {
     return 2;
+  } else if ((at(0) == "the" || at(0) == "this") &&
+             (at(1) == "property" || at(1) == "formula" ||
+              at(1) == "requirement" || at(1) == "specification")) {
+    // "the property is saying (that)", "this formula says", "… means".
+    static const WordSet kTells = {"says",  "saying",    "states",  "stating",
+                                   "means", "expresses", "requires"};
+    k = at(2) == "is" ? 3 : 2;
+    if (kTells.count(at(k)) == 0) return 0;
+    return at(k + 1) == "that" ? k + 2 : k + 1;
   }
   if (kSay.count(at(k)) == 0) return 0;
   ++k;
@@ -2464,7 +2475,8 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
                     "from then onwards", "ever since",        "at any point",
                     "at any moment",     "at any given time", "all future",
                     "every future",      "throughout",        "all states",
-                    "all steps",         "for good",          "for ever"});
+                    "all steps",         "for good",          "for ever",
+                    "all the states",    "all the steps",     "all the time"});
   const bool next =
       HasAny(c, {"next", "immediately", "instantly"}) ||
       // ("go directly to a": no detour, not the next step.)
@@ -3473,7 +3485,9 @@ class Composer {
       }
       case Node::Type::kRelease: {
         Choose();
-        const std::string held = Trigger(n.kids[0], under_cond);
+        // ("a stays true up to and including b": the state held, not G a.)
+        const std::string held =
+            Trigger(n.kids[0], under_cond, /*temporal=*/false);
         const std::string releaser = Trigger(n.kids[1], under_cond);
         pattern_ += "release;";
         Mission out;
@@ -4673,6 +4687,16 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   words = OwnVerbsAsHolds(std::move(words), placeholders);
   words = ReachedState(std::move(words));
   words = DelayedAfter(std::move(words), placeholders);
+  // "check that a holds and that b never holds": the second "that" opens
+  // the second clause, as the first did.
+  for (std::size_t k = 1; k + 1 < words.size(); ++k) {
+    if (words[k] == "that" && words[k - 1] == "and" &&
+        (words[k + 1] == "it" ||
+         std::find(placeholders.begin(), placeholders.end(), words[k + 1]) !=
+             placeholders.end())) {
+      words.erase(words.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+  }
   // A frame before a condition scopes the whole rule ("it eventually holds
   // that if a holds then it always holds that b holds").
   static const WordSet kCondition = {"if", "whenever", "when", "once"};
@@ -4882,14 +4906,20 @@ std::string WithoutSelfCorrections(std::string_view lifted_text,
     return std::find(placeholders.begin(), placeholders.end(), w) !=
            placeholders.end();
   };
-  // The first ", no wait," / ", sorry, I meant" / ", or rather".
+  // The first ", no wait," / ", sorry, I meant" / ", or rather" /
+  // ", actually scratch that," (a marker of two words needs no comma:
+  // "go to a no wait go to b first").
   static const std::vector<Words> kMarkers = {
-      {"no", "wait"}, {"no", "sorry"}, {"wait", "no"},  {"sorry"},
-      {"i", "meant"}, {"i", "mean"},   {"or", "rather"}};
+      {"no", "wait"},    {"no", "sorry"}, {"wait", "no"}, {"scratch", "that"},
+      {"never", "mind"}, {"sorry"},       {"i", "meant"}, {"i", "mean"},
+      {"or", "rather"},  {"actually"}};
   std::size_t at = words.size(), len = 0;
   for (std::size_t k = 1; k < words.size(); ++k) {
-    if (words[k - 1] != ",") continue;
     for (const Words& m : kMarkers) {
+      if (words[k - 1] != "," && (m.size() < 2 || m == Words{"i", "mean"} ||
+                                  m == Words{"i", "meant"})) {
+        continue;
+      }
       if (k + m.size() <= words.size() &&
           std::equal(m.begin(), m.end(), words.begin() + k)) {
         at = k;
@@ -4900,11 +4930,13 @@ std::string WithoutSelfCorrections(std::string_view lifted_text,
     if (at < words.size()) break;
   }
   if (at == words.size()) return std::string(lifted_text);
-  Words before(words.begin(), words.begin() + at - 1);
+  Words before(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(at) -
+                                  (words[at - 1] == "," ? 1 : 0));
   std::size_t from = at + len;
   // (", no sorry, I meant b": the rest after every marker word.)
-  static const WordSet kFiller = {",",  "i",     "meant", "mean",
-                                  "no", "sorry", "wait"};
+  static const WordSet kFiller = {",",    "i",        "meant", "mean",
+                                  "no",   "sorry",    "wait",  "scratch",
+                                  "that", "actually", "never", "mind"};
   while (from < words.size() && kFiller.count(words[from]) > 0) ++from;
   const Words rest(words.begin() + from, words.end());
   Words said, corrected;

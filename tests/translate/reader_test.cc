@@ -594,6 +594,9 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
       kAB, "G (b -> G a)");
   ExpectReads("go to a no wait go to b first and then a", kAB, "F (b & F a)");
   ExpectReads("fly to a, actually scratch that, go to b instead", kAB, "F b");
+  // A closing "at a step where" is a standing condition.
+  ExpectReads("b is never true at a step where a is false", kAB,
+              "G (!a -> !b)");
   // A restated statement is read as its restatement.
   ExpectReads(
       "a is never immediately followed by b; that is, whenever a holds, b "

@@ -1067,8 +1067,12 @@ class Splitter {
                   Conn::kIff);
     }
     // "in every state where a holds": a standing condition.
+    // (So is a closing "at a step where b is false".)
+    const bool closing_one =
+        cur_has_atom_ && (next == "a" || next == "an" || next == "some");
     if ((w == "in" || w == "at") &&
-        (next == "every" || next == "each" || next == "any" || next == "all") &&
+        (next == "every" || next == "each" || next == "any" || next == "all" ||
+         closing_one) &&
         StepUnit(Word(i_ + 2))) {
       const std::string& rel = Word(i_ + 3);
       if (rel == "where" || rel == "when" || rel == "that") {

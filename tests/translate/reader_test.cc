@@ -594,6 +594,12 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
       kAB, "G (b -> G a)");
   ExpectReads("go to a no wait go to b first and then a", kAB, "F (b & F a)");
   ExpectReads("fly to a, actually scratch that, go to b instead", kAB, "F b");
+  // An eventual clause strictly after a step is one step after another;
+  // an eventual one "only after" a precedence that still comes.
+  ExpectReads("b holds at some step strictly after a step where a holds", kAB,
+              "F (a & X F b)");
+  ExpectReads("b eventually holds, but only after a holds", kAB,
+              "F b & (!b W a)");
   // A closing "at a step where" is a standing condition.
   ExpectReads("b is never true at a step where a is false", kAB,
               "G (!a -> !b)");

@@ -3510,12 +3510,26 @@ class Composer {
             n.kids[0].type == Node::Type::kLeaf &&
             (IsSpecLeaf(n.kids[0]) || (!Clause(n.kids[0]).atom.empty() &&
                                        Clause(n.kids[0]).atom.front() >= 0));
+        // ("b holds at some step strictly after a step where a holds":
+        // one b after an a, F (a & X F b).)
+        if (statement && n.strict && n.kids[1].type == Node::Type::kLeaf &&
+            SaysEventually(Clause(n.kids[0]))) {
+          const std::string b = Trigger(n.kids[0], under_cond, false);
+          const std::string a = Trigger(n.kids[1], under_cond, false);
+          pattern_ += "later_step;";
+          Mission out;
+          out.constraints.push_back(F(And({a, X(F(b))})));
+          return out;
+        }
         if (statement && n.kids[1].type == Node::Type::kLeaf) {
-          const std::string b = Trigger(n.kids[0], under_cond);
+          // ("b eventually holds, but only after a": F b too.)
+          const bool eventual = SaysEventually(Clause(n.kids[0]));
+          const std::string b = Trigger(n.kids[0], under_cond, !eventual);
           const std::string a = Trigger(n.kids[1], under_cond);
           pattern_ += "precedence;";
           Mission out;
           out.constraints.push_back(W(Not(b), n.strict ? And({a, Not(b)}) : a));
+          if (eventual) out.constraints.push_back(F(b));
           return out;
         }
         // "b only after a": !b until a, and b.

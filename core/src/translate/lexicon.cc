@@ -47,50 +47,20 @@ struct Lexicon {
     return out;
   }
 
-  // The verbs a noun synset's `word` is derived from (or gives).
-  static std::vector<std::string> DerivedVerbs(long offset,
-                                               const std::string& word) {
+  // The words a synset's pointers of `type` (to `to_pos`, or any part of
+  // speech when -1) lead to, from the source words `from` accepts (a
+  // 1-based word number; 0 for the whole synset).
+  template <class From>
+  static std::vector<std::string> Pointed(int pos, long offset, int type,
+                                          int to_pos, From from) {
     std::vector<std::string> out;
     std::string empty;
-    SynsetPtr synset = read_synset(NOUN, offset, empty.data());
-    if (synset == nullptr) return out;
-    // The pointer's source word is `word` or a spelling of it
-    // ("acknowledgement" and WordNet's "acknowledgment").
-    auto spelling = [&](int from) {
-      if (from <= 0 || from > synset->wcount) return from == 0;
-      const std::string w = synset->words[from - 1];
-      const std::size_t d = w.size() > word.size() ? w.size() - word.size()
-                                                   : word.size() - w.size();
-      return w == word ||
-             (d <= 1 && w.size() >= 6 && w.compare(0, 6, word, 0, 6) == 0);
-    };
-    for (int i = 0; i < synset->ptrcount; ++i) {
-      if (synset->ptrtyp[i] != DERIVATION || synset->ppos[i] != VERB ||
-          !spelling(synset->pfrm[i]) || synset->pto[i] <= 0) {
-        continue;
-      }
-      SynsetPtr verb = read_synset(VERB, synset->ptroff[i], empty.data());
-      if (verb == nullptr) continue;
-      if (synset->pto[i] <= verb->wcount) {
-        out.emplace_back(verb->words[synset->pto[i] - 1]);
-      }
-      free_synset(verb);
-    }
-    free_synset(synset);
-    return out;
-  }
-
-  // The direct antonyms of `word` in an adjective synset.
-  static std::vector<std::string> Antonyms(long offset,
-                                           const std::string& word) {
-    std::vector<std::string> out;
-    std::string empty;
-    SynsetPtr synset = read_synset(ADJ, offset, empty.data());
+    SynsetPtr synset = read_synset(pos, offset, empty.data());
     if (synset == nullptr) return out;
     for (int i = 0; i < synset->ptrcount; ++i) {
-      const int from = synset->pfrm[i];
-      if (synset->ptrtyp[i] != ANTPTR || from <= 0 || from > synset->wcount ||
-          word != synset->words[from - 1] || synset->pto[i] <= 0) {
+      if (synset->ptrtyp[i] != type ||
+          (to_pos >= 0 && synset->ppos[i] != to_pos) ||
+          !from(synset, synset->pfrm[i]) || synset->pto[i] <= 0) {
         continue;
       }
       SynsetPtr other =
@@ -103,6 +73,31 @@ struct Lexicon {
     }
     free_synset(synset);
     return out;
+  }
+
+  // The verbs a noun synset's `word` is derived from (or gives). The
+  // pointer's source word is `word` or a spelling of it ("acknowledgement"
+  // and WordNet's "acknowledgment").
+  static std::vector<std::string> DerivedVerbs(long offset,
+                                               const std::string& word) {
+    return Pointed(
+        NOUN, offset, DERIVATION, VERB, [&](SynsetPtr synset, int from) {
+          if (from <= 0 || from > synset->wcount) return from == 0;
+          const std::string w = synset->words[from - 1];
+          const std::size_t d = w.size() > word.size() ? w.size() - word.size()
+                                                       : word.size() - w.size();
+          return w == word ||
+                 (d <= 1 && w.size() >= 6 && w.compare(0, 6, word, 0, 6) == 0);
+        });
+  }
+
+  // The direct antonyms of `word` in an adjective synset.
+  static std::vector<std::string> Antonyms(long offset,
+                                           const std::string& word) {
+    return Pointed(ADJ, offset, ANTPTR, -1, [&](SynsetPtr synset, int from) {
+      return from > 0 && from <= synset->wcount &&
+             word == synset->words[from - 1];
+    });
   }
 
   // The hypernyms (and instance hypernyms) of a noun synset.

@@ -272,10 +272,10 @@ std::vector<Token> WithAntonymsDenied(std::vector<Token> tokens,
     for (const std::string& a : sense.antonyms) {
       if (named.count(a) > 0) antonym = a;
     }
+    const bool known = sense.known || !sense.verb_bases.empty();
     for (std::string_view prefix : {"dis", "un", "in", "non"}) {
       const std::string rest =
           t.word.substr(std::min(t.word.size(), prefix.size()));
-      const bool known = sense.known || !sense.verb_bases.empty();
       if (antonym.empty() && known && t.word.starts_with(prefix) &&
           rest.size() >= 4 && named.count(rest) > 0) {
         antonym = rest;

@@ -190,6 +190,13 @@ bool SaysNotNeeded(const Item& c) {
               "not guaranteed to", "is not guaranteed", "need never"});
 }
 
+// "the system starts in a", "it starts on the top floor": a state of the
+// first step.
+bool StartsIn(const Item& c) {
+  return HasAnyPhrase(c, {"starts in", "starts on", "starts at", "starts out",
+                          "starts off", "start in", "start on", "start at"});
+}
+
 // Whether a clause says its state comes at some step ("eventually",
 // "at some point", "sooner or later"; "at all future times" is every step).
 bool SaysEventually(const Item& c) {
@@ -3877,9 +3884,7 @@ class Composer {
         if (m.kind == Kind::kRepeat) return Patrolling(m.atoms);
         if (m.kind == Kind::kStay) return G(Conj(m.atoms, false));
         // ("if the system starts in a": a state of the first step.)
-        if (m.kind == Kind::kVisit && !BareLeaf(n) &&
-            !HasAnyPhrase(Clause(n), {"starts in", "starts on", "starts at",
-                                      "start in", "start on", "start at"}) &&
+        if (m.kind == Kind::kVisit && !BareLeaf(n) && !StartsIn(Clause(n)) &&
             !HasAny(Clause(n), {"initially", "initial"})) {
           return F(Conj(m.atoms, false));
         }
@@ -4100,10 +4105,7 @@ class Composer {
              "at the start", "at the beginning", "very start", "very beginning",
              "the outset", "initial state", "initial step"}) ||
         // ("if the system starts in a": its first step.)
-        (n.conn == Conn::kIf &&
-         HasAnyPhrase(condition,
-                      {"starts in", "starts on", "starts at", "starts out",
-                       "starts off", "start in", "start on", "start at"}));
+        (n.conn == Conn::kIf && StartsIn(condition));
     // A bare "if" between two statements ("if a is true then b is true in
     // the next step") speaks of the first step, as an LTL formula does;
     // "ever", "whenever", an instruction after it ("if you reach a, go to

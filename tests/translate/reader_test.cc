@@ -600,6 +600,17 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
               "F (a & X F b)");
   ExpectReads("b eventually holds, but only after a holds", kAB,
               "F b & (!b W a)");
+  // The step where an until's goal holds is the goal's; "from any moment
+  // at which" is a standing condition, after "and" too.
+  ExpectReads(
+      "a holds until b holds, and at the step where b holds, c holds "
+      "too",
+      kABC, "a U (b & c)");
+  ExpectReads(
+      "a holds unless b occurs, and from any moment at which b "
+      "occurs, a is false forever",
+      kAB, "(a W b) & G (b -> G !a)");
+  ExpectReads("at any time, a holds", {"a"}, "G a");
   // A closing "at a step where" is a standing condition.
   ExpectReads("b is never true at a step where a is false", kAB,
               "G (!a -> !b)");

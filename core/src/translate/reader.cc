@@ -868,8 +868,16 @@ class Splitter {
       // predicate (or verb) after a complete one; "a or b holds" is a list.
       if (w == "or" && OrClauseAt(i_)) return take(1, Conn::kOr);
       // "..., and whenever b holds, ...": a new rule.
+      // (So is "…, and from any moment at which b occurs, …".)
+      const bool quantified_time =
+          (next == "from" || next == "in" || next == "at") &&
+          (Word(i_ + 2) == "any" || Word(i_ + 2) == "every" ||
+           Word(i_ + 2) == "each") &&
+          (Word(i_ + 4) == "where" || Word(i_ + 4) == "when" ||
+           Word(i_ + 5) == "which");
       if (w == "and" &&
           (next == "if" || next == "whenever" || next == "when" ||
+           quantified_time ||
            ((next == "every" || next == "each") && Word(i_ + 2) == "time"))) {
         return take(1, Conn::kAnd);
       }
@@ -1077,16 +1085,22 @@ class Splitter {
     // (So is a closing "at a step where b is false".)
     const bool closing_one =
         cur_has_atom_ && (next == "a" || next == "an" || next == "some");
-    if ((w == "in" || w == "at") &&
+    // (And "from any moment at which b occurs, …".)
+    const std::string& unit = Word(i_ + 2);
+    if ((w == "in" || w == "at" || (w == "from" && !closing_one)) &&
         (next == "every" || next == "each" || next == "any" || next == "all" ||
          closing_one) &&
-        StepUnit(Word(i_ + 2))) {
+        (StepUnit(unit) || unit == "moment" || unit == "point" ||
+         unit == "time")) {
       const std::string& rel = Word(i_ + 3);
       if (rel == "where" || rel == "when" || rel == "that") {
         return take(4, Conn::kWhile);
       }
-      if (rel == "in" && Word(i_ + 4) == "which") {
-        return take(5, Conn::kWhile);
+      // ("from any moment at which b occurs, a is false forever": from
+      // each such step on.)
+      if ((rel == "in" || rel == "at" || rel == "on") &&
+          Word(i_ + 4) == "which") {
+        return take(5, w == "from" ? Conn::kWhenever : Conn::kWhile);
       }
     }
     if (w == "only" && (next == "after" || next == "once")) {
@@ -1198,9 +1212,10 @@ class Splitter {
     // "every time a ..." is a condition; "in every time step" an adverb.
     static const WordSet kTimeUnit = {"step",    "steps",    "point", "points",
                                       "instant", "instants", "unit"};
+    // ("at any time, a holds": an adverb, always.)
     if ((w == "every" || w == "each" || w == "any") &&
         (next == "time" || next == "moment") &&
-        kTimeUnit.count(Word(i_ + 2)) == 0) {
+        kTimeUnit.count(Word(i_ + 2)) == 0 && Word(i_ + 2) != ",") {
       return take(2, Conn::kWhenever);
     }
     if (w == "when") return take(1, Conn::kWhen);
@@ -4657,6 +4672,44 @@ Words OwnVerbsAsHolds(Words words, std::span<const std::string> placeholders) {
   return words;
 }
 
+// "a holds until b holds, and at the step where b holds, c holds too":
+// c is part of the until's goal, "a holds until b holds and c holds too".
+Words AtTheGoal(Words words, std::span<const std::string> placeholders) {
+  auto atoms = [&](std::size_t from, std::size_t to) {
+    Words out;
+    for (std::size_t k = from; k < to; ++k) {
+      if (std::find(placeholders.begin(), placeholders.end(), words[k]) !=
+          placeholders.end()) {
+        out.push_back(words[k]);
+      }
+    }
+    return out;
+  };
+  const auto until = std::find(words.begin(), words.end(), "until");
+  if (until == words.end()) return words;
+  const std::size_t u = static_cast<std::size_t>(until - words.begin());
+  for (std::size_t k = u + 1; k + 6 < words.size(); ++k) {
+    if (words[k] != "," || words[k + 1] != "and" ||
+        (words[k + 2] != "at" && words[k + 2] != "in") ||
+        words[k + 3] != "the" || !StepUnit(words[k + 4]) ||
+        (words[k + 5] != "where" && words[k + 5] != "when")) {
+      continue;
+    }
+    const auto comma = std::find(
+        words.begin() + static_cast<std::ptrdiff_t>(k) + 6, words.end(), ",");
+    const std::size_t c = static_cast<std::size_t>(comma - words.begin());
+    if (comma == words.end() || atoms(u + 1, k) != atoms(k + 6, c) ||
+        atoms(u + 1, k).empty()) {
+      return words;
+    }
+    Words out(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(k));
+    out.emplace_back("and");
+    out.insert(out.end(), comma + 1, words.end());
+    return out;
+  }
+  return words;
+}
+
 // "b holds (exactly) two steps after each a": a response counted in
 // steps, "whenever a holds, b holds two steps later".
 Words DelayedAfter(Words words, std::span<const std::string> placeholders) {
@@ -4707,6 +4760,7 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   words = OwnVerbsAsHolds(std::move(words), placeholders);
   words = ReachedState(std::move(words));
   words = DelayedAfter(std::move(words), placeholders);
+  words = AtTheGoal(std::move(words), placeholders);
   // "check that a holds and that b never holds": the second "that" opens
   // the second clause, as the first did.
   for (std::size_t k = 1; k + 1 < words.size(); ++k) {

@@ -424,6 +424,13 @@ TEST(GroundingTest, CompoundIdsAcrossACopula) {
                      "brake is released -> brake_released"}));
   EXPECT_EQ(Mentions("the brake is applied", brake),
             (Strings{"brake -> brake"}));
+  // Pieces of one name around grammar and one other word of its clause.
+  EXPECT_EQ(Lifted("the sensor reports an error at most once",
+                   Props({"sensor_error"})),
+            "a is true at most once");
+  EXPECT_EQ(Lifted("once the reset button has been pressed",
+                   Props({"reset_pressed"})),
+            "once a is true");
   // An arrow is "implies".
   EXPECT_EQ(Lifted("req -> ack next step, always", Props({"req", "ack"})),
             "a implies b next step, always");
@@ -464,11 +471,12 @@ TEST(GroundingTest, CompoundIdsAcrossACopula) {
             (Strings{"kitchen door is closed -> kitchen_door_closed",
                      "kitchen -> kitchen"}));
   // A preposition that leaves the name unfinished completes nothing, and a
-  // shared subject is no whole name.
+  // shared subject is no whole name; the name's pieces around its clause's
+  // grammar and one other word ("location") are one mention.
   auto process = Named(
       {{"inside", "process in inner sanctum"}, {"at_l4", "process at l4"}});
-  EXPECT_EQ(Lifted("no process is at location l4", process),
-            "no a is at location a");
+  EXPECT_EQ(Lifted("no process is at location l4", process), "no a is true");
+  EXPECT_EQ(Lifted("no process is at l4 yet", process), "no a is true yet");
   auto request = Named(
       {{"made", "a request is made"}, {"granted", "the request is granted"}});
   EXPECT_EQ(Lifted("every request will eventually be granted", request),

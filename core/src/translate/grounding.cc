@@ -1191,11 +1191,18 @@ Result<std::vector<Grounding>> GroundMentions(
                        (may_be(last, l) || spelled_out) && may_be(m, l) &&
                        (last.rivals.empty() || m.rivals.empty()) &&
                        last.group.empty() && m.group.empty();
+        // (Grammar, and at most one other word of the clause the name
+        // spells: "the sensor reports an error" for `sensor_error`, "the
+        // reset button has been pressed" for `reset_pressed`.)
+        int other = 0;
         for (std::size_t i = last.end; i <= m.first && grammar; ++i) {
           const std::string& w = tokens[i].word;
-          grammar = !tokens[i].break_before &&
-                    (i == m.first || (IsFunction(w) && w != "and" &&
-                                      w != "or" && w != "then" && w != "but"));
+          const bool joins =
+              w == "and" || w == "or" || w == "then" || w == "but";
+          if (i < m.first && !IsFunction(w)) ++other;
+          grammar = !tokens[i].break_before && !joins && other <= 1 &&
+                    (other == 0 || (m.first - last.end >= 2 &&
+                                    last.rivals.empty() && m.rivals.empty()));
         }
         if (grammar &&
             matcher.Complementary(last.first, last.end, m.first, m.end, l)) {

@@ -611,6 +611,14 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
       "occurs, a is false forever",
       kAB, "(a W b) & G (b -> G !a)");
   ExpectReads("at any time, a holds", {"a"}, "G a");
+  // A deadline's "no later than"; "the very next step"; "never leaves a"
+  // keeps a from that step on.
+  ExpectReads("whenever a holds, b holds no later than the next step", kAB,
+              "G (a -> (b | X b))");
+  ExpectReads("from the very next step onward, a holds forever", {"a"},
+              "X G a");
+  ExpectReads("once the system enters a, it never leaves a", {"a"},
+              "G (a -> G a)");
   // A closing "at a step where" is a standing condition.
   ExpectReads("b is never true at a step where a is false", kAB,
               "G (!a -> !b)");

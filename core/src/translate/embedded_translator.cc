@@ -157,8 +157,9 @@ bool Negated(const Command& c) {
     return true;
   }
   static const std::set<std::string, std::less<>> kNotNegating = {
-      "specific", "particular",  "matter",       "limit",      "limits",
-      "order",    "restriction", "restrictions", "preference", "longer"};
+      "specific",     "particular", "matter", "limit",
+      "limits",       "later",      "order",  "restriction",
+      "restrictions", "preference", "longer"};
   for (std::size_t i = 0; i < c.words.size(); ++i) {
     if (!IsNegationWord(c.words[i])) continue;
     if (c.words[i] == "no" && i + 1 < c.words.size() &&

@@ -452,10 +452,13 @@ bool Negative(const Item& c) {
         c.words[i] == "away" && i > 0 &&
         (c.words[i - 1] == "put" || c.words[i - 1] == "puts" ||
          c.words[i - 1] == "putting");
-    // ("it doesnt matter which first": the order, not a place, is denied.)
+    // ("it doesnt matter which first": the order, not a place, is denied;
+    // so is a deadline's lateness, "no later than the next step".)
     const bool no_matter =
         (i + 1 < c.words.size() && c.words[i + 1] == "matter") ||
-        (i + 2 < c.words.size() && c.words[i + 2] == "matter");
+        (i + 2 < c.words.size() && c.words[i + 2] == "matter") ||
+        (i + 2 < c.words.size() && c.words[i + 1] == "later" &&
+         c.words[i + 2] == "than");
     if (!put_away && !no_matter) return true;
   }
   return KeepsOut(c);
@@ -1219,8 +1222,10 @@ class Splitter {
       return take(2, Conn::kWhenever);
     }
     if (w == "when") return take(1, Conn::kWhen);
+    // ("as soon as you reach a, go to b" is a step after a, as "once" is;
+    // "as soon as a holds, b holds" a standing rule.)
     if (w == "as" && next == "soon" && Word(i_ + 2) == "as") {
-      return take(3, Conn::kWhen);
+      return take(3, Conn::kOnce);
     }
     // "from the moment (that) a holds", "starting from the time when a
     // holds": once a holds.
@@ -1949,9 +1954,9 @@ Meanings ReadSpecClause(const Item& c, bool forced_negative, bool neg,
   // "b holds in the next step at the latest": now or in the next step.
   // So is "at the same time or in the next step".
   if (!neg &&
-      HasAnyPhrase(
-          c, {"at the latest", "at latest", "same time or", "same step or",
-              "now or", "or in the next", "or by the next"}) &&
+      HasAnyPhrase(c, {"at the latest", "at latest", "same time or",
+                       "same step or", "now or", "or in the next",
+                       "or by the next", "no later than", "not later than"}) &&
       HasAnyPhrase(c, {"next step", "next state", "next cycle", "next moment",
                        "next instant", "next time step"})) {
     return {formula(Or({all, X(all)}), "by_the_next_step")};
@@ -2591,8 +2596,8 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   // ("never move away from b" stays there too; "stay away from b" avoids
   // it.)
   const bool leave =
-      HasAny(c, {"leave", "leaving", "exit", "exiting", "depart", "abandon",
-                 "quit"}) ||
+      HasAny(c, {"leave", "leaves", "leaving", "exit", "exits", "exiting",
+                 "depart", "departs", "abandon", "quit"}) ||
       (HasAny(c, {"outside"}) && !KeepsOut(c)) ||
       (HasPhrase(c, "away from") && HasAny(c, MotionWords()) &&
        !HasAny(c, {"stay", "stays", "keep", "keeps", "remain", "remains"}));
@@ -4082,8 +4087,11 @@ class Composer {
         return out;
       }
       pattern_ += "after_reaction;";
-      // "after a, avoid b": from the step after a on.
-      std::string r = result.steps.empty() ? X(response) : response;
+      // "after a, avoid b": from the step after a on ("once in a, it never
+      // leaves a": a from that step on, its own included).
+      std::string r = result.steps.empty() && response != G(trigger)
+                          ? X(response)
+                          : response;
       if (n.immediate && result.steps.empty()) {
         // "never b right after a": not b at the next step.
         r = X(ToFormula(NextOnly(result)));
@@ -4761,6 +4769,12 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   words = ReachedState(std::move(words));
   words = DelayedAfter(std::move(words), placeholders);
   words = AtTheGoal(std::move(words), placeholders);
+  // "the very next step" is the next step.
+  for (std::size_t k = 1; k + 1 < words.size(); ++k) {
+    if (words[k] == "very" && words[k - 1] == "the" && words[k + 1] == "next") {
+      words.erase(words.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+  }
   // "check that a holds and that b never holds": the second "that" opens
   // the second clause, as the first did.
   for (std::size_t k = 1; k + 1 < words.size(); ++k) {

@@ -619,6 +619,12 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
               "X G a");
   ExpectReads("once the system enters a, it never leaves a", {"a"},
               "G (a -> G a)");
+  // A remark that an until's end comes says what the until says.
+  ExpectReads(
+      "every time a happens, b must hold until c occurs, and c must "
+      "occur",
+      kABC, "G (a -> (b U c))");
+  ExpectReads("a holds until b holds, which it must", kAB, "a U b");
   // A closing "at a step where" is a standing condition.
   ExpectReads("b is never true at a step where a is false", kAB,
               "G (!a -> !b)");

@@ -177,6 +177,18 @@ bool HasAnyPhrase(const Item& c, std::initializer_list<std::string_view> ps) {
                      [&](std::string_view p) { return HasPhrase(c, p); });
 }
 
+// "b must occur", "which it must", "which it eventually does": a remark
+// that the end of an until comes.
+bool SaysItComes(const Item& c) {
+  return !HasAny(c, NegationWords()) &&
+         (HasAnyPhrase(
+              c, {"must occur", "must happen", "must come", "must eventually",
+                  "will eventually", "which it must", "which it does",
+                  "which it eventually does", "which it will", "is guaranteed",
+                  "must arrive"}) ||
+          (c.words.size() <= 4 && HasAnyPhrase(c, {"must hold"})));
+}
+
 // "b need not ever hold", "b may never happen", "even if b never holds":
 // a remark that what it names is not required to come.
 bool SaysNotNeeded(const Item& c) {
@@ -1479,6 +1491,20 @@ class Splitter {
   // "a holds until b holds, but b need not ever hold": the until is weak,
   // and the last clause says only that.
   static std::vector<Item> UntilNotNeeded(std::vector<Item> items) {
+    // ("a holds until b holds, and b must occur", "…, which it must",
+    // "…, which it eventually does": what the until says already.)
+    if (items.size() >= 5 && items.back().conn == Conn::kNone &&
+        items[items.size() - 2].conn != Conn::kNone &&
+        SaysItComes(items.back())) {
+      const Item& last = items.back();
+      for (std::size_t k = items.size() - 2; k-- > 1;) {
+        if (items[k].conn != Conn::kUntil) continue;
+        if (last.atoms.empty() || items[k + 1].atoms == last.atoms) {
+          items.resize(items.size() - 2);
+        }
+        break;
+      }
+    }
     // ("…, b need not ever hold, in which case a holds forever": what
     // the weak until says already.)
     if (items.size() >= 7 && HasPhrase(items.back(), "in which case") &&

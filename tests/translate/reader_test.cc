@@ -619,6 +619,12 @@ TEST(ReaderTest, WeakUntilAndAvoidanceFromAStepOn) {
               "X G a");
   ExpectReads("once the system enters a, it never leaves a", {"a"},
               "G (a -> G a)");
+  // "in that same step or in one of the next two steps"; "stay off".
+  ExpectReads(
+      "whenever a holds, b holds in that same step or in one of the "
+      "next two steps",
+      kAB, "G (a -> (b | X b | X X b))");
+  ExpectReads("stay off a until you have reached b", kAB, "!a U b");
   // A remark that an until's end comes says what the until says.
   ExpectReads(
       "every time a happens, b must hold until c occurs, and c must "

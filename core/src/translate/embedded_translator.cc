@@ -151,9 +151,10 @@ bool IsNegationWord(const std::string& w) {
 
 bool Negated(const Command& c) {
   if (c.HasAnyPhrase({"anywhere but", "anywhere except", "anything but",
-                      "stay out", "keep out", "steer clear", "steering clear",
-                      "stay clear", "keep clear", "keeping clear",
-                      "stay outside", "keep outside", "remain outside"})) {
+                      "stay out", "keep out", "stay off", "keep off",
+                      "steer clear", "steering clear", "stay clear",
+                      "keep clear", "keeping clear", "stay outside",
+                      "keep outside", "remain outside"})) {
     return true;
   }
   static const std::set<std::string, std::less<>> kNotNegating = {
@@ -906,8 +907,9 @@ bool HasHoldVerb(const Command& c, int* held) {
     if (kHold.count(c.words[i]) == 0) continue;
     if (i + 1 < c.words.size() &&
         (c.words[i + 1] == "away" || c.words[i + 1] == "clear" ||
-         c.words[i + 1] == "out" || c.words[i + 1] == "outside")) {
-      continue;  // "stay away from a", "stay out of a": avoidance
+         c.words[i + 1] == "out" || c.words[i + 1] == "outside" ||
+         c.words[i + 1] == "off")) {
+      continue;  // "stay away from a", "stay off a": avoidance
     }
     // "never move outside of a" holds a; "stay outside of a" avoids it.
     if (c.words[i] == "outside" && i > 0 &&

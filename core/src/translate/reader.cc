@@ -1745,6 +1745,22 @@ bool CountCue(const Item& c) {
 std::string BoundedSteps(const Item& c, const std::string& f) {
   static const WordSet kLater = {"later", "afterwards", "afterward", "after",
                                  "on",    "ahead",      "thereafter"};
+  // "in that same step or in one of the next two steps": now too.
+  const bool now_too =
+      HasAnyPhrase(c, {"same step or", "same state or", "that step or",
+                       "this step or", "now or"});
+  if (now_too) {
+    Item rest = c;
+    rest.words.clear();
+    bool after = false;
+    for (const std::string& w : c.words) {
+      if (after) rest.words.push_back(w);
+      after = after || w == "or";
+    }
+    rest.atom.assign(rest.words.size(), -1);
+    const std::string later = BoundedSteps(rest, f);
+    if (!later.empty()) return Or({f, later});
+  }
   // "in the next step or in the step after": one of the next two.
   if (HasAnyPhrase(
           c,

@@ -146,6 +146,12 @@ TEST(GroundingTest, CutShortIdWords) {
             (Strings{"recv flag -> receive_flag", "send flag -> send_flag"}));
   EXPECT_EQ(Mentions("the rcv flag is set", names),
             (Strings{"rcv flag -> receive_flag"}));
+  // (A name's short word abbreviates only a word it cuts short: "Ten Ren"
+  // is no "response".)
+  EXPECT_EQ(
+      Mentions("the response to Chinatown is Ten Ren",
+               Named({{"chinatown", "Chinatown"}, {"ten_ren", "Ten Ren"}})),
+      (Strings{"Chinatown -> chinatown", "Ten Ren -> ten_ren"}));
 }
 
 // The article before a unit or an adjective and its noun is no

@@ -256,15 +256,17 @@ bool Misspelling(const WordFacts& t, const WordFacts& n) {
   return internal::WithinEdits(t.word, n.word, limit);
 }
 
-// A short word no dictionary knows that cuts a known word short, or keeps
-// its first letter and some of the rest in order: "ack" for "acknowledged",
-// "req" for "request", "recv" for "receive".
-bool Abbreviates(const WordFacts& s, const WordFacts& l) {
+// A short word no dictionary knows that cuts a known word short ("ack" for
+// "acknowledged", "req" for "request"), or, written in a command
+// (`letters`), keeps its first letter and some of the rest in order
+// ("recv" for "receive"; a name's "Ren" abbreviates no "response").
+bool Abbreviates(const WordFacts& s, const WordFacts& l, bool letters) {
   if (s.word.size() < 3 || s.word.size() > 4 || s.sense.known || s.function ||
       s.number || !l.sense.known || l.word.size() < s.word.size() + 2 ||
       s.word[0] != l.word[0]) {
     return false;
   }
+  if (!letters) return l.word.starts_with(s.word);
   std::size_t at = 0;
   for (char c : s.word) {
     at = l.word.find(c, at);
@@ -431,7 +433,8 @@ class Matcher {
         const WordFacts& n = vocab_.words[w];
         if (Misspelling(tf.facts, n)) {
           tf.quality[static_cast<int>(w)] = kMisspellingQuality;
-        } else if (Abbreviates(n, tf.facts) || Abbreviates(tf.facts, n)) {
+        } else if (Abbreviates(n, tf.facts, false) ||
+                   Abbreviates(tf.facts, n, true)) {
           tf.quality[static_cast<int>(w)] = kTruncationQuality;
         }
       }

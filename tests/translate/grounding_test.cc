@@ -148,10 +148,10 @@ TEST(GroundingTest, CutShortIdWords) {
             (Strings{"rcv flag -> receive_flag"}));
   // (A name's short word abbreviates only a word it cuts short: "Ten Ren"
   // is no "response".)
-  EXPECT_EQ(
-      Mentions("the response to Chinatown is Ten Ren",
-               Named({{"chinatown", "Chinatown"}, {"ten_ren", "Ten Ren"}})),
-      (Strings{"Chinatown -> chinatown", "Ten Ren -> ten_ren"}));
+  std::vector<Landmark> city{MakeLandmark("chinatown")};
+  city.push_back(MakeLandmark("ten_ren", std::vector<std::string>{"Ten Ren"}));
+  EXPECT_EQ(Mentions("the response to Chinatown is Ten Ren", city),
+            (Strings{"Chinatown -> chinatown", "Ten Ren -> ten_ren"}));
 }
 
 // The article before a unit or an adjective and its noun is no

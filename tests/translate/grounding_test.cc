@@ -454,6 +454,9 @@ TEST(GroundingTest, CompoundIdsAcrossACopula) {
             "a is not true");
   EXPECT_EQ(Lifted("the autopilot is disengaged", Props({"autopilot_engaged"})),
             "a is not true");
+  EXPECT_EQ(
+      Lifted("go inside the west side market", Props({"west_side_market"})),
+      "go inside a");
   EXPECT_EQ(Mentions("the door is closed", Props({"door_open", "door_closed"})),
             (Strings{"door is closed -> door_closed"}));
   // A noun modifying the next mention's head is its word when its own

@@ -256,6 +256,8 @@ std::vector<Token> WithoutLabel(std::string_view text,
 // name has is that word, denied.
 std::vector<Token> WithAntonymsDenied(std::vector<Token> tokens,
                                       std::span<const Landmark> landmarks) {
+  static constexpr std::string_view kAdjectiveEndings[] = {
+      "ed", "ive", "able", "ible", "ent", "ant", "al", "ful", "ing"};
   std::set<std::string, std::less<>> named;
   for (const Landmark& l : landmarks) {
     for (const std::string& phrase : l.phrases) {
@@ -272,11 +274,15 @@ std::vector<Token> WithAntonymsDenied(std::vector<Token> tokens,
     for (const std::string& a : sense.antonyms) {
       if (named.count(a) > 0) antonym = a;
     }
+    // (A prefixed adjective or participle: "inside" is no "not side".)
     const bool known = sense.known || !sense.verb_bases.empty();
+    const bool adjective =
+        std::any_of(std::begin(kAdjectiveEndings), std::end(kAdjectiveEndings),
+                    [&](std::string_view e) { return t.word.ends_with(e); });
     for (std::string_view prefix : {"dis", "un", "in", "non"}) {
       const std::string rest =
           t.word.substr(std::min(t.word.size(), prefix.size()));
-      if (antonym.empty() && known && t.word.starts_with(prefix) &&
+      if (antonym.empty() && known && adjective && t.word.starts_with(prefix) &&
           rest.size() >= 4 && named.count(rest) > 0) {
         antonym = rest;
       }

@@ -4535,6 +4535,21 @@ Words Tokenize(std::string_view text) {
 
 namespace {
 
+// Whether `words` has every word of `named` (the placeholders a
+// restatement or a correction names again).
+bool NamesAll(const Words& words, const Words& named) {
+  return std::all_of(named.begin(), named.end(), [&](const std::string& w) {
+    return std::find(words.begin(), words.end(), w) != words.end();
+  });
+}
+
+// Whether `w` is one of the command's placeholders.
+bool IsPlaceholder(std::span<const std::string> placeholders,
+                   std::string_view w) {
+  return std::find(placeholders.begin(), placeholders.end(), w) !=
+         placeholders.end();
+}
+
 // "the system eventually reaches a state from which a always holds": a
 // state reached is a time, "at some point" ("reach" is no motion there).
 Words ReachedState(Words words) {
@@ -4677,8 +4692,7 @@ Words WithoutEmphaticAlways(Words words,
   bool order = false, from = false, to = false;
   static const WordSet kOrder = {"through", "via", "past", "before", "then"};
   for (const std::string& w : words) {
-    if (std::find(placeholders.begin(), placeholders.end(), w) !=
-        placeholders.end()) {
+    if (IsPlaceholder(placeholders, w)) {
       places.insert(w);
     }
     order = order || kOrder.count(w) > 0;
@@ -4706,15 +4720,12 @@ Words OwnVerbsAsHolds(Words words, std::span<const std::string> placeholders) {
       "comes",    "says",     "seems",    "appears"};
   for (std::size_t k = 1; k < words.size(); ++k) {
     const std::string& w = words[k];
-    if (std::find(placeholders.begin(), placeholders.end(), words[k - 1]) ==
-            placeholders.end() ||
-        std::find(placeholders.begin(), placeholders.end(), w) !=
-            placeholders.end() ||
-        w.size() <= 3 || w.back() != 's' || StateWords().count(w) > 0 ||
-        MotionWords().count(w) > 0 || RelationWords().count(w) > 0 ||
-        NegationWords().count(w) > 0 || HoldWords().count(w) > 0 ||
-        OnsetWords().count(w) > 0 || kRead.count(w) > 0 ||
-        internal::LookUp(w).verb_bases.empty()) {
+    if (!IsPlaceholder(placeholders, words[k - 1]) ||
+        IsPlaceholder(placeholders, w) || w.size() <= 3 || w.back() != 's' ||
+        StateWords().count(w) > 0 || MotionWords().count(w) > 0 ||
+        RelationWords().count(w) > 0 || NegationWords().count(w) > 0 ||
+        HoldWords().count(w) > 0 || OnsetWords().count(w) > 0 ||
+        kRead.count(w) > 0 || internal::LookUp(w).verb_bases.empty()) {
       continue;
     }
     words[k] = "holds";
@@ -4728,8 +4739,7 @@ Words AtTheGoal(Words words, std::span<const std::string> placeholders) {
   auto atoms = [&](std::size_t from, std::size_t to) {
     Words out;
     for (std::size_t k = from; k < to; ++k) {
-      if (std::find(placeholders.begin(), placeholders.end(), words[k]) !=
-          placeholders.end()) {
+      if (IsPlaceholder(placeholders, words[k])) {
         out.push_back(words[k]);
       }
     }
@@ -4765,8 +4775,7 @@ Words AtTheGoal(Words words, std::span<const std::string> placeholders) {
 Words DelayedAfter(Words words, std::span<const std::string> placeholders) {
   auto atom_in = [&](auto from, auto to) {
     return std::any_of(from, to, [&](const std::string& w) {
-      return std::find(placeholders.begin(), placeholders.end(), w) !=
-             placeholders.end();
+      return IsPlaceholder(placeholders, w);
     });
   };
   for (std::size_t k = 2; k + 1 < words.size(); ++k) {
@@ -4821,9 +4830,7 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   // the second clause, as the first did.
   for (std::size_t k = 1; k + 1 < words.size(); ++k) {
     if (words[k] == "that" && words[k - 1] == "and" &&
-        (words[k + 1] == "it" ||
-         std::find(placeholders.begin(), placeholders.end(), words[k + 1]) !=
-             placeholders.end())) {
+        (words[k + 1] == "it" || IsPlaceholder(placeholders, words[k + 1]))) {
       words.erase(words.begin() + static_cast<std::ptrdiff_t>(k));
     }
   }
@@ -4949,8 +4956,7 @@ std::vector<Words> Statements(const Words& words,
                               std::span<const std::string> placeholders) {
   auto names = [&](const Words& w) {
     return std::any_of(w.begin(), w.end(), [&](const std::string& x) {
-      return std::find(placeholders.begin(), placeholders.end(), x) !=
-             placeholders.end();
+      return IsPlaceholder(placeholders, x);
     });
   };
   // Cut at full stops and at "and" before a frame of its own.
@@ -5033,8 +5039,7 @@ std::string WithoutSelfCorrections(std::string_view lifted_text,
                                    std::span<const std::string> placeholders) {
   const Words words = Tokenize(lifted_text);
   auto is_atom = [&](const std::string& w) {
-    return std::find(placeholders.begin(), placeholders.end(), w) !=
-           placeholders.end();
+    return IsPlaceholder(placeholders, w);
   };
   // The first ", no wait," / ", sorry, I meant" / ", or rather" /
   // ", actually scratch that," (a marker of two words needs no comma:
@@ -5078,9 +5083,7 @@ std::string WithoutSelfCorrections(std::string_view lifted_text,
   }
   if (said.empty() || corrected.empty()) return std::string(lifted_text);
   Words out;
-  const bool restated = std::all_of(said.begin(), said.end(), [&](auto& w) {
-    return std::find(corrected.begin(), corrected.end(), w) != corrected.end();
-  });
+  const bool restated = NamesAll(corrected, said);
   if (restated) {
     // "go to a, then b, no wait, b first, then a": the rest is the
     // command, after the words that led to the first place.
@@ -5107,8 +5110,7 @@ std::string WithoutRestatedClauses(std::string_view lifted_text,
                                    std::span<const std::string> placeholders) {
   Words words = Tokenize(lifted_text);
   auto is_atom = [&](const std::string& w) {
-    return std::find(placeholders.begin(), placeholders.end(), w) !=
-           placeholders.end();
+    return IsPlaceholder(placeholders, w);
   };
   static const std::vector<Words> kMarkers = {{"that", "is"},
                                               {"i", ".", "e"},
@@ -5139,11 +5141,7 @@ std::string WithoutRestatedClauses(std::string_view lifted_text,
     for (std::size_t i = from; i < end; ++i) {
       if (is_atom(words[i])) restated.push_back(words[i]);
     }
-    const bool all = !restated.empty() &&
-                     std::all_of(said.begin(), said.end(), [&](auto& w) {
-                       return std::find(restated.begin(), restated.end(), w) !=
-                              restated.end();
-                     });
+    const bool all = !restated.empty() && NamesAll(restated, said);
     if (!all) continue;
     words.erase(words.begin() + static_cast<std::ptrdiff_t>(start),
                 words.begin() + static_cast<std::ptrdiff_t>(from));

@@ -511,6 +511,27 @@ TEST(GroundingTest, ASharedSubjectFollowsItsPredicate) {
   EXPECT_EQ(alone.error().reason, "translate.ambiguous_landmark");
 }
 
+// "the hall lamp and the porch lamp are never lit": "lit" is both lamps',
+// the predicate of their coordination.
+TEST(GroundingTest, ACoordinatedSubjectSharesItsPredicate) {
+  auto lamps = Props({"hall_lit", "porch_lit"});
+  EXPECT_EQ(Mentions("the hall lamp and the porch lamp are never lit together",
+                     lamps),
+            (Strings{"hall -> hall_lit", "porch -> porch_lit"}));
+  EXPECT_EQ(Mentions("either the hall lamp or the porch lamp is lit", lamps),
+            (Strings{"hall -> hall_lit", "porch -> porch_lit"}));
+  // One of them named: the other lamp's predicate is still ambiguous.
+  auto one = LiftGrounded("the hall lamp and the garden are lit", lamps);
+  ASSERT_FALSE(one.has_value());
+  EXPECT_EQ(one.error().reason, "translate.ambiguous_landmark");
+  // Far from the subjects, the word is no predicate of theirs.
+  auto far = LiftGrounded(
+      "the hall lamp and the porch lamp stay off; after that something is lit",
+      lamps);
+  ASSERT_FALSE(far.has_value());
+  EXPECT_EQ(far.error().reason, "translate.ambiguous_landmark");
+}
+
 TEST(GroundingTest, TheSubjectOfAGroundedPredicateIsNoLandmark) {
   auto states = Named({{"x1", "locked"}, {"x2", "open"}, {"x3", "unlocked"}});
   EXPECT_EQ(Mentions("if the door is locked, it will not open until someone "

@@ -1291,6 +1291,43 @@ Result<std::vector<Grounding>> GroundMentions(
     m.score = matcher.ScoreSpan(m.first, m.end, m.landmark);
     m.rivals.clear();
   }
+  // A word every landmark of a coordinated subject shares is their common
+  // predicate, no mention: "the pedestrian light and the car light are
+  // never green" for `pedestrian_green` and `car_green`, "either the
+  // primary or the backup server is active".
+  for (std::size_t c = 0; c < chosen.size(); ++c) {
+    const Chosen& m = chosen[c];
+    if (m.rivals.empty() || !m.group.empty()) continue;
+    std::set<std::size_t> wanted;
+    for (const auto& r : m.rivals) wanted.insert(r.second);
+    std::set<std::size_t> subjects;
+    std::size_t gap_end = m.first;
+    for (std::size_t k = c; k-- > 0;) {
+      const Chosen& s = chosen[k];
+      // (A few words between the subject and its predicate; between two
+      // subjects a list word and at most one shared head noun.)
+      int words = 0;
+      bool joined = subjects.empty();
+      for (std::size_t i = s.end; i < gap_end; ++i) {
+        const std::string& w = tokens[i].word;
+        joined = joined || w == "and" || w == "or" || w == "nor" || w == ",";
+        if (!IsFunction(w) && w != "nor") ++words;
+        if (tokens[i].break_before && w != ",") words = 99;
+      }
+      if (tokens[gap_end].break_before && gap_end != m.first) words = 99;
+      const int limit = subjects.empty() ? 4 : 1;
+      if (!s.rivals.empty() || !s.group.empty() || words > limit || !joined ||
+          wanted.count(s.landmark) == 0 || subjects.count(s.landmark) > 0) {
+        break;
+      }
+      subjects.insert(s.landmark);
+      gap_end = s.first;
+    }
+    if (subjects != wanted) continue;
+    for (std::size_t i = m.first; i < m.end; ++i) owner[i] = -1;
+    chosen.erase(chosen.begin() + static_cast<std::ptrdiff_t>(c));
+    --c;
+  }
   // A mention still ambiguous: the one with the best score is the error.
   const Chosen* ambiguous = nullptr;
   for (const Chosen& m : chosen) {

@@ -532,6 +532,33 @@ TEST(GroundingTest, ACoordinatedSubjectSharesItsPredicate) {
   EXPECT_EQ(far.error().reason, "translate.ambiguous_landmark");
 }
 
+// "the bakery on Oak Avenue": an address is part of its landmark's mention.
+TEST(GroundingTest, AnAddressAfterAMentionIsItsOwn) {
+  EXPECT_EQ(Mentions("avoid the building site on Oak Avenue",
+                     Props({"building_site"})),
+            (Strings{"building site on Oak Avenue -> building_site"}));
+  EXPECT_EQ(Mentions("go to the diner on Route 66 and then the motel",
+                     Props({"diner", "motel"})),
+            (Strings{"diner on Route 66 -> diner", "motel -> motel"}));
+  // Not a place named apart: "and Oak Avenue" is one more landmark.
+  auto apart = LiftGrounded("go to the diner and Oak Avenue", Props({"diner"}));
+  ASSERT_FALSE(apart.has_value());
+  EXPECT_EQ(apart.error().reason, "translate.unmatched_landmark");
+}
+
+// "keeps transmitting the beacon" for `transmit`: a progressive names its
+// verb, and the verb's object is no landmark.
+TEST(GroundingTest, AProgressiveNamesItsVerbAndTakesItsObject) {
+  auto ids = Props({"transmit", "ack_received"});
+  EXPECT_EQ(
+      Mentions("the radio keeps transmitting the beacon until an ack "
+               "is received",
+               ids),
+      (Strings{"transmitting -> transmit", "ack is received -> ack_received"}));
+  // A gerund still names no place: "parking" is no park.
+  EXPECT_TRUE(Mentions("go to the parking", Props({"park"})).empty());
+}
+
 TEST(GroundingTest, TheSubjectOfAGroundedPredicateIsNoLandmark) {
   auto states = Named({{"x1", "locked"}, {"x2", "open"}, {"x3", "unlocked"}});
   EXPECT_EQ(Mentions("if the door is locked, it will not open until someone "

@@ -895,6 +895,11 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
   ExpectReads("b holds at some point, and before that a holds", kAB,
               "F b & (!b U a)");
   ExpectReads("go to b, but before that go to a", kAB, "F (a & F b)");
+  // (Only its own clause goes first: the avoidance after it is the trip's.)
+  ExpectReads(
+      "deliver to a, but before that, pick up the parcel at b, and keep away "
+      "from c the entire trip",
+      kABC, "F (b & F a) & G !c");
   ExpectReads("go to a. you are not allowed to go into b before that.", kAB,
               "!b U a");
   ExpectReads("go to a, but on your way there, stay out of b", kAB, "!b U a");

@@ -157,6 +157,21 @@ TEST(EmbeddedTranslatorTest, RobotMissionPhrasings) {
                                       "F (a & F b)"));
 }
 
+// A place only avoided, after the last order, is no step of the pattern
+// grammar's ordered visit.
+TEST(EmbeddedTranslatorTest, AnAvoidedPlaceIsNoStep) {
+  const std::vector<std::string> abc = {"a", "b", "c"};
+  const std::string text = "go to a, but before that, go to b, and avoid c";
+  EXPECT_TRUE(testing::EquivalentLtlf(Top(text, abc), "F (b & F a) & G !c"));
+  auto readings = TranslateLifted(text, abc);
+  ASSERT_TRUE(readings.has_value());
+  for (const auto& r : *readings) {
+    EXPECT_FALSE(
+        testing::EquivalentLtlf(r.formula, "F c & (!a U b) & (!c U a)"))
+        << r.pattern;
+  }
+}
+
 TEST(EmbeddedTranslatorTest, ButClausesAndUnless) {
   const std::vector<std::string> ab = {"a", "b"};
   const std::vector<std::string> abc = {"a", "b", "c"};

@@ -843,6 +843,35 @@ Readings ParseSequence(const Command& c) {
   if (order.size() == 1) {
     return {{visit, 0, "visit"}};
   }
+  // "go to a, but before that, go to b, and avoid c": a place only avoided,
+  // with no order after it, is no step (the split into a mission and an
+  // avoidance did not apply; "do not go to c until b" orders c).
+  if (order.size() >= 3) {
+    static const std::set<std::string, std::less<>> kOrder = {
+        "until", "till", "before", "then", "after", "first", "unless", "once"};
+    const std::vector<bool> negated_only = NegatedOnly(c);
+    for (std::size_t p = 0; p < negated_only.size(); ++p) {
+      if (!negated_only[p]) continue;
+      // (Named once, right after its avoidance.)
+      if (std::count(c.prop.begin(), c.prop.end(), static_cast<int>(p)) != 1) {
+        continue;
+      }
+      const std::size_t at = static_cast<std::size_t>(
+          std::find(c.prop.begin(), c.prop.end(), static_cast<int>(p)) -
+          c.prop.begin());
+      bool avoided = false;
+      for (std::size_t k = at; k-- > 0 && at - k <= 3 && c.prop[k] < 0;) {
+        avoided = avoided || IsNegationWord(c.words[k]);
+      }
+      const auto after = c.words.begin() + static_cast<std::ptrdiff_t>(at);
+      if (avoided &&
+          std::none_of(after, c.words.end(), [](const std::string& w) {
+            return kOrder.count(w) > 0;
+          })) {
+        return {};
+      }
+    }
+  }
   if (HasAnyOrderCue(c)) {
     return {{visit, 0, "visit"}, {seq, -2.5, "sequenced_visit"}};
   }

@@ -219,9 +219,15 @@ WordFacts FactsOf(const std::string& word, bool possessive) {
   // A participle or past names its verb's noun ("granted" the `grant`,
   // "requested" the `request`); not a gerund ("parking" is no park).
   // A noun names its verb's event ("acknowledgement" is "acknowledged").
+  // (A progressive names a verb that is no place: "keeps retransmitting"
+  // the `retransmit`.)
   if (!EndsWith(word, "ing")) {
     for (const std::string& b : f.sense.verb_bases) keys.push_back(b);
     for (const std::string& v : f.sense.derived_verbs) keys.push_back(v);
+  } else {
+    for (const std::string& b : f.sense.verb_bases) {
+      if (!internal::LookUp(b).place) keys.push_back(b);
+    }
   }
   const std::size_t plain = keys.size();
   for (std::size_t i = 0; i < plain; ++i) {
@@ -1109,6 +1115,33 @@ Result<std::vector<Grounding>> GroundMentions(
              (tokens[end].capitalised ||
               NameLike(tokens[end], FactsOf(tokens[end].word, false)))) {
         ++end;
+      }
+      // A proper name right after a mention and "on" / "at" / "off" /
+      // "along" is its address, part of the mention: "the construction
+      // zone on Elm Street", "the gas station on Route 9".
+      static const std::unordered_set<std::string> kAddress =
+          WordSet("on at off along");
+      if (capital_name && i >= 2 && !t.break_before &&
+          !tokens[i - 1].break_before &&
+          kAddress.count(tokens[i - 1].word) > 0 && owner[i - 2] >= 0) {
+        const int c = owner[i - 2];
+        while (end < n && owner[end] < 0 && !tokens[end].break_before &&
+               FactsOf(tokens[end].word, false).number) {
+          ++end;  // "Route 9"
+        }
+        for (std::size_t k = i - 1; k < end; ++k) owner[k] = c;
+        chosen[static_cast<std::size_t>(c)].end = end;
+        i = end - 1;
+        continue;
+      }
+      // The object of a grounded verb is the verb's, no landmark: "the
+      // sender keeps retransmitting the frame" for `retransmit`.
+      if (!capital_name && i >= 2 && owner[i - 2] >= 0 &&
+          tokens[i - 1].word == "the" && !tokens[i - 1].break_before &&
+          !internal::LookUp(tokens[i - 2].word).verb_bases.empty() &&
+          !internal::LookUp(tokens[i - 2].word).place) {
+        i = end - 1;
+        continue;
       }
       // The subject of a grounded predicate ("the door is locked" with a
       // proposition named "locked") names no landmark.

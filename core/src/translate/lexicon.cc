@@ -161,6 +161,17 @@ struct Lexicon {
          base = morphstr(nullptr, VERB)) {
       if (word != base) verb_bases.emplace_back(base);
     }
+    // A doubled final consonant WordNet's exception lists miss:
+    // "retransmitting", "omitted".
+    for (const std::string suffix : {"ing", "ed"}) {
+      if (!verb_bases.empty() || !word.ends_with(suffix)) continue;
+      const std::string stem = word.substr(0, word.size() - suffix.size());
+      if (stem.size() >= 4 && stem.back() == stem[stem.size() - 2] &&
+          std::string_view("aeiouy").find(stem.back()) ==
+              std::string_view::npos) {
+        verb_bases.push_back(stem.substr(0, stem.size() - 1));
+      }
+    }
     for (const std::string& base : verb_bases) {
       if (!Senses(base, VERB, 1).empty()) sense.verb_bases.push_back(base);
     }

@@ -2515,6 +2515,21 @@ Meanings ReadClause(const Item& item, bool forced_negative) {
   return ms;
 }
 
+// "the whole trip", "the entire time": the mission's every step.
+bool WholeJourney(const Item& c) {
+  static const WordSet kSpan = {"time",  "trip", "way",     "route",
+                                "run",   "ride", "flight",  "journey",
+                                "drive", "walk", "mission", "task"};
+  for (std::size_t i = 0; i + 2 < c.words.size(); ++i) {
+    if (c.words[i] == "the" &&
+        (c.words[i + 1] == "whole" || c.words[i + 1] == "entire") &&
+        kSpan.count(c.words[i + 2]) > 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
 Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   if (c.atoms.empty()) return {{Kind::kNone, {}, false, "", 0, "none"}};
   bool route = false;
@@ -2538,18 +2553,19 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
       HasAny(c, {"always", "globally", "invariably", "constantly", "forever",
                  "permanently"}) ||
       steady ||
-      HasAnyPhrase(c,
-                   {"at all times",      "all the time",      "every step",
-                    "at every",          "each step",         "from then on",
-                    "from that moment",  "from that point",   "from now on",
-                    "from there on",     "ever after",        "every state",
-                    "any time",          "every time step",   "each time step",
-                    "every time point",  "all time steps",    "thereafter",
-                    "from then onwards", "ever since",        "at any point",
-                    "at any moment",     "at any given time", "all future",
-                    "every future",      "throughout",        "all states",
-                    "all steps",         "for good",          "for ever",
-                    "all the states",    "all the steps",     "all the time"});
+      HasAnyPhrase(
+          c, {"at all times",      "all the time",      "every step",
+              "at every",          "each step",         "from then on",
+              "from that moment",  "from that point",   "from now on",
+              "from there on",     "ever after",        "every state",
+              "any time",          "every time step",   "each time step",
+              "every time point",  "all time steps",    "thereafter",
+              "from then onwards", "ever since",        "at any point",
+              "at any moment",     "at any given time", "all future",
+              "every future",      "throughout",        "all states",
+              "all steps",         "for good",          "for ever",
+              "all the states",    "all the steps",     "all the time"}) ||
+      WholeJourney(c);
   const bool next =
       HasAny(c, {"next", "immediately", "instantly"}) ||
       // ("go directly to a": no detour, not the next step.)
@@ -4652,10 +4668,15 @@ Words BeforeThat(Words words) {
     std::size_t rest = at + 2;
     if (words[rest] == ",") ++rest;
     if (rest >= words.size()) return words;
-    Words out(words.begin() + static_cast<std::ptrdiff_t>(rest), words.end());
+    // (Only its own clause: "a, but before that, b, and avoid c the whole
+    // time" keeps the avoidance apart.)
+    const auto end = std::find(
+        words.begin() + static_cast<std::ptrdiff_t>(rest), words.end(), ",");
+    Words out(words.begin() + static_cast<std::ptrdiff_t>(rest), end);
     out.emplace_back("before");
     out.insert(out.end(), words.begin(),
                words.begin() + static_cast<std::ptrdiff_t>(k - 1));
+    out.insert(out.end(), end, words.end());
     return out;
   }
   return words;

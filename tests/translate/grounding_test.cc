@@ -546,6 +546,16 @@ TEST(GroundingTest, AnAddressAfterAMentionIsItsOwn) {
   EXPECT_EQ(apart.error().reason, "translate.unmatched_landmark");
 }
 
+// "nobody is home" for `someone_home`: a negative pronoun denies its
+// positive one.
+TEST(GroundingTest, ANegativePronounDeniesItsPositiveOne) {
+  EXPECT_EQ(Lifted("the alarm is armed when nobody is home",
+                   Props({"alarm_armed", "someone_home"})),
+            "a is true when not b is true");
+  EXPECT_EQ(Lifted("nothing is queued", Props({"something_queued"})),
+            "not a is true");
+}
+
 // "keeps transmitting the beacon" for `transmit`: a progressive names its
 // verb, and the verb's object is no landmark.
 TEST(GroundingTest, AProgressiveNamesItsVerbAndTakesItsObject) {
@@ -581,6 +591,13 @@ TEST(GroundingTest, ASubjectBeforeItsGroundedPredicateLiftsToAStatement) {
                    states),
             "after a holds, b must not sound until c is true");
   EXPECT_EQ(Lifted("the door is never closed", states), "a is never true");
+  // (A predicate with its object; a subject after "the moment".)
+  EXPECT_EQ(Lifted("the pump stops while the sensor reports a leak",
+                   Props({"pump_stopped", "leak_reported"})),
+            "a while b holds");
+  EXPECT_EQ(Lifted("from the moment a payment settles, it is never refunded",
+                   Props({"settled", "refunded"})),
+            "from the moment a holds, it is never b");
   // An object keeps its words: "go to the blue rooms".
   EXPECT_EQ(Lifted("go to the blue rooms", Props({"rooms"})),
             "go to the blue a");

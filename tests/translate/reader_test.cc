@@ -225,6 +225,14 @@ TEST(ReaderTest, PropertiesJoinedAsWholes) {
   ExpectReads("a always holds if b holds", kAB, "G (b -> a)");
   ExpectReads("a cannot hold unless b holds", kAB, "G (a -> b)");
   ExpectReads("a holds only if b holds", kAB, "G (a -> b)");
+  // (Its states joined by "and"; a visit's necessary state is checked at
+  // every step, a visit's necessary visit orders them.)
+  ExpectReads("a holds only if b is true and c is false", kABC,
+              "G (a -> (b & !c))");
+  ExpectReads("a holds if b is true and c is true", kABC, "(b & c) -> a");
+  ExpectReads("only go into a when b is true", kAB, "G (a -> b)");
+  ExpectReads("visit a and visit b only if a is visited", kAB,
+              "F a & (!b U (a & F b))");
   ExpectReads("if a holds then eventually b holds", kAB, "G (a -> F b)");
   ExpectReads("if a holds, b holds at some later step", kAB, "G (a -> X F b)");
   ExpectReads("if you reach a then go to b", kAB, "G (a -> F b)");

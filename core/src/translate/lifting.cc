@@ -176,12 +176,13 @@ std::optional<Subject> SubjectOfPredicate(std::span<const Token> tokens,
     for (std::size_t i = article + 1; i < k && plain; ++i) {
       plain = !IsArticle(tokens[i].word) && !IsCopula(tokens[i].word);
     }
-    // A subject opens its clause ("after the door opens"); "go to the blue
-    // rooms" has an object.
+    // A subject opens its clause ("after the door opens", "from the moment
+    // a transaction commits"); "go to the blue rooms" has an object.
     static const std::set<std::string, std::less<>> kOpening{
-        "after", "when",   "whenever", "if",  "while", "until",  "unless",
-        "once",  "before", "and",      "but", "or",    "that",   "then",
-        "as",    "since",  "because",  "so",  "till",  "whereas"};
+        "after",  "when",    "whenever", "if",     "while",   "until",
+        "unless", "once",    "before",   "and",    "but",     "or",
+        "that",   "then",    "as",       "since",  "because", "so",
+        "till",   "whereas", "moment",   "instant"};
     const bool opens = article == 0 || tokens[article].break_before ||
                        kOpening.count(tokens[article - 1].word) > 0;
     if (plain && opens) return Subject{article, k};
@@ -252,8 +253,8 @@ std::vector<Token> WithoutLabel(std::string_view text,
 
 // "the door is closed" with a proposition named "door open", "the autopilot
 // is disengaged" for "autopilot engaged": a word no name has whose antonym
-// (WordNet's, or the word without its "dis-", "un-", "in-", "non-") a
-// name has is that word, denied.
+// (WordNet's, the word without its "dis-", "un-", "in-", "non-", or a
+// negative pronoun's positive one) a name has is that word, denied.
 std::vector<Token> WithAntonymsDenied(std::vector<Token> tokens,
                                       std::span<const Landmark> landmarks) {
   static constexpr std::string_view kAdjectiveEndings[] = {
@@ -273,6 +274,20 @@ std::vector<Token> WithAntonymsDenied(std::vector<Token> tokens,
             : internal::WordSense{};
     for (const std::string& a : sense.antonyms) {
       if (named.count(a) > 0) antonym = a;
+    }
+    // (A negative pronoun denies its positive one: "when nobody is home"
+    // for "someone home".)
+    static const std::map<std::string, std::vector<std::string>, std::less<>>
+        kNegativePronouns = {
+            {"nobody", {"somebody", "someone", "anybody", "anyone"}},
+            {"noone", {"somebody", "someone", "anybody", "anyone"}},
+            {"nothing", {"something", "anything"}},
+            {"nowhere", {"somewhere", "anywhere"}}};
+    if (auto it = kNegativePronouns.find(t.word);
+        it != kNegativePronouns.end()) {
+      for (const std::string& p : it->second) {
+        if (named.count(p) > 0) antonym = p;
+      }
     }
     // (A prefixed adjective or participle: "inside" is no "not side".)
     const bool known = sense.known || !sense.verb_bases.empty();
@@ -389,7 +404,8 @@ Result<LiftedCommand> LiftWith(std::string_view text,
     std::vector<std::string> clause = ClauseWords(tokens, g, name);
     // "the door is closed" -> "b is true", "the door opens" -> "a holds".
     if (const auto subject = SubjectOfPredicate(tokens, g.first, previous_end);
-        clause.empty() && subject && g.end - g.first <= 2) {
+        clause.empty() && subject &&
+        (g.end - g.first <= 2 || subject->chain == g.first)) {
       out.resize(out.size() - (g.first - subject->first));
       clause.push_back(name);
       for (std::size_t k = subject->chain; k < g.first; ++k) {

@@ -3255,9 +3255,21 @@ class Composer {
           n.kids = {left, right};
           return n;
         }
-        n.type = Node::Type::kOnlyAfter;
-        n.kids = {left, Parse(lo + 2, hi)};
-        return n;
+        {
+          // ("enter a only when the light is on": a visit's necessary
+          // state, at every step.)
+          Node right = Parse(lo + 2, hi);
+          if (AllSpec(right) && !HasPastLeaf(right) && StatesOnly(right)) {
+            n.type = Node::Type::kCond;
+            n.conn = Conn::kIf;
+            n.every_step = true;
+            n.kids = {left, right};
+            return n;
+          }
+          n.type = Node::Type::kOnlyAfter;
+          n.kids = {left, std::move(right)};
+          return n;
+        }
       case Conn::kOnlyAfter:
         n.type = Node::Type::kOnlyAfter;
         n.strict = items_[lo + 1].strict;
@@ -3313,9 +3325,16 @@ class Composer {
       return c == Conn::kIf || c == Conn::kWhen || c == Conn::kWhenever ||
              c == Conn::kIff || c == Conn::kOnlyIf;
     };
+    // (So does the "and" of a trailing condition's states: "a holds only if
+    // b is true and c is true".)
+    const Conn waits = k >= 2 ? items_[k - 2].conn : Conn::kNone;
+    const bool trailing =
+        k >= 3 && items_[k - 3].conn == Conn::kNone &&
+        (waits == Conn::kIf || waits == Conn::kOnlyIf || waits == Conn::kWhen ||
+         waits == Conn::kWhenever || waits == Conn::kWhile);
     return (items_[k].conn == Conn::kAnd || items_[k].conn == Conn::kOr) &&
            !items_[k].apart && k >= 2 && k + 1 < items_.size() &&
-           items_[k - 2].conn == Conn::kUntil && plain_state(items_[k - 1]) &&
+           (waits == Conn::kUntil || trailing) && plain_state(items_[k - 1]) &&
            plain_state(items_[k + 1]) &&
            (k + 2 >= items_.size() ||
             (items_[k + 2].conn != Conn::kNone && !condition(k + 2)));
@@ -3489,6 +3508,24 @@ class Composer {
     return true;
   }
 
+  bool HasPastLeaf(const Node& n) const {
+    if (n.type == Node::Type::kLeaf) return IsPastLeaf(n);
+    return std::any_of(n.kids.begin(), n.kids.end(),
+                       [&](const Node& k) { return HasPastLeaf(k); });
+  }
+  // Whether the clauses under n state values, no visit or event: "the light
+  // is on", "b is true" (not "a is visited", "you reached a").
+  bool StatesOnly(const Node& n) const {
+    if (n.type != Node::Type::kLeaf) {
+      return std::all_of(n.kids.begin(), n.kids.end(),
+                         [&](const Node& k) { return StatesOnly(k); });
+    }
+    const Item& c = Clause(n);
+    return HasAny(c, {"is", "are", "true", "false", "holds", "hold"}) &&
+           !HasAny(c, MotionWords()) &&
+           !HasAny(c, {"visited", "reached", "seen", "been", "observed",
+                       "entered", "done", "finished", "completed"});
+  }
   bool IsPastLeaf(const Node& n) const {
     return n.type == Node::Type::kLeaf &&
            leaves_[static_cast<std::size_t>(n.leaf)].front().kind ==

@@ -546,6 +546,20 @@ TEST(GroundingTest, AnAddressAfterAMentionIsItsOwn) {
   EXPECT_EQ(apart.error().reason, "translate.unmatched_landmark");
 }
 
+// A clause name keeps a "need" ("the ramp need never be lowered": no
+// requirement) and an "only" ("may only be written"); a dash sets a clause
+// apart.
+TEST(GroundingTest, AClauseNameKeepsNeedAndOnly) {
+  EXPECT_EQ(Lifted("the ramp need never be lowered", Props({"ramp_lowered"})),
+            "a is need never true");
+  EXPECT_EQ(Lifted("files may only be written while the disk is mounted",
+                   Props({"file_written", "disk_mounted"})),
+            "a is only true while b is true");
+  EXPECT_EQ(
+      Lifted("go to the hall \u2014 then the porch", Props({"hall", "porch"})),
+      "go to a, then b");
+}
+
 // "nobody is home" for `someone_home`: a negative pronoun denies its
 // positive one.
 TEST(GroundingTest, ANegativePronounDeniesItsPositiveOne) {
@@ -591,7 +605,11 @@ TEST(GroundingTest, ASubjectBeforeItsGroundedPredicateLiftsToAStatement) {
                    states),
             "after a holds, b must not sound until c is true");
   EXPECT_EQ(Lifted("the door is never closed", states), "a is never true");
-  // (A predicate with its object; a subject after "the moment".)
+  // (A predicate with its object, or after an adverb; a subject after "the
+  // moment".)
+  EXPECT_EQ(Lifted("the kiosk never prints a ticket before a coin is inserted",
+                   Props({"ticket_printed", "coin_inserted"})),
+            "a never holds before b is true");
   EXPECT_EQ(Lifted("the pump stops while the sensor reports a leak",
                    Props({"pump_stopped", "leak_reported"})),
             "a while b holds");

@@ -231,6 +231,7 @@ TEST(ReaderTest, PropertiesJoinedAsWholes) {
               "G (a -> (b & !c))");
   ExpectReads("a holds if b is true and c is true", kABC, "(b & c) -> a");
   ExpectReads("only go into a when b is true", kAB, "G (a -> b)");
+  ExpectReads("a may only be true while b is true", kAB, "G (a -> b)");
   ExpectReads("visit a and visit b only if a is visited", kAB,
               "F a & (!b U (a & F b))");
   ExpectReads("if a holds then eventually b holds", kAB, "G (a -> F b)");
@@ -903,6 +904,11 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
   ExpectReads("b holds at some point, and before that a holds", kAB,
               "F b & (!b U a)");
   ExpectReads("go to b, but before that go to a", kAB, "F (a & F b)");
+  // A closing "after that" orders its clause; "set foot in" is a visit.
+  ExpectReads("a holds at some point, and b eventually holds after that", kAB,
+              "F (a & F b)");
+  ExpectReads("go to a, but visit b first, do not set foot in a before that",
+              kAB, "F a & (!a U b)");
   // (Only its own clause goes first: the avoidance after it is the trip's.)
   ExpectReads(
       "deliver to a, but before that, pick up the parcel at b, and keep away "
@@ -912,6 +918,9 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
               "!b U a");
   ExpectReads("go to a, but on your way there, stay out of b", kAB, "!b U a");
   // A run of steps is no count of visits; a state reached is a time.
+  // "no further", "no more": like "again", from the next step.
+  ExpectReads("once a is true, no further a is true until b is true", kAB,
+              "G (a -> X (!a U b))");
   ExpectReads("p must never happen twice in a row", {"p"}, "G !(p & X p)");
   ExpectReads("eventually it stops p", {"p"}, "F G !p");
   // "them", "they": the places of the clause before.

@@ -172,6 +172,14 @@ TEST(EmbeddedTranslatorTest, AnAvoidedPlaceIsNoStep) {
   }
 }
 
+// A short denial of its own ("don't move,", "no,") denies no landmark.
+TEST(EmbeddedTranslatorTest, AShortDenialBeforeACommaDeniesNoLandmark) {
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("dont move, stay right here in a the whole time", {"a"}), "G a"));
+  EXPECT_TRUE(testing::EquivalentLtlf(Top("no, go to a", {"a"}), "F a"));
+  EXPECT_TRUE(testing::EquivalentLtlf(Top("no, never go to a", {"a"}), "G !a"));
+}
+
 TEST(EmbeddedTranslatorTest, ButClausesAndUnless) {
   const std::vector<std::string> ab = {"a", "b"};
   const std::vector<std::string> abc = {"a", "b", "c"};

@@ -1628,7 +1628,18 @@ namespace internal {
 
 Readings ReadPatterns(std::string_view lifted_text,
                       std::span<const std::string> placeholders) {
-  const std::vector<std::string> words = WordsAndBreaks(lifted_text);
+  std::vector<std::string> words = WordsAndBreaks(lifted_text);
+  // A short denial of its own before a comma denies no landmark: "don't
+  // move, stay in a", "no, go to b".
+  if (const auto comma = std::find(words.begin(), words.end(), ",");
+      comma != words.end() && comma != words.begin() &&
+      comma - words.begin() <= 3 && IsNegationWord(words.front()) &&
+      std::none_of(words.begin(), comma, [&](const std::string& w) {
+        return std::find(placeholders.begin(), placeholders.end(), w) !=
+               placeholders.end();
+      })) {
+    words.erase(words.begin(), comma + 1);
+  }
   if (NegatedCondition(words, placeholders) || StatesValues(words) ||
       StartsInAState(words)) {
     return {};

@@ -725,6 +725,13 @@ std::vector<Token> Tokenize(std::string_view text) {
   };
   while (i < text.size()) {
     const auto c = static_cast<unsigned char>(text[i]);
+    // A dash (em or en) sets a clause apart, as a comma does.
+    if (text.compare(i, 3, "\u2014") == 0 ||
+        text.compare(i, 3, "\u2013") == 0) {
+      pending_break = true;
+      i += 3;
+      continue;
+    }
     // "&" is "and"; an arrow, "->" or "=>", "implies" ("req -> ack").
     const bool arrow =
         (c == '-' || c == '=') && i + 1 < text.size() && text[i + 1] == '>';
@@ -1160,8 +1167,9 @@ Result<std::vector<Grounding>> GroundMentions(
       }
       // (So is the subject of a grounded verb: "the door opens" with a
       // proposition named "open".)
+      // ("the door never opens": an adverb may stand between.)
       const bool grounded_verb =
-          verb == end && verb < n && owner[verb] >= 0 &&
+          !copula && verb < n && owner[verb] >= 0 &&
           !internal::LookUp(tokens[verb].word).verb_bases.empty();
       if ((copula || grounded_verb) && verb < n && owner[verb] >= 0 &&
           !tokens[verb].break_before) {

@@ -63,8 +63,10 @@ bool Inflected(const std::string& w) {
 std::vector<std::string> ClauseWords(std::span<const Token> tokens,
                                      const Grounding& g,
                                      const std::string& placeholder) {
+  // ("the gear need never be extended", "data may only be written")
   static const std::set<std::string, std::less<>> kKept{
-      "not", "never", "no", "always", "eventually", "ever", "still", "also"};
+      "not",   "never", "no",   "always", "eventually", "ever",
+      "still", "also",  "need", "needs",  "neednt",     "only"};
   static const std::set<std::string, std::less<>> kAuxiliaries{
       "can",      "cannot",  "cant",  "will", "wont",   "would",  "wouldnt",
       "could",    "couldnt", "might", "must", "mustnt", "shall",  "should",
@@ -143,6 +145,7 @@ std::vector<std::string> ClauseWords(std::span<const Token> tokens,
 struct Subject {
   std::size_t first;  // its article
   std::size_t chain;  // the copula and auxiliaries after it ("is never")
+  bool copula;        // whether the chain has one: "is closed", not "opens"
 };
 std::optional<Subject> SubjectOfPredicate(std::span<const Token> tokens,
                                           std::size_t at, std::size_t after) {
@@ -160,10 +163,17 @@ std::optional<Subject> SubjectOfPredicate(std::span<const Token> tokens,
   }
   // (A verb after a singular subject: "the door opens", "the alarm
   // sounds"; "opens" is also a plural noun.)
-  const bool verb = k == at && k > after + 1 &&
+  // (An adverb may stand between: "the machine never dispenses a drink".)
+  static const std::set<std::string, std::less<>> kAdverbs{
+      "never", "always", "eventually", "also", "still", "now", "again"};
+  const bool adverbs_only =
+      std::all_of(tokens.begin() + static_cast<std::ptrdiff_t>(k),
+                  tokens.begin() + static_cast<std::ptrdiff_t>(at),
+                  [](const Token& t) { return kAdverbs.count(t.word) > 0; });
+  const bool verb = !copula && adverbs_only && k > after + 1 &&
                     !internal::LookUp(tokens[at].word).verb_bases.empty() &&
-                    internal::LookUp(tokens[at - 1].word).bases.empty() &&
-                    !IsArticle(tokens[at - 1].word);
+                    internal::LookUp(tokens[k - 1].word).bases.empty() &&
+                    !IsArticle(tokens[k - 1].word);
   if (!copula && !verb) return std::nullopt;
   // One or two words of a noun phrase after its article.
   for (std::size_t nouns = 1; nouns <= 2 && k >= after + nouns + 1; ++nouns) {
@@ -185,7 +195,7 @@ std::optional<Subject> SubjectOfPredicate(std::span<const Token> tokens,
         "till",   "whereas", "moment",   "instant"};
     const bool opens = article == 0 || tokens[article].break_before ||
                        kOpening.count(tokens[article - 1].word) > 0;
-    if (plain && opens) return Subject{article, k};
+    if (plain && opens) return Subject{article, k, copula};
   }
   return std::nullopt;
 }
@@ -405,13 +415,13 @@ Result<LiftedCommand> LiftWith(std::string_view text,
     // "the door is closed" -> "b is true", "the door opens" -> "a holds".
     if (const auto subject = SubjectOfPredicate(tokens, g.first, previous_end);
         clause.empty() && subject &&
-        (g.end - g.first <= 2 || subject->chain == g.first)) {
+        (g.end - g.first <= 2 || !subject->copula)) {
       out.resize(out.size() - (g.first - subject->first));
       clause.push_back(name);
       for (std::size_t k = subject->chain; k < g.first; ++k) {
         clause.push_back(tokens[k].word);
       }
-      clause.emplace_back(subject->chain == g.first ? "holds" : "true");
+      clause.emplace_back(subject->copula ? "true" : "holds");
     }
     placeholder_at.push_back(out.size());
     if (clause.empty()) clause.push_back(name);

@@ -94,16 +94,19 @@ const WordSet& OnsetWords() {
   return k;
 }
 const WordSet& MotionWords() {
-  static const WordSet k = {
-      "go",       "goes",     "going",      "visit",   "visiting",   "visited",
-      "reach",    "reached",  "reaching",   "move",    "moving",     "head",
-      "heading",  "navigate", "navigating", "travel",  "traveling",  "enter",
-      "entering", "arrive",   "arriving",   "get",     "drive",      "fly",
-      "walk",     "find",     "come",       "pass",    "passing",    "touch",
-      "touching", "approach", "return",     "proceed", "way",        "stop",
-      "explore",  "continue", "continuing", "take",    "taking",     "ride",
-      "riding",   "use",      "using",      "patrol",  "patrolling", "land",
-      "cross",    "swing",    "swinging"};  // ("the landing gear": a noun)
+  static const WordSet k =
+      {
+          "go",       "goes",       "going",    "visit",      "visiting",
+          "visited",  "reach",      "reached",  "reaching",   "move",
+          "moving",   "head",       "heading",  "navigate",   "navigating",
+          "travel",   "traveling",  "enter",    "entering",   "arrive",
+          "arriving", "get",        "drive",    "fly",        "walk",
+          "find",     "come",       "pass",     "passing",    "touch",
+          "touching", "approach",   "return",   "proceed",    "way",
+          "stop",     "explore",    "continue", "continuing", "take",
+          "taking",   "ride",       "riding",   "use",        "using",
+          "patrol",   "patrolling", "land",     "cross",      "swing",
+          "swinging", "foot"};  // ("set foot in a"; "the landing gear": a noun)
   return k;
 }
 // A value kept from a step on: "and stays true".
@@ -1011,8 +1014,14 @@ class Splitter {
       anchor_next_ = true;
       return take(2, Conn::kThen);
     }
-    // ("in the state after that" is a time phrase.)
+    // ("in the state after that" is a time phrase; a closing "b holds
+    // after that" is "b holds afterwards".)
     if (w == "after" && kAnaphora.count(next) > 0 && !StepUnit(prev)) {
+      if (cur_has_atom_ && cur_has_verb_ &&
+          (i_ + 2 == w_.size() || w_[i_ + 2] == ",")) {
+        w_[++i_] = "afterwards";
+        return std::nullopt;
+      }
       return take(2, Conn::kThen);
     }
     // "(and) after you are done there, go home": the previous step is done.
@@ -1208,7 +1217,8 @@ class Splitter {
     if (w == "otherwise" || w == "else") return take(1, Conn::kOtherwise);
     if (w == "or" && next == "else") return take(2, Conn::kOtherwise);
     // "a is only true when b is": "only" earlier in the clause.
-    if ((w == "if" || w == "when") && cur_has_atom_ &&
+    // (And "while": "b may only be written while a is held".)
+    if ((w == "if" || w == "when" || w == "while") && cur_has_atom_ &&
         std::find(cur_.words.begin(), cur_.words.end(), "only") !=
             cur_.words.end()) {
       return take(1, Conn::kOnlyIf);
@@ -2501,8 +2511,10 @@ Meanings ReadClause(const Item& item, bool forced_negative) {
        (c.conn == Conn::kNone && HasPhrase(c, "infinitely often") &&
         c.words.size() == c.atoms.size() + 2));
   // "b won't happen again": a property's avoidance from the next step on.
-  const bool again = HasAny(c, {"again", "anymore"}) ||
-                     HasAnyPhrase(c, {"any more", "any longer"});
+  // (So does "no further a holds until b", "no more a".)
+  const bool again =
+      HasAny(c, {"again", "anymore", "further"}) ||
+      HasAnyPhrase(c, {"any more", "any longer", "no more", "not another"});
   const bool event =
       HasAny(c, {"happens", "happen", "occurs", "occur", "becomes", "become",
                  "became", "happened", "occurred", "turns", "gets"});

@@ -172,6 +172,25 @@ TEST(EmbeddedTranslatorTest, AnAvoidedPlaceIsNoStep) {
   }
 }
 
+// A choice of places is no step of a sequence the pattern grammar reads;
+// places listed with "or" after a denial still are its avoidances.
+TEST(EmbeddedTranslatorTest, AChoiceOfPlacesIsNoSequence) {
+  const std::vector<std::string> abc = {"a", "b", "c"};
+  auto readings = TranslateLifted("go to a or b and then come back to c", abc);
+  ASSERT_TRUE(readings.has_value());
+  for (const auto& r : *readings) {
+    EXPECT_FALSE(testing::EquivalentLtlf(r.formula, "F (a & F (b & F c))"))
+        << r.pattern;
+  }
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("go to a or b and then come back to c", abc), "F ((a | b) & F c)"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("go to a but not through b or c and then go to b but not through c "
+          "and finally go to c",
+          abc),
+      "(!b U a) & (!c U b) & F c"));
+}
+
 // A short denial of its own ("don't move,", "no,") denies no landmark.
 TEST(EmbeddedTranslatorTest, AShortDenialBeforeACommaDeniesNoLandmark) {
   EXPECT_TRUE(testing::EquivalentLtlf(

@@ -843,6 +843,23 @@ Readings ParseSequence(const Command& c) {
   if (order.size() == 1) {
     return {{visit, 0, "visit"}};
   }
+  // "go to a or b, then c": a choice, which no pattern has (the datasets'
+  // "or" lists places avoided: "do not visit b or c before a").
+  for (std::size_t i = 1; i + 1 < c.words.size(); ++i) {
+    if (c.words[i] != "or" || c.prop[i - 1] < 0 || c.prop[i + 1] < 0) continue;
+    // (The words before the whole list: "do not visit b c d or h".)
+    std::size_t first = i - 1;
+    while (first > 0 && (c.prop[first - 1] >= 0 || c.words[first - 1] == "or"))
+      --first;
+    // (Anywhere in its clause: "do not visit d or h or revisit a or b".)
+    bool denied = false;
+    for (std::size_t k = first; k-- > 0;) {
+      const std::string& w = c.words[k];
+      if (w == "then" || w == "and" || w == "but") break;
+      denied = denied || IsNegationWord(w);
+    }
+    if (!denied) return {};
+  }
   // "go to a, but before that, go to b, and avoid c": a place only avoided,
   // with no order after it, is no step (the split into a mission and an
   // avoidance did not apply; "do not go to c until b" orders c).

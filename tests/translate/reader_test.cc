@@ -904,6 +904,10 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
   ExpectReads("b holds at some point, and before that a holds", kAB,
               "F b & (!b U a)");
   ExpectReads("go to b, but before that go to a", kAB, "F (a & F b)");
+  // A guard on the way to an earlier step is that step's.
+  ExpectReads(
+      "go to a first and then b, and do not pass through c on the way to a",
+      kABC, "(!c U a) & F (a & F b)");
   // A closing "after that" orders its clause; "set foot in" is a visit.
   ExpectReads("a holds at some point, and b eventually holds after that", kAB,
               "F (a & F b)");

@@ -170,6 +170,10 @@ TEST(EmbeddedTranslatorTest, AnAvoidedPlaceIsNoStep) {
         testing::EquivalentLtlf(r.formula, "F c & (!a U b) & (!c U a)"))
         << r.pattern;
   }
+  // (Nor is one avoided until the first place visited in order.)
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("go to a, then b, and avoid c until you reach a", abc),
+      "(!c U a) & F (a & F b)"));
 }
 
 // A choice of places is no step of a sequence the pattern grammar reads;

@@ -861,8 +861,9 @@ Readings ParseSequence(const Command& c) {
     if (!denied) return {};
   }
   // "go to a, but before that, go to b, and avoid c": a place only avoided,
-  // with no order after it, is no step (the split into a mission and an
-  // avoidance did not apply; "do not go to c until b" orders c).
+  // with no order after it or after visits in order, is no step (the split
+  // into a mission and an avoidance did not apply; "do not go to c until b"
+  // orders c).
   if (order.size() >= 3) {
     static const std::set<std::string, std::less<>> kOrder = {
         "until", "till", "before", "then", "after", "first", "unless", "once"};
@@ -880,11 +881,28 @@ Readings ParseSequence(const Command& c) {
       for (std::size_t k = at; k-- > 0 && at - k <= 3 && c.prop[k] < 0;) {
         avoided = avoided || IsNegationWord(c.words[k]);
       }
+      // (Or until the first of the places visited in order: "go to a, then
+      // b, and avoid c until you reach a"; "..., then d, never h before d"
+      // orders h last.)
       const auto after = c.words.begin() + static_cast<std::ptrdiff_t>(at);
+      const auto order_word = std::find_if(
+          after, c.words.end(),
+          [](const std::string& w) { return kOrder.count(w) > 0; });
+      const auto target =
+          std::find_if(c.prop.begin() + (order_word - c.words.begin()),
+                       c.prop.end(), [](int q) { return q >= 0; });
+      const bool until_the_first =
+          std::find(c.words.begin(), after, "then") != after &&
+          order_word != c.words.end() && target != c.prop.end() &&
+          *target == c.prop[static_cast<std::size_t>(
+                         std::find_if(c.prop.begin(), c.prop.end(),
+                                      [](int q) { return q >= 0; }) -
+                         c.prop.begin())];
       if (avoided &&
-          std::none_of(after, c.words.end(), [](const std::string& w) {
-            return kOrder.count(w) > 0;
-          })) {
+          (until_the_first ||
+           std::none_of(after, c.words.end(), [](const std::string& w) {
+             return kOrder.count(w) > 0;
+           }))) {
         return {};
       }
     }

@@ -1551,9 +1551,12 @@ class Splitter {
       Item& before = items[k - 1];
       Item& conn = items[k];
       Item& marked = items[k + 1];
+      // ("go to a and stay there, and do not pass b on the way": the place
+      // "there" is a's.)
+      const bool there = HasAny(before, {"there"});
       if ((conn.conn != Conn::kAnd && conn.conn != Conn::kThen) ||
           before.conn != Conn::kNone || marked.conn != Conn::kNone ||
-          marked.atoms.empty() || before.atoms.empty()) {
+          marked.atoms.empty() || (before.atoms.empty() && !there)) {
         continue;
       }
       // "..., but go to a before that", "..., stopping by a on the way".
@@ -3857,6 +3860,19 @@ class Composer {
           at.scoped.push_back(denies_the_step ? X(c) : std::move(c));
         }
         m.constraints.clear();
+      }
+      // "go to a and then b, and do not pass c on the way to a": a guard
+      // on the way to an earlier step is that step's.
+      if (m.steps.size() == 1 && !m.steps[0].guard.empty()) {
+        auto earlier = std::find_if(
+            out.steps.begin(), out.steps.end(), [&](const Step& s) {
+              return s.event == m.steps[0].event && s.guard.empty();
+            });
+        if (earlier != out.steps.end()) {
+          earlier->guard = m.steps[0].guard;
+          earlier->weak = m.steps[0].weak;
+          m.steps.clear();
+        }
       }
       out.steps.insert(out.steps.end(), m.steps.begin(), m.steps.end());
       out.constraints.insert(out.constraints.end(), m.constraints.begin(),

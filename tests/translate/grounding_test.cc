@@ -560,6 +560,12 @@ TEST(GroundingTest, AClauseNameKeepsNeedAndOnly) {
       "go to a, then b");
 }
 
+// Two pieces of one name side by side, in either order, are one mention.
+TEST(GroundingTest, PiecesSideBySideAreOneMention) {
+  EXPECT_EQ(Mentions("a failed build is reported", Props({"build_failed"})),
+            (Strings{"failed build -> build_failed"}));
+}
+
 // "nobody is home" for `someone_home`: a negative pronoun denies its
 // positive one.
 TEST(GroundingTest, ANegativePronounDeniesItsPositiveOne) {

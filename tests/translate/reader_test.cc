@@ -977,9 +977,23 @@ TEST(ReaderTest, SelfCorrections) {
   ExpectReads("head to a, sorry, I meant b", kAB, "F b");
   ExpectReads("visit a, or rather b, and avoid c", kABC, "F b & G !c");
   ExpectReads("go to a, then b, no wait, b first, then a", kAB, "F (b & F a)");
+  // A correction that opens with a connective replaces that clause.
+  ExpectReads("a holds whenever b holds. correction: whenever b or c holds",
+              kABC, "G ((b | c) -> a)");
   // No marker, no change; a correction that names nothing is left alone.
   ExpectReads("go to a, then b", kAB, "F (a & F b)");
   ExpectReads("go to a, no wait, hurry", {"a"}, "F a");
+}
+
+// Requirement English: "shall", "never ... without", "at any time" in a
+// condition, a period of the clock.
+TEST(ReaderTest, RequirementsAndPeriods) {
+  ExpectReads("a shall eventually be followed by b", kAB, "G (a -> F b)");
+  ExpectReads("a is never true without b", kAB, "G (a -> b)");
+  ExpectReads("inspect a, and if b is true at any time, go to c", kABC,
+              "F a & G (b -> F c)");
+  ExpectReads("every hour or so, check on a", {"a"}, "G F a");
+  ExpectReads("go to a every few minutes", {"a"}, "G F a");
 }
 
 TEST(ReaderTest, DeniedPairsAndNegatedFrames) {

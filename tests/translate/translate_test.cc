@@ -176,6 +176,18 @@ TEST(EmbeddedTranslatorTest, AnAvoidedPlaceIsNoStep) {
       "(!c U a) & F (a & F b)"));
 }
 
+// A place denied before another and then ordered is a goal after it.
+TEST(EmbeddedTranslatorTest, ADeniedPlaceOrderedLaterIsAGoal) {
+  const std::vector<std::string> ab = {"a", "b"};
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("dont go into a before you have been to b, and make sure you get "
+          "to a",
+          ab),
+      "F a & (!a U b)"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("until you have gone to b you cannot go to a", ab), "!a U b"));
+}
+
 // A choice of places is no step of a sequence the pattern grammar reads;
 // places listed with "or" after a denial still are its avoidances.
 TEST(EmbeddedTranslatorTest, AChoiceOfPlacesIsNoSequence) {

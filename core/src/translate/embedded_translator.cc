@@ -1243,6 +1243,27 @@ std::optional<Readings> ParseTwo(const Command& c) {
         if (c.prop[i] >= 0 && c.props[c.prop[i]] == f) sequence = true;
       }
     }
+    // ("do not enter f before e, and make sure you get to f": f also a
+    // goal after the denial.)
+    if (negated) {
+      static const std::set<std::string, std::less<>> kGoals = {
+          "visit", "go", "get", "reach", "enter", "head", "arrive", "make"};
+      const int fp = 1 - enabler;
+      const auto last = std::find(c.prop.rbegin(), c.prop.rend(), fp);
+      const std::size_t at = static_cast<std::size_t>(c.prop.rend() - last) - 1;
+      bool goal = false, denied = false;
+      for (std::size_t k = at; k-- > 0 && at - k <= 5 && c.prop[k] < 0;) {
+        denied = denied || IsNegationWord(c.words[k]);
+        goal = goal || kGoals.count(c.words[k]) > 0;
+      }
+      goal = goal && !denied;
+      // (After the enabler: the visit the denial delays.)
+      const auto enabler_at = std::find(c.prop.begin(), c.prop.end(), enabler);
+      if (goal && enabler_at != c.prop.end() &&
+          static_cast<std::size_t>(enabler_at - c.prop.begin()) < at) {
+        sequence = true;
+      }
+    }
     Readings past{{U(Not(f), e), 0, "past_avoidance"},
                   {Ordered({e, f}), -2, "ordered_visit"}};
     Readings ordered{{Ordered({e, f}), 0, "ordered_visit"},

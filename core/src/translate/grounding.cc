@@ -1231,7 +1231,12 @@ Result<std::vector<Grounding>> GroundMentions(
         // (Side by side, only a whole name that spells the next one out:
         // "the kitchen door is closed" for `kitchen_door_closed` beside
         // `kitchen`.)
-        bool grammar = (m.first > last.end || spelled_out) &&
+        // (Or two pieces of one name side by side, in either order: "a
+        // failed build" for `build_failed`.)
+        const bool pieces = m.first == last.end && last.rivals.empty() &&
+                            m.rivals.empty() && last.landmark == m.landmark &&
+                            last.score.recall < 0.999 && m.score.recall < 0.999;
+        bool grammar = (m.first > last.end || spelled_out || pieces) &&
                        (may_be(last, l) || spelled_out) && may_be(m, l) &&
                        (last.rivals.empty() || m.rivals.empty()) &&
                        last.group.empty() && m.group.empty();

@@ -1285,11 +1285,12 @@ class Splitter {
     const std::string& w = w_[i_];
     const std::string& prev = cur_.words.back();
     static const WordSet kGlue = {
-        "and",  "or",     "nor",  "not",    "to",       "do",      "dont",
-        "must", "should", "will", "can",    "please",   "never",   "always",
-        "you",  "also",   "then", "either", "neither",  "of",      "from",
-        "at",   "in",     "the",  "is",     "are",      "be",      "was",
-        "were", "has",    "have", "had",    "followed", "preceded"};
+        "and",  "or",     "nor",   "not",    "to",       "do",       "dont",
+        "must", "should", "will",  "can",    "please",   "never",    "always",
+        "you",  "also",   "then",  "either", "neither",  "of",       "from",
+        "at",   "in",     "the",   "is",     "are",      "be",       "was",
+        "were", "has",    "have",  "had",    "followed", "preceded", "shall",
+        "may",  "might",  "would", "could"};
     if (kGlue.count(prev) > 0) return false;
     // "b always precedes a", "a never holds while b holds": the adverb of
     // the subject's own verb.
@@ -2530,6 +2531,26 @@ Meanings ReadClause(const Item& item, bool forced_negative) {
   return ms;
 }
 
+// "every hour", "every few minutes", "once a day": a period of the clock.
+bool EveryPeriod(const Item& c) {
+  static const WordSet kPeriod = {
+      "hour", "hours",   "minute",  "minutes", "day",     "days", "night",
+      "week", "morning", "evening", "second",  "seconds", "few",  "couple"};
+  for (std::size_t i = 0; i + 1 < c.words.size(); ++i) {
+    const std::string& w = c.words[i];
+    const bool every = w == "every" || w == "each" ||
+                       (w == "once" && i + 2 < c.words.size() &&
+                        (c.words[i + 1] == "a" || c.words[i + 1] == "an" ||
+                         c.words[i + 1] == "every"));
+    const std::size_t unit = w == "once" ? i + 2 : i + 1;
+    if (every && unit < c.words.size() && kPeriod.count(c.words[unit]) > 0 &&
+        c.atom[unit] < 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
 // "the whole trip", "the entire time": the mission's every step.
 bool WholeJourney(const Item& c) {
   static const WordSet kSpan = {"time",  "trip", "way",     "route",
@@ -2600,6 +2621,8 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
        // ("in cycles"; "in the next cycle" is a step.)
        (HasAny(c, {"cycle", "cycles"}) &&
         !HasAny(c, {"next", "each", "every", "same", "per", "following"})) ||
+       // ("every hour or so", "daily": a period, repeated)
+       HasAny(c, {"hourly", "daily", "nightly"}) || EveryPeriod(c) ||
        HasAnyPhrase(c, {"again and again", "over and over", "every so often",
                         "from time to time", "now and then", "keep visiting",
                         "keep going", "keep returning", "keep coming",
@@ -3291,6 +3314,32 @@ class Composer {
         n.kids = {left, Parse(lo + 2, hi)};
         return n;
       case Conn::kWithout: {
+        // "a is never true without b": a property's necessary condition, at
+        // the same step, G (a -> b) (a mission's "do not visit a without
+        // visiting b" orders the visits).
+        // ("b never holds twice without a in between", "no p without a q
+        // before it" count or order steps.)
+        if (left_negative && IsSpecLeaf(left) && lo + 3 == hi &&
+            items_[lo + 2].conn == Conn::kNone &&
+            !HasAny(items_[lo], {"twice", "again", "more"}) &&
+            !HasAny(items_[lo + 2], {"before", "after", "between", "earlier",
+                                     "first", "previously", "beforehand"})) {
+          items_.push_back(WithoutNegation(items_[lo]));
+          Node held = Leaf(items_.size() - 1, false);
+          // (A bare "b" is b holding.)
+          Item needed = items_[lo + 2];
+          if (!HasAny(needed, StateWords())) {
+            needed.words.emplace_back("holds");
+            needed.atom.push_back(-1);
+          }
+          items_.push_back(std::move(needed));
+          Node right = Leaf(items_.size() - 1, false);
+          n.type = Node::Type::kCond;
+          n.conn = Conn::kIf;
+          n.every_step = true;
+          n.kids = {held, right};
+          return n;
+        }
         n.type = left_negative ? Node::Type::kUntil : Node::Type::kWithout;
         Node right = lo + 3 == hi && items_[lo + 2].conn == Conn::kNone
                          ? Leaf(lo + 2, !left_negative)
@@ -4906,6 +4955,49 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
   words = ReachedState(std::move(words));
   words = DelayedAfter(std::move(words), placeholders);
   words = AtTheGoal(std::move(words), placeholders);
+  // "if a spill is detected at any time, ...": in a condition, "at any
+  // time" is "ever", not "always".
+  for (std::size_t k = 0, opened = 0; k + 2 < words.size(); ++k) {
+    const std::string& w = words[k];
+    if (w == "if" || w == "when" || w == "whenever" || w == "once") {
+      opened = k + 1;
+    } else if (w == "," || w == "then") {
+      opened = 0;
+    } else if (opened > 0 && w == "at" && words[k + 1] == "any" &&
+               (words[k + 2] == "time" || words[k + 2] == "point" ||
+                words[k + 2] == "moment" || words[k + 2] == "stage")) {
+      words.erase(words.begin() + static_cast<std::ptrdiff_t>(k),
+                  words.begin() + static_cast<std::ptrdiff_t>(k) + 2);
+      words[k] = "ever";
+    }
+  }
+  // "every hour or so, check on a": a leading period repeats the clause
+  // after it.
+  if (const auto comma = std::find(words.begin(), words.end(), ",");
+      comma != words.end() && comma - words.begin() <= 6 &&
+      std::none_of(words.begin(), comma, [&](const std::string& w) {
+        return IsPlaceholder(placeholders, w);
+      })) {
+    Item lead;
+    lead.words.assign(words.begin(), comma);
+    lead.atom.assign(lead.words.size(), -1);
+    if (EveryPeriod(lead) ||
+        HasAnyPhrase(lead, {"every so often", "from time to time",
+                            "now and then", "every now and then"})) {
+      const auto end = std::find(comma + 1, words.end(), ",");
+      Words moved(comma + 1, end);
+      moved.insert(moved.end(), lead.words.begin(), lead.words.end());
+      moved.insert(moved.end(), end, words.end());
+      words = std::move(moved);
+    }
+  }
+  // "check on a" looks in on a place ("on" states no value).
+  for (std::size_t k = 1; k + 1 < words.size(); ++k) {
+    if (words[k] == "on" && (words[k - 1] == "check" || words[k - 1] == "in") &&
+        IsPlaceholder(placeholders, words[k + 1])) {
+      words.erase(words.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+  }
   // "the very next step" is the next step.
   for (std::size_t k = 1; k + 1 < words.size(); ++k) {
     if (words[k] == "very" && words[k - 1] == "the" && words[k + 1] == "next") {
@@ -5133,12 +5225,14 @@ std::string WithoutSelfCorrections(std::string_view lifted_text,
   static const std::vector<Words> kMarkers = {
       {"no", "wait"},    {"no", "sorry"}, {"wait", "no"}, {"scratch", "that"},
       {"never", "mind"}, {"sorry"},       {"i", "meant"}, {"i", "mean"},
-      {"or", "rather"},  {"actually"}};
+      {"or", "rather"},  {"actually"},    {"correction"}};
   std::size_t at = words.size(), len = 0;
   for (std::size_t k = 1; k < words.size(); ++k) {
     for (const Words& m : kMarkers) {
-      if (words[k - 1] != "," && (m.size() < 2 || m == Words{"i", "mean"} ||
-                                  m == Words{"i", "meant"})) {
+      // ("... is hot. Correction: ...": a marker after a full stop.)
+      const bool opens = words[k - 1] == "," || words[k - 1] == ".";
+      if (!opens && (m.size() < 2 || m == Words{"i", "mean"} ||
+                     m == Words{"i", "meant"})) {
         continue;
       }
       if (k + m.size() <= words.size() &&
@@ -5151,13 +5245,14 @@ std::string WithoutSelfCorrections(std::string_view lifted_text,
     if (at < words.size()) break;
   }
   if (at == words.size()) return std::string(lifted_text);
-  Words before(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(at) -
-                                  (words[at - 1] == "," ? 1 : 0));
+  Words before(words.begin(),
+               words.begin() + static_cast<std::ptrdiff_t>(at) -
+                   (words[at - 1] == "," || words[at - 1] == "." ? 1 : 0));
   std::size_t from = at + len;
   // (", no sorry, I meant b": the rest after every marker word.)
-  static const WordSet kFiller = {",",    "i",        "meant", "mean",
-                                  "no",   "sorry",    "wait",  "scratch",
-                                  "that", "actually", "never", "mind"};
+  static const WordSet kFiller = {
+      ",",       "i",    "meant",    "mean",  "no",   "sorry",     "wait",
+      "scratch", "that", "actually", "never", "mind", "correction"};
   while (from < words.size() && kFiller.count(words[from]) > 0) ++from;
   const Words rest(words.begin() + from, words.end());
   Words said, corrected;
@@ -5170,7 +5265,22 @@ std::string WithoutSelfCorrections(std::string_view lifted_text,
   if (said.empty() || corrected.empty()) return std::string(lifted_text);
   Words out;
   const bool restated = NamesAll(corrected, said);
-  if (restated) {
+  // "a holds whenever b holds. correction: whenever b or c holds": the
+  // clause its connective opens again, replaced.
+  static const WordSet kOpeners = {"whenever", "when",   "if",    "until",
+                                   "unless",   "before", "after", "while"};
+  const auto opener =
+      rest.empty() || kOpeners.count(rest.front()) == 0
+          ? before.end()
+          : std::find(before.begin(), before.end(), rest.front());
+  if (opener != before.end()) {
+    const auto clause_end =
+        std::find_if(opener, before.end(),
+                     [](const std::string& w) { return w == "," || w == "."; });
+    out.assign(before.begin(), opener);
+    out.insert(out.end(), rest.begin(), rest.end());
+    out.insert(out.end(), clause_end, before.end());
+  } else if (restated) {
     // "go to a, then b, no wait, b first, then a": the rest is the
     // command, after the words that led to the first place.
     const auto first = std::find_if(before.begin(), before.end(), is_atom);

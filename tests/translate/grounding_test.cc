@@ -564,6 +564,11 @@ TEST(GroundingTest, AClauseNameKeepsNeedAndOnly) {
 TEST(GroundingTest, PiecesSideBySideAreOneMention) {
   EXPECT_EQ(Mentions("a failed build is reported", Props({"build_failed"})),
             (Strings{"failed build -> build_failed"}));
+  // A carrier noun is its signal's; a word's initial joins the next word.
+  EXPECT_EQ(Mentions("the grant line goes high", Props({"grant"})),
+            (Strings{"grant line -> grant"}));
+  EXPECT_EQ(Mentions("the emergency stop is pressed", Props({"estop"})),
+            (Strings{"emergency stop -> estop"}));
 }
 
 // "nobody is home" for `someone_home`: a negative pronoun denies its

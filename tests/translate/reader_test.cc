@@ -993,6 +993,12 @@ TEST(ReaderTest, RequirementsAndPeriods) {
   ExpectReads("inspect a, and if b is true at any time, go to c", kABC,
               "F a & G (b -> F c)");
   ExpectReads("every hour or so, check on a", {"a"}, "G F a");
+  // A value that drops goes low; "a with b" denied is the pair.
+  ExpectReads("whenever a is high, it stays high until b drops", kAB,
+              "G (a -> (a U !b))");
+  ExpectReads("a with b must be impossible at any time", kAB, "G !(a & b)");
+  ExpectReads("a must never hold, and every b is answered with c", kABC,
+              "G !a & G (b -> F c)");
   ExpectReads("go to a every few minutes", {"a"}, "G F a");
 }
 

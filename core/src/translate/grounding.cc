@@ -464,6 +464,12 @@ class Matcher {
       for (const std::string& base : facts_[i].facts.sense.verb_bases) {
         firsts.push_back(base);
       }
+      // (And a word's initial with the next word: "emergency stop" ->
+      // estop, "electronic mail" -> email.)
+      if (tokens[i].word.size() >= 3 && !facts_[i].facts.function &&
+          !facts_[i].facts.number) {
+        firsts.push_back(tokens[i].word.substr(0, 1));
+      }
       for (const std::string& first : firsts) {
         WordFacts joined = FactsOf(first + tokens[i + 1].word, false);
         for (const std::string& k : joined.keys) {
@@ -1082,8 +1088,8 @@ Result<std::vector<Grounding>> GroundMentions(
         {s.first, s.end, s.scores[0].second, s.details[0], s.end - s.first});
   }
   // A mention takes in the rest of its name: capitalised words around it
-  // ("Ruth K. Marlow Theater") and, after a partial name, a place noun
-  // ("the green area").
+  // ("Ruth K. Marlow Theater"), a carrier noun and, after a partial name, a
+  // place noun ("the green area").
   for (std::size_t c = 0; c < chosen.size(); ++c) {
     Chosen& m = chosen[c];
     auto capital = [&](std::size_t i) {
@@ -1094,8 +1100,11 @@ Result<std::vector<Grounding>> GroundMentions(
            !tokens[m.first].break_before && capital(m.first - 1)) {
       owner[--m.first] = static_cast<int>(c);
     }
+    // (And a signal's carrier: "the request signal", "the grant line".)
+    static const std::unordered_set<std::string> kCarriers =
+        WordSet("signal line flag bit wire pin");
     while (m.end < n && owner[m.end] < 0 && !tokens[m.end].break_before &&
-           (capital(m.end) ||
+           (capital(m.end) || kCarriers.count(tokens[m.end].word) > 0 ||
             (m.score.recall < 1.0 && !IsFunction(tokens[m.end].word) &&
              internal::LookUp(tokens[m.end].word).place))) {
       owner[m.end++] = static_cast<int>(c);

@@ -2325,6 +2325,8 @@ std::optional<Item> WithoutPhrase(const Item& c,
 Item WithNegatedLiterals(const Item& c) {
   static const WordSet kFalse = {"false",      "low",      "unset",   "off",
                                  "deasserted", "disabled", "inactive"};
+  static const WordSet kFalling = {"drops", "drop", "dropped",  "falls",
+                                   "fall",  "fell", "deasserts"};
   static const WordSet kPositive = {
       "true",  "high",   "set",    "on",      "active",  "open",
       "valid", "ready",  "hold",   "holds",   "enabled", "asserted",
@@ -2358,8 +2360,12 @@ Item WithNegatedLiterals(const Item& c) {
     const std::string& next = m + 1 < c.words.size() ? c.words[m + 1] : "";
     Marker marker{m, "", {}};
     std::size_t verb_end = m;  // the verb chain ends before it
+    // ("the request drops", "b falls": a value that goes low.)
+    const bool falls = kFalling.count(w) > 0;
     if (kFalse.count(w) > 0) {
       marker.replacement = "true";
+    } else if (falls) {
+      marker.replacement = "holds";
     } else if (w == "not" &&
                (kPositive.count(next) > 0 ||
                 (next == "be" && !pair_denied && m + 2 < c.words.size() &&
@@ -2378,7 +2384,7 @@ Item WithNegatedLiterals(const Item& c) {
     // The verb chain back to the subject: "x1 will always be false".
     // A time phrase may stand between: "x2 in the next state is false".
     std::size_t k = verb_end;
-    bool copula = w == "not" && next == "be" && !pair_denied;
+    bool copula = falls || (w == "not" && next == "be" && !pair_denied);
     while (k-- > 0 && verb_end - k <= 8 && c.atom[k] < 0) {
       const std::string& v = c.words[k];
       if (kCopula.count(v) > 0 || kNegatedCopula.count(v) > 0) {
@@ -4852,7 +4858,8 @@ Words OwnVerbsAsHolds(Words words, std::span<const std::string> placeholders) {
       "enters",   "leaves",   "reaches",  "returns", "exits",      "passes",
       "succeeds", "fails",    "ceases",   "matches", "does",       "has",
       "gets",     "lets",     "makes",    "takes",   "uses",       "goes",
-      "comes",    "says",     "seems",    "appears"};
+      "comes",    "says",     "seems",    "appears", "drops",      "falls",
+      "deasserts"};  // (a value going low: WithNegatedLiterals)
   for (std::size_t k = 1; k < words.size(); ++k) {
     const std::string& w = words[k];
     if (!IsPlaceholder(placeholders, words[k - 1]) ||
@@ -4990,6 +4997,31 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
       moved.insert(moved.end(), end, words.end());
       words = std::move(moved);
     }
+  }
+  // "checking out with an empty cart must be impossible": "a with b"
+  // denied is the pair at once.
+  // (Denied in its own clause.)
+  for (std::size_t k = 1; k + 1 < words.size(); ++k) {
+    if (words[k] != "with" || !IsPlaceholder(placeholders, words[k - 1]) ||
+        !IsPlaceholder(placeholders, words[k + 1])) {
+      continue;
+    }
+    auto stop = [](const std::string& w) {
+      return w == "," || w == ";" || w == "." || w == "and";
+    };
+    std::size_t from = k, to = k + 2;
+    while (from > 0 && !stop(words[from - 1])) --from;
+    while (to < words.size() && !stop(words[to])) ++to;
+    if (std::none_of(words.begin() + static_cast<std::ptrdiff_t>(from),
+                     words.begin() + static_cast<std::ptrdiff_t>(to),
+                     [](const std::string& w) {
+                       return NegationWords().count(w) > 0;
+                     })) {
+      continue;
+    }
+    words[k] = "and";
+    const auto at = words.begin() + static_cast<std::ptrdiff_t>(k) + 2;
+    words.insert(at, {"at", "the", "same", "time"});
   }
   // "check on a" looks in on a place ("on" states no value).
   for (std::size_t k = 1; k + 1 < words.size(); ++k) {

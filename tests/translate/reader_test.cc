@@ -997,6 +997,11 @@ TEST(ReaderTest, RequirementsAndPeriods) {
   ExpectReads("whenever a is high, it stays high until b drops", kAB,
               "G (a -> (a U !b))");
   ExpectReads("a with b must be impossible at any time", kAB, "G !(a & b)");
+  // "or it ...": the subject again; "stop trying to a" stops a.
+  ExpectReads("a will never be true or it will keep being true forever", {"a"},
+              "G !a | G a");
+  ExpectReads("eventually, it will stop trying to a", {"a"}, "F G !a");
+  ExpectReads("a is occasionally true forever", {"a"}, "G F a");
   ExpectReads("a must never hold, and every b is answered with c", kABC,
               "G !a & G (b -> F c)");
   ExpectReads("go to a every few minutes", {"a"}, "G F a");

@@ -660,7 +660,9 @@ class Splitter {
         (cur_has_atom_ &&
          (cur_has_verb_ || (OnsetWords().count(next) > 0 && next != "you"))) ||
         (cur_.words.empty() && prev_complete_);  // "..., then or ..."
-    return complete && AtomAhead(k + 1);
+    // ("a is never true or it keeps being true": the subject again.)
+    return complete &&
+           (AtomAhead(k + 1) || (next == "it" && SubjectVerbAt(k + 2)));
   }
 
   // A verb or a modal that makes the atom before it a subject.
@@ -2627,8 +2629,11 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
        // ("in cycles"; "in the next cycle" is a step.)
        (HasAny(c, {"cycle", "cycles"}) &&
         !HasAny(c, {"next", "each", "every", "same", "per", "following"})) ||
-       // ("every hour or so", "daily": a period, repeated)
+       // ("every hour or so", "daily": a period, repeated; "at least
+       // occasionally, forever")
        HasAny(c, {"hourly", "daily", "nightly"}) || EveryPeriod(c) ||
+       (HasAny(c, {"occasionally", "sometimes"}) &&
+        HasAny(c, {"forever", "always"})) ||
        HasAnyPhrase(c, {"again and again", "over and over", "every so often",
                         "from time to time", "now and then", "keep visiting",
                         "keep going", "keep returning", "keep coming",
@@ -5022,6 +5027,14 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
     words[k] = "and";
     const auto at = words.begin() + static_cast<std::ptrdiff_t>(k) + 2;
     words.insert(at, {"at", "the", "same", "time"});
+  }
+  // "it stops trying to a" stops a.
+  for (std::size_t k = 1; k + 2 < words.size(); ++k) {
+    if ((words[k - 1] == "stop" || words[k - 1] == "stops") &&
+        words[k] == "trying" && words[k + 1] == "to") {
+      words.erase(words.begin() + static_cast<std::ptrdiff_t>(k),
+                  words.begin() + static_cast<std::ptrdiff_t>(k) + 2);
+    }
   }
   // "check on a" looks in on a place ("on" states no value).
   for (std::size_t k = 1; k + 1 < words.size(); ++k) {

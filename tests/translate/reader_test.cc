@@ -977,6 +977,11 @@ TEST(ReaderTest, SelfCorrections) {
   ExpectReads("head to a, sorry, I meant b", kAB, "F b");
   ExpectReads("visit a, or rather b, and avoid c", kABC, "F b & G !c");
   ExpectReads("go to a, then b, no wait, b first, then a", kAB, "F (b & F a)");
+  // What follows a colon and names every placeholder again restates.
+  ExpectReads(
+      "a holds when b is true: at every step where b is true, a is true in the "
+      "next step",
+      kAB, "G (b -> X a)");
   // A correction that opens with a connective replaces that clause.
   ExpectReads("a holds whenever b holds. correction: whenever b or c holds",
               kABC, "G ((b | c) -> a)");

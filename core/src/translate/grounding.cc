@@ -724,7 +724,7 @@ bool IsMotionCue(const std::string& w) {
 
 std::vector<Token> Tokenize(std::string_view text) {
   std::vector<Token> tokens;
-  bool pending_break = false, sentence_end = true;
+  bool pending_break = false, sentence_end = true, pending_colon = false;
   std::size_t i = 0;
   auto is_word_byte = [](unsigned char c) {
     return std::isalnum(c) != 0 || c >= 0x80 || c == '\'';
@@ -750,7 +750,7 @@ std::vector<Token> Tokenize(std::string_view text) {
                         false,
                         sentence_end,
                         pending_break});
-      pending_break = sentence_end = false;
+      pending_break = sentence_end = pending_colon = false;
       i = end;
       continue;
     }
@@ -766,6 +766,7 @@ std::vector<Token> Tokenize(std::string_view text) {
       } else if (c == ',' || c == ';' || c == ':' || c == '"') {
         // Names keep "-", "/", "@", "(...)": "Kneeland St @ Washington St".
         pending_break = true;
+        pending_colon = pending_colon || c == ':';
       } else if (c == '(' || c == ')') {
         // An aside of three words or more is a clause of its own: "... (a
         // request need not ever be made)"; "Rsp(p)", "(North)" stay names.
@@ -825,7 +826,8 @@ std::vector<Token> Tokenize(std::string_view text) {
     t.all_caps = any_alpha && !any_lower;
     t.sentence_start = sentence_end;
     t.break_before = pending_break;
-    pending_break = sentence_end = false;
+    t.colon_before = pending_colon && !sentence_end;
+    pending_break = sentence_end = pending_colon = false;
     tokens.push_back(std::move(t));
     i = j;
   }

@@ -340,13 +340,16 @@ Result<LiftedCommand> LiftWith(std::string_view text,
   std::vector<std::size_t> placeholder_at;  // where `out` has a placeholder
   std::size_t next = 0;
   // Punctuation between words stays as a comma on the word before it, a
-  // full stop as a stop: the reader splits clauses at commas ("whenever a,
-  // b ..."; "go to a, then b") and statements at stops ("go to a. avoid
-  // b").
+  // colon as a colon, a full stop as a stop: the reader splits clauses at
+  // commas ("whenever a, b ..."; "go to a, then b") and statements at stops
+  // ("go to a. avoid b").
   auto mark_break = [&](std::size_t k) {
     if (!tokens[k].break_before || out.empty()) return;
-    const char mark = tokens[k].sentence_start ? '.' : ',';
-    if (out.back().back() == ',' || out.back().back() == '.') {
+    const char mark = tokens[k].sentence_start ? '.'
+                      : tokens[k].colon_before ? ':'
+                                               : ',';
+    if (out.back().back() == ',' || out.back().back() == '.' ||
+        out.back().back() == ':') {
       if (mark == '.') out.back().back() = '.';
     } else {
       out.back() += mark;

@@ -5349,10 +5349,34 @@ std::string WithoutSelfCorrections(std::string_view lifted_text,
 
 std::string WithoutRestatedClauses(std::string_view lifted_text,
                                    std::span<const std::string> placeholders) {
-  Words words = Tokenize(lifted_text);
   auto is_atom = [&](const std::string& w) {
     return IsPlaceholder(placeholders, w);
   };
+  // "a stops when b is pressed: at every step where b is pressed, a holds
+  // in the next step": what follows a colon and names every placeholder of
+  // its sentence again restates it.
+  if (const std::size_t colon = lifted_text.find(':');
+      colon != std::string_view::npos) {
+    const std::size_t stop = lifted_text.rfind('.', colon);
+    const std::size_t start = stop == std::string_view::npos ? 0 : stop + 1;
+    const Words before = Tokenize(lifted_text.substr(start, colon - start));
+    const Words after = Tokenize(lifted_text.substr(colon + 1));
+    Words said, restated;
+    for (const std::string& w : before) {
+      if (is_atom(w)) said.push_back(w);
+    }
+    for (const std::string& w : after) {
+      if (w == ".") break;
+      if (is_atom(w)) restated.push_back(w);
+    }
+    if (!said.empty() && NamesAll(restated, said)) {
+      return WithoutRestatedClauses(
+          std::string(lifted_text.substr(0, start)) + " " +
+              std::string(lifted_text.substr(colon + 1)),
+          placeholders);
+    }
+  }
+  Words words = Tokenize(lifted_text);
   static const std::vector<Words> kMarkers = {{"that", "is"},
                                               {"i", ".", "e"},
                                               {"i", "e"},

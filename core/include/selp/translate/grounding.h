@@ -47,6 +47,8 @@ struct Token {
   /// this word and the previous one: no mention spans it (names keep "-",
   /// "/", "@", "(...)" and an abbreviation's ".").
   bool break_before{false};
+  /// The break is a colon (what follows may restate what came before).
+  bool colon_before{false};
 };
 
 /// The words of `text`, split like NormalizeWords (lifting.h) but with

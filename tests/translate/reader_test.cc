@@ -1007,6 +1007,16 @@ TEST(ReaderTest, RequirementsAndPeriods) {
               "G !a | G a");
   ExpectReads("eventually, it will stop trying to a", {"a"}, "F G !a");
   ExpectReads("a is occasionally true forever", {"a"}, "G F a");
+  // An end that need not come: "allowed never to", "though … might never",
+  // "unless and until"; "stay in a unless b" is weak too.
+  ExpectReads(
+      "a never happens before b does, and b is allowed never to "
+      "happen at all",
+      kAB, "!a W b");
+  ExpectReads("a is forbidden until b holds, though b might never hold", kAB,
+              "!a W b");
+  ExpectReads("a remains true unless and until b occurs", kAB, "a W b");
+  ExpectReads("stay in a unless b calls you", kAB, "a W b");
   ExpectReads("a must never hold, and every b is answered with c", kABC,
               "G !a & G (b -> F c)");
   ExpectReads("go to a every few minutes", {"a"}, "G F a");

@@ -176,6 +176,17 @@ TEST(EmbeddedTranslatorTest, AnAvoidedPlaceIsNoStep) {
       "(!c U a) & F (a & F b)"));
 }
 
+// A wait the command lets end never ("unless") is weak; the datasets'
+// "cannot go anywhere from a unless you see b" keeps U.
+TEST(EmbeddedTranslatorTest, AWaitUnlessIsWeak) {
+  const std::vector<std::string> ab = {"a", "b"};
+  EXPECT_TRUE(testing::EquivalentLtlf(Top("stay in a unless b calls you", ab),
+                                      "a W b"));
+  EXPECT_TRUE(testing::EquivalentLtlf(
+      Top("you cannot go to other place from a unless you see b", ab),
+      "a U b"));
+}
+
 // A place denied before another and then ordered is a goal after it.
 TEST(EmbeddedTranslatorTest, ADeniedPlaceOrderedLaterIsAGoal) {
   const std::vector<std::string> ab = {"a", "b"};

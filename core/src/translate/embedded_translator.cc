@@ -33,6 +33,7 @@ using internal::Readings;
 using internal::Sequenced;
 using internal::U;
 using internal::Visit;
+using internal::W;
 using internal::Words;
 using internal::X;
 using List = std::initializer_list<std::string_view>;
@@ -1071,6 +1072,12 @@ std::optional<Readings> ParseTwo(const Command& c) {
       (!IsPatrolling(c) || c.HasAny({"until", "till", "unless", "before"}))) {
     const std::string& h = c.props[held];
     const std::string g = other(held);
+    // ("stay in h unless g happens", "h remains true unless and until g":
+    // g need not come; "you cannot go anywhere from h unless you see g"
+    // keeps the datasets' U.)
+    if (c.Has("unless") && !Negated(c)) {
+      return Readings{{W(h, g), 0, "wait"}, {U(h, g), -2, "wait"}};
+    }
     return Readings{{U(h, g), 0, "wait"}, {U(g, h), -3, "wait"}};
   }
   const bool then_cue =

@@ -71,6 +71,7 @@ struct Item {
   bool strict{false};     // "strictly after"
   bool apart{false};      // ", and" between two properties, side by side
   bool exact{false};      // kIff of "exactly when": at every step
+  bool weak{false};       // kUntil whose end need not come
 };
 
 const WordSet& NegationWords() {
@@ -198,11 +199,13 @@ bool SaysNotNeeded(const Item& c) {
   return (HasAnyPhrase(c, {"even if"}) &&
           HasAny(c, {"never", "not", "doesnt"})) ||
          HasAnyPhrase(
-             c,
-             {"need not", "neednt", "does not have to", "doesnt have to",
-              "does not need to", "doesnt need to", "may never", "might never",
-              "not required to", "never required to", "not obliged to",
-              "not guaranteed to", "is not guaranteed", "need never"});
+             c, {"need not",          "neednt",           "does not have to",
+                 "doesnt have to",    "does not need to", "doesnt need to",
+                 "may never",         "might never",      "not required to",
+                 "never required to", "not obliged to",   "not guaranteed to",
+                 "is not guaranteed", "need never",       "allowed never",
+                 "allowed not to",    "allowed to never", "permitted never",
+                 "permitted not to",  "free never"});
 }
 
 // "the system starts in a", "it starts on the top floor": a state of the
@@ -1051,6 +1054,10 @@ class Splitter {
                        prev == "anyplace" || prev == "place")) {
       return std::nullopt;
     }
+    // ("…, though b might never be acquired": a remark, as after "but".)
+    if ((w == "though" || w == "although") && prev == ",") {
+      return take(1, Conn::kAnd);
+    }
     if (w == "but" || w == "also" || w == ";" || w == "while" ||
         w == "whilst") {
       if (w == "but" && (next == "not" || next == "never") &&
@@ -1197,7 +1204,11 @@ class Splitter {
         (Word(i_ + 2) == "until" || Word(i_ + 2) == "till")) {
       return take(3, Conn::kUnless);
     }
-    if (w == "unless") return take(1, Conn::kUnless);
+    if (w == "unless") {
+      // ("unless and until b": unless b.)
+      const bool until = next == "and" && Word(i_ + 2) == "until";
+      return take(until ? 3 : 1, Conn::kUnless);
+    }
     if (w == "if" && next == "not") return take(2, Conn::kOtherwise);
     // "if it isn't,", "if that is not the case,": the condition before
     // denied, its else branch.
@@ -1538,7 +1549,7 @@ class Splitter {
       const Conn c = items[k].conn;
       if ((c == Conn::kUntil || c == Conn::kOnlyAfter || c == Conn::kBefore) &&
           items[k + 1].atoms == last.atoms) {
-        if (c == Conn::kUntil) items[k].conn = Conn::kUnless;
+        if (c == Conn::kUntil) items[k].weak = true;
         items.resize(n - 2);
         break;
       }
@@ -3228,9 +3239,15 @@ class Composer {
         }
         n.type = Node::Type::kUntil;
         // "a holds unless b" (a property) is W; a mission's "do not go to b
-        // unless you have visited a" keeps the datasets' U.
-        n.weak = c == Conn::kUnless &&
-                 leaves_[static_cast<std::size_t>(left.leaf)].front().spec;
+        // unless you have visited a" keeps the datasets' U. (An until whose
+        // end "need not" come is W too.)
+        // ("stay in a unless b" too: b need not come.)
+        n.weak = items_[lo + 1].weak ||
+                 (c == Conn::kUnless &&
+                  (leaves_[static_cast<std::size_t>(left.leaf)].front().spec ||
+                   (!left_negative &&
+                    leaves_[static_cast<std::size_t>(left.leaf)].front().kind ==
+                        Kind::kStay)));
         n.kids = {left, Parse(lo + 2, hi)};
         return n;
       case Conn::kBefore:

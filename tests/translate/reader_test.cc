@@ -908,6 +908,8 @@ TEST(ReaderTest, StatementsAndPropertiesSideBySide) {
   ExpectReads(
       "go to a first and then b, and do not pass through c on the way to a",
       kABC, "(!c U a) & F (a & F b)");
+  ExpectReads("go to a, then b, but stay out of c until you have reached b",
+              kABC, "!c U (a & (!c U b))");
   // A closing "after that" orders its clause; "set foot in" is a visit.
   ExpectReads("a holds at some point, and b eventually holds after that", kAB,
               "F (a & F b)");
@@ -1017,6 +1019,11 @@ TEST(ReaderTest, RequirementsAndPeriods) {
               "!a W b");
   ExpectReads("a remains true unless and until b occurs", kAB, "a W b");
   ExpectReads("stay in a unless b calls you", kAB, "a W b");
+  // A closing "unless" after a condition is its exception.
+  ExpectReads(
+      "a holds at the next step whenever b is true, unless c is "
+      "already true",
+      kABC, "G ((b & !c) -> X a)");
   ExpectReads("a must never hold, and every b is answered with c", kABC,
               "G !a & G (b -> F c)");
   ExpectReads("go to a every few minutes", {"a"}, "G F a");

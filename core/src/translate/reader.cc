@@ -3288,7 +3288,7 @@ class Composer {
       case Conn::kIff:
         n.type = Node::Type::kCond;
         n.conn = c;
-        n.kids = {Parse(lo + 2, hi), left};
+        n.kids = {ExceptedCondition(lo + 2, hi), left};
         SharePredicate(left, n.kids[0]);
         SharePredicate(n.kids[0], left);
         n.every_step = c == Conn::kIff ? items_[lo + 1].exact
@@ -3380,6 +3380,36 @@ class Composer {
         n.kids = {left, Parse(lo + 2, hi)};
         return AnchoredAfter(std::move(n));
     }
+  }
+
+  // "b holds whenever a holds, unless c is true": the exception denies a
+  // state in the condition, a & !c (not a weak until).
+  Node ExceptedCondition(std::size_t lo, std::size_t hi) {
+    if (hi != lo + 3 || items_[lo + 1].conn != Conn::kUnless ||
+        items_[lo].conn != Conn::kNone || items_[lo + 2].conn != Conn::kNone ||
+        !HasAny(items_[lo + 2], {"is", "are"}) || Negative(items_[lo + 2])) {
+      return Parse(lo, hi);
+    }
+    // ("unless c is already true, also true": the adverb adds nothing.)
+    Item denied;
+    bool negated = false;
+    for (std::size_t i = 0; i < items_[lo + 2].words.size(); ++i) {
+      const std::string& w = items_[lo + 2].words[i];
+      if (w == "already" || w == "also" || w == "still") continue;
+      denied.words.push_back(w);
+      denied.atom.push_back(items_[lo + 2].atom[i]);
+      if ((w == "is" || w == "are") && !negated) {
+        negated = true;
+        denied.words.emplace_back("not");
+        denied.atom.push_back(-1);
+      }
+    }
+    denied.atoms = items_[lo + 2].atoms;
+    items_.push_back(std::move(denied));
+    Node n;
+    n.type = Node::Type::kAnd;
+    n.kids = {Leaf(lo, false), Leaf(items_.size() - 1, false)};
+    return n;
   }
 
   // "a holds now and never afterwards": a conjunct anchored at the step
@@ -3945,9 +3975,14 @@ class Composer {
             out.steps.begin(), out.steps.end(), [&](const Step& s) {
               return s.event == m.steps[0].event && s.guard.empty();
             });
+        // (From the start: "go to a, then b, but stay out of c until you
+        // have reached b" guards the way to a too.)
         if (earlier != out.steps.end()) {
-          earlier->guard = m.steps[0].guard;
-          earlier->weak = m.steps[0].weak;
+          for (auto s = out.steps.begin(); s != earlier + 1; ++s) {
+            if (!s->guard.empty()) continue;
+            s->guard = m.steps[0].guard;
+            s->weak = m.steps[0].weak;
+          }
           m.steps.clear();
         }
       }

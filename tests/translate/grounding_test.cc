@@ -564,6 +564,15 @@ TEST(GroundingTest, AClauseNameKeepsNeedAndOnly) {
 TEST(GroundingTest, PiecesSideBySideAreOneMention) {
   EXPECT_EQ(Mentions("a failed build is reported", Props({"build_failed"})),
             (Strings{"failed build -> build_failed"}));
+  // A partial piece that with the next spells all of that one's name.
+  EXPECT_EQ(
+      Mentions("if an occlusion is detected, the occlusion alarm sounds until "
+               "the alarm is acknowledged",
+               Props({"occlusion_alarm", "occlusion_detected",
+                      "alarm_acknowledged"})),
+      (Strings{"occlusion is detected -> occlusion_detected",
+               "occlusion alarm -> occlusion_alarm",
+               "alarm is acknowledged -> alarm_acknowledged"}));
   // A carrier noun is its signal's; a word's initial joins the next word.
   EXPECT_EQ(Mentions("the grant line goes high", Props({"grant"})),
             (Strings{"grant line -> grant"}));

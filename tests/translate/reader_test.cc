@@ -1019,6 +1019,13 @@ TEST(ReaderTest, RequirementsAndPeriods) {
               "!a W b");
   ExpectReads("a remains true unless and until b occurs", kAB, "a W b");
   ExpectReads("stay in a unless b calls you", kAB, "a W b");
+  // "every x that a ... must ...": each a triggers; "and keep V-ing" keeps
+  // the subject before.
+  ExpectReads(
+      "every packet that a on the port must sooner or later be either b or c",
+      kABC, "G (a -> F (b | c))");
+  ExpectReads("whenever a holds, b holds and keeps holding until c holds", kABC,
+              "G (a -> (b U c))");
   // A closing "unless" after a condition is its exception.
   ExpectReads(
       "a holds at the next step whenever b is true, unless c is "

@@ -1239,6 +1239,21 @@ Result<std::vector<Grounding>> GroundMentions(
             share(last, m.landmark).recall + share(m, m.landmark).recall >
                 0.999;
         if (spelled_out) l = m.landmark;
+        // (A partial piece that, with the next, spells all of the next
+        // one's name is that name's: "an occlusion is detected" for
+        // `occlusion_detected`, though "occlusion" alone leaned to
+        // `occlusion_alarm`.)
+        // (After an article only: "every request", "no process" are
+        // decided by the quantifier rules.)
+        const std::string& opener =
+            last.first > 0 ? tokens[last.first - 1].word : tokens[0].word;
+        const bool completes =
+            !spelled_out && m.rivals.empty() && last.score.recall < 0.999 &&
+            m.landmark != last.landmark &&
+            (opener == "a" || opener == "an" || opener == "the") &&
+            share(last, m.landmark).recall + share(m, m.landmark).recall >
+                0.999;
+        if (completes) l = m.landmark;
         // (Side by side, only a whole name that spells the next one out:
         // "the kitchen door is closed" for `kitchen_door_closed` beside
         // `kitchen`.)
@@ -1248,7 +1263,8 @@ Result<std::vector<Grounding>> GroundMentions(
                             m.rivals.empty() && last.landmark == m.landmark &&
                             last.score.recall < 0.999 && m.score.recall < 0.999;
         bool grammar = (m.first > last.end || spelled_out || pieces) &&
-                       (may_be(last, l) || spelled_out) && may_be(m, l) &&
+                       (may_be(last, l) || spelled_out || completes) &&
+                       may_be(m, l) &&
                        (last.rivals.empty() || m.rivals.empty()) &&
                        last.group.empty() && m.group.empty();
         // (Grammar, and at most one other word of the clause the name

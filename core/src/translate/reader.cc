@@ -4460,6 +4460,22 @@ bool AttachBareClauses(std::vector<Item>& items) {
       }
     }
     const bool bare = it.conn == Conn::kNone && it.atoms.empty();
+    // "b must sound now and keep sounding until c": the subject before
+    // stays true.
+    if (bare && it.words.size() <= 3 && !it.words.empty() &&
+        (it.words[0] == "keep" || it.words[0] == "keeps") && out.size() >= 2 &&
+        (out.back().conn == Conn::kAnd || out.back().conn == Conn::kThen) &&
+        out[out.size() - 2].conn == Conn::kNone &&
+        out[out.size() - 2].atoms.size() == 1 &&
+        !HasAny(out[out.size() - 2], MotionWords())) {
+      const std::string atom = out[out.size() - 2].atoms.front();
+      Item kept;
+      kept.words = {atom, "stays", "true"};
+      kept.atom = {0, -1, -1};
+      kept.atoms = {atom};
+      out.push_back(std::move(kept));
+      continue;
+    }
     if (!bare) {
       out.push_back(std::move(it));
       continue;
@@ -5087,6 +5103,37 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
       words.erase(words.begin() + static_cast<std::ptrdiff_t>(k),
                   words.begin() + static_cast<std::ptrdiff_t>(k) + 2);
     }
+  }
+  // "every packet that a on a port must eventually be b": each step of a
+  // is the rule's trigger, "whenever a holds, it must eventually be b".
+  for (std::size_t k = 0; k + 3 < words.size(); ++k) {
+    if (words[k] != "every" && words[k] != "each") continue;
+    std::size_t that = k + 1;
+    while (that < words.size() && that - k <= 3 && words[that] != "that" &&
+           words[that] != "which" &&
+           !IsPlaceholder(placeholders, words[that])) {
+      ++that;
+    }
+    if (that + 1 >= words.size() ||
+        (words[that] != "that" && words[that] != "which") ||
+        !IsPlaceholder(placeholders, words[that + 1])) {
+      continue;
+    }
+    static const WordSet kModal = {"must", "shall", "should", "will",
+                                   "is",   "has",   "gets",   "needs"};
+    std::size_t modal = that + 2;
+    while (modal < words.size() && modal - that <= 8 &&
+           kModal.count(words[modal]) == 0 &&
+           !IsPlaceholder(placeholders, words[modal]) && words[modal] != ",") {
+      ++modal;
+    }
+    if (modal >= words.size() || kModal.count(words[modal]) == 0) continue;
+    Words out(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(k));
+    out.insert(out.end(), {"whenever", words[that + 1], "holds", ",", "it"});
+    out.insert(out.end(), words.begin() + static_cast<std::ptrdiff_t>(modal),
+               words.end());
+    words = std::move(out);
+    break;
   }
   // "check on a" looks in on a place ("on" states no value).
   for (std::size_t k = 1; k + 1 < words.size(); ++k) {

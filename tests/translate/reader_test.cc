@@ -1026,6 +1026,8 @@ TEST(ReaderTest, RequirementsAndPeriods) {
       kABC, "G (a -> F (b | c))");
   ExpectReads("whenever a holds, b holds and keeps holding until c holds", kABC,
               "G (a -> (b U c))");
+  // Two values kept until one end: the until takes both.
+  ExpectReads("a stays true and b stays on until c holds", kABC, "(a & b) U c");
   // A closing "unless" after a condition is its exception.
   ExpectReads(
       "a holds at the next step whenever b is true, unless c is "

@@ -5135,6 +5135,23 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
     words = std::move(out);
     break;
   }
+  // "a stays true and b stays on until c": both values kept until c,
+  // "a and b stay true until c".
+  static const WordSet kKeeps = {"stays", "remains", "stay", "remain"};
+  static const WordSet kOn = {"true", "on", "high", "active", "enabled", "set"};
+  for (std::size_t k = 0; k + 7 < words.size(); ++k) {
+    if (IsPlaceholder(placeholders, words[k]) &&
+        kKeeps.count(words[k + 1]) > 0 && kOn.count(words[k + 2]) > 0 &&
+        words[k + 3] == "and" && IsPlaceholder(placeholders, words[k + 4]) &&
+        kKeeps.count(words[k + 5]) > 0 && kOn.count(words[k + 6]) > 0 &&
+        words[k + 7] == "until") {
+      const std::string a = words[k], b = words[k + 4];
+      words.erase(words.begin() + static_cast<std::ptrdiff_t>(k),
+                  words.begin() + static_cast<std::ptrdiff_t>(k) + 7);
+      words.insert(words.begin() + static_cast<std::ptrdiff_t>(k),
+                   {a, "and", b, "stay", "true"});
+    }
+  }
   // "check on a" looks in on a place ("on" states no value).
   for (std::size_t k = 1; k + 1 < words.size(); ++k) {
     if (words[k] == "on" && (words[k - 1] == "check" || words[k - 1] == "in") &&

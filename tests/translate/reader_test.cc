@@ -1036,6 +1036,7 @@ TEST(ReaderTest, RequirementsAndPeriods) {
   ExpectReads("a must never hold, and every b is answered with c", kABC,
               "G !a & G (b -> F c)");
   ExpectReads("go to a every few minutes", {"a"}, "G F a");
+  ExpectReads("fly to a and hold your position there", {"a"}, "F G a");
 }
 
 TEST(ReaderTest, DeniedPairsAndNegatedFrames) {

@@ -5152,6 +5152,16 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
                    {a, "and", b, "stay", "true"});
     }
   }
+  // "hold position over a", "hold your position at a": stay there.
+  for (std::size_t k = 0; k + 1 < words.size(); ++k) {
+    if (words[k] != "hold") continue;
+    const std::size_t at = k + (words[k + 1] == "your" ? 2 : 1);
+    if (at < words.size() && words[at] == "position") {
+      words.erase(words.begin() + static_cast<std::ptrdiff_t>(k) + 1,
+                  words.begin() + static_cast<std::ptrdiff_t>(at) + 1);
+      words[k] = "stay";
+    }
+  }
   // "check on a" looks in on a place ("on" states no value).
   for (std::size_t k = 1; k + 1 < words.size(); ++k) {
     if (words[k] == "on" && (words[k - 1] == "check" || words[k - 1] == "in") &&

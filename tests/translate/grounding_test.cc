@@ -580,6 +580,17 @@ TEST(GroundingTest, PiecesSideBySideAreOneMention) {
             (Strings{"emergency stop -> estop"}));
 }
 
+// A place the speaker takes back is no landmark to ground.
+TEST(GroundingTest, WordsTakenBackNeedNoLandmark) {
+  EXPECT_EQ(Mentions("fly to the library, actually scratch that, go to the gym",
+                     Props({"gym"})),
+            (Strings{"gym -> gym"}));
+  auto kept =
+      LiftGrounded("fly to the library, then go to the gym", Props({"gym"}));
+  ASSERT_FALSE(kept.has_value());
+  EXPECT_EQ(kept.error().reason, "translate.unmatched_landmark");
+}
+
 // "nobody is home" for `someone_home`: a negative pronoun denies its
 // positive one.
 TEST(GroundingTest, ANegativePronounDeniesItsPositiveOne) {

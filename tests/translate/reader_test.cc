@@ -984,6 +984,8 @@ TEST(ReaderTest, SelfCorrections) {
       "a holds when b is true: at every step where b is true, a is true in the "
       "next step",
       kAB, "G (b -> X a)");
+  // Taken back with no landmark before it: the correction in its place.
+  ExpectReads("go to the lobby, no sorry, I meant a", {"a"}, "F a");
   // A correction that opens with a connective replaces that clause.
   ExpectReads("a holds whenever b holds. correction: whenever b or c holds",
               kABC, "G ((b | c) -> a)");

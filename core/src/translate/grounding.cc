@@ -1113,9 +1113,24 @@ Result<std::vector<Grounding>> GroundMentions(
     }
   }
   if (options.strict) {
+    // Words a speaker takes back ("fly to the library, actually scratch
+    // that, go to the gym") name nothing to ground: up to the last
+    // correction of their sentence.
+    std::size_t retracted = 0;
+    for (std::size_t i = 1; i < n; ++i) {
+      if (!tokens[i].break_before) continue;
+      const std::string& w = tokens[i].word;
+      const std::string next = i + 1 < n ? tokens[i + 1].word : "";
+      if (w == "actually" || w == "correction" || w == "sorry" ||
+          (w == "scratch" && next == "that") || (w == "no" && next == "wait") ||
+          (w == "no" && next == "sorry") || (w == "or" && next == "rather") ||
+          (w == "i" && (next == "meant" || next == "mean"))) {
+        retracted = i;
+      }
+    }
     // Landmark-like words no mention took.
     for (std::size_t i = 0; i < n; ++i) {
-      if (owner[i] >= 0) continue;
+      if (owner[i] >= 0 || i < retracted) continue;
       const Token& t = tokens[i];
       const WordFacts f = FactsOf(t.word, t.possessive);
       const bool after_cue =

@@ -1022,9 +1022,16 @@ class Splitter {
     // ("in the state after that" is a time phrase; a closing "b holds
     // after that" is "b holds afterwards".)
     if (w == "after" && kAnaphora.count(next) > 0 && !StepUnit(prev)) {
+      // (So is "after that point", "after that moment".)
+      const std::size_t end =
+          i_ + 2 < w_.size() && (StepUnit(w_[i_ + 2]) ||
+                                 w_[i_ + 2] == "moment" || w_[i_ + 2] == "time")
+              ? i_ + 3
+              : i_ + 2;
       if (cur_has_atom_ && cur_has_verb_ &&
-          (i_ + 2 == w_.size() || w_[i_ + 2] == ",")) {
-        w_[++i_] = "afterwards";
+          (end == w_.size() || w_[end] == ",")) {
+        i_ = end - 1;
+        w_[i_] = "afterwards";
         return std::nullopt;
       }
       return take(2, Conn::kThen);
@@ -5433,8 +5440,26 @@ std::string WithoutSelfCorrections(std::string_view lifted_text,
   for (const std::string& w : rest) {
     if (is_atom(w)) corrected.push_back(w);
   }
-  if (said.empty() || corrected.empty()) return std::string(lifted_text);
+  if (corrected.empty()) return std::string(lifted_text);
   Words out;
+  // "go to the lobby, no sorry, I meant b" with no landmark before: the
+  // correction in the taken-back object's place, or as said.
+  if (said.empty()) {
+    static const WordSet kCue = {"to",      "into",   "at",
+                                 "visit",   "reach",  "enter",
+                                 "through", "toward", "towards"};
+    const bool own_verb = std::any_of(
+        rest.begin(), rest.end(),
+        [](const std::string& w) { return MotionWords().count(w) > 0; });
+    const auto cue =
+        std::find_if(before.rbegin(), before.rend(),
+                     [](const std::string& w) { return kCue.count(w) > 0; });
+    if (!own_verb && cue != before.rend()) {
+      out.assign(before.begin(), cue.base());
+    }
+    out.insert(out.end(), rest.begin(), rest.end());
+    return Joined(out);
+  }
   const bool restated = NamesAll(corrected, said);
   // "a holds whenever b holds. correction: whenever b or c holds": the
   // clause its connective opens again, replaced.

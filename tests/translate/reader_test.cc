@@ -1021,6 +1021,10 @@ TEST(ReaderTest, RequirementsAndPeriods) {
               "!a W b");
   ExpectReads("a remains true unless and until b occurs", kAB, "a W b");
   ExpectReads("stay in a unless b calls you", kAB, "a W b");
+  ExpectReads(
+      "a keeps holding until b arrives, and it may hold forever if "
+      "none arrives",
+      kAB, "a W b");
   // "every x that a ... must ...": each a triggers; "and keep V-ing" keeps
   // the subject before.
   ExpectReads(

@@ -1546,6 +1546,15 @@ class Splitter {
     const std::size_t n = items.size();
     if (n < 5 || items[n - 2].conn == Conn::kNone) return items;
     const Item& last = items[n - 1];
+    // ("a holds until b, and it may hold forever": the end need not come.)
+    if (last.conn == Conn::kNone && HasAny(last, {"forever"}) &&
+        HasAny(last, {"may", "might", "can", "could"}) &&
+        !HasAny(last, NegationWords()) && items[n - 4].conn == Conn::kUntil &&
+        (last.atoms.empty() || last.atoms == items[n - 5].atoms)) {
+      items[n - 4].weak = true;
+      items.resize(n - 2);
+      return items;
+    }
     if (last.conn != Conn::kNone || last.atoms.size() != 1 ||
         !SaysNotNeeded(last)) {
       return items;
@@ -5167,6 +5176,18 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
       words.erase(words.begin() + static_cast<std::ptrdiff_t>(k) + 1,
                   words.begin() + static_cast<std::ptrdiff_t>(at) + 1);
       words[k] = "stay";
+    }
+  }
+  // "..., and it may listen forever if none arrives": the closing "if
+  // none arrives" is the until's end not coming, which "forever" says.
+  if (words.size() > 4 &&
+      std::find(words.begin(), words.end(), "forever") != words.end()) {
+    std::size_t end = words.size();
+    while (end > 0 && words[end - 1] == ".") --end;
+    if (end >= 3 && words[end - 3] == "if" &&
+        (words[end - 2] == "none" || words[end - 2] == "nothing")) {
+      words.erase(words.begin() + static_cast<std::ptrdiff_t>(end) - 3,
+                  words.begin() + static_cast<std::ptrdiff_t>(end));
     }
   }
   // "check on a" looks in on a place ("on" states no value).

@@ -1032,6 +1032,9 @@ TEST(ReaderTest, RequirementsAndPeriods) {
       kABC, "G (a -> F (b | c))");
   ExpectReads("whenever a holds, b holds and keeps holding until c holds", kABC,
               "G (a -> (b U c))");
+  // A value over steps with its predicate elided.
+  ExpectReads("a holds, then in the next step b, and in the step after c", kABC,
+              "a & X (b & X c)");
   // Two values kept until one end: the until takes both.
   ExpectReads("a stays true and b stays on until c holds", kABC, "(a & b) U c");
   // A closing "unless" after a condition is its exception.

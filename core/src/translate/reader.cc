@@ -5190,6 +5190,30 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
                   words.begin() + static_cast<std::ptrdiff_t>(end));
     }
   }
+  // "a holds, then in the next step b, and in the step after c": a value
+  // over steps, elided ("in the step after that c holds").
+  if (std::find(words.begin(), words.end(), "holds") != words.end() ||
+      std::find(words.begin(), words.end(), "true") != words.end()) {
+    auto ends = [&](std::size_t k) {
+      return k >= words.size() || words[k] == "," || words[k] == "." ||
+             words[k] == "and";
+    };
+    for (std::size_t k = 3; k < words.size(); ++k) {
+      if (!IsPlaceholder(placeholders, words[k]) || !ends(k + 1)) continue;
+      const bool next_step =
+          words[k - 1] == "step" &&
+          (words[k - 2] == "next" || words[k - 2] == "following") &&
+          words[k - 3] == "the";
+      const bool step_after = words[k - 1] == "after" &&
+                              words[k - 2] == "step" && words[k - 3] == "the";
+      if (!next_step && !step_after) continue;
+      if (step_after) {
+        words.insert(words.begin() + static_cast<std::ptrdiff_t>(k), "that");
+        ++k;
+      }
+      words.insert(words.begin() + static_cast<std::ptrdiff_t>(k) + 1, "holds");
+    }
+  }
   // "check on a" looks in on a place ("on" states no value).
   for (std::size_t k = 1; k + 1 < words.size(); ++k) {
     if (words[k] == "on" && (words[k - 1] == "check" || words[k - 1] == "in") &&

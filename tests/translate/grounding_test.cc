@@ -580,6 +580,16 @@ TEST(GroundingTest, PiecesSideBySideAreOneMention) {
             (Strings{"emergency stop -> estop"}));
 }
 
+// A list of the propositions' ids in parentheses is a legend.
+TEST(GroundingTest, AListOfIdsInParenthesesIsALegend) {
+  EXPECT_EQ(Lifted("the pump stops or the valve opens (stop, open)",
+                   Props({"stop", "open"})),
+            "a holds or b holds");
+  EXPECT_EQ(
+      Lifted("go to the kitchen (and the hall)", Props({"kitchen", "hall"})),
+      "go to a, and b");
+}
+
 // A place the speaker takes back is no landmark to ground.
 TEST(GroundingTest, WordsTakenBackNeedNoLandmark) {
   EXPECT_EQ(Mentions("fly to the library, actually scratch that, go to the gym",

@@ -242,6 +242,52 @@ std::vector<Token> WithoutAsides(std::string_view text,
   return out;
 }
 
+// "... or it produces output infinitely often (halt, output)": a list of
+// the propositions' ids in parentheses is a legend, no part of the command.
+std::vector<Token> WithoutLegend(std::string_view text,
+                                 std::vector<Token> tokens,
+                                 std::span<const Landmark> landmarks) {
+  std::set<std::string, std::less<>> ids;
+  for (const Landmark& l : landmarks) ids.insert(l.id);
+  std::vector<std::string> words;
+  for (const Token& t : tokens) words.push_back(t.word);
+  std::vector<Token> out;
+  for (std::size_t k = 0; k < tokens.size(); ++k) {
+    std::size_t at = tokens[k].span.begin;
+    while (at > 0 && text[at - 1] == ' ') --at;
+    const std::size_t close = at > 0 && text[at - 1] == '('
+                                  ? text.find(')', at)
+                                  : std::string_view::npos;
+    std::size_t end = k;
+    int named = 0;
+    while (close != std::string_view::npos && end < tokens.size() &&
+           tokens[end].span.begin < close &&
+           (ids.count(tokens[end].word) > 0 || tokens[end].word == "and")) {
+      named += ids.count(tokens[end].word) > 0 ? 1 : 0;
+      ++end;
+    }
+    // (Each id named outside it too: "(cs1, cs2, cs3)" may be the only
+    // mention.)
+    auto named_outside = [&](const std::string& id) {
+      for (std::size_t o = 0; o < words.size(); ++o) {
+        if ((o < k || o >= end) && words[o].starts_with(id)) return true;
+      }
+      return false;
+    };
+    bool legend = close != std::string_view::npos && named >= 2 &&
+                  (end == tokens.size() || tokens[end].span.begin > close);
+    for (std::size_t i = k; legend && i < end; ++i) {
+      legend = tokens[i].word == "and" || named_outside(tokens[i].word);
+    }
+    if (!legend) {
+      out.push_back(std::move(tokens[k]));
+      continue;
+    }
+    k = end - 1;
+  }
+  return out;
+}
+
 // "REQ-12: the pump shall …", "Lab note, property P3: …": a short label
 // before the command's first colon names the requirement, no landmark.
 std::vector<Token> WithoutLabel(std::string_view text,
@@ -331,7 +377,10 @@ Result<LiftedCommand> LiftWith(std::string_view text,
                                std::span<const Landmark> landmarks,
                                const GroundingOptions& options) {
   const std::vector<Token> tokens = WithAntonymsDenied(
-      WithoutAsides(text, WithoutLabel(text, Tokenize(text))), landmarks);
+      WithoutLegend(text,
+                    WithoutAsides(text, WithoutLabel(text, Tokenize(text))),
+                    landmarks),
+      landmarks);
   auto groundings = GroundMentions(text, tokens, landmarks, options);
   if (!groundings) return Unexpected(groundings.error());
   LiftedCommand lifted;

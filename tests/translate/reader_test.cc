@@ -1032,6 +1032,12 @@ TEST(ReaderTest, RequirementsAndPeriods) {
       kABC, "G (a -> F (b | c))");
   ExpectReads("whenever a holds, b holds and keeps holding until c holds", kABC,
               "G (a -> (b U c))");
+  // "from the second state onward" is a step later; "in that same step"
+  // is a state.
+  ExpectReads("from the second state onward, a holds at every state", {"a"},
+              "X G a");
+  ExpectReads("whenever a is true, b must sound in that same step", kAB,
+              "G (a -> b)");
   // A value over steps with its predicate elided.
   ExpectReads("a holds, then in the next step b, and in the step after c", kABC,
               "a & X (b & X c)");

@@ -2526,10 +2526,14 @@ Meanings ReadClause(const Item& item, bool forced_negative) {
   // "b holds eventually from the next step on": the rest of the clause,
   // one step later; a state "from ... on" holds from then on.
   if (auto later = WithoutPhrase(
-          c, {"from the next step on", "from the next step onwards",
-              "from the next step onward", "from the next state on",
-              "from the next time step on", "starting from the next step",
-              "starting with the next step", "from the following step on"})) {
+          c,
+          {"from the next step on", "from the next step onwards",
+           "from the next step onward", "from the next state on",
+           "from the next time step on", "starting from the next step",
+           "starting with the next step", "from the following step on",
+           "from the second step on", "from the second step onward",
+           "from the second step onwards", "from the second state on",
+           "from the second state onward", "from the second state onwards"})) {
     Meanings ms = ReadClause(*later, forced_negative);
     for (Meaning& m : ms) {
       if (m.kind == Kind::kState) m.kind = Kind::kStay;
@@ -2613,9 +2617,11 @@ Meanings ReadClauseCore(const Item& c, bool forced_negative) {
   }
   const bool neg = forced_negative || Negative(c);
   const bool motion = HasAny(c, MotionWords()) && !SubjectStops(c);
-  // (A requirement's "shall raise a": its response, a state then.)
-  const bool state =
-      (HasAny(c, StateWords()) || HasAny(c, {"shall"})) && !motion;
+  // (A requirement's "shall raise a": its response, a state then; so is
+  // one "in that same step".)
+  const bool state = (HasAny(c, StateWords()) || HasAny(c, {"shall"}) ||
+                      HasAnyPhrase(c, {"same step", "same state"})) &&
+                     !motion;
   const bool eventual = SaysEventually(c);
   // "a holds continuously": at every step (a motion's "continuously"
   // repeats it).

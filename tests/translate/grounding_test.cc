@@ -580,6 +580,18 @@ TEST(GroundingTest, PiecesSideBySideAreOneMention) {
             (Strings{"emergency stop -> estop"}));
 }
 
+// "A requested floor will be served": a participle naming its subject's
+// state opens a rule for every such subject.
+TEST(GroundingTest, AnOpeningParticipleOpensARule) {
+  EXPECT_EQ(Lifted("A requested floor will be served sometime",
+                   Props({"floor_requested", "floor_served"})),
+            "whenever a holds, b is true sometime");
+  // (Not a participle, or not opening: no rule.)
+  EXPECT_EQ(Lifted("the requested floor will be served sometime",
+                   Props({"floor_requested", "floor_served"})),
+            "a b is true sometime");
+}
+
 // A list of the propositions' ids in parentheses is a legend.
 TEST(GroundingTest, AListOfIdsInParenthesesIsALegend) {
   EXPECT_EQ(Lifted("the pump stops or the valve opens (stop, open)",

@@ -463,6 +463,24 @@ Result<LiftedCommand> LiftWith(std::string_view text,
       continue;
     }
     const std::string name = placeholder(g.prop);
+    // "A requested floor will be served", "A disabled port stays disabled
+    // until …": a participle naming its subject's state opens a rule for
+    // every such subject ("whenever a holds, b …").
+    const bool opening =
+        from < g.first &&
+        (tokens[from].word == "a" || tokens[from].word == "an") &&
+        (from == 0 || tokens[from].sentence_start);
+    if (opening && g.end == g.first + 1 &&
+        tokens[g.first].word.ends_with("ed") && i + 1 < all.size() &&
+        all[i + 1].first == g.end) {
+      out.emplace_back("whenever");
+      placeholder_at.push_back(out.size());
+      out.push_back(name);
+      out.emplace_back("holds,");
+      next = g.end;
+      lifted.groundings.push_back(g);
+      continue;
+    }
     std::vector<std::string> clause = ClauseWords(tokens, g, name);
     // "the door is closed" -> "b is true", "the door opens" -> "a holds".
     if (const auto subject = SubjectOfPredicate(tokens, g.first, previous_end);

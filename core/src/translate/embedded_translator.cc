@@ -829,6 +829,66 @@ bool PermittedOnly(const Command& c, std::size_t l) {
   return permitted;
 }
 
+// "go to a or b, then c": a choice, which no pattern has (the datasets'
+// "or" lists places avoided: "do not visit b or c before a").
+bool ChoiceOfPlaces(const Command& c) {
+  for (std::size_t i = 1; i + 1 < c.words.size(); ++i) {
+    if (c.words[i] != "or" || c.prop[i - 1] < 0 || c.prop[i + 1] < 0) continue;
+    // (The words before the whole list: "do not visit b c d or h"; the
+    // denial anywhere in its clause: "do not visit d or h or revisit a".)
+    std::size_t first = i - 1;
+    while (first > 0 && (c.prop[first - 1] >= 0 || c.words[first - 1] == "or"))
+      --first;
+    bool denied = false;
+    for (std::size_t k = first; k-- > 0;) {
+      const std::string& w = c.words[k];
+      if (w == "then" || w == "and" || w == "but") break;
+      denied = denied || IsNegationWord(w);
+    }
+    if (!denied) return true;
+  }
+  return false;
+}
+
+// "go to a, but before that, go to b, and avoid c": a place only avoided,
+// named once right after its avoidance, with no order after it or avoided
+// until the first place visited in order ("..., then b, and avoid c until
+// you reach a"), is no step (the split into a mission and an avoidance did
+// not apply; "do not go to c until b", "..., then d, never h before d"
+// order c and h).
+bool OnlyAvoidedPlace(const Command& c) {
+  static const std::set<std::string, std::less<>> kOrder = {
+      "until", "till", "before", "then", "after", "first", "unless", "once"};
+  auto is_order = [](const std::string& w) { return kOrder.count(w) > 0; };
+  auto is_prop = [](int q) { return q >= 0; };
+  const std::vector<bool> negated_only = NegatedOnly(c);
+  for (std::size_t p = 0; p < negated_only.size(); ++p) {
+    const int prop = static_cast<int>(p);
+    if (!negated_only[p] ||
+        std::count(c.prop.begin(), c.prop.end(), prop) != 1) {
+      continue;
+    }
+    const std::size_t at = static_cast<std::size_t>(
+        std::find(c.prop.begin(), c.prop.end(), prop) - c.prop.begin());
+    bool avoided = false;
+    for (std::size_t k = at; k-- > 0 && at - k <= 3 && c.prop[k] < 0;) {
+      avoided = avoided || IsNegationWord(c.words[k]);
+    }
+    if (!avoided) continue;
+    const auto after = c.words.begin() + static_cast<std::ptrdiff_t>(at);
+    const auto order_word = std::find_if(after, c.words.end(), is_order);
+    if (order_word == c.words.end()) return true;
+    const auto target = std::find_if(
+        c.prop.begin() + (order_word - c.words.begin()), c.prop.end(), is_prop);
+    const auto first = std::find_if(c.prop.begin(), c.prop.end(), is_prop);
+    if (std::find(c.words.begin(), after, "then") != after &&
+        target != c.prop.end() && *target == *first) {
+      return true;
+    }
+  }
+  return false;
+}
+
 Readings ParseSequence(const Command& c) {
   Words order = TemporalOrder(c);
   if (std::vector<bool> immediate = ImmediateSteps(c, order);
@@ -844,69 +904,8 @@ Readings ParseSequence(const Command& c) {
   if (order.size() == 1) {
     return {{visit, 0, "visit"}};
   }
-  // "go to a or b, then c": a choice, which no pattern has (the datasets'
-  // "or" lists places avoided: "do not visit b or c before a").
-  for (std::size_t i = 1; i + 1 < c.words.size(); ++i) {
-    if (c.words[i] != "or" || c.prop[i - 1] < 0 || c.prop[i + 1] < 0) continue;
-    // (The words before the whole list: "do not visit b c d or h".)
-    std::size_t first = i - 1;
-    while (first > 0 && (c.prop[first - 1] >= 0 || c.words[first - 1] == "or"))
-      --first;
-    // (Anywhere in its clause: "do not visit d or h or revisit a or b".)
-    bool denied = false;
-    for (std::size_t k = first; k-- > 0;) {
-      const std::string& w = c.words[k];
-      if (w == "then" || w == "and" || w == "but") break;
-      denied = denied || IsNegationWord(w);
-    }
-    if (!denied) return {};
-  }
-  // "go to a, but before that, go to b, and avoid c": a place only avoided,
-  // with no order after it or after visits in order, is no step (the split
-  // into a mission and an avoidance did not apply; "do not go to c until b"
-  // orders c).
-  if (order.size() >= 3) {
-    static const std::set<std::string, std::less<>> kOrder = {
-        "until", "till", "before", "then", "after", "first", "unless", "once"};
-    const std::vector<bool> negated_only = NegatedOnly(c);
-    for (std::size_t p = 0; p < negated_only.size(); ++p) {
-      if (!negated_only[p]) continue;
-      // (Named once, right after its avoidance.)
-      if (std::count(c.prop.begin(), c.prop.end(), static_cast<int>(p)) != 1) {
-        continue;
-      }
-      const std::size_t at = static_cast<std::size_t>(
-          std::find(c.prop.begin(), c.prop.end(), static_cast<int>(p)) -
-          c.prop.begin());
-      bool avoided = false;
-      for (std::size_t k = at; k-- > 0 && at - k <= 3 && c.prop[k] < 0;) {
-        avoided = avoided || IsNegationWord(c.words[k]);
-      }
-      // (Or until the first of the places visited in order: "go to a, then
-      // b, and avoid c until you reach a"; "..., then d, never h before d"
-      // orders h last.)
-      const auto after = c.words.begin() + static_cast<std::ptrdiff_t>(at);
-      const auto order_word = std::find_if(
-          after, c.words.end(),
-          [](const std::string& w) { return kOrder.count(w) > 0; });
-      const auto target =
-          std::find_if(c.prop.begin() + (order_word - c.words.begin()),
-                       c.prop.end(), [](int q) { return q >= 0; });
-      const bool until_the_first =
-          std::find(c.words.begin(), after, "then") != after &&
-          order_word != c.words.end() && target != c.prop.end() &&
-          *target == c.prop[static_cast<std::size_t>(
-                         std::find_if(c.prop.begin(), c.prop.end(),
-                                      [](int q) { return q >= 0; }) -
-                         c.prop.begin())];
-      if (avoided &&
-          (until_the_first ||
-           std::none_of(after, c.words.end(), [](const std::string& w) {
-             return kOrder.count(w) > 0;
-           }))) {
-        return {};
-      }
-    }
+  if (ChoiceOfPlaces(c) || (order.size() >= 3 && OnlyAvoidedPlace(c))) {
+    return {};
   }
   if (HasAnyOrderCue(c)) {
     return {{visit, 0, "visit"}, {seq, -2.5, "sequenced_visit"}};

@@ -1116,15 +1116,12 @@ Result<std::vector<Grounding>> GroundMentions(
     // Words a speaker takes back ("fly to the library, actually scratch
     // that, go to the gym") name nothing to ground: up to the last
     // correction of their sentence.
+    std::vector<std::string> words;
+    for (const Token& t : tokens) words.push_back(t.word);
     std::size_t retracted = 0;
     for (std::size_t i = 1; i < n; ++i) {
-      if (!tokens[i].break_before) continue;
-      const std::string& w = tokens[i].word;
-      const std::string next = i + 1 < n ? tokens[i + 1].word : "";
-      if (w == "actually" || w == "correction" || w == "sorry" ||
-          (w == "scratch" && next == "that") || (w == "no" && next == "wait") ||
-          (w == "no" && next == "sorry") || (w == "or" && next == "rather") ||
-          (w == "i" && (next == "meant" || next == "mean"))) {
+      if (tokens[i].break_before &&
+          internal::CorrectionMarkerAt(words, i) > 0) {
         retracted = i;
       }
     }

@@ -317,4 +317,19 @@ std::string KeywordSpelling(const Token& t) {
   return found;
 }
 
+std::size_t CorrectionMarkerAt(std::span<const std::string> words,
+                               std::size_t k) {
+  static const std::vector<std::vector<std::string>> kMarkers = {
+      {"no", "wait"},    {"no", "sorry"}, {"wait", "no"}, {"scratch", "that"},
+      {"never", "mind"}, {"sorry"},       {"i", "meant"}, {"i", "mean"},
+      {"or", "rather"},  {"actually"},    {"correction"}};
+  for (const std::vector<std::string>& m : kMarkers) {
+    if (k + m.size() <= words.size() &&
+        std::equal(m.begin(), m.end(), words.begin() + k)) {
+      return m.size();
+    }
+  }
+  return 0;
+}
+
 }  // namespace selp::translate::internal

@@ -4,6 +4,7 @@
 /// Private to the translate module.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -60,5 +61,12 @@ bool WithinEdits(const std::string& a, const std::string& b, int limit);
 /// open a sentence (a name). A contraction written together that no other
 /// word spells is its words ("youre" -> "you are").
 std::string KeywordSpelling(const Token& t);
+
+/// The length of the self-correction marker at words[k] ("no wait",
+/// "scratch that", "sorry", "I meant", "or rather", "actually",
+/// "correction", …), or 0: the lifting grounds nothing the speaker takes
+/// back and the reader carries the correction out.
+std::size_t CorrectionMarkerAt(std::span<const std::string> words,
+                               std::size_t k);
 
 }  // namespace selp::translate::internal

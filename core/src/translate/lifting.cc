@@ -200,16 +200,19 @@ std::optional<Subject> SubjectOfPredicate(std::span<const Token> tokens,
   return std::nullopt;
 }
 
+// Whether a "(" opens right before token `t` (spaces between).
+bool OpensParenthesis(std::string_view text, const Token& t) {
+  std::size_t at = t.span.begin;
+  while (at > 0 && text[at - 1] == ' ') --at;
+  return at > 0 && text[at - 1] == '(';
+}
+
 // "... shall be tripped (i.e., shut down) on the next cycle": an aside in
 // parentheses that restates ("i.e.", "e.g.", "that is", "namely") is no
 // part of the command.
 std::vector<Token> WithoutAsides(std::string_view text,
                                  std::vector<Token> tokens) {
-  auto opens = [&](std::size_t k) {
-    std::size_t at = tokens[k].span.begin;
-    while (at > 0 && text[at - 1] == ' ') --at;
-    return at > 0 && text[at - 1] == '(';
-  };
+  auto opens = [&](std::size_t k) { return OpensParenthesis(text, tokens[k]); };
   auto word = [&](std::size_t k) -> std::string_view {
     return k < tokens.size() ? std::string_view(tokens[k].word) : "";
   };
@@ -253,10 +256,8 @@ std::vector<Token> WithoutLegend(std::string_view text,
   for (const Token& t : tokens) words.push_back(t.word);
   std::vector<Token> out;
   for (std::size_t k = 0; k < tokens.size(); ++k) {
-    std::size_t at = tokens[k].span.begin;
-    while (at > 0 && text[at - 1] == ' ') --at;
-    const std::size_t close = at > 0 && text[at - 1] == '('
-                                  ? text.find(')', at)
+    const std::size_t close = OpensParenthesis(text, tokens[k])
+                                  ? text.find(')', tokens[k].span.begin)
                                   : std::string_view::npos;
     std::size_t end = k;
     int named = 0;

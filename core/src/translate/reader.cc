@@ -506,6 +506,27 @@ Item WithoutNegation(const Item& c) {
   return out;
 }
 
+// `c`, a state with a copula, denied after its first copula: "b is true"
+// -> "b is not true" ("already", "also", "still" add nothing to it).
+Item DeniedState(const Item& c) {
+  Item out = c;
+  out.words.clear();
+  out.atom.clear();
+  bool denied = false;
+  for (std::size_t i = 0; i < c.words.size(); ++i) {
+    const std::string& w = c.words[i];
+    if (w == "already" || w == "also" || w == "still") continue;
+    out.words.push_back(w);
+    out.atom.push_back(c.atom[i]);
+    if ((w == "is" || w == "are") && !denied) {
+      denied = true;
+      out.words.emplace_back("not");
+      out.atom.push_back(-1);
+    }
+  }
+  return out;
+}
+
 // The steps counted by "next", "following" and "<unit> after" in `words`:
 // "in the state after the next state" is 2 ("the next state after ..." is
 // one step, counted at its "next"); 0 above 8.
@@ -3246,14 +3267,7 @@ class Composer {
             items_[lo + 2].conn == Conn::kNone &&
             HasAny(items_[lo + 2], {"is", "are"}) &&
             !Negative(items_[lo + 2])) {
-          Item denied = items_[lo + 2];
-          const auto copula = std::find_if(
-              denied.words.begin(), denied.words.end(),
-              [](const std::string& w) { return w == "is" || w == "are"; });
-          const auto at = copula - denied.words.begin() + 1;
-          denied.words.insert(denied.words.begin() + at, "not");
-          denied.atom.insert(denied.atom.begin() + at, -1);
-          items_.push_back(std::move(denied));
+          items_.push_back(DeniedState(items_[lo + 2]));
           n.type = Node::Type::kCond;
           n.conn = Conn::kIf;
           n.kids = {Leaf(items_.size() - 1, false), left};
@@ -3412,22 +3426,7 @@ class Composer {
         !HasAny(items_[lo + 2], {"is", "are"}) || Negative(items_[lo + 2])) {
       return Parse(lo, hi);
     }
-    // ("unless c is already true, also true": the adverb adds nothing.)
-    Item denied;
-    bool negated = false;
-    for (std::size_t i = 0; i < items_[lo + 2].words.size(); ++i) {
-      const std::string& w = items_[lo + 2].words[i];
-      if (w == "already" || w == "also" || w == "still") continue;
-      denied.words.push_back(w);
-      denied.atom.push_back(items_[lo + 2].atom[i]);
-      if ((w == "is" || w == "are") && !negated) {
-        negated = true;
-        denied.words.emplace_back("not");
-        denied.atom.push_back(-1);
-      }
-    }
-    denied.atoms = items_[lo + 2].atoms;
-    items_.push_back(std::move(denied));
+    items_.push_back(DeniedState(items_[lo + 2]));
     Node n;
     n.type = Node::Type::kAnd;
     n.kids = {Leaf(lo, false), Leaf(items_.size() - 1, false)};
@@ -5050,13 +5049,12 @@ Words DelayedAfter(Words words, std::span<const std::string> placeholders) {
   return words;
 }
 
-Composition ReadWords(Words words, std::span<const std::string> placeholders) {
-  Composition out;
-  std::string frame;
-  words = OwnVerbsAsHolds(std::move(words), placeholders);
-  words = ReachedState(std::move(words));
-  words = DelayedAfter(std::move(words), placeholders);
-  words = AtTheGoal(std::move(words), placeholders);
+// Phrases rewritten to the words the reader reads them by: "at any time"
+// in a condition, "every x that a ... must", "a stays true and b stays on
+// until", "hold position", corrections' "if none arrives", "a with b"
+// denied, "stop trying to", "check on", "every hour or so", elided values
+// over steps.
+Words PhrasesAsRead(Words words, std::span<const std::string> placeholders) {
   // "if a spill is detected at any time, ...": in a condition, "at any
   // time" is "ever", not "always".
   for (std::size_t k = 0, opened = 0; k + 2 < words.size(); ++k) {
@@ -5227,6 +5225,17 @@ Composition ReadWords(Words words, std::span<const std::string> placeholders) {
       words.erase(words.begin() + static_cast<std::ptrdiff_t>(k));
     }
   }
+  return words;
+}
+
+Composition ReadWords(Words words, std::span<const std::string> placeholders) {
+  Composition out;
+  std::string frame;
+  words = OwnVerbsAsHolds(std::move(words), placeholders);
+  words = ReachedState(std::move(words));
+  words = DelayedAfter(std::move(words), placeholders);
+  words = AtTheGoal(std::move(words), placeholders);
+  words = PhrasesAsRead(std::move(words), placeholders);
   // "the very next step" is the next step.
   for (std::size_t k = 1; k + 1 < words.size(); ++k) {
     if (words[k] == "very" && words[k - 1] == "the" && words[k + 1] == "next") {
@@ -5451,27 +5460,15 @@ std::string WithoutSelfCorrections(std::string_view lifted_text,
   // The first ", no wait," / ", sorry, I meant" / ", or rather" /
   // ", actually scratch that," (a marker of two words needs no comma:
   // "go to a no wait go to b first").
-  static const std::vector<Words> kMarkers = {
-      {"no", "wait"},    {"no", "sorry"}, {"wait", "no"}, {"scratch", "that"},
-      {"never", "mind"}, {"sorry"},       {"i", "meant"}, {"i", "mean"},
-      {"or", "rather"},  {"actually"},    {"correction"}};
   std::size_t at = words.size(), len = 0;
-  for (std::size_t k = 1; k < words.size(); ++k) {
-    for (const Words& m : kMarkers) {
-      // ("... is hot. Correction: ...": a marker after a full stop.)
-      const bool opens = words[k - 1] == "," || words[k - 1] == ".";
-      if (!opens && (m.size() < 2 || m == Words{"i", "mean"} ||
-                     m == Words{"i", "meant"})) {
-        continue;
-      }
-      if (k + m.size() <= words.size() &&
-          std::equal(m.begin(), m.end(), words.begin() + k)) {
-        at = k;
-        len = m.size();
-        break;
-      }
+  for (std::size_t k = 1; k < words.size() && at == words.size(); ++k) {
+    const std::size_t m = CorrectionMarkerAt(words, k);
+    // ("... is hot. Correction: ...": a marker after a full stop.)
+    const bool opens = words[k - 1] == "," || words[k - 1] == ".";
+    if (m > 0 && (opens || (m >= 2 && words[k] != "i"))) {
+      at = k;
+      len = m;
     }
-    if (at < words.size()) break;
   }
   if (at == words.size()) return std::string(lifted_text);
   Words before(words.begin(),
